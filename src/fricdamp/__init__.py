@@ -1,0 +1,32 @@
+"""fricdamp: exact, fast simulation of structures with semi-active friction dampers.
+
+Quick start::
+
+    import fricdamp as fd
+    plant = fd.Oscillator(mass=1.0, stiffness=(2 * 3.14159) ** 2, damping=0.1)
+    result = fd.simulate(plant, fd.Coulomb(friction_coefficient=0.5),
+                         fd.laws.Passive(normal_force=1.0), fd.Harmonic(1.0, 3.14159),
+                         dt=0.01, duration=10.0)
+"""
+
+__version__ = "0.1.0"
+
+from . import laws  # noqa: E402
+from .errors import FricdampError, ParameterError, SimulationError  # noqa: E402
+from .models import (  # noqa: E402
+    GROUND,
+    BaseMotion,
+    Chain,
+    Coulomb,
+    ForceSeries,
+    Harmonic,
+    Jenkins,
+    Oscillator,
+)
+from .sim import SimulationResult, SimulationStatistics, simulate  # noqa: E402
+
+__all__ = [
+    "GROUND", "BaseMotion", "Chain", "Coulomb", "ForceSeries", "FricdampError", "Harmonic",
+    "Jenkins", "Oscillator", "ParameterError", "SimulationError", "SimulationResult",
+    "SimulationStatistics", "__version__", "laws", "simulate",
+]

@@ -1,0 +1,162 @@
+"""The control-law interface.
+
+A law sets the normal force of one contact. It is sampled every ``sample_period`` seconds
+(an integer multiple of the simulation step; ``None`` = every step) and its command is held
+until the next sample (zero-order hold). What it sees is an :class:`Observation`; its memory
+is an explicit state array that the engine carries, so a law is a pure function
+``step(observation, state) -> (normal_force, new_state)``.
+
+Three kinds of law run in the engine:
+
+* built-in laws (``Passive`` and later the semi-active laws) are compiled into the engine;
+* :class:`CompiledLaw` wraps a user function written in the numba-compatible subset of Python
+  (``function(parameters, state, observation) -> normal_force``, mutating ``state`` in place);
+  it is compiled once per process and runs inside the compiled stepping loop;
+* any subclass of :class:`Law` that overrides :meth:`Law.step` in plain Python: the engine
+  stops the compiled loop at each of its samples and calls it (slower, fully general).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass
+
+import numpy as np
+
+from .._validate import non_negative, positive
+
+#: Index of each quantity in the observation array given to compiled laws.
+OBSERVATION_FIELDS = (
+    "time",              # s
+    "deformation",       # contact deformation u = x[dof] - x[other], m
+    "deformation_rate",  # du/dt, m/s
+    "friction_force",    # friction force f of the contact (resists positive u'), N
+    "normal_force",      # normal force currently applied, N
+    "displacement",      # displacement of the contact's dof, m
+    "velocity",          # velocity of the contact's dof, m/s
+)
+OBS_TIME, OBS_DEFORMATION, OBS_RATE, OBS_FRICTION, OBS_NORMAL, OBS_DISPLACEMENT, OBS_VELOCITY = (
+    range(len(OBSERVATION_FIELDS)))
+
+#: Kind codes of laws run inside the compiled loop (see fricdamp.sim.law_kernels).
+KIND_PYTHON = -1
+KIND_USER_COMPILED = -2
+KIND_PASSIVE = 0
+
+
+@dataclass(frozen=True)
+class Observation:
+    """What a sensor on one contact would see at a law sample (SI units)."""
+
+    time: float
+    deformation: float
+    deformation_rate: float
+    friction_force: float
+    normal_force: float
+    displacement: float
+    velocity: float
+
+    @classmethod
+    def from_array(cls, values: np.ndarray) -> Observation:
+        """Build from an array laid out as :data:`OBSERVATION_FIELDS`."""
+        return cls(*(float(v) for v in values[: len(OBSERVATION_FIELDS)]))
+
+
+class Law:
+    """Base class of control laws; subclass and override :meth:`step` for a Python law.
+
+    Attributes
+    ----------
+    sample_period : float or None
+        Sample period, s; ``None`` samples every simulation step.
+    """
+
+    kind: int = KIND_PYTHON
+    sample_period: float | None = None
+
+    def parameters(self) -> np.ndarray:
+        """Parameter array handed to the compiled law function."""
+        return np.zeros(0)
+
+    def initial_state(self) -> np.ndarray:
+        """Initial value of the law's state array."""
+        return np.zeros(0)
+
+    def step(self, observation: Observation, state: np.ndarray) -> tuple[float, np.ndarray]:
+        """Return (normal force in N, new state) for one sample."""
+        raise NotImplementedError(
+            f"{type(self).__name__} must implement step(observation, state)")
+
+
+@dataclass(frozen=True)
+class Passive(Law):
+    """Constant normal force (a passive friction damper).
+
+    Parameters
+    ----------
+    normal_force : float
+        Normal force, N, >= 0.
+    """
+
+    normal_force: float
+    sample_period: float | None = None
+    kind = KIND_PASSIVE
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "normal_force", non_negative("normal_force", self.normal_force))
+        if self.sample_period is not None:
+            object.__setattr__(self, "sample_period",
+                               positive("sample_period", self.sample_period))
+
+    def parameters(self) -> np.ndarray:
+        return np.array([self.normal_force])
+
+    def step(self, observation: Observation, state: np.ndarray) -> tuple[float, np.ndarray]:
+        return self.normal_force, state
+
+
+@dataclass(frozen=True, eq=False)
+class CompiledLaw(Law):
+    """A user law compiled into the stepping loop.
+
+    Parameters
+    ----------
+    function : callable
+        ``function(parameters, state, observation) -> normal_force`` in the numba-compatible
+        subset of Python; it may update ``state`` in place. ``observation`` is laid out as
+        :data:`OBSERVATION_FIELDS`.
+    parameters_array : array
+        Constant parameters handed to ``function``.
+    state_array : array
+        Initial state.
+    sample_period : float or None
+        As for :class:`Law`.
+    """
+
+    function: Callable[[np.ndarray, np.ndarray, np.ndarray], float]
+    parameters_array: np.ndarray = None  # type: ignore[assignment]
+    state_array: np.ndarray = None  # type: ignore[assignment]
+    sample_period: float | None = None
+    kind = KIND_USER_COMPILED
+
+    def __post_init__(self) -> None:
+        if not callable(self.function):
+            raise TypeError(f"function must be callable, got {self.function!r}")
+        for name in ("parameters_array", "state_array"):
+            value = getattr(self, name)
+            object.__setattr__(self, name, np.zeros(0) if value is None
+                               else np.array(value, dtype=float).reshape(-1))
+        if self.sample_period is not None:
+            object.__setattr__(self, "sample_period",
+                               positive("sample_period", self.sample_period))
+
+    def parameters(self) -> np.ndarray:
+        return self.parameters_array.copy()
+
+    def initial_state(self) -> np.ndarray:
+        return self.state_array.copy()
+
+    def step(self, observation: Observation, state: np.ndarray) -> tuple[float, np.ndarray]:
+        new_state = np.array(state, dtype=float)
+        values = np.array([getattr(observation, f) for f in OBSERVATION_FIELDS])
+        return float(self.function(self.parameters_array, new_state, values)), new_state

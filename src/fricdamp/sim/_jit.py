@@ -1,0 +1,72 @@
+"""Compile-or-interpret switch for the kernel modules (internal).
+
+Kernel modules decorate their functions with ``jit(globals())``. Imported normally they are
+compiled with numba and cached on disk. :func:`load_pure` executes a second copy of the same
+source file with the decorator set to the identity, giving the plain-Python reference path
+of exactly the same algorithm (used by tests to check compiled == interpreted).
+"""
+
+from __future__ import annotations
+
+import importlib
+import importlib.util
+from pathlib import Path
+
+from numba import njit
+
+_PURE_MODULES: dict[str, object] = {}
+
+
+def is_pure(module_globals: dict) -> bool:
+    """True in the plain-Python copy of a kernel module."""
+    return bool(module_globals.get("_FRICDAMP_PURE", False))
+
+
+def jit(module_globals: dict):
+    """Decorator: numba.njit(cache=True), or the identity in the plain-Python copy.
+
+    Variants loaded with :func:`load_variant` compile without the disk cache.
+    """
+    if is_pure(module_globals):
+        return lambda function: function
+    return njit(cache=not module_globals.get("_FRICDAMP_VARIANT", False))
+
+
+def sibling(module_globals: dict, name: str):
+    """The kernel module `name` of the same flavour (compiled or plain Python)."""
+    if is_pure(module_globals):
+        return load_pure(name)
+    return importlib.import_module(f"fricdamp.sim.{name}")
+
+
+def load_pure(name: str):
+    """Load (once) the plain-Python copy of kernel module `name`."""
+    if name not in _PURE_MODULES:
+        path = Path(__file__).with_name(f"{name}.py")
+        spec = importlib.util.spec_from_file_location(f"fricdamp.sim._pure_{name}", path)
+        module = importlib.util.module_from_spec(spec)
+        module._FRICDAMP_PURE = True
+        _PURE_MODULES[name] = module
+        spec.loader.exec_module(module)
+    return _PURE_MODULES[name]
+
+
+_VARIANT_COUNT = 0
+
+
+def load_variant(name: str, overrides: dict):
+    """Load a fresh copy of kernel module `name` whose globals start with `overrides`.
+
+    Used to compile the stepping loop around a user's compiled control law.
+    """
+    global _VARIANT_COUNT
+    _VARIANT_COUNT += 1
+    path = Path(__file__).with_name(f"{name}.py")
+    spec = importlib.util.spec_from_file_location(
+        f"fricdamp.sim._variant_{name}_{_VARIANT_COUNT}", path)
+    module = importlib.util.module_from_spec(spec)
+    for key, value in overrides.items():
+        setattr(module, key, value)
+    module._FRICDAMP_VARIANT = True
+    spec.loader.exec_module(module)
+    return module

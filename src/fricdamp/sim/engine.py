@@ -1,0 +1,347 @@
+"""simulate(): validate, pack, run the compiled loop, unpack into a SimulationResult."""
+
+from __future__ import annotations
+
+import difflib
+import math
+
+import numpy as np
+
+from .. import __version__
+from .._validate import positive
+from ..errors import ParameterError, SimulationError
+from ..laws.base import KIND_PYTHON, KIND_USER_COMPILED, CompiledLaw, Law, Observation
+from ..models import Chain, Coulomb, Jenkins, Oscillator
+from . import kernel as compiled_kernel
+from ._jit import load_pure
+from .packing import pack
+from .result import SimulationResult, SimulationStatistics
+
+METHODS = {"exact": compiled_kernel.METHOD_EXACT, "lu2006": compiled_kernel.METHOD_LU2006}
+DEFAULT_MAX_OUTPUT_BYTES = 4 * 2**30
+_OPTIONS = ("save_every", "save_at", "max_output_bytes", "compiled", "initial_state")
+_USER_RUNS: dict[tuple[int, bool], object] = {}
+
+
+def _as_list(name: str, value, kinds) -> list:
+    if value is None:
+        return []
+    items = list(value) if isinstance(value, (list, tuple)) else [value]
+    for i, item in enumerate(items):
+        if not isinstance(item, kinds):
+            names = " or ".join(k.__name__ for k in kinds)
+            raise ParameterError(f"{name}[{i}] must be a {names}, got {item!r}")
+    return items
+
+
+def _steps(name: str, period: float, dt: float) -> int:
+    count = round(period / dt)
+    if count < 1 or abs(count * dt - period) > 1e-9 * period:
+        raise ParameterError(
+            f"{name} = {period!r} s must be a positive integer multiple of dt = {dt!r} s; "
+            f"choose dt = {period / max(count, 1)!r} or a period of {max(count, 1) * dt!r}")
+    return count
+
+
+def _initial_vector(name: str, value, n: int) -> np.ndarray:
+    array = np.array(value, dtype=float).reshape(-1)
+    if array.size == 1:
+        array = np.full(n, float(array[0]))
+    if array.size != n:
+        raise ParameterError(f"{name} must be a scalar or have {n} values, got {array.size}")
+    if not np.all(np.isfinite(array)):
+        raise ParameterError(f"{name} must be finite, got {value!r}")
+    return array
+
+
+def simulate(plant, contact, law, excitation=None, *, dt: float, duration: float,
+             x0=0.0, v0=0.0, method: str = "exact", **options) -> SimulationResult:
+    """Simulate a structure with friction contacts whose normal forces are set by laws.
+
+    Parameters
+    ----------
+    plant : Oscillator or Chain
+        The linear structure.
+    contact : Coulomb, Jenkins, a list of them, or None
+        The friction contacts.
+    law : Law or list of Law
+        One control law per contact; a single law is used for every contact (each with its
+        own state).
+    excitation : Harmonic, ForceSeries, BaseMotion, a list of them, or None
+        ``None`` gives the free response from x0, v0.
+    dt : float
+        Time step, s. The exact method is exact for any dt (it only sets the output grid and
+        the law sample instants); lu2006 is first-order accurate in dt.
+    duration : float
+        Simulated time, s; an integer multiple of dt.
+    x0, v0 : float or array
+        Initial displacement (m) and velocity (m/s), per dof. Jenkins springs start unloaded.
+    method : {"exact", "lu2006"}
+        Integration method, see fricdamp.sim.kernel.
+    save_every : int, optional
+        Save every n-th step (default 1: every step). Statistics cover all steps.
+    save_at : array of float, optional
+        Save only at these times (s, on the step grid); overrides save_every.
+    max_output_bytes : float, optional
+        Refuse runs whose saved output would exceed this (default 4 GiB).
+    compiled : bool, optional
+        False runs the plain-Python reference path of the same algorithm (slow).
+    initial_state : dict, optional
+        ``result.final_state`` of an earlier run, to continue it (time restarts at 0).
+
+    Returns
+    -------
+    SimulationResult
+    """
+    unknown = [key for key in options if key not in _OPTIONS]
+    if unknown:
+        key = unknown[0]
+        close = difflib.get_close_matches(key, _OPTIONS + ("dt", "duration", "x0", "v0",
+                                                           "method"), n=1)
+        hint = f"; did you mean {close[0]!r}?" if close else ""
+        raise ParameterError(
+            f"unknown keyword {key!r} for simulate(){hint} Valid options: "
+            f"dt, duration, x0, v0, method, {', '.join(_OPTIONS)}")
+    if not isinstance(plant, (Oscillator, Chain)):
+        raise ParameterError(f"plant must be an Oscillator or a Chain, got {plant!r}")
+    contacts = _as_list("contact", contact, (Coulomb, Jenkins))
+    laws = _as_list("law", law, (Law,))
+    if len(laws) == 1 and len(contacts) > 1:
+        laws = laws * len(contacts)
+    if len(laws) != len(contacts):
+        raise ParameterError(
+            f"law must give one law per contact: got {len(laws)} laws for {len(contacts)} "
+            "contacts")
+    dt = positive("dt", dt)
+    duration = positive("duration", duration)
+    if method not in METHODS:
+        raise ParameterError(f"method must be one of {sorted(METHODS)}, got {method!r}")
+    n_steps = _steps("duration", duration, dt)
+    n = plant.n_dof
+    x0 = _initial_vector("x0", x0, n)
+    v0 = _initial_vector("v0", v0, n)
+
+    # saving
+    save_every = options.get("save_every", 1)
+    if isinstance(save_every, bool) or not isinstance(save_every, (int, np.integer)) \
+            or save_every < 1:
+        raise ParameterError(f"save_every must be a positive integer, got {save_every!r}")
+    if options.get("save_at") is not None:
+        times = np.array(options["save_at"], dtype=float).reshape(-1)
+        if not np.all(np.isfinite(times)):
+            raise ParameterError("save_at must hold finite times")
+        steps = np.round(times / dt)
+        off_grid = np.abs(steps * dt - times) > 1e-9 * max(dt, 1e-300) + 1e-12 * np.abs(times)
+        if np.any(off_grid) or np.any(steps < 0) or np.any(steps > n_steps):
+            bad = times[off_grid | (steps < 0) | (steps > n_steps)][0]
+            raise ParameterError(
+                f"save_at time {bad!r} s is not a step time in [0, duration]; times must be "
+                f"multiples of dt = {dt!r} s")
+        save_steps = np.unique(steps.astype(np.int64))
+    else:
+        save_steps = np.arange(0, n_steps + 1, int(save_every), dtype=np.int64)
+    nc = len(contacts)
+    row_bytes = 8 * (1 + 2 * n + 3 * nc + 2 + nc + 1)
+    limit = float(options.get("max_output_bytes", DEFAULT_MAX_OUTPUT_BYTES))
+    if save_steps.size * row_bytes > limit:
+        raise ParameterError(
+            f"saving {save_steps.size} samples would need {save_steps.size * row_bytes / 2**30:.1f}"
+            f" GiB (max_output_bytes = {limit / 2**30:.1f} GiB); raise save_every (for example "
+            f"save_every={math.ceil(save_steps.size * row_bytes / limit) * int(save_every)}) or "
+            "pass save_at")
+
+    # laws
+    every = np.ones(nc, dtype=np.int64)
+    kinds = np.zeros(nc, dtype=np.int64)
+    parameter_arrays, state_arrays = [], []
+    python_states: list = [None] * nc
+    user_functions = []
+    for c, item in enumerate(laws):
+        if item.sample_period is not None:
+            every[c] = _steps(f"law[{c}].sample_period", float(item.sample_period), dt)
+        kinds[c] = item.kind
+        if item.kind == KIND_USER_COMPILED:
+            user_functions.append(item.function)
+        parameter_arrays.append(np.asarray(item.parameters(), dtype=float))
+        initial = item.initial_state()
+        if item.kind == KIND_PYTHON:
+            python_states[c] = initial
+            state_arrays.append(np.zeros(0))
+        else:
+            state_arrays.append(np.asarray(initial, dtype=float))
+    if len({id(f) for f in user_functions}) > 1:
+        raise ParameterError(
+            "all CompiledLaw objects of one simulation must share one function; select "
+            "behaviour through their parameters")
+    width_p = max([1] + [a.size for a in parameter_arrays])
+    width_s = max([1] + [a.size for a in state_arrays])
+    law_parameters = np.zeros((nc, width_p))
+    law_state = np.zeros((nc, width_s))
+    for c in range(nc):
+        law_parameters[c, : parameter_arrays[c].size] = parameter_arrays[c]
+        law_state[c, : state_arrays[c].size] = state_arrays[c]
+
+    packed = pack(plant, contacts, excitation, dt, n_steps)
+    ny = packed.ny
+
+    # initial state
+    y = np.zeros(ny)
+    y[:n] = x0
+    y[n:2 * n] = v0
+    stuck = np.zeros(nc, dtype=np.int64)
+    sigma = np.ones(nc)
+    normal = np.zeros(nc)
+    energy = np.zeros(2 + nc)
+    initial_state = options.get("initial_state")
+    if initial_state is not None:
+        try:
+            y[:] = initial_state["y"]
+            stuck[:] = initial_state["stuck"]
+            sigma[:] = initial_state["sigma"]
+            normal[:] = initial_state["normal"]
+            law_state[:] = initial_state["law_state"]
+        except (KeyError, ValueError) as error:
+            raise ParameterError(
+                f"initial_state must be the final_state of a run of the same problem: {error}"
+            ) from None
+    else:
+        for c, item in enumerate(contacts):
+            u = packed.deformation_rows[c] @ y
+            rate = packed.rate_rows[c] @ y
+            if isinstance(item, Jenkins):
+                stuck[c] = 1
+                y[packed.offset_g + c] = item.tangential_stiffness * u
+            elif rate != 0.0:
+                sigma[c] = 1.0 if rate > 0 else -1.0
+            else:
+                stuck[c] = 1
+
+    counters = np.zeros(compiled_kernel.N_COUNTERS, dtype=np.int64)
+    contact_stats = np.zeros((nc, compiled_kernel.N_CONTACT_STATS))
+    dof_stats = np.zeros((n, 2))
+    n_save = save_steps.size
+    outputs = (save_steps, np.zeros(n_save), np.zeros((n_save, n)), np.zeros((n_save, n)),
+               np.zeros((n_save, nc)), np.zeros((n_save, nc)),
+               np.zeros((n_save, nc), dtype=np.int64), np.zeros((n_save, 2 + nc)),
+               np.zeros(n_save))
+    system = (n, packed.offset_w, packed.offset_g, packed.masses, packed.is_jenkins,
+              packed.mu_kinetic, packed.mu_static, packed.tangential_stiffness,
+              packed.contact_dof, packed.deformation_rows, packed.rate_rows, packed.a_modes,
+              packed.phi_modes, packed.force_rows, packed.force_rate_rows,
+              packed.rate_rate_rows, packed.projection, packed.q_input, packed.q_viscous,
+              packed.w_input, packed.w_viscous, packed.phi_zoh, packed.force_rows_zoh,
+              packed.w_input_zoh, packed.w_viscous_zoh, packed.harmonic_omegas,
+              packed.n_series, packed.series_values, packed.element_rows,
+              packed.element_stiffness)
+    external_normal = np.zeros(nc)
+    external_ready = np.zeros(nc, dtype=np.int64)
+    observation = np.zeros((nc, 8))
+    state = (y, stuck, sigma, normal, energy, contact_stats, dof_stats, counters)
+    law_arrays = (kinds, every, law_parameters, law_state, external_normal, external_ready,
+                  observation)
+
+    compiled = bool(options.get("compiled", True))
+    if user_functions:
+        key = (id(user_functions[0]), compiled)
+        if key not in _USER_RUNS:
+            _USER_RUNS[key] = compiled_kernel.make_user_run(user_functions[0], pure=not compiled)
+        runner = _USER_RUNS[key]
+    else:
+        runner = compiled_kernel.run if compiled else load_pure("kernel").run
+
+    method_code = METHODS[method]
+    status = compiled_kernel.STATUS_OK
+    while True:
+        status = runner(method_code, n_steps, dt, system, state, law_arrays, outputs)
+        if status != compiled_kernel.STATUS_NEEDS_LAW:
+            break
+        k = int(counters[compiled_kernel.C_STEP])
+        for c in range(nc):
+            if kinds[c] == KIND_PYTHON and k % every[c] == 0:
+                observed = Observation.from_array(observation[c])
+                value, python_states[c] = laws[c].step(observed, python_states[c])
+                external_normal[c] = float(value)
+                external_ready[c] = 1
+
+    done = int(counters[compiled_kernel.C_SAVE])
+    result = _unpack(plant, contacts, laws, excitation, packed, dt, duration, method,
+                     save_steps, outputs, done, state, law_state, contact_stats, dof_stats,
+                     counters, status, n_steps)
+    if status != compiled_kernel.STATUS_OK:
+        k = int(counters[compiled_kernel.C_STEP])
+        detail = compiled_kernel.STATUS_MESSAGES.get(status, f"status {status}")
+        if status == compiled_kernel.STATUS_BAD_LAW_OUTPUT:
+            bad = [c for c in range(nc) if not (observation[c, 4] >= 0.0
+                                                and np.isfinite(observation[c, 4]))]
+            c = bad[0] if bad else 0
+            detail += (f": law[{c}] ({type(laws[c]).__name__}) returned {observation[c, 4]!r} "
+                       f"N; normal forces must be finite and >= 0")
+        error = SimulationError(
+            f"simulation stopped at t = {k * dt!r} s (step {k} of {n_steps}): {detail}. "
+            "The samples computed so far are in the exception's .result")
+        error.result = result
+        raise error
+    return result
+
+
+def _squeeze(array: np.ndarray) -> np.ndarray:
+    return array[:, 0] if array.ndim == 2 and array.shape[1] == 1 else array
+
+
+def _unpack(plant, contacts, laws, excitation, packed, dt, duration, method, save_steps,
+            outputs, done, state, law_state, contact_stats, dof_stats, counters, status,
+            n_steps) -> SimulationResult:
+    from ..sim.kernel import (
+        C_EVENTS,
+        C_MAX_EVENTS,
+        C_ZENO,
+        S_MAX_FORCE,
+        S_SLIDING_DISTANCE,
+        S_SLIP_EVENTS,
+        S_STICK_EVENTS,
+        S_STUCK_TIME,
+    )
+
+    (_, time, x, v, force, normal, stuck, energy, stored) = outputs
+    y, stuck_now, sigma, normal_now, _, _, _, _ = state
+    simulated = max(int(counters[0]) * dt, 1e-300)
+    statistics = SimulationStatistics(
+        max_abs_displacement=dof_stats[:, 0].copy(),
+        max_abs_velocity=dof_stats[:, 1].copy(),
+        stuck_fraction=contact_stats[:, S_STUCK_TIME] / simulated,
+        stick_events=contact_stats[:, S_STICK_EVENTS].astype(np.int64),
+        slip_events=contact_stats[:, S_SLIP_EVENTS].astype(np.int64),
+        max_abs_friction_force=contact_stats[:, S_MAX_FORCE].copy(),
+        sliding_distance=contact_stats[:, S_SLIDING_DISTANCE].copy(),
+        mode_changes=int(counters[C_EVENTS]),
+        max_mode_changes_per_step=int(counters[C_MAX_EVENTS]),
+        zeno_resolutions=int(counters[C_ZENO]),
+    )
+    parameters = {
+        "plant": plant, "contacts": tuple(contacts), "laws": tuple(laws),
+        "excitation": excitation, "dt": dt, "duration": duration, "method": method,
+        "n_steps": n_steps, "saved_steps": save_steps[:done].copy(),
+    }
+    final_state = {"y": y.copy(), "stuck": stuck_now.copy(), "sigma": sigma.copy(),
+                   "normal": normal_now.copy(), "law_state": law_state.copy(),
+                   "time": int(counters[0]) * dt}
+    status_text = compiled_kernel.STATUS_MESSAGES.get(status, f"status {status}")
+    return SimulationResult(
+        time=time[:done].copy(),
+        displacement=_squeeze(x[:done]).copy(),
+        velocity=_squeeze(v[:done]).copy(),
+        friction_force=_squeeze(force[:done]).copy(),
+        normal_force=_squeeze(normal[:done]).copy(),
+        sticking=_squeeze(stuck[:done]).astype(bool),
+        input_work=energy[:done, 0].copy(),
+        viscous_dissipation=energy[:done, 1].copy(),
+        friction_dissipation=_squeeze(energy[:done, 2:]).copy(),
+        stored_energy=stored[:done].copy(),
+        statistics=statistics,
+        parameters=parameters,
+        final_state=final_state,
+        status=status_text,
+        version=__version__,
+    )
+
+

@@ -1,0 +1,735 @@
+"""The compiled stepping loop.
+
+Everything here takes and returns arrays only and reports problems through a status code,
+never by raising. ``run`` is compiled with numba (cached on disk); ``run.py_func`` is the
+same algorithm interpreted by CPython and serves as the plain-Python reference path.
+
+Methods
+-------
+METHOD_EXACT
+    The dynamics are linear inside each contact mode, so each piece is integrated with the
+    matrix exponential of the augmented system (harmonic forcing included as exosystem
+    states). Mode changes are located inside the step by root finding on the closed-form
+    solution (Newton safeguarded by bisection), so they are resolved to rounding.
+METHOD_LU2006
+    Fixed-step discrete-time state-space method in the spirit of Lu et al. (2006): exact
+    zero-order-hold discretisation with excitation held over the step; each step every
+    contact is first assumed stuck, the force needed to stay stuck (critical force) is
+    compared with the slip force, and violators slip in the direction of that force.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from numba import njit
+
+from . import _jit as _jit_module
+from ._jit import jit as _jit
+from ._jit import sibling
+
+jit = _jit(globals())
+_linalg = sibling(globals(), "linalg")
+dot, expm, matvec, quadratic, van_loan = (
+    _linalg.dot, _linalg.expm, _linalg.matvec, _linalg.quadratic, _linalg.van_loan)
+builtin_law = sibling(globals(), "law_kernels").builtin_law
+#: the law dispatch the loop calls: built-in laws, or a variant's user law (see make_user_run)
+law_dispatch = globals().get("_FRICDAMP_LAW") or builtin_law
+
+METHOD_EXACT = 0
+METHOD_LU2006 = 1
+
+STATUS_OK = 0
+STATUS_NEEDS_LAW = 1        # a plain-Python law must be sampled at the returned step
+STATUS_BAD_LAW_OUTPUT = 2   # a law returned a negative or non-finite normal force
+STATUS_NONFINITE = 3        # the state became non-finite
+STATUS_ZENO = 4             # too many mode changes inside one step could not be resolved
+STATUS_SINGULAR = 5         # lu2006 critical-force system singular
+
+STATUS_MESSAGES = {
+    STATUS_OK: "ok",
+    STATUS_NEEDS_LAW: "a Python law needs sampling",
+    STATUS_BAD_LAW_OUTPUT: "a control law returned a negative or non-finite normal force",
+    STATUS_NONFINITE: "the state became non-finite",
+    STATUS_ZENO: "too many stick-slip changes inside one step (unresolved accumulation)",
+    STATUS_SINGULAR: "the critical-force system of lu2006 was singular",
+}
+
+KIND_PYTHON = -1
+MAX_EVENTS_PER_STEP = 200
+ZENO_RESOLVE_AFTER = 16
+FORCE_TOLERANCE = 1e-12     # relative tolerance on force limits (mu_s N)
+NO_EVENT = 1e300
+
+# indices into the integer bookkeeping array `counters`
+C_STEP = 0          # next step to take
+C_SAVE = 1          # next position in save_steps
+C_EVENTS = 2        # total mode changes
+C_MAX_EVENTS = 3    # most mode changes in one step
+C_ZENO = 4          # accumulations resolved into sticking
+N_COUNTERS = 5
+
+# indices into the per-contact statistics array `contact_stats` (nc, N_CONTACT_STATS)
+S_STUCK_TIME = 0
+S_STICK_EVENTS = 1
+S_SLIP_EVENTS = 2
+S_MAX_FORCE = 3
+S_SLIDING_DISTANCE = 4
+N_CONTACT_STATS = 5
+
+
+@jit
+def _mask(stuck):
+    mask = 0
+    for c in range(stuck.shape[0]):
+        if stuck[c]:
+            mask |= 1 << c
+    return mask
+
+
+@jit
+def _sign(value):
+    return 1.0 if value >= 0.0 else -1.0
+
+
+@jit
+def _reset_exosystem(y, t, offset_w, omegas, n_series, series_values, step, dt):
+    """Exact exosystem values at time t = step * dt (removes rotation drift)."""
+    for i in range(omegas.shape[0]):
+        y[offset_w + 2 * i] = np.cos(omegas[i] * t)
+        y[offset_w + 2 * i + 1] = np.sin(omegas[i] * t)
+    base = offset_w + 2 * omegas.shape[0]
+    last = series_values.shape[0] - 1
+    for j in range(n_series):
+        k0 = min(step, last)
+        k1 = min(step + 1, last)
+        y[base + 2 * j] = series_values[k0, j]
+        y[base + 2 * j + 1] = (series_values[k1, j] - series_values[k0, j]) / dt
+
+
+@jit
+def _contact_force(c, y, stuck, method, is_jenkins, force_rows, force_rows_zoh):
+    """Friction force of contact c (resisting positive deformation rate), N."""
+    if method == METHOD_EXACT:
+        return dot(force_rows[_mask(stuck), c], y)
+    # lu2006: Coulomb forces are held inputs; only the Jenkins bits select the mode
+    mask = 0
+    for d in range(stuck.shape[0]):
+        if stuck[d] and is_jenkins[d]:
+            mask |= 1 << d
+    return dot(force_rows_zoh[mask, c], y)
+
+
+@jit
+def _hermite_min(g0, g1, d0, d1):
+    """Minimum of the cubic Hermite interpolant on s in (0, 1): (s_min, p_min)."""
+    # p(s) = a s^3 + b s^2 + d0 s + g0 with p(1) = g1, p'(1) = d1 (d scaled by the span)
+    a = 2.0 * g0 - 2.0 * g1 + d0 + d1
+    b = -3.0 * g0 + 3.0 * g1 - 2.0 * d0 - d1
+    best_s = -1.0
+    best_p = NO_EVENT
+    # p'(s) = 3 a s^2 + 2 b s + d0
+    qa = 3.0 * a
+    qb = 2.0 * b
+    qc = d0
+    roots = np.empty(2)
+    count = 0
+    if abs(qa) < 1e-300:
+        if abs(qb) > 1e-300:
+            roots[0] = -qc / qb
+            count = 1
+    else:
+        disc = qb * qb - 4.0 * qa * qc
+        if disc >= 0.0:
+            sq = np.sqrt(disc)
+            roots[0] = (-qb - sq) / (2.0 * qa)
+            roots[1] = (-qb + sq) / (2.0 * qa)
+            count = 2
+    for i in range(count):
+        s = roots[i]
+        if 0.0 < s < 1.0:
+            p = ((a * s + b) * s + d0) * s + g0
+            if p < best_p:
+                best_p = p
+                best_s = s
+    return best_s, best_p
+
+
+@jit
+def _evaluate(a_mode, y0, tau, row, rate_row, scale, offset):
+    """Event function scale * row . y(tau) + offset and its time derivative."""
+    y = matvec(expm(a_mode, tau), y0)
+    return scale * dot(row, y) + offset, scale * dot(rate_row, y)
+
+
+@jit
+def _first_root(a_mode, y0, h, row, rate_row, scale, offset, g0, g1, d0, d1, tol):
+    """First time in [0, h] at which g = scale * row . y + offset falls below zero.
+
+    Returns NO_EVENT when g stays >= -tol over the piece.
+    """
+    lo = 0.0
+    hi = h
+    if g1 < -tol:
+        if g0 < 0.0 or (g0 == 0.0 and d0 <= 0.0):
+            return 0.0
+        if g0 == 0.0:
+            # starts on the boundary moving inwards: find a point where g > 0
+            s_max, p_neg = _hermite_min(-g0, -g1, -d0 * h, -d1 * h)
+            if s_max < 0.0:
+                return 0.0
+            gm, _ = _evaluate(a_mode, y0, s_max * h, row, rate_row, scale, offset)
+            if gm <= 0.0:
+                return 0.0
+            lo = s_max * h
+        # an interior dip before the end crossing would be an earlier root
+        s_min, p_min = _hermite_min(g0, g1, d0 * h, d1 * h)
+        if s_min > 0.0 and s_min * h > lo and p_min < -tol:
+            gm, _ = _evaluate(a_mode, y0, s_min * h, row, rate_row, scale, offset)
+            if gm < 0.0:
+                hi = s_min * h
+    else:
+        if g0 < -tol:
+            return 0.0
+        if g0 <= 0.0 and d0 < 0.0:
+            return 0.0
+        s_min, p_min = _hermite_min(g0, g1, d0 * h, d1 * h)
+        if s_min < 0.0 or p_min >= -tol:
+            return NO_EVENT
+        gm, _ = _evaluate(a_mode, y0, s_min * h, row, rate_row, scale, offset)
+        if gm >= -tol:
+            return NO_EVENT
+        hi = s_min * h
+        if g0 <= 0.0:
+            return 0.0
+    # safeguarded Newton on [lo, hi] with g(lo) > 0 > g(hi)
+    glo, dlo = _evaluate(a_mode, y0, lo, row, rate_row, scale, offset) if lo > 0.0 else (g0, d0)
+    ghi, dhi = _evaluate(a_mode, y0, hi, row, rate_row, scale, offset)
+    tau = lo + (hi - lo) * glo / (glo - ghi) if glo != ghi else 0.5 * (lo + hi)
+    for _ in range(100):
+        g, d = _evaluate(a_mode, y0, tau, row, rate_row, scale, offset)
+        if g == 0.0:
+            return tau
+        if g > 0.0:
+            lo = tau
+        else:
+            hi = tau
+        if hi - lo <= 4e-16 * max(hi, 1e-300):
+            break
+        step_ok = d != 0.0
+        new = tau - g / d if step_ok else 0.5 * (lo + hi)
+        if not (lo < new < hi):
+            new = 0.5 * (lo + hi)
+        if abs(new - tau) <= 2e-16 * max(abs(tau), 1e-300):
+            tau = new
+            break
+        tau = new
+    return tau
+
+
+@jit
+def _accumulate_piece(y0, y1, tau, full, mask, a_modes, q_input, q_viscous, w_input,
+                      w_viscous, stuck, g_offset, deformation_rows, energy, contact_stats):
+    """Add the exact input work, viscous and friction dissipation over one piece."""
+    if full:
+        energy[0] += quadratic(w_input[mask], y0)
+        energy[1] += quadratic(w_viscous[mask], y0)
+    elif tau > 0.0:
+        energy[0] += quadratic(van_loan(a_modes[mask], q_input[mask], tau), y0)
+        energy[1] += quadratic(van_loan(a_modes[mask], q_viscous, tau), y0)
+    nc = stuck.shape[0]
+    for c in range(nc):
+        if stuck[c]:
+            contact_stats[c, S_STUCK_TIME] += tau
+        else:
+            du = dot(deformation_rows[c], y1) - dot(deformation_rows[c], y0)
+            energy[2 + c] += y0[g_offset + c] * du
+            contact_stats[c, S_SLIDING_DISTANCE] += abs(du)
+
+
+@jit
+def _release(c, y, stuck, sigma, normal, is_jenkins, mu_kinetic, tangential_stiffness,
+             g_offset, force_old, direction, energy, contact_stats):
+    """Stuck contact c starts slipping in `direction`; Jenkins releases spring energy."""
+    force_new = direction * mu_kinetic[c] * normal[c]
+    if is_jenkins[c]:
+        energy[2 + c] += (force_old * force_old - force_new * force_new) / (
+            2.0 * tangential_stiffness[c])
+    y[g_offset + c] = force_new
+    stuck[c] = 0
+    sigma[c] = direction
+    contact_stats[c, S_SLIP_EVENTS] += 1.0
+
+
+@jit
+def _enforce_limits(y, stuck, sigma, normal, method, is_jenkins, mu_kinetic, mu_static,
+                    tangential_stiffness, g_offset, force_rows, force_rows_zoh, projection,
+                    energy, contact_stats):
+    """Release stuck contacts whose holding force exceeds mu_s N, worst first, until none."""
+    nc = stuck.shape[0]
+    for _ in range(nc + 1):
+        worst = -1
+        worst_ratio = 1.0 + FORCE_TOLERANCE
+        worst_force = 0.0
+        for c in range(nc):
+            if not stuck[c]:
+                continue
+            force = _contact_force(c, y, stuck, method, is_jenkins, force_rows, force_rows_zoh)
+            limit = mu_static[c] * normal[c]
+            if limit <= 0.0:
+                ratio = np.inf if (force != 0.0 or is_jenkins[c]) else 0.0
+            else:
+                ratio = abs(force) / limit
+            if ratio > worst_ratio:
+                worst_ratio = ratio
+                worst = c
+                worst_force = force
+        if worst < 0:
+            return
+        _release(worst, y, stuck, sigma, normal, is_jenkins, mu_kinetic, tangential_stiffness,
+                 g_offset, worst_force, _sign(worst_force), energy, contact_stats)
+
+
+@jit
+def _set_normal(c, value, y, stuck, sigma, normal, method, is_jenkins, mu_kinetic,
+                tangential_stiffness, g_offset, deformation_rows, rate_rows, force_rows,
+                force_rows_zoh, projection, energy, contact_stats):
+    """Apply a new normal force to contact c (limits are enforced afterwards)."""
+    old = normal[c]
+    if value == old:
+        return
+    normal[c] = value
+    if stuck[c]:
+        return
+    if is_jenkins[c]:
+        force = y[g_offset + c]
+        if abs(force) <= mu_kinetic[c] * value and value > 0.0:
+            # the slider grips again: stuck, with the spring force continuous
+            stuck[c] = 1
+            y[g_offset + c] = tangential_stiffness[c] * dot(deformation_rows[c], y) - force
+            contact_stats[c, S_STICK_EVENTS] += 1.0
+        else:
+            direction = sigma[c] if force == 0.0 else _sign(force)
+            force_new = direction * mu_kinetic[c] * value
+            energy[2 + c] += (force * force - force_new * force_new) / (
+                2.0 * tangential_stiffness[c])
+            y[g_offset + c] = force_new
+            sigma[c] = direction
+    else:
+        rate = dot(rate_rows[c], y)
+        if rate != 0.0:
+            sigma[c] = _sign(rate)
+            y[g_offset + c] = sigma[c] * mu_kinetic[c] * value
+        elif value > 0.0:
+            stuck[c] = 1
+            y[g_offset + c] = 0.0
+            if method == METHOD_EXACT:
+                y[:] = matvec(projection[_mask(stuck)], y)
+        else:
+            y[g_offset + c] = 0.0
+
+
+@jit
+def _transition(c, direction, y, stuck, sigma, normal, is_jenkins, mu_kinetic, mu_static,
+                tangential_stiffness, g_offset, deformation_rows, force_rows, projection,
+                energy, contact_stats):
+    """Mode change of contact c at an event located inside the step (exact method)."""
+    mask = _mask(stuck)
+    if stuck[c]:
+        force = dot(force_rows[mask, c], y)
+        _release(c, y, stuck, sigma, normal, is_jenkins, mu_kinetic, tangential_stiffness,
+                 g_offset, force, direction, energy, contact_stats)
+        return
+    # slipping contact whose deformation rate reached zero
+    if is_jenkins[c]:
+        force = y[g_offset + c]
+        stuck[c] = 1
+        y[g_offset + c] = tangential_stiffness[c] * dot(deformation_rows[c], y) - force
+        contact_stats[c, S_STICK_EVENTS] += 1.0
+        return
+    trial = mask | (1 << c)
+    force = dot(force_rows[trial, c], y)
+    if abs(force) <= mu_static[c] * normal[c] * (1.0 + FORCE_TOLERANCE):
+        stuck[c] = 1
+        y[g_offset + c] = 0.0
+        y[:] = matvec(projection[trial], y)
+        contact_stats[c, S_STICK_EVENTS] += 1.0
+    else:
+        # reversal: the relative rate is zero here by definition of the event
+        y[:] = matvec(projection[trial], y)
+        sigma[c] = _sign(force)
+        y[g_offset + c] = sigma[c] * mu_kinetic[c] * normal[c]
+
+
+@jit
+def _step_exact(y, dt, stuck, sigma, normal, is_jenkins, mu_kinetic, mu_static,
+                tangential_stiffness, g_offset, deformation_rows, rate_rows, a_modes, phi_modes,
+                force_rows, force_rate_rows, rate_rate_rows, projection, q_input, q_viscous,
+                w_input, w_viscous, energy, contact_stats, counters):
+    """Advance y by one step dt, locating every mode change inside it. Returns a status."""
+    nc = stuck.shape[0]
+    remaining = dt
+    full = True
+    events = 0
+    while True:
+        mask = _mask(stuck)
+        a_mode = a_modes[mask]
+        if full:
+            y_end = matvec(phi_modes[mask], y)
+        else:
+            y_end = matvec(expm(a_mode, remaining), y)
+        best_tau = NO_EVENT
+        best_c = -1
+        best_direction = 0.0
+        for c in range(nc):
+            if stuck[c]:
+                limit = mu_static[c] * normal[c]
+                row = force_rows[mask, c]
+                rate_row = force_rate_rows[mask, c]
+                f0 = dot(row, y)
+                f1 = dot(row, y_end)
+                d0 = dot(rate_row, y)
+                d1 = dot(rate_row, y_end)
+                tol = FORCE_TOLERANCE * limit
+                for direction in (1.0, -1.0):
+                    # g = limit - direction * f >= 0 while stuck
+                    tau = _first_root(a_mode, y, remaining, row, rate_row, -direction, limit,
+                                      limit - direction * f0, limit - direction * f1,
+                                      -direction * d0, -direction * d1, tol)
+                    if tau < best_tau:
+                        best_tau = tau
+                        best_c = c
+                        best_direction = direction
+            else:
+                if mu_static[c] * normal[c] == 0.0:
+                    continue   # open contact: zero force whatever the direction
+                s = sigma[c]
+                row = rate_rows[c]
+                rate_row = rate_rate_rows[mask, c]
+                d0 = s * dot(rate_row, y)
+                d1 = s * dot(rate_row, y_end)
+                # rounding-level rates (a rate just projected to zero) are not crossings
+                tol = 1e-13 * (abs(d0) + abs(d1)) * remaining
+                tau = _first_root(a_mode, y, remaining, row, rate_row, s, 0.0,
+                                  s * dot(row, y), s * dot(row, y_end), d0, d1, tol)
+                if tau < best_tau:
+                    best_tau = tau
+                    best_c = c
+                    best_direction = 0.0
+        if best_c < 0 or best_tau >= remaining:
+            _accumulate_piece(y, y_end, remaining, full, mask, a_modes, q_input, q_viscous,
+                              w_input, w_viscous, stuck, g_offset, deformation_rows, energy,
+                              contact_stats)
+            y[:] = y_end
+            break
+        y_event = matvec(expm(a_mode, best_tau), y)
+        _accumulate_piece(y, y_event, best_tau, False, mask, a_modes, q_input, q_viscous,
+                          w_input, w_viscous, stuck, g_offset, deformation_rows, energy,
+                          contact_stats)
+        y[:] = y_event
+        _transition(best_c, best_direction, y, stuck, sigma, normal, is_jenkins, mu_kinetic,
+                    mu_static, tangential_stiffness, g_offset, deformation_rows, force_rows,
+                    projection, energy, contact_stats)
+        _enforce_limits(y, stuck, sigma, normal, METHOD_EXACT, is_jenkins, mu_kinetic,
+                        mu_static, tangential_stiffness, g_offset, force_rows, force_rows,
+                        projection, energy, contact_stats)
+        remaining -= best_tau
+        full = False
+        events += 1
+        if events >= ZENO_RESOLVE_AFTER:
+            # accumulation of ever-shorter slips: stick every slipping Coulomb contact at
+            # rest whose holding force is within the static limit (to a looser tolerance)
+            resolved = False
+            for c in range(nc):
+                if stuck[c] or is_jenkins[c]:
+                    continue
+                trial = _mask(stuck) | (1 << c)
+                force = dot(force_rows[trial, c], y)
+                if abs(force) <= mu_static[c] * normal[c] * (1.0 + 1e-6):
+                    stuck[c] = 1
+                    y[g_offset + c] = 0.0
+                    y[:] = matvec(projection[trial], y)
+                    resolved = True
+            if resolved:
+                counters[C_ZENO] += 1
+        if events >= MAX_EVENTS_PER_STEP:
+            return 4  # STATUS_ZENO
+        if remaining <= 1e-15 * dt:
+            break
+    counters[C_EVENTS] += events
+    if events > counters[C_MAX_EVENTS]:
+        counters[C_MAX_EVENTS] = events
+    return 0
+
+
+@jit
+def _step_lu(y, dt, t_next, stuck, sigma, normal, is_jenkins, mu_kinetic, mu_static,
+             tangential_stiffness, g_offset, offset_w, omegas, deformation_rows, rate_rows,
+             phi_zoh, force_rows_zoh, w_input_zoh, w_viscous_zoh, energy, contact_stats,
+             counters):
+    """One fixed step of the lu2006 method. Returns a status."""
+    nc = stuck.shape[0]
+    y0 = y.copy()
+    force_start = np.zeros(nc)
+    trial = np.zeros(nc, dtype=np.int64)
+    for c in range(nc):
+        mask_now = 0
+        for d in range(nc):
+            if stuck[d] and is_jenkins[d]:
+                mask_now |= 1 << d
+        force_start[c] = dot(force_rows_zoh[mask_now, c], y0)
+    for c in range(nc):
+        if mu_static[c] * normal[c] > 0.0:
+            trial[c] = 1
+            if is_jenkins[c]:
+                # stuck representation: g = kt s = kt u - f
+                y0[g_offset + c] = (tangential_stiffness[c] * dot(deformation_rows[c], y0)
+                                    - force_start[c])
+            else:
+                y0[g_offset + c] = 0.0
+        else:
+            trial[c] = 0
+            y0[g_offset + c] = 0.0
+    y_end = np.empty_like(y0)
+    mask = 0
+    for _ in range(nc + 1):
+        mask = 0
+        for c in range(nc):
+            if trial[c] and is_jenkins[c]:
+                mask |= 1 << c
+        phi = phi_zoh[mask]
+        y_end[:] = matvec(phi, y0)
+        for i in range(omegas.shape[0]):
+            y_end[offset_w + 2 * i] = np.cos(omegas[i] * t_next)
+            y_end[offset_w + 2 * i + 1] = np.sin(omegas[i] * t_next)
+        # critical forces of the trial-stuck Coulomb contacts: zero relative rate at step end
+        m = 0
+        for c in range(nc):
+            if trial[c] and not is_jenkins[c]:
+                m += 1
+        if m > 0:
+            index = np.empty(m, dtype=np.int64)
+            k = 0
+            for c in range(nc):
+                if trial[c] and not is_jenkins[c]:
+                    index[k] = c
+                    k += 1
+            system = np.empty((m, m))
+            rhs = np.empty(m)
+            for i in range(m):
+                rhs[i] = -dot(rate_rows[index[i]], y_end)
+                for j in range(m):
+                    system[i, j] = dot(rate_rows[index[i]], phi[:, g_offset + index[j]])
+            if abs(np.linalg.det(system)) < 1e-300:
+                return 5  # STATUS_SINGULAR
+            critical = np.linalg.solve(system, rhs)
+            for j in range(m):
+                c = index[j]
+                y0[g_offset + c] = critical[j]
+                for i in range(y_end.shape[0]):
+                    y_end[i] += phi[i, g_offset + c] * critical[j]
+        worst = -1
+        worst_ratio = 1.0 + FORCE_TOLERANCE
+        worst_force = 0.0
+        for c in range(nc):
+            if not trial[c]:
+                continue
+            if is_jenkins[c]:
+                force = tangential_stiffness[c] * dot(deformation_rows[c], y_end) - y0[
+                    g_offset + c]
+            else:
+                force = y0[g_offset + c]
+            ratio = abs(force) / (mu_static[c] * normal[c])
+            if ratio > worst_ratio:
+                worst_ratio = ratio
+                worst = c
+                worst_force = force
+        if worst < 0:
+            break
+        trial[worst] = 0
+        y0[g_offset + worst] = _sign(worst_force) * mu_kinetic[worst] * normal[worst]
+    # energy over the step, with the held inputs in y0
+    energy[0] += quadratic(w_input_zoh[mask], y0)
+    energy[1] += quadratic(w_viscous_zoh[mask], y0)
+    for c in range(nc):
+        du = dot(deformation_rows[c], y_end) - dot(deformation_rows[c], y0)
+        if trial[c] and is_jenkins[c]:
+            contact_stats[c, S_STUCK_TIME] += dt
+            continue
+        held = y0[g_offset + c]
+        work = held * du
+        if is_jenkins[c]:
+            work -= (held * held - force_start[c] * force_start[c]) / (
+                2.0 * tangential_stiffness[c])
+        energy[2 + c] += work
+        if trial[c]:
+            contact_stats[c, S_STUCK_TIME] += dt
+        else:
+            contact_stats[c, S_SLIDING_DISTANCE] += abs(du)
+    for c in range(nc):
+        was_stuck = stuck[c]
+        if trial[c]:
+            stuck[c] = 1
+            if not was_stuck:
+                contact_stats[c, S_STICK_EVENTS] += 1.0
+        else:
+            if was_stuck:
+                contact_stats[c, S_SLIP_EVENTS] += 1.0
+            stuck[c] = 0
+            sigma[c] = _sign(y0[g_offset + c]) if y0[g_offset + c] != 0.0 else sigma[c]
+    y[:] = y_end
+    for c in range(nc):
+        y[g_offset + c] = y0[g_offset + c]
+    return 0
+
+
+@jit
+def _observe(c, y, t, stuck, normal, method, is_jenkins, deformation_rows, rate_rows,
+             force_rows, force_rows_zoh, contact_dof, n_dof, out):
+    """Fill `out` with the observation of contact c (layout of laws.OBSERVATION_FIELDS)."""
+    out[0] = t
+    out[1] = dot(deformation_rows[c], y)
+    out[2] = dot(rate_rows[c], y)
+    out[3] = _contact_force(c, y, stuck, method, is_jenkins, force_rows, force_rows_zoh)
+    out[4] = normal[c]
+    out[5] = y[contact_dof[c]]
+    out[6] = y[n_dof + contact_dof[c]]
+
+
+@jit
+def _save(position, t, y, stuck, normal, method, n_dof, is_jenkins, tangential_stiffness,
+          deformation_rows, force_rows, force_rows_zoh, masses, element_rows,
+          element_stiffness, energy, out_time, out_x, out_v, out_force, out_normal,
+          out_stuck, out_energy, out_stored):
+    out_time[position] = t
+    stored = 0.0
+    for i in range(n_dof):
+        out_x[position, i] = y[i]
+        out_v[position, i] = y[n_dof + i]
+        stored += 0.5 * masses[i] * y[n_dof + i] ** 2
+    for e in range(element_rows.shape[0]):
+        d = dot(element_rows[e], y)
+        stored += 0.5 * element_stiffness[e] * d * d
+    for c in range(stuck.shape[0]):
+        force = _contact_force(c, y, stuck, method, is_jenkins, force_rows, force_rows_zoh)
+        out_force[position, c] = force
+        out_normal[position, c] = normal[c]
+        out_stuck[position, c] = stuck[c]
+        if is_jenkins[c]:
+            stored += force * force / (2.0 * tangential_stiffness[c])
+    for j in range(energy.shape[0]):
+        out_energy[position, j] = energy[j]
+    out_stored[position] = stored
+
+
+@jit
+def run(method, n_steps, dt, system, state, laws, outputs):
+    """Run steps counters[C_STEP] .. n_steps - 1; returns a status code.
+
+    system : tuple of the Packed arrays (see engine._system_tuple for the order)
+    state : (y, stuck, sigma, normal, energy, contact_stats, dof_stats, counters)
+    laws : (kind, every, parameters, law_state, external_normal, external_ready, observation)
+    outputs : (save_steps, time, x, v, force, normal, stuck, energy, stored)
+    """
+    (n_dof, offset_w, g_offset, masses, is_jenkins, mu_kinetic, mu_static,
+     tangential_stiffness, contact_dof, deformation_rows, rate_rows, a_modes, phi_modes,
+     force_rows, force_rate_rows, rate_rate_rows, projection, q_input, q_viscous, w_input,
+     w_viscous, phi_zoh, force_rows_zoh, w_input_zoh, w_viscous_zoh, omegas, n_series,
+     series_values, element_rows, element_stiffness) = system
+    y, stuck, sigma, normal, energy, contact_stats, dof_stats, counters = state
+    (law_kind, law_every, law_parameters, law_state, external_normal, external_ready,
+     observation) = laws
+    (save_steps, out_time, out_x, out_v, out_force, out_normal, out_stuck, out_energy,
+     out_stored) = outputs
+    nc = stuck.shape[0]
+    n_save = save_steps.shape[0]
+    while True:
+        k = counters[C_STEP]
+        t = k * dt
+        _reset_exosystem(y, t, offset_w, omegas, n_series, series_values, k, dt)
+        if counters[C_SAVE] < n_save and save_steps[counters[C_SAVE]] == k:
+            _save(counters[C_SAVE], t, y, stuck, normal, method, n_dof, is_jenkins,
+                  tangential_stiffness, deformation_rows, force_rows, force_rows_zoh, masses,
+                  element_rows, element_stiffness, energy, out_time, out_x, out_v, out_force,
+                  out_normal, out_stuck, out_energy, out_stored)
+            counters[C_SAVE] += 1
+        if k >= n_steps:
+            return 0
+        # law samples at step k: plain-Python laws first (the caller samples them)
+        for c in range(nc):
+            if law_kind[c] == KIND_PYTHON and k % law_every[c] == 0 and not external_ready[c]:
+                for d in range(nc):
+                    _observe(d, y, t, stuck, normal, method, is_jenkins, deformation_rows,
+                             rate_rows, force_rows, force_rows_zoh, contact_dof, n_dof,
+                             observation[d])
+                return 1  # STATUS_NEEDS_LAW
+        changed = False
+        for c in range(nc):
+            if k % law_every[c] != 0:
+                continue
+            if law_kind[c] == KIND_PYTHON:
+                value = external_normal[c]
+                external_ready[c] = 0
+            else:
+                _observe(c, y, t, stuck, normal, method, is_jenkins, deformation_rows,
+                         rate_rows, force_rows, force_rows_zoh, contact_dof, n_dof,
+                         observation[c])
+                value = law_dispatch(law_kind[c], law_parameters[c], law_state[c],
+                                     observation[c])
+            if not (value >= 0.0 and value < np.inf):
+                observation[c, 4] = value
+                return 2  # STATUS_BAD_LAW_OUTPUT
+            if value != normal[c]:
+                _set_normal(c, value, y, stuck, sigma, normal, method, is_jenkins,
+                            mu_kinetic, tangential_stiffness, g_offset, deformation_rows,
+                            rate_rows, force_rows, force_rows_zoh, projection, energy,
+                            contact_stats)
+                changed = True
+        if changed or k == 0:
+            _enforce_limits(y, stuck, sigma, normal, method, is_jenkins, mu_kinetic, mu_static,
+                            tangential_stiffness, g_offset, force_rows, force_rows_zoh,
+                            projection, energy, contact_stats)
+        if method == METHOD_EXACT:
+            status = _step_exact(y, dt, stuck, sigma, normal, is_jenkins, mu_kinetic, mu_static,
+                                 tangential_stiffness, g_offset, deformation_rows, rate_rows,
+                                 a_modes, phi_modes, force_rows, force_rate_rows,
+                                 rate_rate_rows, projection, q_input, q_viscous, w_input,
+                                 w_viscous, energy, contact_stats, counters)
+        else:
+            status = _step_lu(y, dt, (k + 1) * dt, stuck, sigma, normal, is_jenkins,
+                              mu_kinetic, mu_static, tangential_stiffness, g_offset, offset_w,
+                              omegas, deformation_rows, rate_rows, phi_zoh, force_rows_zoh,
+                              w_input_zoh, w_viscous_zoh, energy, contact_stats, counters)
+        if status != 0:
+            return status
+        for i in range(y.shape[0]):
+            if not np.isfinite(y[i]):
+                return 3  # STATUS_NONFINITE
+        for i in range(n_dof):
+            if abs(y[i]) > dof_stats[i, 0]:
+                dof_stats[i, 0] = abs(y[i])
+            if abs(y[n_dof + i]) > dof_stats[i, 1]:
+                dof_stats[i, 1] = abs(y[n_dof + i])
+        for c in range(nc):
+            force = abs(_contact_force(c, y, stuck, method, is_jenkins, force_rows,
+                                       force_rows_zoh))
+            if force > contact_stats[c, S_MAX_FORCE]:
+                contact_stats[c, S_MAX_FORCE] = force
+        counters[C_STEP] = k + 1
+
+
+
+def make_user_run(user_function, pure: bool = False):
+    """The stepping loop whose law dispatch also calls ``user_function`` for kind -2.
+
+    Compiled (once per call, without the disk cache) unless ``pure``.
+    """
+    builtin = _jit_module.load_pure("law_kernels").builtin_law if pure else builtin_law
+    user = user_function if pure else njit(user_function)
+
+    def law(kind, parameters, state, observation):
+        if kind == -2:
+            return user(parameters, state, observation)
+        return builtin(kind, parameters, state, observation)
+
+    overrides = {"_FRICDAMP_LAW": law if pure else njit(law), "_FRICDAMP_PURE": pure}
+    return _jit_module.load_variant("kernel", overrides).run
