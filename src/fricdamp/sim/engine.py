@@ -19,7 +19,8 @@ from .result import SimulationResult, SimulationStatistics
 
 METHODS = {"exact": compiled_kernel.METHOD_EXACT, "lu2006": compiled_kernel.METHOD_LU2006}
 DEFAULT_MAX_OUTPUT_BYTES = 4 * 2**30
-_OPTIONS = ("save_every", "save_at", "max_output_bytes", "compiled", "initial_state")
+_OPTIONS = ("save_every", "save_at", "max_output_bytes", "compiled", "initial_state",
+            "slider_position")
 _USER_RUNS: dict[tuple[int, bool], object] = {}
 
 
@@ -88,6 +89,9 @@ def simulate(plant, contact, law, excitation=None, *, dt: float, duration: float
         False runs the plain-Python reference path of the same algorithm (slow).
     initial_state : dict, optional
         ``result.final_state`` of an earlier run, to continue it (time restarts at 0).
+    slider_position : float or array, optional
+        Initial slider position s of each Jenkins contact (m, same coordinate as the
+        deformation u); default: u at t = 0, so every tangential spring starts unloaded.
 
     Returns
     -------
@@ -205,12 +209,16 @@ def simulate(plant, contact, law, excitation=None, *, dt: float, duration: float
                 f"initial_state must be the final_state of a run of the same problem: {error}"
             ) from None
     else:
+        slider = options.get("slider_position")
+        if slider is not None:
+            slider = _initial_vector("slider_position", slider, nc)
         for c, item in enumerate(contacts):
             u = packed.deformation_rows[c] @ y
             rate = packed.rate_rows[c] @ y
             if isinstance(item, Jenkins):
                 stuck[c] = 1
-                y[packed.offset_g + c] = item.tangential_stiffness * u
+                s0 = u if slider is None else slider[c]
+                y[packed.offset_g + c] = item.tangential_stiffness * s0
             elif rate != 0.0:
                 sigma[c] = 1.0 if rate > 0 else -1.0
             else:

@@ -163,48 +163,42 @@ def _evaluate(a_mode, y0, tau, row, rate_row, scale, offset):
 
 @jit
 def _first_root(a_mode, y0, h, row, rate_row, scale, offset, g0, g1, d0, d1, tol):
-    """First time in [0, h] at which g = scale * row . y + offset falls below zero.
+    """First time in [0, h] at which g = scale * row . y + offset falls below -tol.
 
-    Returns NO_EVENT when g stays >= -tol over the piece.
+    g0, g1 are g at both ends, d0, d1 its time derivatives. A violation is detected at the
+    end of the piece or, through the cubic Hermite interpolant, at an interior dip; it is
+    then bracketed and located by Newton's method safeguarded by bisection. Returns
+    NO_EVENT when g stays >= -tol, 0.0 for a violation from the start.
     """
-    lo = 0.0
-    hi = h
+    if g0 < -tol:
+        return 0.0
+    hi = NO_EVENT
     if g1 < -tol:
-        if g0 < 0.0 or (g0 == 0.0 and d0 <= 0.0):
-            return 0.0
-        if g0 == 0.0:
-            # starts on the boundary moving inwards: find a point where g > 0
-            s_max, p_neg = _hermite_min(-g0, -g1, -d0 * h, -d1 * h)
-            if s_max < 0.0:
-                return 0.0
-            gm, _ = _evaluate(a_mode, y0, s_max * h, row, rate_row, scale, offset)
-            if gm <= 0.0:
-                return 0.0
-            lo = s_max * h
-        # an interior dip before the end crossing would be an earlier root
-        s_min, p_min = _hermite_min(g0, g1, d0 * h, d1 * h)
-        if s_min > 0.0 and s_min * h > lo and p_min < -tol:
-            gm, _ = _evaluate(a_mode, y0, s_min * h, row, rate_row, scale, offset)
-            if gm < 0.0:
-                hi = s_min * h
-    else:
-        if g0 < -tol:
-            return 0.0
-        if g0 <= 0.0 and d0 < 0.0:
-            return 0.0
-        s_min, p_min = _hermite_min(g0, g1, d0 * h, d1 * h)
-        if s_min < 0.0 or p_min >= -tol:
-            return NO_EVENT
+        hi = h
+    s_min, p_min = _hermite_min(g0, g1, d0 * h, d1 * h)
+    if s_min > 0.0 and p_min < -tol and s_min * h < hi:
         gm, _ = _evaluate(a_mode, y0, s_min * h, row, rate_row, scale, offset)
-        if gm >= -tol:
-            return NO_EVENT
-        hi = s_min * h
-        if g0 <= 0.0:
+        if gm < -tol:
+            hi = s_min * h
+    if hi == NO_EVENT:
+        return NO_EVENT
+    lo = 0.0
+    glo = g0
+    if g0 <= tol:
+        # starts on the boundary: it must first move inwards (g > 0) for a later crossing
+        s_max, p_neg = _hermite_min(-g0, -g1, -d0 * h, -d1 * h)
+        if s_max <= 0.0 or s_max * h >= hi or -p_neg <= 0.0:
             return 0.0
+        gm, _ = _evaluate(a_mode, y0, s_max * h, row, rate_row, scale, offset)
+        if gm <= 0.0:
+            return 0.0
+        lo = s_max * h
+        glo = gm
+    ghi, _ = _evaluate(a_mode, y0, hi, row, rate_row, scale, offset)
+    if ghi >= 0.0:
+        return hi
     # safeguarded Newton on [lo, hi] with g(lo) > 0 > g(hi)
-    glo, dlo = _evaluate(a_mode, y0, lo, row, rate_row, scale, offset) if lo > 0.0 else (g0, d0)
-    ghi, dhi = _evaluate(a_mode, y0, hi, row, rate_row, scale, offset)
-    tau = lo + (hi - lo) * glo / (glo - ghi) if glo != ghi else 0.5 * (lo + hi)
+    tau = lo + (hi - lo) * glo / (glo - ghi)
     for _ in range(100):
         g, d = _evaluate(a_mode, y0, tau, row, rate_row, scale, offset)
         if g == 0.0:
@@ -215,8 +209,7 @@ def _first_root(a_mode, y0, h, row, rate_row, scale, offset, g0, g1, d0, d1, tol
             hi = tau
         if hi - lo <= 4e-16 * max(hi, 1e-300):
             break
-        step_ok = d != 0.0
-        new = tau - g / d if step_ok else 0.5 * (lo + hi)
+        new = tau - g / d if d != 0.0 else 0.5 * (lo + hi)
         if not (lo < new < hi):
             new = 0.5 * (lo + hi)
         if abs(new - tau) <= 2e-16 * max(abs(tau), 1e-300):

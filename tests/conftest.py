@@ -1,0 +1,28 @@
+"""Shared fixtures and closed forms used by the tests (independent of the engine)."""
+
+import numpy as np
+import pytest
+
+import fricdamp as fd
+
+
+def linear_receptance(mass, stiffness, damping, omega):
+    """Closed-form receptance X/F of a linear 1-DOF oscillator, m/N."""
+    return 1.0 / (stiffness - mass * omega**2 + 1j * damping * omega)
+
+
+def den_hartog_amplitude(force_amplitude, friction_force, stiffness, frequency_ratio):
+    """Den Hartog (1931) steady amplitude of the undamped Coulomb oscillator, continuous motion.
+
+    X k / F0 = sqrt(1/(1 - r^2)^2 - (Ff/F0 * U)^2), U = sin(pi/r) / (r (1 + cos(pi/r))).
+    """
+    r = frequency_ratio
+    u = np.sin(np.pi / r) / (r * (1.0 + np.cos(np.pi / r)))
+    return force_amplitude / stiffness * np.sqrt(
+        1.0 / (1.0 - r * r) ** 2 - (friction_force / force_amplitude * u) ** 2)
+
+
+@pytest.fixture
+def oscillator():
+    """Unit-mass oscillator with a 1 Hz natural frequency and light damping."""
+    return fd.Oscillator(mass=1.0, stiffness=(2 * np.pi) ** 2, damping=0.1)

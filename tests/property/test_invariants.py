@@ -1,0 +1,78 @@
+"""Invariants stated with hypothesis over random oscillators, contacts and excitations."""
+
+import numpy as np
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
+
+import fricdamp as fd
+
+SETTINGS = settings(max_examples=25, deadline=None,
+                    suppress_health_check=[HealthCheck.too_slow])
+
+
+@st.composite
+def problems(draw):
+    mass = draw(st.floats(0.2, 5.0))
+    stiffness = draw(st.floats(1.0, 400.0))
+    damping = draw(st.floats(0.0, 2.0))
+    mu = draw(st.floats(0.05, 1.0))
+    normal = draw(st.floats(0.0, 20.0))
+    jenkins = draw(st.booleans())
+    contact = fd.Jenkins(mu, draw(st.floats(10.0, 2000.0))) if jenkins else fd.Coulomb(mu)
+    amplitude = draw(st.floats(0.0, 20.0))
+    omega = draw(st.floats(0.5, 30.0))
+    x0 = draw(st.floats(-0.5, 0.5))
+    v0 = draw(st.floats(-2.0, 2.0))
+    return fd.Oscillator(mass, stiffness, damping), contact, normal, amplitude, omega, x0, v0
+
+
+def _run(problem, **kwargs):
+    plant, contact, normal, amplitude, omega, x0, v0 = problem
+    return fd.simulate(plant, contact, fd.laws.Passive(normal), fd.Harmonic(amplitude, omega),
+                       dt=0.01, duration=2.0, x0=x0, v0=v0, **kwargs)
+
+
+@SETTINGS
+@given(problems())
+def test_friction_never_exceeds_the_slip_limit(problem):
+    _, contact, normal, *_ = problem
+    result = _run(problem)
+    limit = contact.static_friction_coefficient * normal
+    assert np.all(np.abs(result.friction_force) <= limit * (1 + 1e-12) + 1e-300)
+
+
+@SETTINGS
+@given(problems())
+def test_a_passive_contact_never_supplies_energy(problem):
+    result = _run(problem)
+    scale = result.input_work.max() + result.stored_energy.max() + 1e-30
+    assert np.all(np.diff(result.friction_dissipation) >= -1e-12 * scale)
+
+
+@SETTINGS
+@given(problems())
+def test_energy_balance_closes(problem):
+    result = _run(problem)
+    scale = np.abs(result.input_work).max() + result.stored_energy.max() + 1e-30
+    assert np.max(np.abs(result.energy_balance_residual)) <= 1e-9 * scale
+
+
+@SETTINGS
+@given(problems())
+def test_runs_are_bitwise_repeatable(problem):
+    a, b = _run(problem), _run(problem)
+    assert np.array_equal(a.displacement, b.displacement)
+    assert np.array_equal(a.friction_force, b.friction_force)
+
+
+@settings(max_examples=5, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(problems(), st.sampled_from(["exact", "lu2006"]))
+def test_compiled_and_reference_paths_agree(problem, method):
+    plant, contact, normal, amplitude, omega, x0, v0 = problem
+    kwargs = dict(dt=0.02, duration=0.6, x0=x0, v0=v0, method=method)
+    args = (plant, contact, fd.laws.Passive(normal), fd.Harmonic(amplitude, omega))
+    compiled = fd.simulate(*args, **kwargs)
+    reference = fd.simulate(*args, **kwargs, compiled=False)
+    scale = np.abs(compiled.displacement).max() + 1e-12
+    assert np.max(np.abs(compiled.displacement - reference.displacement)) <= 1e-12 * scale
+    assert np.array_equal(compiled.sticking, reference.sticking)
