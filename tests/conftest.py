@@ -18,8 +18,11 @@ def den_hartog_amplitude(force_amplitude, friction_force, stiffness, frequency_r
     """
     r = frequency_ratio
     u = np.sin(np.pi / r) / (r * (1.0 + np.cos(np.pi / r)))
-    return force_amplitude / stiffness * np.sqrt(
-        1.0 / (1.0 - r * r) ** 2 - (friction_force / force_amplitude * u) ** 2)
+    return (
+        force_amplitude
+        / stiffness
+        * np.sqrt(1.0 / (1.0 - r * r) ** 2 - (friction_force / force_amplitude * u) ** 2)
+    )
 
 
 @pytest.fixture

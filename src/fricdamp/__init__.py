@@ -26,7 +26,20 @@ from .models import (  # noqa: E402
 from .sim import SimulationResult, SimulationStatistics, simulate  # noqa: E402
 
 __all__ = [
-    "GROUND", "BaseMotion", "Chain", "Coulomb", "ForceSeries", "FricdampError", "Harmonic",
-    "Jenkins", "Oscillator", "ParameterError", "SimulationError", "SimulationResult",
-    "SimulationStatistics", "__version__", "laws", "simulate",
+    "GROUND",
+    "BaseMotion",
+    "Chain",
+    "Coulomb",
+    "ForceSeries",
+    "FricdampError",
+    "Harmonic",
+    "Jenkins",
+    "Oscillator",
+    "ParameterError",
+    "SimulationError",
+    "SimulationResult",
+    "SimulationStatistics",
+    "__version__",
+    "laws",
+    "simulate",
 ]

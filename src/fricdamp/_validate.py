@@ -46,8 +46,13 @@ def dof_index(name: str, value: object) -> int:
     return int(value)
 
 
-def array_1d(name: str, values: Iterable[float], *, minimum: float | None = None,
-             strictly_positive: bool = False) -> np.ndarray:
+def array_1d(
+    name: str,
+    values: Iterable[float],
+    *,
+    minimum: float | None = None,
+    strictly_positive: bool = False,
+) -> np.ndarray:
     """Return ``values`` as a read-only finite 1-D float array, checking bounds."""
     try:
         array = np.array(values, dtype=float).reshape(-1)

@@ -5,7 +5,7 @@ import pytest
 
 import fricdamp as fd
 
-MASS, STIFFNESS, SLIP_FORCE = 2.0, 50.0, 5.0   # F/k = 0.1 m
+MASS, STIFFNESS, SLIP_FORCE = 2.0, 50.0, 5.0  # F/k = 0.1 m
 WN = np.sqrt(STIFFNESS / MASS)
 
 
@@ -16,8 +16,15 @@ def test_peaks_fall_by_two_f_over_k_and_the_mass_stops_exactly(steps_per_period)
     period = 2 * np.pi / WN
     dt = period / steps_per_period
     n_steps = int(np.ceil(4 * period / dt))
-    result = fd.simulate(plant, fd.Coulomb(0.5), fd.laws.Passive(SLIP_FORCE / 0.5), None,
-                         dt=dt, duration=n_steps * dt, x0=x0)
+    result = fd.simulate(
+        plant,
+        fd.Coulomb(0.5),
+        fd.laws.Passive(SLIP_FORCE / 0.5),
+        None,
+        dt=dt,
+        duration=n_steps * dt,
+        x0=x0,
+    )
     stop_time = 5 * np.pi / WN
     rest = -(x0 - 5 * 2 * SLIP_FORCE / STIFFNESS)
     # stop time exact: total stuck time = duration - stop time
@@ -36,8 +43,9 @@ def test_half_cycle_turning_points_match_closed_form():
     plant = fd.Oscillator(MASS, STIFFNESS, 0.0)
     half = np.pi / WN
     # sample exactly at the turning points t = n pi / wn, using a step that divides them
-    result = fd.simulate(plant, fd.Coulomb(0.5), fd.laws.Passive(10.0), None,
-                         dt=half / 3, duration=4 * half, x0=x0)
+    result = fd.simulate(
+        plant, fd.Coulomb(0.5), fd.laws.Passive(10.0), None, dt=half / 3, duration=4 * half, x0=x0
+    )
     turning = result.displacement[::3]
     expected = [(-1) ** n * (x0 - 2 * n * SLIP_FORCE / STIFFNESS) for n in range(5)]
     np.testing.assert_allclose(turning, expected, rtol=0, atol=1e-12)
@@ -47,6 +55,7 @@ def test_static_friction_keeps_a_mass_that_kinetic_friction_would_not():
     # k x0 = 7.5 N: above the kinetic 5 N but below the static 8 N: never moves
     plant = fd.Oscillator(MASS, STIFFNESS, 0.0)
     contact = fd.Coulomb(0.5, static_friction_coefficient=0.8)
-    result = fd.simulate(plant, contact, fd.laws.Passive(10.0), None, dt=0.01, duration=1.0,
-                         x0=0.15)
+    result = fd.simulate(
+        plant, contact, fd.laws.Passive(10.0), None, dt=0.01, duration=1.0, x0=0.15
+    )
     assert np.all(result.sticking) and np.all(result.displacement == 0.15)

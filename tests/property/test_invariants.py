@@ -6,8 +6,7 @@ from hypothesis import strategies as st
 
 import fricdamp as fd
 
-SETTINGS = settings(max_examples=25, deadline=None,
-                    suppress_health_check=[HealthCheck.too_slow])
+SETTINGS = settings(max_examples=25, deadline=None, suppress_health_check=[HealthCheck.too_slow])
 
 
 @st.composite
@@ -28,8 +27,17 @@ def problems(draw):
 
 def _run(problem, **kwargs):
     plant, contact, normal, amplitude, omega, x0, v0 = problem
-    return fd.simulate(plant, contact, fd.laws.Passive(normal), fd.Harmonic(amplitude, omega),
-                       dt=0.01, duration=2.0, x0=x0, v0=v0, **kwargs)
+    return fd.simulate(
+        plant,
+        contact,
+        fd.laws.Passive(normal),
+        fd.Harmonic(amplitude, omega),
+        dt=0.01,
+        duration=2.0,
+        x0=x0,
+        v0=v0,
+        **kwargs,
+    )
 
 
 @SETTINGS

@@ -27,16 +27,17 @@ from .._validate import non_negative, positive
 
 #: Index of each quantity in the observation array given to compiled laws.
 OBSERVATION_FIELDS = (
-    "time",              # s
-    "deformation",       # contact deformation u = x[dof] - x[other], m
+    "time",  # s
+    "deformation",  # contact deformation u = x[dof] - x[other], m
     "deformation_rate",  # du/dt, m/s
-    "friction_force",    # friction force f of the contact (resists positive u'), N
-    "normal_force",      # normal force currently applied, N
-    "displacement",      # displacement of the contact's dof, m
-    "velocity",          # velocity of the contact's dof, m/s
+    "friction_force",  # friction force f of the contact (resists positive u'), N
+    "normal_force",  # normal force currently applied, N
+    "displacement",  # displacement of the contact's dof, m
+    "velocity",  # velocity of the contact's dof, m/s
 )
 OBS_TIME, OBS_DEFORMATION, OBS_RATE, OBS_FRICTION, OBS_NORMAL, OBS_DISPLACEMENT, OBS_VELOCITY = (
-    range(len(OBSERVATION_FIELDS)))
+    range(len(OBSERVATION_FIELDS))
+)
 
 #: Kind codes of laws run inside the compiled loop (see fricdamp.sim.law_kernels).
 KIND_PYTHON = -1
@@ -84,8 +85,7 @@ class Law:
 
     def step(self, observation: Observation, state: np.ndarray) -> tuple[float, np.ndarray]:
         """Return (normal force in N, new state) for one sample."""
-        raise NotImplementedError(
-            f"{type(self).__name__} must implement step(observation, state)")
+        raise NotImplementedError(f"{type(self).__name__} must implement step(observation, state)")
 
 
 @dataclass(frozen=True)
@@ -105,8 +105,7 @@ class Passive(Law):
     def __post_init__(self) -> None:
         object.__setattr__(self, "normal_force", non_negative("normal_force", self.normal_force))
         if self.sample_period is not None:
-            object.__setattr__(self, "sample_period",
-                               positive("sample_period", self.sample_period))
+            object.__setattr__(self, "sample_period", positive("sample_period", self.sample_period))
 
     def parameters(self) -> np.ndarray:
         return np.array([self.normal_force])
@@ -144,11 +143,13 @@ class CompiledLaw(Law):
             raise TypeError(f"function must be callable, got {self.function!r}")
         for name in ("parameters_array", "state_array"):
             value = getattr(self, name)
-            object.__setattr__(self, name, np.zeros(0) if value is None
-                               else np.array(value, dtype=float).reshape(-1))
+            object.__setattr__(
+                self,
+                name,
+                np.zeros(0) if value is None else np.array(value, dtype=float).reshape(-1),
+            )
         if self.sample_period is not None:
-            object.__setattr__(self, "sample_period",
-                               positive("sample_period", self.sample_period))
+            object.__setattr__(self, "sample_period", positive("sample_period", self.sample_period))
 
     def parameters(self) -> np.ndarray:
         return self.parameters_array.copy()

@@ -5,6 +5,16 @@ from .excitations import BaseMotion, Excitation, ForceSeries, Harmonic
 from .plants import GROUND, Chain, Element, Oscillator, Plant
 
 __all__ = [
-    "GROUND", "BaseMotion", "Chain", "Contact", "Coulomb", "Element", "Excitation",
-    "ForceSeries", "Harmonic", "Jenkins", "Oscillator", "Plant",
+    "GROUND",
+    "BaseMotion",
+    "Chain",
+    "Contact",
+    "Coulomb",
+    "Element",
+    "Excitation",
+    "ForceSeries",
+    "Harmonic",
+    "Jenkins",
+    "Oscillator",
+    "Plant",
 ]

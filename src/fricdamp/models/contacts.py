@@ -15,8 +15,11 @@ from ..errors import ParameterError
 
 
 def _check_common(contact) -> None:
-    object.__setattr__(contact, "friction_coefficient",
-                       non_negative("friction_coefficient", contact.friction_coefficient))
+    object.__setattr__(
+        contact,
+        "friction_coefficient",
+        non_negative("friction_coefficient", contact.friction_coefficient),
+    )
     static = contact.static_friction_coefficient
     if static is None:
         static = contact.friction_coefficient
@@ -25,14 +28,16 @@ def _check_common(contact) -> None:
         raise ParameterError(
             f"static_friction_coefficient must be >= friction_coefficient "
             f"({contact.friction_coefficient!r}), got {static!r}; leave it None to use the "
-            "kinetic value")
+            "kinetic value"
+        )
     object.__setattr__(contact, "static_friction_coefficient", static)
     object.__setattr__(contact, "dof", dof_index("dof", contact.dof))
     if contact.other_dof is not None:
         other = dof_index("other_dof", contact.other_dof)
         if other == contact.dof:
             raise ParameterError(
-                f"other_dof must differ from dof ({contact.dof}); use None for the support")
+                f"other_dof must differ from dof ({contact.dof}); use None for the support"
+            )
         object.__setattr__(contact, "other_dof", other)
 
 
@@ -88,8 +93,11 @@ class Jenkins:
 
     def __post_init__(self) -> None:
         _check_common(self)
-        object.__setattr__(self, "tangential_stiffness",
-                           positive("tangential_stiffness", self.tangential_stiffness))
+        object.__setattr__(
+            self,
+            "tangential_stiffness",
+            positive("tangential_stiffness", self.tangential_stiffness),
+        )
 
 
 Contact = Coulomb | Jenkins

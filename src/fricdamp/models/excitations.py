@@ -55,14 +55,16 @@ class ForceSeries:
         force = array_1d("force", self.force)
         if time.size != force.size:
             raise ParameterError(
-                f"time and force must have the same length, got {time.size} and {force.size}")
+                f"time and force must have the same length, got {time.size} and {force.size}"
+            )
         if time.size < 2:
             raise ParameterError(f"a ForceSeries needs at least 2 samples, got {time.size}")
         if np.any(np.diff(time) <= 0.0):
             bad = int(np.flatnonzero(np.diff(time) <= 0.0)[0])
             raise ParameterError(
                 f"time must be strictly increasing; time[{bad + 1}] = {time[bad + 1]!r} "
-                f"follows time[{bad}] = {time[bad]!r}")
+                f"follows time[{bad}] = {time[bad]!r}"
+            )
         object.__setattr__(self, "time", time)
         object.__setattr__(self, "force", force)
         object.__setattr__(self, "dof", dof_index("dof", self.dof))

@@ -61,8 +61,9 @@ class Oscillator:
         return cls(mass, stiffness, 2.0 * zeta * math.sqrt(stiffness * mass))
 
     @classmethod
-    def rotary(cls, inertia: float, torsional_stiffness: float,
-               torsional_damping: float = 0.0) -> Oscillator:
+    def rotary(
+        cls, inertia: float, torsional_stiffness: float, torsional_damping: float = 0.0
+    ) -> Oscillator:
         """A rotary joint: inertia (kg m^2), stiffness (N m/rad), damping (N m s/rad)."""
         return cls(mass=inertia, stiffness=torsional_stiffness, damping=torsional_damping)
 
@@ -122,13 +123,18 @@ class Chain:
         if n == 0:
             raise ParameterError("masses must hold at least one mass, got an empty sequence")
         object.__setattr__(self, "masses", masses)
-        for name, length in (("coupling_stiffness", n - 1), ("coupling_damping", n - 1),
-                             ("ground_stiffness", n), ("ground_damping", n)):
+        for name, length in (
+            ("coupling_stiffness", n - 1),
+            ("coupling_damping", n - 1),
+            ("ground_stiffness", n),
+            ("ground_damping", n),
+        ):
             value = getattr(self, name)
             array = np.zeros(length) if value is None else array_1d(name, value, minimum=0.0)
             if array.size != length:
                 raise ParameterError(
-                    f"{name} must have {length} values for {n} masses, got {array.size}")
+                    f"{name} must have {length} values for {n} masses, got {array.size}"
+                )
             array.setflags(write=False)
             object.__setattr__(self, name, array)
 
@@ -143,12 +149,18 @@ class Chain:
         out = []
         for i in range(self.n_dof):
             if self.ground_stiffness[i] or self.ground_damping[i]:
-                out.append(Element(i, GROUND, float(self.ground_stiffness[i]),
-                                   float(self.ground_damping[i])))
+                out.append(
+                    Element(
+                        i, GROUND, float(self.ground_stiffness[i]), float(self.ground_damping[i])
+                    )
+                )
         for i in range(self.n_dof - 1):
             if self.coupling_stiffness[i] or self.coupling_damping[i]:
-                out.append(Element(i, i + 1, float(self.coupling_stiffness[i]),
-                                   float(self.coupling_damping[i])))
+                out.append(
+                    Element(
+                        i, i + 1, float(self.coupling_stiffness[i]), float(self.coupling_damping[i])
+                    )
+                )
         return tuple(out)
 
     def stiffness_matrix(self) -> np.ndarray:

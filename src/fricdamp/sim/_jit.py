@@ -63,7 +63,8 @@ def load_variant(name: str, overrides: dict):
     _VARIANT_COUNT += 1
     path = Path(__file__).with_name(f"{name}.py")
     spec = importlib.util.spec_from_file_location(
-        f"fricdamp.sim._variant_{name}_{_VARIANT_COUNT}", path)
+        f"fricdamp.sim._variant_{name}_{_VARIANT_COUNT}", path
+    )
     module = importlib.util.module_from_spec(spec)
     for key, value in overrides.items():
         setattr(module, key, value)

@@ -10,7 +10,7 @@ import numpy as np
 from .. import __version__
 from .._validate import positive
 from ..errors import ParameterError, SimulationError
-from ..laws.base import KIND_PYTHON, KIND_USER_COMPILED, CompiledLaw, Law, Observation
+from ..laws.base import KIND_PYTHON, KIND_USER_COMPILED, Law, Observation
 from ..models import Chain, Coulomb, Jenkins, Oscillator
 from . import kernel as compiled_kernel
 from ._jit import load_pure
@@ -19,8 +19,14 @@ from .result import SimulationResult, SimulationStatistics
 
 METHODS = {"exact": compiled_kernel.METHOD_EXACT, "lu2006": compiled_kernel.METHOD_LU2006}
 DEFAULT_MAX_OUTPUT_BYTES = 4 * 2**30
-_OPTIONS = ("save_every", "save_at", "max_output_bytes", "compiled", "initial_state",
-            "slider_position")
+_OPTIONS = (
+    "save_every",
+    "save_at",
+    "max_output_bytes",
+    "compiled",
+    "initial_state",
+    "slider_position",
+)
 _USER_RUNS: dict[tuple[int, bool], object] = {}
 
 
@@ -40,7 +46,8 @@ def _steps(name: str, period: float, dt: float) -> int:
     if count < 1 or abs(count * dt - period) > 1e-9 * period:
         raise ParameterError(
             f"{name} = {period!r} s must be a positive integer multiple of dt = {dt!r} s; "
-            f"choose dt = {period / max(count, 1)!r} or a period of {max(count, 1) * dt!r}")
+            f"choose dt = {period / max(count, 1)!r} or a period of {max(count, 1) * dt!r}"
+        )
     return count
 
 
@@ -55,8 +62,19 @@ def _initial_vector(name: str, value, n: int) -> np.ndarray:
     return array
 
 
-def simulate(plant, contact, law, excitation=None, *, dt: float, duration: float,
-             x0=0.0, v0=0.0, method: str = "exact", **options) -> SimulationResult:
+def simulate(
+    plant,
+    contact,
+    law,
+    excitation=None,
+    *,
+    dt: float,
+    duration: float,
+    x0=0.0,
+    v0=0.0,
+    method: str = "exact",
+    **options,
+) -> SimulationResult:
     """Simulate a structure with friction contacts whose normal forces are set by laws.
 
     Parameters
@@ -100,12 +118,14 @@ def simulate(plant, contact, law, excitation=None, *, dt: float, duration: float
     unknown = [key for key in options if key not in _OPTIONS]
     if unknown:
         key = unknown[0]
-        close = difflib.get_close_matches(key, _OPTIONS + ("dt", "duration", "x0", "v0",
-                                                           "method"), n=1)
+        close = difflib.get_close_matches(
+            key, _OPTIONS + ("dt", "duration", "x0", "v0", "method"), n=1
+        )
         hint = f"; did you mean {close[0]!r}?" if close else ""
         raise ParameterError(
             f"unknown keyword {key!r} for simulate(){hint} Valid options: "
-            f"dt, duration, x0, v0, method, {', '.join(_OPTIONS)}")
+            f"dt, duration, x0, v0, method, {', '.join(_OPTIONS)}"
+        )
     if not isinstance(plant, (Oscillator, Chain)):
         raise ParameterError(f"plant must be an Oscillator or a Chain, got {plant!r}")
     contacts = _as_list("contact", contact, (Coulomb, Jenkins))
@@ -114,8 +134,8 @@ def simulate(plant, contact, law, excitation=None, *, dt: float, duration: float
         laws = laws * len(contacts)
     if len(laws) != len(contacts):
         raise ParameterError(
-            f"law must give one law per contact: got {len(laws)} laws for {len(contacts)} "
-            "contacts")
+            f"law must give one law per contact: got {len(laws)} laws for {len(contacts)} contacts"
+        )
     dt = positive("dt", dt)
     duration = positive("duration", duration)
     if method not in METHODS:
@@ -127,8 +147,11 @@ def simulate(plant, contact, law, excitation=None, *, dt: float, duration: float
 
     # saving
     save_every = options.get("save_every", 1)
-    if isinstance(save_every, bool) or not isinstance(save_every, (int, np.integer)) \
-            or save_every < 1:
+    if (
+        isinstance(save_every, bool)
+        or not isinstance(save_every, (int, np.integer))
+        or save_every < 1
+    ):
         raise ParameterError(f"save_every must be a positive integer, got {save_every!r}")
     if options.get("save_at") is not None:
         times = np.array(options["save_at"], dtype=float).reshape(-1)
@@ -140,7 +163,8 @@ def simulate(plant, contact, law, excitation=None, *, dt: float, duration: float
             bad = times[off_grid | (steps < 0) | (steps > n_steps)][0]
             raise ParameterError(
                 f"save_at time {bad!r} s is not a step time in [0, duration]; times must be "
-                f"multiples of dt = {dt!r} s")
+                f"multiples of dt = {dt!r} s"
+            )
         save_steps = np.unique(steps.astype(np.int64))
     else:
         save_steps = np.arange(0, n_steps + 1, int(save_every), dtype=np.int64)
@@ -152,7 +176,8 @@ def simulate(plant, contact, law, excitation=None, *, dt: float, duration: float
             f"saving {save_steps.size} samples would need {save_steps.size * row_bytes / 2**30:.1f}"
             f" GiB (max_output_bytes = {limit / 2**30:.1f} GiB); raise save_every (for example "
             f"save_every={math.ceil(save_steps.size * row_bytes / limit) * int(save_every)}) or "
-            "pass save_at")
+            "pass save_at"
+        )
 
     # laws
     every = np.ones(nc, dtype=np.int64)
@@ -176,7 +201,8 @@ def simulate(plant, contact, law, excitation=None, *, dt: float, duration: float
     if len({id(f) for f in user_functions}) > 1:
         raise ParameterError(
             "all CompiledLaw objects of one simulation must share one function; select "
-            "behaviour through their parameters")
+            "behaviour through their parameters"
+        )
     width_p = max([1] + [a.size for a in parameter_arrays])
     width_s = max([1] + [a.size for a in state_arrays])
     law_parameters = np.zeros((nc, width_p))
@@ -191,7 +217,12 @@ def simulate(plant, contact, law, excitation=None, *, dt: float, duration: float
     # initial state
     y = np.zeros(ny)
     y[:n] = x0
-    y[n:2 * n] = v0
+    y[n : 2 * n] = v0
+    # exosystem at t = 0, so that initial deformations include the support position
+    for i in range(packed.harmonic_omegas.size):
+        y[packed.offset_w + 2 * i] = 1.0
+    for j in range(packed.n_series):
+        y[packed.offset_w + 2 * packed.harmonic_omegas.size + 2 * j] = packed.series_values[0, j]
     stuck = np.zeros(nc, dtype=np.int64)
     sigma = np.ones(nc)
     normal = np.zeros(nc)
@@ -228,25 +259,62 @@ def simulate(plant, contact, law, excitation=None, *, dt: float, duration: float
     contact_stats = np.zeros((nc, compiled_kernel.N_CONTACT_STATS))
     dof_stats = np.zeros((n, 2))
     n_save = save_steps.size
-    outputs = (save_steps, np.zeros(n_save), np.zeros((n_save, n)), np.zeros((n_save, n)),
-               np.zeros((n_save, nc)), np.zeros((n_save, nc)),
-               np.zeros((n_save, nc), dtype=np.int64), np.zeros((n_save, 2 + nc)),
-               np.zeros(n_save))
-    system = (n, packed.offset_w, packed.offset_g, packed.masses, packed.is_jenkins,
-              packed.mu_kinetic, packed.mu_static, packed.tangential_stiffness,
-              packed.contact_dof, packed.deformation_rows, packed.rate_rows, packed.a_modes,
-              packed.phi_modes, packed.force_rows, packed.force_rate_rows,
-              packed.rate_rate_rows, packed.projection, packed.q_input, packed.q_viscous,
-              packed.w_input, packed.w_viscous, packed.phi_zoh, packed.force_rows_zoh,
-              packed.w_input_zoh, packed.w_viscous_zoh, packed.harmonic_omegas,
-              packed.n_series, packed.series_values, packed.element_rows,
-              packed.element_stiffness)
+    outputs = (
+        save_steps,
+        np.zeros(n_save),
+        np.zeros((n_save, n)),
+        np.zeros((n_save, n)),
+        np.zeros((n_save, nc)),
+        np.zeros((n_save, nc)),
+        np.zeros((n_save, nc), dtype=np.int64),
+        np.zeros((n_save, 2 + nc)),
+        np.zeros(n_save),
+    )
+    system = (
+        n,
+        packed.offset_w,
+        packed.offset_g,
+        packed.masses,
+        packed.is_jenkins,
+        packed.mu_kinetic,
+        packed.mu_static,
+        packed.tangential_stiffness,
+        packed.contact_dof,
+        packed.deformation_rows,
+        packed.rate_rows,
+        packed.a_modes,
+        packed.phi_modes,
+        packed.force_rows,
+        packed.force_rate_rows,
+        packed.rate_rate_rows,
+        packed.projection,
+        packed.q_input,
+        packed.q_viscous,
+        packed.w_input,
+        packed.w_viscous,
+        packed.phi_zoh,
+        packed.force_rows_zoh,
+        packed.w_input_zoh,
+        packed.w_viscous_zoh,
+        packed.harmonic_omegas,
+        packed.n_series,
+        packed.series_values,
+        packed.element_rows,
+        packed.element_stiffness,
+    )
     external_normal = np.zeros(nc)
     external_ready = np.zeros(nc, dtype=np.int64)
     observation = np.zeros((nc, 8))
     state = (y, stuck, sigma, normal, energy, contact_stats, dof_stats, counters)
-    law_arrays = (kinds, every, law_parameters, law_state, external_normal, external_ready,
-                  observation)
+    law_arrays = (
+        kinds,
+        every,
+        law_parameters,
+        law_state,
+        external_normal,
+        external_ready,
+        observation,
+    )
 
     compiled = bool(options.get("compiled", True))
     if user_functions:
@@ -272,21 +340,44 @@ def simulate(plant, contact, law, excitation=None, *, dt: float, duration: float
                 external_ready[c] = 1
 
     done = int(counters[compiled_kernel.C_SAVE])
-    result = _unpack(plant, contacts, laws, excitation, packed, dt, duration, method,
-                     save_steps, outputs, done, state, law_state, contact_stats, dof_stats,
-                     counters, status, n_steps)
+    result = _unpack(
+        plant,
+        contacts,
+        laws,
+        excitation,
+        packed,
+        dt,
+        duration,
+        method,
+        save_steps,
+        outputs,
+        done,
+        state,
+        law_state,
+        contact_stats,
+        dof_stats,
+        counters,
+        status,
+        n_steps,
+    )
     if status != compiled_kernel.STATUS_OK:
         k = int(counters[compiled_kernel.C_STEP])
         detail = compiled_kernel.STATUS_MESSAGES.get(status, f"status {status}")
         if status == compiled_kernel.STATUS_BAD_LAW_OUTPUT:
-            bad = [c for c in range(nc) if not (observation[c, 4] >= 0.0
-                                                and np.isfinite(observation[c, 4]))]
+            bad = [
+                c
+                for c in range(nc)
+                if not (observation[c, 4] >= 0.0 and np.isfinite(observation[c, 4]))
+            ]
             c = bad[0] if bad else 0
-            detail += (f": law[{c}] ({type(laws[c]).__name__}) returned {observation[c, 4]!r} "
-                       f"N; normal forces must be finite and >= 0")
+            detail += (
+                f": law[{c}] ({type(laws[c]).__name__}) returned {observation[c, 4]!r} "
+                f"N; normal forces must be finite and >= 0"
+            )
         error = SimulationError(
             f"simulation stopped at t = {k * dt!r} s (step {k} of {n_steps}): {detail}. "
-            "The samples computed so far are in the exception's .result")
+            "The samples computed so far are in the exception's .result"
+        )
         error.result = result
         raise error
     return result
@@ -296,9 +387,26 @@ def _squeeze(array: np.ndarray) -> np.ndarray:
     return array[:, 0] if array.ndim == 2 and array.shape[1] == 1 else array
 
 
-def _unpack(plant, contacts, laws, excitation, packed, dt, duration, method, save_steps,
-            outputs, done, state, law_state, contact_stats, dof_stats, counters, status,
-            n_steps) -> SimulationResult:
+def _unpack(
+    plant,
+    contacts,
+    laws,
+    excitation,
+    packed,
+    dt,
+    duration,
+    method,
+    save_steps,
+    outputs,
+    done,
+    state,
+    law_state,
+    contact_stats,
+    dof_stats,
+    counters,
+    status,
+    n_steps,
+) -> SimulationResult:
     from ..sim.kernel import (
         C_EVENTS,
         C_MAX_EVENTS,
@@ -326,13 +434,24 @@ def _unpack(plant, contacts, laws, excitation, packed, dt, duration, method, sav
         zeno_resolutions=int(counters[C_ZENO]),
     )
     parameters = {
-        "plant": plant, "contacts": tuple(contacts), "laws": tuple(laws),
-        "excitation": excitation, "dt": dt, "duration": duration, "method": method,
-        "n_steps": n_steps, "saved_steps": save_steps[:done].copy(),
+        "plant": plant,
+        "contacts": tuple(contacts),
+        "laws": tuple(laws),
+        "excitation": excitation,
+        "dt": dt,
+        "duration": duration,
+        "method": method,
+        "n_steps": n_steps,
+        "saved_steps": save_steps[:done].copy(),
     }
-    final_state = {"y": y.copy(), "stuck": stuck_now.copy(), "sigma": sigma.copy(),
-                   "normal": normal_now.copy(), "law_state": law_state.copy(),
-                   "time": int(counters[0]) * dt}
+    final_state = {
+        "y": y.copy(),
+        "stuck": stuck_now.copy(),
+        "sigma": sigma.copy(),
+        "normal": normal_now.copy(),
+        "law_state": law_state.copy(),
+        "time": int(counters[0]) * dt,
+    }
     status_text = compiled_kernel.STATUS_MESSAGES.get(status, f"status {status}")
     return SimulationResult(
         time=time[:done].copy(),
@@ -351,5 +470,3 @@ def _unpack(plant, contacts, laws, excitation, packed, dt, duration, method, sav
         status=status_text,
         version=__version__,
     )
-
-

@@ -30,7 +30,12 @@ from ._jit import sibling
 jit = _jit(globals())
 _linalg = sibling(globals(), "linalg")
 dot, expm, matvec, quadratic, van_loan = (
-    _linalg.dot, _linalg.expm, _linalg.matvec, _linalg.quadratic, _linalg.van_loan)
+    _linalg.dot,
+    _linalg.expm,
+    _linalg.matvec,
+    _linalg.quadratic,
+    _linalg.van_loan,
+)
 builtin_law = sibling(globals(), "law_kernels").builtin_law
 #: the law dispatch the loop calls: built-in laws, or a variant's user law (see make_user_run)
 law_dispatch = globals().get("_FRICDAMP_LAW") or builtin_law
@@ -39,11 +44,11 @@ METHOD_EXACT = 0
 METHOD_LU2006 = 1
 
 STATUS_OK = 0
-STATUS_NEEDS_LAW = 1        # a plain-Python law must be sampled at the returned step
-STATUS_BAD_LAW_OUTPUT = 2   # a law returned a negative or non-finite normal force
-STATUS_NONFINITE = 3        # the state became non-finite
-STATUS_ZENO = 4             # too many mode changes inside one step could not be resolved
-STATUS_SINGULAR = 5         # lu2006 critical-force system singular
+STATUS_NEEDS_LAW = 1  # a plain-Python law must be sampled at the returned step
+STATUS_BAD_LAW_OUTPUT = 2  # a law returned a negative or non-finite normal force
+STATUS_NONFINITE = 3  # the state became non-finite
+STATUS_ZENO = 4  # too many mode changes inside one step could not be resolved
+STATUS_SINGULAR = 5  # lu2006 critical-force system singular
 
 STATUS_MESSAGES = {
     STATUS_OK: "ok",
@@ -57,15 +62,15 @@ STATUS_MESSAGES = {
 KIND_PYTHON = -1
 MAX_EVENTS_PER_STEP = 200
 ZENO_RESOLVE_AFTER = 16
-FORCE_TOLERANCE = 1e-12     # relative tolerance on force limits (mu_s N)
+FORCE_TOLERANCE = 1e-12  # relative tolerance on force limits (mu_s N)
 NO_EVENT = 1e300
 
 # indices into the integer bookkeeping array `counters`
-C_STEP = 0          # next step to take
-C_SAVE = 1          # next position in save_steps
-C_EVENTS = 2        # total mode changes
-C_MAX_EVENTS = 3    # most mode changes in one step
-C_ZENO = 4          # accumulations resolved into sticking
+C_STEP = 0  # next step to take
+C_SAVE = 1  # next position in save_steps
+C_EVENTS = 2  # total mode changes
+C_MAX_EVENTS = 3  # most mode changes in one step
+C_ZENO = 4  # accumulations resolved into sticking
 N_COUNTERS = 5
 
 # indices into the per-contact statistics array `contact_stats` (nc, N_CONTACT_STATS)
@@ -89,6 +94,15 @@ def _mask(stuck):
 @jit
 def _sign(value):
     return 1.0 if value >= 0.0 else -1.0
+
+
+@jit
+def _rounding_scale(row, y):
+    """Sum of |row_i y_i|: the size of the rounding error of row . y, divided by eps."""
+    acc = 0.0
+    for i in range(y.shape[0]):
+        acc += abs(row[i] * y[i])
+    return acc
 
 
 @jit
@@ -220,8 +234,23 @@ def _first_root(a_mode, y0, h, row, rate_row, scale, offset, g0, g1, d0, d1, tol
 
 
 @jit
-def _accumulate_piece(y0, y1, tau, full, mask, a_modes, q_input, q_viscous, w_input,
-                      w_viscous, stuck, g_offset, deformation_rows, energy, contact_stats):
+def _accumulate_piece(
+    y0,
+    y1,
+    tau,
+    full,
+    mask,
+    a_modes,
+    q_input,
+    q_viscous,
+    w_input,
+    w_viscous,
+    stuck,
+    g_offset,
+    deformation_rows,
+    energy,
+    contact_stats,
+):
     """Add the exact input work, viscous and friction dissipation over one piece."""
     if full:
         energy[0] += quadratic(w_input[mask], y0)
@@ -240,13 +269,27 @@ def _accumulate_piece(y0, y1, tau, full, mask, a_modes, q_input, q_viscous, w_in
 
 
 @jit
-def _release(c, y, stuck, sigma, normal, is_jenkins, mu_kinetic, tangential_stiffness,
-             g_offset, force_old, direction, energy, contact_stats):
+def _release(
+    c,
+    y,
+    stuck,
+    sigma,
+    normal,
+    is_jenkins,
+    mu_kinetic,
+    tangential_stiffness,
+    g_offset,
+    force_old,
+    direction,
+    energy,
+    contact_stats,
+):
     """Stuck contact c starts slipping in `direction`; Jenkins releases spring energy."""
     force_new = direction * mu_kinetic[c] * normal[c]
     if is_jenkins[c]:
         energy[2 + c] += (force_old * force_old - force_new * force_new) / (
-            2.0 * tangential_stiffness[c])
+            2.0 * tangential_stiffness[c]
+        )
     y[g_offset + c] = force_new
     stuck[c] = 0
     sigma[c] = direction
@@ -254,9 +297,23 @@ def _release(c, y, stuck, sigma, normal, is_jenkins, mu_kinetic, tangential_stif
 
 
 @jit
-def _enforce_limits(y, stuck, sigma, normal, method, is_jenkins, mu_kinetic, mu_static,
-                    tangential_stiffness, g_offset, force_rows, force_rows_zoh, projection,
-                    energy, contact_stats):
+def _enforce_limits(
+    y,
+    stuck,
+    sigma,
+    normal,
+    method,
+    is_jenkins,
+    mu_kinetic,
+    mu_static,
+    tangential_stiffness,
+    g_offset,
+    force_rows,
+    force_rows_zoh,
+    projection,
+    energy,
+    contact_stats,
+):
     """Release stuck contacts whose holding force exceeds mu_s N, worst first, until none."""
     nc = stuck.shape[0]
     for _ in range(nc + 1):
@@ -268,24 +325,60 @@ def _enforce_limits(y, stuck, sigma, normal, method, is_jenkins, mu_kinetic, mu_
                 continue
             force = _contact_force(c, y, stuck, method, is_jenkins, force_rows, force_rows_zoh)
             limit = mu_static[c] * normal[c]
-            if limit <= 0.0:
-                ratio = np.inf if (force != 0.0 or is_jenkins[c]) else 0.0
+            if method == METHOD_EXACT:
+                noise = 1e-14 * _rounding_scale(force_rows[_mask(stuck), c], y)
             else:
-                ratio = abs(force) / limit
+                noise = 1e-14 * abs(y[g_offset + c])
+            if limit <= 0.0 and is_jenkins[c]:
+                ratio = np.inf
+            elif abs(force) <= limit + noise:
+                ratio = 0.0
+            else:
+                ratio = abs(force) / max(limit, 1e-300)
             if ratio > worst_ratio:
                 worst_ratio = ratio
                 worst = c
                 worst_force = force
         if worst < 0:
             return
-        _release(worst, y, stuck, sigma, normal, is_jenkins, mu_kinetic, tangential_stiffness,
-                 g_offset, worst_force, _sign(worst_force), energy, contact_stats)
+        _release(
+            worst,
+            y,
+            stuck,
+            sigma,
+            normal,
+            is_jenkins,
+            mu_kinetic,
+            tangential_stiffness,
+            g_offset,
+            worst_force,
+            _sign(worst_force),
+            energy,
+            contact_stats,
+        )
 
 
 @jit
-def _set_normal(c, value, y, stuck, sigma, normal, method, is_jenkins, mu_kinetic,
-                tangential_stiffness, g_offset, deformation_rows, rate_rows, force_rows,
-                force_rows_zoh, projection, energy, contact_stats):
+def _set_normal(
+    c,
+    value,
+    y,
+    stuck,
+    sigma,
+    normal,
+    method,
+    is_jenkins,
+    mu_kinetic,
+    tangential_stiffness,
+    g_offset,
+    deformation_rows,
+    rate_rows,
+    force_rows,
+    force_rows_zoh,
+    projection,
+    energy,
+    contact_stats,
+):
     """Apply a new normal force to contact c (limits are enforced afterwards)."""
     old = normal[c]
     if value == old:
@@ -304,7 +397,8 @@ def _set_normal(c, value, y, stuck, sigma, normal, method, is_jenkins, mu_kineti
             direction = sigma[c] if force == 0.0 else _sign(force)
             force_new = direction * mu_kinetic[c] * value
             energy[2 + c] += (force * force - force_new * force_new) / (
-                2.0 * tangential_stiffness[c])
+                2.0 * tangential_stiffness[c]
+            )
             y[g_offset + c] = force_new
             sigma[c] = direction
     else:
@@ -322,15 +416,43 @@ def _set_normal(c, value, y, stuck, sigma, normal, method, is_jenkins, mu_kineti
 
 
 @jit
-def _transition(c, direction, y, stuck, sigma, normal, is_jenkins, mu_kinetic, mu_static,
-                tangential_stiffness, g_offset, deformation_rows, force_rows, projection,
-                energy, contact_stats):
+def _transition(
+    c,
+    direction,
+    y,
+    stuck,
+    sigma,
+    normal,
+    is_jenkins,
+    mu_kinetic,
+    mu_static,
+    tangential_stiffness,
+    g_offset,
+    deformation_rows,
+    force_rows,
+    projection,
+    energy,
+    contact_stats,
+):
     """Mode change of contact c at an event located inside the step (exact method)."""
     mask = _mask(stuck)
     if stuck[c]:
         force = dot(force_rows[mask, c], y)
-        _release(c, y, stuck, sigma, normal, is_jenkins, mu_kinetic, tangential_stiffness,
-                 g_offset, force, direction, energy, contact_stats)
+        _release(
+            c,
+            y,
+            stuck,
+            sigma,
+            normal,
+            is_jenkins,
+            mu_kinetic,
+            tangential_stiffness,
+            g_offset,
+            force,
+            direction,
+            energy,
+            contact_stats,
+        )
         return
     # slipping contact whose deformation rate reached zero
     if is_jenkins[c]:
@@ -341,7 +463,8 @@ def _transition(c, direction, y, stuck, sigma, normal, is_jenkins, mu_kinetic, m
         return
     trial = mask | (1 << c)
     force = dot(force_rows[trial, c], y)
-    if abs(force) <= mu_static[c] * normal[c] * (1.0 + FORCE_TOLERANCE):
+    noise = 1e-14 * _rounding_scale(force_rows[trial, c], y)
+    if abs(force) <= mu_static[c] * normal[c] * (1.0 + FORCE_TOLERANCE) + noise:
         stuck[c] = 1
         y[g_offset + c] = 0.0
         y[:] = matvec(projection[trial], y)
@@ -354,10 +477,33 @@ def _transition(c, direction, y, stuck, sigma, normal, is_jenkins, mu_kinetic, m
 
 
 @jit
-def _step_exact(y, dt, stuck, sigma, normal, is_jenkins, mu_kinetic, mu_static,
-                tangential_stiffness, g_offset, deformation_rows, rate_rows, a_modes, phi_modes,
-                force_rows, force_rate_rows, rate_rate_rows, projection, q_input, q_viscous,
-                w_input, w_viscous, energy, contact_stats, counters):
+def _step_exact(
+    y,
+    dt,
+    stuck,
+    sigma,
+    normal,
+    is_jenkins,
+    mu_kinetic,
+    mu_static,
+    tangential_stiffness,
+    g_offset,
+    deformation_rows,
+    rate_rows,
+    a_modes,
+    phi_modes,
+    force_rows,
+    force_rate_rows,
+    rate_rate_rows,
+    projection,
+    q_input,
+    q_viscous,
+    w_input,
+    w_viscous,
+    energy,
+    contact_stats,
+    counters,
+):
     """Advance y by one step dt, locating every mode change inside it. Returns a status."""
     nc = stuck.shape[0]
     remaining = dt
@@ -382,19 +528,32 @@ def _step_exact(y, dt, stuck, sigma, normal, is_jenkins, mu_kinetic, mu_static,
                 f1 = dot(row, y_end)
                 d0 = dot(rate_row, y)
                 d1 = dot(rate_row, y_end)
-                tol = FORCE_TOLERANCE * limit
+                tol = FORCE_TOLERANCE * limit + 1e-14 * max(
+                    _rounding_scale(row, y), _rounding_scale(row, y_end)
+                )
                 for direction in (1.0, -1.0):
                     # g = limit - direction * f >= 0 while stuck
-                    tau = _first_root(a_mode, y, remaining, row, rate_row, -direction, limit,
-                                      limit - direction * f0, limit - direction * f1,
-                                      -direction * d0, -direction * d1, tol)
+                    tau = _first_root(
+                        a_mode,
+                        y,
+                        remaining,
+                        row,
+                        rate_row,
+                        -direction,
+                        limit,
+                        limit - direction * f0,
+                        limit - direction * f1,
+                        -direction * d0,
+                        -direction * d1,
+                        tol,
+                    )
                     if tau < best_tau:
                         best_tau = tau
                         best_c = c
                         best_direction = direction
             else:
                 if mu_static[c] * normal[c] == 0.0:
-                    continue   # open contact: zero force whatever the direction
+                    continue  # open contact: zero force whatever the direction
                 s = sigma[c]
                 row = rate_rows[c]
                 rate_row = rate_rate_rows[mask, c]
@@ -402,29 +561,98 @@ def _step_exact(y, dt, stuck, sigma, normal, is_jenkins, mu_kinetic, mu_static,
                 d1 = s * dot(rate_row, y_end)
                 # rounding-level rates (a rate just projected to zero) are not crossings
                 tol = 1e-13 * (abs(d0) + abs(d1)) * remaining
-                tau = _first_root(a_mode, y, remaining, row, rate_row, s, 0.0,
-                                  s * dot(row, y), s * dot(row, y_end), d0, d1, tol)
+                tau = _first_root(
+                    a_mode,
+                    y,
+                    remaining,
+                    row,
+                    rate_row,
+                    s,
+                    0.0,
+                    s * dot(row, y),
+                    s * dot(row, y_end),
+                    d0,
+                    d1,
+                    tol,
+                )
                 if tau < best_tau:
                     best_tau = tau
                     best_c = c
                     best_direction = 0.0
         if best_c < 0 or best_tau >= remaining:
-            _accumulate_piece(y, y_end, remaining, full, mask, a_modes, q_input, q_viscous,
-                              w_input, w_viscous, stuck, g_offset, deformation_rows, energy,
-                              contact_stats)
+            _accumulate_piece(
+                y,
+                y_end,
+                remaining,
+                full,
+                mask,
+                a_modes,
+                q_input,
+                q_viscous,
+                w_input,
+                w_viscous,
+                stuck,
+                g_offset,
+                deformation_rows,
+                energy,
+                contact_stats,
+            )
             y[:] = y_end
             break
         y_event = matvec(expm(a_mode, best_tau), y)
-        _accumulate_piece(y, y_event, best_tau, False, mask, a_modes, q_input, q_viscous,
-                          w_input, w_viscous, stuck, g_offset, deformation_rows, energy,
-                          contact_stats)
+        _accumulate_piece(
+            y,
+            y_event,
+            best_tau,
+            False,
+            mask,
+            a_modes,
+            q_input,
+            q_viscous,
+            w_input,
+            w_viscous,
+            stuck,
+            g_offset,
+            deformation_rows,
+            energy,
+            contact_stats,
+        )
         y[:] = y_event
-        _transition(best_c, best_direction, y, stuck, sigma, normal, is_jenkins, mu_kinetic,
-                    mu_static, tangential_stiffness, g_offset, deformation_rows, force_rows,
-                    projection, energy, contact_stats)
-        _enforce_limits(y, stuck, sigma, normal, METHOD_EXACT, is_jenkins, mu_kinetic,
-                        mu_static, tangential_stiffness, g_offset, force_rows, force_rows,
-                        projection, energy, contact_stats)
+        _transition(
+            best_c,
+            best_direction,
+            y,
+            stuck,
+            sigma,
+            normal,
+            is_jenkins,
+            mu_kinetic,
+            mu_static,
+            tangential_stiffness,
+            g_offset,
+            deformation_rows,
+            force_rows,
+            projection,
+            energy,
+            contact_stats,
+        )
+        _enforce_limits(
+            y,
+            stuck,
+            sigma,
+            normal,
+            METHOD_EXACT,
+            is_jenkins,
+            mu_kinetic,
+            mu_static,
+            tangential_stiffness,
+            g_offset,
+            force_rows,
+            force_rows,
+            projection,
+            energy,
+            contact_stats,
+        )
         remaining -= best_tau
         full = False
         events += 1
@@ -455,10 +683,30 @@ def _step_exact(y, dt, stuck, sigma, normal, is_jenkins, mu_kinetic, mu_static,
 
 
 @jit
-def _step_lu(y, dt, t_next, stuck, sigma, normal, is_jenkins, mu_kinetic, mu_static,
-             tangential_stiffness, g_offset, offset_w, omegas, deformation_rows, rate_rows,
-             phi_zoh, force_rows_zoh, w_input_zoh, w_viscous_zoh, energy, contact_stats,
-             counters):
+def _step_lu(
+    y,
+    dt,
+    t_next,
+    stuck,
+    sigma,
+    normal,
+    is_jenkins,
+    mu_kinetic,
+    mu_static,
+    tangential_stiffness,
+    g_offset,
+    offset_w,
+    omegas,
+    deformation_rows,
+    rate_rows,
+    phi_zoh,
+    force_rows_zoh,
+    w_input_zoh,
+    w_viscous_zoh,
+    energy,
+    contact_stats,
+    counters,
+):
     """One fixed step of the lu2006 method. Returns a status."""
     nc = stuck.shape[0]
     y0 = y.copy()
@@ -475,8 +723,9 @@ def _step_lu(y, dt, t_next, stuck, sigma, normal, is_jenkins, mu_kinetic, mu_sta
             trial[c] = 1
             if is_jenkins[c]:
                 # stuck representation: g = kt s = kt u - f
-                y0[g_offset + c] = (tangential_stiffness[c] * dot(deformation_rows[c], y0)
-                                    - force_start[c])
+                y0[g_offset + c] = (
+                    tangential_stiffness[c] * dot(deformation_rows[c], y0) - force_start[c]
+                )
             else:
                 y0[g_offset + c] = 0.0
         else:
@@ -527,8 +776,7 @@ def _step_lu(y, dt, t_next, stuck, sigma, normal, is_jenkins, mu_kinetic, mu_sta
             if not trial[c]:
                 continue
             if is_jenkins[c]:
-                force = tangential_stiffness[c] * dot(deformation_rows[c], y_end) - y0[
-                    g_offset + c]
+                force = tangential_stiffness[c] * dot(deformation_rows[c], y_end) - y0[g_offset + c]
             else:
                 force = y0[g_offset + c]
             ratio = abs(force) / (mu_static[c] * normal[c])
@@ -552,7 +800,8 @@ def _step_lu(y, dt, t_next, stuck, sigma, normal, is_jenkins, mu_kinetic, mu_sta
         work = held * du
         if is_jenkins[c]:
             work -= (held * held - force_start[c] * force_start[c]) / (
-                2.0 * tangential_stiffness[c])
+                2.0 * tangential_stiffness[c]
+            )
         energy[2 + c] += work
         if trial[c]:
             contact_stats[c, S_STUCK_TIME] += dt
@@ -576,8 +825,22 @@ def _step_lu(y, dt, t_next, stuck, sigma, normal, is_jenkins, mu_kinetic, mu_sta
 
 
 @jit
-def _observe(c, y, t, stuck, normal, method, is_jenkins, deformation_rows, rate_rows,
-             force_rows, force_rows_zoh, contact_dof, n_dof, out):
+def _observe(
+    c,
+    y,
+    t,
+    stuck,
+    normal,
+    method,
+    is_jenkins,
+    deformation_rows,
+    rate_rows,
+    force_rows,
+    force_rows_zoh,
+    contact_dof,
+    n_dof,
+    out,
+):
     """Fill `out` with the observation of contact c (layout of laws.OBSERVATION_FIELDS)."""
     out[0] = t
     out[1] = dot(deformation_rows[c], y)
@@ -589,10 +852,32 @@ def _observe(c, y, t, stuck, normal, method, is_jenkins, deformation_rows, rate_
 
 
 @jit
-def _save(position, t, y, stuck, normal, method, n_dof, is_jenkins, tangential_stiffness,
-          deformation_rows, force_rows, force_rows_zoh, masses, element_rows,
-          element_stiffness, energy, out_time, out_x, out_v, out_force, out_normal,
-          out_stuck, out_energy, out_stored):
+def _save(
+    position,
+    t,
+    y,
+    stuck,
+    normal,
+    method,
+    n_dof,
+    is_jenkins,
+    tangential_stiffness,
+    deformation_rows,
+    force_rows,
+    force_rows_zoh,
+    masses,
+    element_rows,
+    element_stiffness,
+    energy,
+    out_time,
+    out_x,
+    out_v,
+    out_force,
+    out_normal,
+    out_stuck,
+    out_energy,
+    out_stored,
+):
     out_time[position] = t
     stored = 0.0
     for i in range(n_dof):
@@ -623,37 +908,115 @@ def run(method, n_steps, dt, system, state, laws, outputs):
     laws : (kind, every, parameters, law_state, external_normal, external_ready, observation)
     outputs : (save_steps, time, x, v, force, normal, stuck, energy, stored)
     """
-    (n_dof, offset_w, g_offset, masses, is_jenkins, mu_kinetic, mu_static,
-     tangential_stiffness, contact_dof, deformation_rows, rate_rows, a_modes, phi_modes,
-     force_rows, force_rate_rows, rate_rate_rows, projection, q_input, q_viscous, w_input,
-     w_viscous, phi_zoh, force_rows_zoh, w_input_zoh, w_viscous_zoh, omegas, n_series,
-     series_values, element_rows, element_stiffness) = system
+    (
+        n_dof,
+        offset_w,
+        g_offset,
+        masses,
+        is_jenkins,
+        mu_kinetic,
+        mu_static,
+        tangential_stiffness,
+        contact_dof,
+        deformation_rows,
+        rate_rows,
+        a_modes,
+        phi_modes,
+        force_rows,
+        force_rate_rows,
+        rate_rate_rows,
+        projection,
+        q_input,
+        q_viscous,
+        w_input,
+        w_viscous,
+        phi_zoh,
+        force_rows_zoh,
+        w_input_zoh,
+        w_viscous_zoh,
+        omegas,
+        n_series,
+        series_values,
+        element_rows,
+        element_stiffness,
+    ) = system
     y, stuck, sigma, normal, energy, contact_stats, dof_stats, counters = state
-    (law_kind, law_every, law_parameters, law_state, external_normal, external_ready,
-     observation) = laws
-    (save_steps, out_time, out_x, out_v, out_force, out_normal, out_stuck, out_energy,
-     out_stored) = outputs
+    (
+        law_kind,
+        law_every,
+        law_parameters,
+        law_state,
+        external_normal,
+        external_ready,
+        observation,
+    ) = laws
+    (
+        save_steps,
+        out_time,
+        out_x,
+        out_v,
+        out_force,
+        out_normal,
+        out_stuck,
+        out_energy,
+        out_stored,
+    ) = outputs
     nc = stuck.shape[0]
     n_save = save_steps.shape[0]
     while True:
         k = counters[C_STEP]
         t = k * dt
         _reset_exosystem(y, t, offset_w, omegas, n_series, series_values, k, dt)
-        if counters[C_SAVE] < n_save and save_steps[counters[C_SAVE]] == k:
-            _save(counters[C_SAVE], t, y, stuck, normal, method, n_dof, is_jenkins,
-                  tangential_stiffness, deformation_rows, force_rows, force_rows_zoh, masses,
-                  element_rows, element_stiffness, energy, out_time, out_x, out_v, out_force,
-                  out_normal, out_stuck, out_energy, out_stored)
-            counters[C_SAVE] += 1
         if k >= n_steps:
+            if counters[C_SAVE] < n_save and save_steps[counters[C_SAVE]] == k:
+                _save(
+                    counters[C_SAVE],
+                    t,
+                    y,
+                    stuck,
+                    normal,
+                    method,
+                    n_dof,
+                    is_jenkins,
+                    tangential_stiffness,
+                    deformation_rows,
+                    force_rows,
+                    force_rows_zoh,
+                    masses,
+                    element_rows,
+                    element_stiffness,
+                    energy,
+                    out_time,
+                    out_x,
+                    out_v,
+                    out_force,
+                    out_normal,
+                    out_stuck,
+                    out_energy,
+                    out_stored,
+                )
+                counters[C_SAVE] += 1
             return 0
         # law samples at step k: plain-Python laws first (the caller samples them)
         for c in range(nc):
             if law_kind[c] == KIND_PYTHON and k % law_every[c] == 0 and not external_ready[c]:
                 for d in range(nc):
-                    _observe(d, y, t, stuck, normal, method, is_jenkins, deformation_rows,
-                             rate_rows, force_rows, force_rows_zoh, contact_dof, n_dof,
-                             observation[d])
+                    _observe(
+                        d,
+                        y,
+                        t,
+                        stuck,
+                        normal,
+                        method,
+                        is_jenkins,
+                        deformation_rows,
+                        rate_rows,
+                        force_rows,
+                        force_rows_zoh,
+                        contact_dof,
+                        n_dof,
+                        observation[d],
+                    )
                 return 1  # STATUS_NEEDS_LAW
         changed = False
         for c in range(nc):
@@ -663,35 +1026,148 @@ def run(method, n_steps, dt, system, state, laws, outputs):
                 value = external_normal[c]
                 external_ready[c] = 0
             else:
-                _observe(c, y, t, stuck, normal, method, is_jenkins, deformation_rows,
-                         rate_rows, force_rows, force_rows_zoh, contact_dof, n_dof,
-                         observation[c])
-                value = law_dispatch(law_kind[c], law_parameters[c], law_state[c],
-                                     observation[c])
+                _observe(
+                    c,
+                    y,
+                    t,
+                    stuck,
+                    normal,
+                    method,
+                    is_jenkins,
+                    deformation_rows,
+                    rate_rows,
+                    force_rows,
+                    force_rows_zoh,
+                    contact_dof,
+                    n_dof,
+                    observation[c],
+                )
+                value = law_dispatch(law_kind[c], law_parameters[c], law_state[c], observation[c])
             if not (value >= 0.0 and value < np.inf):
                 observation[c, 4] = value
                 return 2  # STATUS_BAD_LAW_OUTPUT
             if value != normal[c]:
-                _set_normal(c, value, y, stuck, sigma, normal, method, is_jenkins,
-                            mu_kinetic, tangential_stiffness, g_offset, deformation_rows,
-                            rate_rows, force_rows, force_rows_zoh, projection, energy,
-                            contact_stats)
+                _set_normal(
+                    c,
+                    value,
+                    y,
+                    stuck,
+                    sigma,
+                    normal,
+                    method,
+                    is_jenkins,
+                    mu_kinetic,
+                    tangential_stiffness,
+                    g_offset,
+                    deformation_rows,
+                    rate_rows,
+                    force_rows,
+                    force_rows_zoh,
+                    projection,
+                    energy,
+                    contact_stats,
+                )
                 changed = True
         if changed or k == 0:
-            _enforce_limits(y, stuck, sigma, normal, method, is_jenkins, mu_kinetic, mu_static,
-                            tangential_stiffness, g_offset, force_rows, force_rows_zoh,
-                            projection, energy, contact_stats)
+            _enforce_limits(
+                y,
+                stuck,
+                sigma,
+                normal,
+                method,
+                is_jenkins,
+                mu_kinetic,
+                mu_static,
+                tangential_stiffness,
+                g_offset,
+                force_rows,
+                force_rows_zoh,
+                projection,
+                energy,
+                contact_stats,
+            )
+        # samples show the state after the laws acted at this instant
+        if counters[C_SAVE] < n_save and save_steps[counters[C_SAVE]] == k:
+            _save(
+                counters[C_SAVE],
+                t,
+                y,
+                stuck,
+                normal,
+                method,
+                n_dof,
+                is_jenkins,
+                tangential_stiffness,
+                deformation_rows,
+                force_rows,
+                force_rows_zoh,
+                masses,
+                element_rows,
+                element_stiffness,
+                energy,
+                out_time,
+                out_x,
+                out_v,
+                out_force,
+                out_normal,
+                out_stuck,
+                out_energy,
+                out_stored,
+            )
+            counters[C_SAVE] += 1
         if method == METHOD_EXACT:
-            status = _step_exact(y, dt, stuck, sigma, normal, is_jenkins, mu_kinetic, mu_static,
-                                 tangential_stiffness, g_offset, deformation_rows, rate_rows,
-                                 a_modes, phi_modes, force_rows, force_rate_rows,
-                                 rate_rate_rows, projection, q_input, q_viscous, w_input,
-                                 w_viscous, energy, contact_stats, counters)
+            status = _step_exact(
+                y,
+                dt,
+                stuck,
+                sigma,
+                normal,
+                is_jenkins,
+                mu_kinetic,
+                mu_static,
+                tangential_stiffness,
+                g_offset,
+                deformation_rows,
+                rate_rows,
+                a_modes,
+                phi_modes,
+                force_rows,
+                force_rate_rows,
+                rate_rate_rows,
+                projection,
+                q_input,
+                q_viscous,
+                w_input,
+                w_viscous,
+                energy,
+                contact_stats,
+                counters,
+            )
         else:
-            status = _step_lu(y, dt, (k + 1) * dt, stuck, sigma, normal, is_jenkins,
-                              mu_kinetic, mu_static, tangential_stiffness, g_offset, offset_w,
-                              omegas, deformation_rows, rate_rows, phi_zoh, force_rows_zoh,
-                              w_input_zoh, w_viscous_zoh, energy, contact_stats, counters)
+            status = _step_lu(
+                y,
+                dt,
+                (k + 1) * dt,
+                stuck,
+                sigma,
+                normal,
+                is_jenkins,
+                mu_kinetic,
+                mu_static,
+                tangential_stiffness,
+                g_offset,
+                offset_w,
+                omegas,
+                deformation_rows,
+                rate_rows,
+                phi_zoh,
+                force_rows_zoh,
+                w_input_zoh,
+                w_viscous_zoh,
+                energy,
+                contact_stats,
+                counters,
+            )
         if status != 0:
             return status
         for i in range(y.shape[0]):
@@ -703,12 +1179,10 @@ def run(method, n_steps, dt, system, state, laws, outputs):
             if abs(y[n_dof + i]) > dof_stats[i, 1]:
                 dof_stats[i, 1] = abs(y[n_dof + i])
         for c in range(nc):
-            force = abs(_contact_force(c, y, stuck, method, is_jenkins, force_rows,
-                                       force_rows_zoh))
+            force = abs(_contact_force(c, y, stuck, method, is_jenkins, force_rows, force_rows_zoh))
             if force > contact_stats[c, S_MAX_FORCE]:
                 contact_stats[c, S_MAX_FORCE] = force
         counters[C_STEP] = k + 1
-
 
 
 def make_user_run(user_function, pure: bool = False):

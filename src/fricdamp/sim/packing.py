@@ -41,24 +41,24 @@ class Packed:
     offset_g: int
     masses: np.ndarray
     # contacts
-    is_jenkins: np.ndarray          # (nc,) int64
-    mu_kinetic: np.ndarray          # (nc,)
-    mu_static: np.ndarray           # (nc,)
+    is_jenkins: np.ndarray  # (nc,) int64
+    mu_kinetic: np.ndarray  # (nc,)
+    mu_static: np.ndarray  # (nc,)
     tangential_stiffness: np.ndarray  # (nc,), 0 for Coulomb
-    contact_dof: np.ndarray         # (nc,) int64
-    deformation_rows: np.ndarray    # (nc, ny): u_c = row . y
-    rate_rows: np.ndarray           # (nc, ny): u_c' = row . y
+    contact_dof: np.ndarray  # (nc,) int64
+    deformation_rows: np.ndarray  # (nc, ny): u_c = row . y
+    rate_rows: np.ndarray  # (nc, ny): u_c' = row . y
     # exact method, per stuck mask
-    a_modes: np.ndarray             # (ns, ny, ny)
-    phi_modes: np.ndarray           # (ns, ny, ny) expm(A dt)
-    force_rows: np.ndarray          # (ns, nc, ny): f_c = row . y
-    force_rate_rows: np.ndarray     # (ns, nc, ny): f_c' = row . y
-    rate_rate_rows: np.ndarray      # (ns, nc, ny): u_c'' = row . y
-    projection: np.ndarray          # (ns, ny, ny): makes stuck Coulomb rates exactly zero
-    q_input: np.ndarray             # (ns, ny, ny) input power quadratic form
-    q_viscous: np.ndarray           # (ny, ny) viscous power quadratic form
-    w_input: np.ndarray             # (ns, ny, ny) input work over one full step
-    w_viscous: np.ndarray           # (ns, ny, ny)
+    a_modes: np.ndarray  # (ns, ny, ny)
+    phi_modes: np.ndarray  # (ns, ny, ny) expm(A dt)
+    force_rows: np.ndarray  # (ns, nc, ny): f_c = row . y
+    force_rate_rows: np.ndarray  # (ns, nc, ny): f_c' = row . y
+    rate_rate_rows: np.ndarray  # (ns, nc, ny): u_c'' = row . y
+    projection: np.ndarray  # (ns, ny, ny): makes stuck Coulomb rates exactly zero
+    q_input: np.ndarray  # (ns, ny, ny) input power quadratic form
+    q_viscous: np.ndarray  # (ny, ny) viscous power quadratic form
+    w_input: np.ndarray  # (ns, ny, ny) input work over one full step
+    w_viscous: np.ndarray  # (ns, ny, ny)
     # lu2006 method, per stuck-Jenkins mask (Coulomb forces are held inputs)
     phi_zoh: np.ndarray
     force_rows_zoh: np.ndarray
@@ -66,12 +66,12 @@ class Packed:
     w_input_zoh: np.ndarray
     w_viscous_zoh: np.ndarray
     # exosystem
-    harmonic_omegas: np.ndarray     # (nh,) rad/s; pair i sits at offset_w + 2 i
+    harmonic_omegas: np.ndarray  # (nh,) rad/s; pair i sits at offset_w + 2 i
     n_series: int
-    series_values: np.ndarray       # (n_steps + 1, n_series) force at step boundaries
+    series_values: np.ndarray  # (n_steps + 1, n_series) force at step boundaries
     # stored energy
-    element_rows: np.ndarray        # (ne, ny) spring deformation rows
-    element_stiffness: np.ndarray   # (ne,)
+    element_rows: np.ndarray  # (ne, ny) spring deformation rows
+    element_stiffness: np.ndarray  # (ne,)
     dt: float
 
 
@@ -110,10 +110,12 @@ def split_excitation(excitation) -> tuple[list[Harmonic], list[ForceSeries], Bas
         else:
             raise ParameterError(
                 f"excitation must be None, Harmonic, ForceSeries, BaseMotion or a list of "
-                f"them, got {item!r}")
+                f"them, got {item!r}"
+            )
     if len(bases) > 1:
         raise ParameterError(
-            f"at most one BaseMotion is supported, got {len(bases)}; combine them into one")
+            f"at most one BaseMotion is supported, got {len(bases)}; combine them into one"
+        )
     return harmonics, series, (bases[0] if bases else None)
 
 
@@ -124,19 +126,22 @@ def pack(plant, contacts, excitation, dt: float, n_steps: int) -> Packed:
     if nc > MAX_CONTACTS:
         raise ParameterError(
             f"at most {MAX_CONTACTS} contacts are supported, got {nc}; merge contacts that "
-            "act between the same points")
+            "act between the same points"
+        )
     harmonics, series, base = split_excitation(excitation)
     for item in harmonics + series:
         if item.dof >= n:
             raise ParameterError(
-                f"excitation dof must be < {n} (the plant's number of dofs), got {item.dof}")
+                f"excitation dof must be < {n} (the plant's number of dofs), got {item.dof}"
+            )
     for index, contact in enumerate(contacts):
         for name in ("dof", "other_dof"):
             value = getattr(contact, name)
             if value is not None and value >= n:
                 raise ParameterError(
                     f"contact[{index}].{name} must be < {n} (the plant's number of dofs), "
-                    f"got {value}")
+                    f"got {value}"
+                )
 
     omegas: list[float] = []
     for item in harmonics + ([base] if base else []):
@@ -169,7 +174,7 @@ def pack(plant, contacts, excitation, dt: float, n_steps: int) -> Packed:
     if base is not None:
         xb = harmonic_row(base.amplitude, base.omega, base.phase)
         vb = harmonic_row(base.amplitude * base.omega, base.omega, base.phase + np.pi / 2)
-        ab = -base.omega**2 * xb
+        ab = -(base.omega**2) * xb
     else:
         xb = vb = ab = zero
 
@@ -211,7 +216,7 @@ def pack(plant, contacts, excitation, dt: float, n_steps: int) -> Packed:
     # contacts
     is_jenkins = np.array([isinstance(c, Jenkins) for c in contacts], dtype=np.int64)
     kt = np.array([c.tangential_stiffness if isinstance(c, Jenkins) else 0.0 for c in contacts])
-    b_cols = np.zeros((nc, n))   # force on dofs per unit contact force is -b_cols[c]
+    b_cols = np.zeros((nc, n))  # force on dofs per unit contact force is -b_cols[c]
     deformation_rows = np.zeros((nc, ny))
     rate_rows = np.zeros((nc, ny))
     other_acc_rows = np.zeros((nc, ny))
@@ -229,7 +234,8 @@ def pack(plant, contacts, excitation, dt: float, n_steps: int) -> Packed:
         raise ParameterError(
             "two or more Coulomb contacts constrain the same relative motion, so their stuck "
             "forces are indeterminate; merge them into one contact whose friction "
-            "coefficient is the sum")
+            "coefficient is the sum"
+        )
 
     # exosystem dynamics block
     exo = np.zeros((ny, ny))
@@ -257,7 +263,7 @@ def pack(plant, contacts, excitation, dt: float, n_steps: int) -> Packed:
         cs = [c for c in range(nc) if c not in held]
         projection = np.eye(ny)
         if cs:
-            bmat = b_cols[cs].T                      # n x m
+            bmat = b_cols[cs].T  # n x m
             gmat = bmat.T @ (inv_m[:, None] * bmat)  # m x m, SPD
             rhs = bmat.T @ (inv_m[:, None] * rest) - other_acc_rows[cs]
             fcs = np.linalg.solve(gmat, rhs)
@@ -267,10 +273,10 @@ def pack(plant, contacts, excitation, dt: float, n_steps: int) -> Packed:
             # rate_rows[cs] . y is the relative velocity the constraint must null
             violation = rate_rows[cs]
             correction = (inv_m[:, None] * bmat) @ np.linalg.solve(gmat, violation)
-            projection[n:2 * n] -= correction
+            projection[n : 2 * n] -= correction
         a = np.zeros((ny, ny))
-        a[:n, n:2 * n] = np.eye(n)
-        a[n:2 * n] = inv_m[:, None] * rest
+        a[:n, n : 2 * n] = np.eye(n)
+        a[n : 2 * n] = inv_m[:, None] * rest
         if not freeze_exo:
             a += exo
         return a, force, projection
@@ -319,19 +325,36 @@ def pack(plant, contacts, excitation, dt: float, n_steps: int) -> Packed:
         series_values = np.zeros((1, 0))
 
     return Packed(
-        n_dof=n, n_contacts=nc, ny=ny, offset_w=offset_w, offset_g=offset_g, masses=masses,
+        n_dof=n,
+        n_contacts=nc,
+        ny=ny,
+        offset_w=offset_w,
+        offset_g=offset_g,
+        masses=masses,
         is_jenkins=is_jenkins,
         mu_kinetic=np.array([c.friction_coefficient for c in contacts], dtype=float),
         mu_static=np.array([c.static_friction_coefficient for c in contacts], dtype=float),
         tangential_stiffness=kt,
         contact_dof=np.array([c.dof for c in contacts], dtype=np.int64),
-        deformation_rows=deformation_rows, rate_rows=rate_rows,
-        a_modes=a_modes, phi_modes=phi_modes, force_rows=force_rows,
-        force_rate_rows=force_rate_rows, rate_rate_rows=rate_rate_rows, projection=projection,
-        q_input=q_input, q_viscous=q_viscous, w_input=w_input, w_viscous=w_viscous,
-        phi_zoh=phi_zoh, force_rows_zoh=force_rows_zoh, q_input_zoh=q_input_zoh,
-        w_input_zoh=w_input_zoh, w_viscous_zoh=w_viscous_zoh,
-        harmonic_omegas=np.array(omegas, dtype=float), n_series=ns_,
+        deformation_rows=deformation_rows,
+        rate_rows=rate_rows,
+        a_modes=a_modes,
+        phi_modes=phi_modes,
+        force_rows=force_rows,
+        force_rate_rows=force_rate_rows,
+        rate_rate_rows=rate_rate_rows,
+        projection=projection,
+        q_input=q_input,
+        q_viscous=q_viscous,
+        w_input=w_input,
+        w_viscous=w_viscous,
+        phi_zoh=phi_zoh,
+        force_rows_zoh=force_rows_zoh,
+        q_input_zoh=q_input_zoh,
+        w_input_zoh=w_input_zoh,
+        w_viscous_zoh=w_viscous_zoh,
+        harmonic_omegas=np.array(omegas, dtype=float),
+        n_series=ns_,
         series_values=series_values,
         element_rows=np.array(element_rows).reshape(-1, ny),
         element_stiffness=np.array(element_stiffness, dtype=float),

@@ -44,8 +44,10 @@ class SimulationResult:
     time: np.ndarray = _unit("s")
     displacement: np.ndarray = _unit("m", "absolute displacement (rad for rotary)")
     velocity: np.ndarray = _unit("m/s")
-    friction_force: np.ndarray = _unit("N", "force of each contact resisting its positive "
-                                            "deformation rate; it acts as -f on the dof")
+    friction_force: np.ndarray = _unit(
+        "N",
+        "force of each contact resisting its positive deformation rate; it acts as -f on the dof",
+    )
     normal_force: np.ndarray = _unit("N", "normal force held during the following step")
     sticking: np.ndarray = _unit("bool", "contact stuck at the sample")
     input_work: np.ndarray = _unit("J", "work done by the excitation since t = 0")
@@ -66,18 +68,47 @@ class SimulationResult:
 
     @property
     def energy_balance_residual(self) -> np.ndarray:
-        """input - (stored - stored[0]) - viscous - friction, J (zero for an exact balance)."""
-        return (self.input_work - (self.stored_energy - self.stored_energy[0])
-                - self.viscous_dissipation - self.total_friction_dissipation)
+        """Change since the first sample of input - stored - viscous - friction, J.
+
+        Zero for an exact balance. (Energy released by a law acting at t = 0 is already in
+        the first sample's friction dissipation, hence the differences.)
+        """
+
+        def change(a: np.ndarray) -> np.ndarray:
+            return a - a[0]
+
+        return (
+            change(self.input_work)
+            - change(self.stored_energy)
+            - change(self.viscous_dissipation)
+            - change(self.total_friction_dissipation)
+        )
 
     def save(self, path: str | Path) -> Path:
         """Save arrays and parameters to a compressed .npz file; returns the path."""
         path = Path(path)
-        arrays = {name: getattr(self, name) for name in (
-            "time", "displacement", "velocity", "friction_force", "normal_force", "sticking",
-            "input_work", "viscous_dissipation", "friction_dissipation", "stored_energy")}
-        np.savez_compressed(path, **arrays, parameters=np.array(repr(self.parameters)),
-                            status=np.array(self.status), version=np.array(self.version))
+        arrays = {
+            name: getattr(self, name)
+            for name in (
+                "time",
+                "displacement",
+                "velocity",
+                "friction_force",
+                "normal_force",
+                "sticking",
+                "input_work",
+                "viscous_dissipation",
+                "friction_dissipation",
+                "stored_energy",
+            )
+        }
+        np.savez_compressed(
+            path,
+            **arrays,
+            parameters=np.array(repr(self.parameters)),
+            status=np.array(self.status),
+            version=np.array(self.version),
+        )
         return path if path.name.endswith(".npz") else path.with_name(path.name + ".npz")
 
     def plot(self, **kwargs):

@@ -1,0 +1,119 @@
+"""simulate() refuses bad input with clear errors and loses nothing."""
+
+import numpy as np
+import pytest
+
+import fricdamp as fd
+from fricdamp.errors import ParameterError, SimulationError
+
+PLANT = fd.Oscillator(1.0, 100.0, 0.1)
+CONTACT = fd.Coulomb(0.3)
+LAW = fd.laws.Passive(1.0)
+
+
+def _simulate(**overrides):
+    kwargs = dict(dt=0.01, duration=1.0)
+    kwargs.update(overrides)
+    return fd.simulate(PLANT, CONTACT, LAW, fd.Harmonic(1.0, 5.0), **kwargs)
+
+
+@pytest.mark.parametrize(
+    "overrides, pattern",
+    [
+        (dict(dt=0.0), "dt"),
+        (dict(dt=-0.1), "dt"),
+        (dict(dt=np.nan), "dt"),
+        (dict(duration=1.005), "multiple of dt"),
+        (dict(duration=np.inf), "duration"),
+        (dict(method="rk4"), "method"),
+        (dict(x0=np.nan), "x0"),
+        (dict(v0=[1.0, 2.0]), "v0"),
+        (dict(save_every=0), "save_every"),
+        (dict(save_at=[0.005]), "save_at"),
+        (dict(dtt=0.1), "did you mean 'dt'"),
+        (dict(save_evry=2), "save_every"),
+    ],
+)
+def test_bad_simulate_arguments(overrides, pattern):
+    with pytest.raises(ParameterError, match=pattern):
+        _simulate(**overrides)
+
+
+def test_law_period_must_be_a_multiple_of_dt():
+    with pytest.raises(ParameterError, match="sample_period"):
+        fd.simulate(
+            PLANT, CONTACT, fd.laws.Passive(1.0, sample_period=0.015), None, dt=0.01, duration=1.0
+        )
+
+
+def test_dof_out_of_range():
+    with pytest.raises(ParameterError, match="dof"):
+        fd.simulate(PLANT, fd.Coulomb(0.3, dof=1), LAW, None, dt=0.01, duration=1.0)
+    with pytest.raises(ParameterError, match="dof"):
+        fd.simulate(PLANT, CONTACT, LAW, fd.Harmonic(1.0, 1.0, dof=2), dt=0.01, duration=1.0)
+
+
+def test_output_that_would_not_fit_is_refused_before_running():
+    with pytest.raises(ParameterError, match="save_every"):
+        _simulate(dt=1e-6, duration=1000.0, max_output_bytes=1e6)
+
+
+def test_wrong_types_are_named():
+    with pytest.raises(ParameterError, match="plant"):
+        fd.simulate("oscillator", CONTACT, LAW, None, dt=0.01, duration=1.0)
+    with pytest.raises(ParameterError, match="contact"):
+        fd.simulate(PLANT, "coulomb", LAW, None, dt=0.01, duration=1.0)
+    with pytest.raises(ParameterError, match="law"):
+        fd.simulate(PLANT, [CONTACT, CONTACT], [LAW, LAW, LAW], None, dt=0.01, duration=1.0)
+    with pytest.raises(ParameterError, match="excitation"):
+        fd.simulate(PLANT, CONTACT, LAW, 3.0, dt=0.01, duration=1.0)
+
+
+def test_redundant_coulomb_contacts_are_refused():
+    with pytest.raises(ParameterError, match="merge"):
+        fd.simulate(PLANT, [fd.Coulomb(0.1), fd.Coulomb(0.2)], LAW, None, dt=0.01, duration=1.0)
+
+
+class _NegativeLaw(fd.laws.Law):
+    def step(self, observation, state):
+        return (-1.0 if observation.time >= 0.5 else 1.0), state
+
+
+def test_a_law_returning_a_negative_force_stops_the_run_and_keeps_the_samples():
+    with pytest.raises(SimulationError, match=r"law\[0\].*-1\.0") as info:
+        fd.simulate(PLANT, CONTACT, _NegativeLaw(), fd.Harmonic(1.0, 5.0), dt=0.01, duration=1.0)
+    partial = info.value.result
+    assert partial.time.size == 50 and partial.time[-1] == pytest.approx(0.49)
+
+
+def test_saving_every_nth_step_and_at_given_times():
+    full = _simulate()
+    every = _simulate(save_every=10)
+    np.testing.assert_array_equal(every.displacement, full.displacement[::10])
+    assert every.statistics.max_abs_displacement == full.statistics.max_abs_displacement
+    chosen = _simulate(save_at=[0.0, 0.25, 1.0])
+    np.testing.assert_array_equal(chosen.time, [0.0, 0.25, 1.0])
+    np.testing.assert_array_equal(chosen.displacement, full.displacement[[0, 25, 100]])
+
+
+def test_continuing_from_a_final_state_equals_one_long_run():
+    whole = _simulate(duration=2.0)
+    first = _simulate(duration=1.0)
+    # the exosystem restarts at t = 0, so continue with the phase advanced by 5 rad/s * 1 s
+    second = fd.simulate(
+        PLANT,
+        CONTACT,
+        LAW,
+        fd.Harmonic(1.0, 5.0, phase=5.0),
+        dt=0.01,
+        duration=1.0,
+        initial_state=first.final_state,
+    )
+    np.testing.assert_allclose(second.displacement, whole.displacement[100:], rtol=0, atol=1e-12)
+
+
+def test_result_saves_to_npz(tmp_path):
+    result = _simulate()
+    path = result.save(tmp_path / "run")
+    loaded = np.load(path)
+    np.testing.assert_array_equal(loaded["displacement"], result.displacement)
