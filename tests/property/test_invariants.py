@@ -60,9 +60,12 @@ def test_a_passive_contact_never_supplies_energy(problem):
 @SETTINGS
 @given(problems())
 def test_energy_balance_closes(problem):
+    plant, _, _, amplitude, *_ = problem
     result = _run(problem)
-    scale = np.abs(result.input_work).max() + result.stored_energy.max() + 1e-30
-    assert np.max(np.abs(result.energy_balance_residual)) <= 1e-9 * scale
+    scale = np.abs(result.input_work).max() + result.stored_energy.max()
+    # rounding floor: a few eps of the problem's natural energy F0^2 / k (when nothing moves)
+    floor = 1e-14 * amplitude**2 / plant.stiffness
+    assert np.max(np.abs(result.energy_balance_residual)) <= 1e-9 * scale + floor
 
 
 @SETTINGS

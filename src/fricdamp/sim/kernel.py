@@ -676,6 +676,11 @@ def _step_exact(
             return 4  # STATUS_ZENO
         if remaining <= 1e-15 * dt:
             break
+    # stuck Coulomb rates are zero in exact arithmetic: remove rounding drift
+    for c in range(nc):
+        if stuck[c] and not is_jenkins[c]:
+            y[:] = matvec(projection[_mask(stuck)], y)
+            break
     counters[C_EVENTS] += events
     if events > counters[C_MAX_EVENTS]:
         counters[C_MAX_EVENTS] = events
