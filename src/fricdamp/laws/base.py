@@ -74,6 +74,8 @@ class Law:
 
     kind: int = KIND_PYTHON
     sample_period: float | None = None
+    #: a constant law (its command never changes) is sampled only at t = 0
+    constant: bool = False
 
     def parameters(self) -> np.ndarray:
         """Parameter array handed to the compiled law function."""
@@ -101,6 +103,7 @@ class Passive(Law):
     normal_force: float
     sample_period: float | None = None
     kind = KIND_PASSIVE
+    constant = True
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "normal_force", non_negative("normal_force", self.normal_force))

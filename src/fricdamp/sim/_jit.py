@@ -32,6 +32,13 @@ def jit(module_globals: dict):
     return njit(cache=not module_globals.get("_FRICDAMP_VARIANT", False))
 
 
+def jit_inline(module_globals: dict):
+    """Like :func:`jit`, for small hot helpers inlined into their callers."""
+    if is_pure(module_globals):
+        return lambda function: function
+    return njit(cache=not module_globals.get("_FRICDAMP_VARIANT", False), inline="always")
+
+
 def sibling(module_globals: dict, name: str):
     """The kernel module `name` of the same flavour (compiled or plain Python)."""
     if is_pure(module_globals):

@@ -188,6 +188,8 @@ def simulate(
     for c, item in enumerate(laws):
         if item.sample_period is not None:
             every[c] = _steps(f"law[{c}].sample_period", float(item.sample_period), dt)
+        elif getattr(item, "constant", False):
+            every[c] = n_steps + 1  # a constant law is sampled once, at t = 0
         kinds[c] = item.kind
         if item.kind == KIND_USER_COMPILED:
             user_functions.append(item.function)
@@ -211,7 +213,7 @@ def simulate(
         law_parameters[c, : parameter_arrays[c].size] = parameter_arrays[c]
         law_state[c, : state_arrays[c].size] = state_arrays[c]
 
-    packed = pack(plant, contacts, excitation, dt, n_steps)
+    packed = pack(plant, contacts, excitation, dt, n_steps, method)
     ny = packed.ny
 
     # initial state

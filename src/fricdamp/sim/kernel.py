@@ -25,17 +25,26 @@ from numba import njit
 
 from . import _jit as _jit_module
 from ._jit import jit as _jit
+from ._jit import jit_inline as _jit_inline
 from ._jit import sibling
 
 jit = _jit(globals())
+jit_inline = _jit_inline(globals())
 _linalg = sibling(globals(), "linalg")
-dot, expm, matvec, quadratic, van_loan = (
+dot, expm, matvec, matvec_into, quadratic, van_loan = (
     _linalg.dot,
     _linalg.expm,
     _linalg.matvec,
+    _linalg.matvec_into,
     _linalg.quadratic,
     _linalg.van_loan,
 )
+build_series, series_state, series_energy = (
+    _linalg.build_series,
+    _linalg.series_state,
+    _linalg.series_energy,
+)
+SERIES_TERMS = _linalg.SERIES_TERMS
 builtin_law = sibling(globals(), "law_kernels").builtin_law
 #: the law dispatch the loop calls: built-in laws, or a variant's user law (see make_user_run)
 law_dispatch = globals().get("_FRICDAMP_LAW") or builtin_law
@@ -82,7 +91,7 @@ S_SLIDING_DISTANCE = 4
 N_CONTACT_STATS = 5
 
 
-@jit
+@jit_inline
 def _mask(stuck):
     mask = 0
     for c in range(stuck.shape[0]):
@@ -91,12 +100,12 @@ def _mask(stuck):
     return mask
 
 
-@jit
+@jit_inline
 def _sign(value):
     return 1.0 if value >= 0.0 else -1.0
 
 
-@jit
+@jit_inline
 def _rounding_scale(row, y):
     """Sum of |row_i y_i|: the size of the rounding error of row . y, divided by eps."""
     acc = 0.0
@@ -105,7 +114,7 @@ def _rounding_scale(row, y):
     return acc
 
 
-@jit
+@jit_inline
 def _reset_exosystem(y, t, offset_w, omegas, n_series, series_values, step, dt):
     """Exact exosystem values at time t = step * dt (removes rotation drift)."""
     for i in range(omegas.shape[0]):
@@ -120,7 +129,7 @@ def _reset_exosystem(y, t, offset_w, omegas, n_series, series_values, step, dt):
         y[base + 2 * j + 1] = (series_values[k1, j] - series_values[k0, j]) / dt
 
 
-@jit
+@jit_inline
 def _contact_force(c, y, stuck, method, is_jenkins, force_rows, force_rows_zoh):
     """Friction force of contact c (resisting positive deformation rate), N."""
     if method == METHOD_EXACT:
@@ -133,10 +142,13 @@ def _contact_force(c, y, stuck, method, is_jenkins, force_rows, force_rows_zoh):
     return dot(force_rows_zoh[mask, c], y)
 
 
-@jit
+@jit_inline
 def _hermite_min(g0, g1, d0, d1):
-    """Minimum of the cubic Hermite interpolant on s in (0, 1): (s_min, p_min)."""
-    # p(s) = a s^3 + b s^2 + d0 s + g0 with p(1) = g1, p'(1) = d1 (d scaled by the span)
+    """Minimum of the cubic Hermite interpolant on s in (0, 1): (s_min, p_min).
+
+    p(0) = g0, p(1) = g1, p'(0) = d0, p'(1) = d1 (derivatives scaled by the span).
+    Returns s_min = -1 when the cubic has no interior minimum.
+    """
     a = 2.0 * g0 - 2.0 * g1 + d0 + d1
     b = -3.0 * g0 + 3.0 * g1 - 2.0 * d0 - d1
     best_s = -1.0
@@ -144,39 +156,69 @@ def _hermite_min(g0, g1, d0, d1):
     # p'(s) = 3 a s^2 + 2 b s + d0
     qa = 3.0 * a
     qb = 2.0 * b
-    qc = d0
-    roots = np.empty(2)
-    count = 0
+    r0 = -1.0
+    r1 = -1.0
     if abs(qa) < 1e-300:
         if abs(qb) > 1e-300:
-            roots[0] = -qc / qb
-            count = 1
+            r0 = -d0 / qb
     else:
-        disc = qb * qb - 4.0 * qa * qc
+        disc = qb * qb - 4.0 * qa * d0
         if disc >= 0.0:
             sq = np.sqrt(disc)
-            roots[0] = (-qb - sq) / (2.0 * qa)
-            roots[1] = (-qb + sq) / (2.0 * qa)
-            count = 2
-    for i in range(count):
-        s = roots[i]
-        if 0.0 < s < 1.0:
-            p = ((a * s + b) * s + d0) * s + g0
-            if p < best_p:
-                best_p = p
-                best_s = s
+            r0 = (-qb - sq) / (2.0 * qa)
+            r1 = (-qb + sq) / (2.0 * qa)
+    if 0.0 < r0 < 1.0:
+        best_p = ((a * r0 + b) * r0 + d0) * r0 + g0
+        best_s = r0
+    if 0.0 < r1 < 1.0:
+        p = ((a * r1 + b) * r1 + d0) * r1 + g0
+        if p < best_p:
+            best_p = p
+            best_s = r1
     return best_s, best_p
 
 
 @jit
-def _evaluate(a_mode, y0, tau, row, rate_row, scale, offset):
-    """Event function scale * row . y(tau) + offset and its time derivative."""
-    y = matvec(expm(a_mode, tau), y0)
-    return scale * dot(row, y) + offset, scale * dot(rate_row, y)
+def _piece_state(a_mode, y0, tau, series, count, h, out):
+    """out = y(tau) = exp(a_mode tau) y0, from the piece's Taylor vectors when they exist."""
+    if count > 0:
+        series_state(series, count, tau / h, out)
+    else:
+        matvec_into(out, expm(a_mode, tau), y0)
 
 
 @jit
-def _first_root(a_mode, y0, h, row, rate_row, scale, offset, g0, g1, d0, d1, tol):
+def _piece_energy(a_mode, y0, q, tau, series, count, h):
+    """Integral of y' q y over [0, tau] of the piece."""
+    if tau <= 0.0:
+        return 0.0
+    if count > 0:
+        return series_energy(series, count, q, tau / h, h)
+    return quadratic(van_loan(a_mode, q, tau), y0)
+
+
+@jit
+def _evaluate(a_mode, y0, tau, row, rate_row, scale, offset, series, count, h, buffer):
+    """Event function scale * row . y(tau) + offset and its time derivative."""
+    _piece_state(a_mode, y0, tau, series, count, h, buffer)
+    return scale * dot(row, buffer) + offset, scale * dot(rate_row, buffer)
+
+
+@jit_inline
+def _quiet(g0, g1, d0, d1, h, tol):
+    """True when g certainly stays above tol over the piece (no event to look for).
+
+    The cubic Hermite interpolant is >= min(g0, g1) - max|d h - (g1 - g0)| / 4.
+    """
+    delta = g1 - g0
+    spread = max(abs(d0 * h - delta), abs(d1 * h - delta))
+    return min(g0, g1) - 0.25 * spread > tol
+
+
+@jit
+def _first_root(
+    a_mode, y0, h, row, rate_row, scale, offset, g0, g1, d0, d1, tol, series, count, buffer
+):
     """First time in [0, h] at which g = scale * row . y + offset falls below -tol.
 
     g0, g1 are g at both ends, d0, d1 its time derivatives. A violation is detected at the
@@ -186,12 +228,16 @@ def _first_root(a_mode, y0, h, row, rate_row, scale, offset, g0, g1, d0, d1, tol
     """
     if g0 < -tol:
         return 0.0
+    if _quiet(g0, g1, d0, d1, h, tol):
+        return NO_EVENT
     hi = NO_EVENT
     if g1 < -tol:
         hi = h
     s_min, p_min = _hermite_min(g0, g1, d0 * h, d1 * h)
     if s_min > 0.0 and p_min < -tol and s_min * h < hi:
-        gm, _ = _evaluate(a_mode, y0, s_min * h, row, rate_row, scale, offset)
+        gm, _ = _evaluate(
+            a_mode, y0, s_min * h, row, rate_row, scale, offset, series, count, h, buffer
+        )
         if gm < -tol:
             hi = s_min * h
     if hi == NO_EVENT:
@@ -203,18 +249,20 @@ def _first_root(a_mode, y0, h, row, rate_row, scale, offset, g0, g1, d0, d1, tol
         s_max, p_neg = _hermite_min(-g0, -g1, -d0 * h, -d1 * h)
         if s_max <= 0.0 or s_max * h >= hi or -p_neg <= 0.0:
             return 0.0
-        gm, _ = _evaluate(a_mode, y0, s_max * h, row, rate_row, scale, offset)
+        gm, _ = _evaluate(
+            a_mode, y0, s_max * h, row, rate_row, scale, offset, series, count, h, buffer
+        )
         if gm <= 0.0:
             return 0.0
         lo = s_max * h
         glo = gm
-    ghi, _ = _evaluate(a_mode, y0, hi, row, rate_row, scale, offset)
+    ghi, _ = _evaluate(a_mode, y0, hi, row, rate_row, scale, offset, series, count, h, buffer)
     if ghi >= 0.0:
         return hi
     # safeguarded Newton on [lo, hi] with g(lo) > 0 > g(hi)
     tau = lo + (hi - lo) * glo / (glo - ghi)
     for _ in range(100):
-        g, d = _evaluate(a_mode, y0, tau, row, rate_row, scale, offset)
+        g, d = _evaluate(a_mode, y0, tau, row, rate_row, scale, offset, series, count, h, buffer)
         if g == 0.0:
             return tau
         if g > 0.0:
@@ -233,7 +281,7 @@ def _first_root(a_mode, y0, h, row, rate_row, scale, offset, g0, g1, d0, d1, tol
     return tau
 
 
-@jit
+@jit_inline
 def _accumulate_piece(
     y0,
     y1,
@@ -250,14 +298,17 @@ def _accumulate_piece(
     deformation_rows,
     energy,
     contact_stats,
+    series,
+    count,
+    h,
 ):
     """Add the exact input work, viscous and friction dissipation over one piece."""
     if full:
         energy[0] += quadratic(w_input[mask], y0)
         energy[1] += quadratic(w_viscous[mask], y0)
     elif tau > 0.0:
-        energy[0] += quadratic(van_loan(a_modes[mask], q_input[mask], tau), y0)
-        energy[1] += quadratic(van_loan(a_modes[mask], q_viscous, tau), y0)
+        energy[0] += _piece_energy(a_modes[mask], y0, q_input[mask], tau, series, count, h)
+        energy[1] += _piece_energy(a_modes[mask], y0, q_viscous, tau, series, count, h)
     nc = stuck.shape[0]
     for c in range(nc):
         if stuck[c]:
@@ -476,7 +527,7 @@ def _transition(
         y[g_offset + c] = sigma[c] * mu_kinetic[c] * normal[c]
 
 
-@jit
+@jit_inline
 def _step_exact(
     y,
     dt,
@@ -503,19 +554,26 @@ def _step_exact(
     energy,
     contact_stats,
     counters,
+    work,
+    series,
 ):
     """Advance y by one step dt, locating every mode change inside it. Returns a status."""
     nc = stuck.shape[0]
     remaining = dt
     full = True
     events = 0
+    y_end = work[0]
+    buffer = work[1]
     while True:
         mask = _mask(stuck)
         a_mode = a_modes[mask]
+        # Taylor vectors of this piece: built when first needed (-1 = not built)
+        count = -1
         if full:
-            y_end = matvec(phi_modes[mask], y)
+            matvec_into(y_end, phi_modes[mask], y)
         else:
-            y_end = matvec(expm(a_mode, remaining), y)
+            count = build_series(a_mode, y, remaining, series)
+            _piece_state(a_mode, y, remaining, series, count, remaining, y_end)
         best_tau = NO_EVENT
         best_c = -1
         best_direction = 0.0
@@ -533,6 +591,14 @@ def _step_exact(
                 )
                 for direction in (1.0, -1.0):
                     # g = limit - direction * f >= 0 while stuck
+                    g0 = limit - direction * f0
+                    g1 = limit - direction * f1
+                    if g0 >= 0.0 and _quiet(
+                        g0, g1, -direction * d0, -direction * d1, remaining, tol
+                    ):
+                        continue
+                    if count < 0:
+                        count = build_series(a_mode, y, remaining, series)
                     tau = _first_root(
                         a_mode,
                         y,
@@ -546,6 +612,9 @@ def _step_exact(
                         -direction * d0,
                         -direction * d1,
                         tol,
+                        series,
+                        count,
+                        buffer,
                     )
                     if tau < best_tau:
                         best_tau = tau
@@ -561,6 +630,12 @@ def _step_exact(
                 d1 = s * dot(rate_row, y_end)
                 # rounding-level rates (a rate just projected to zero) are not crossings
                 tol = 1e-13 * (abs(d0) + abs(d1)) * remaining
+                g0 = s * dot(row, y)
+                g1 = s * dot(row, y_end)
+                if g0 >= 0.0 and _quiet(g0, g1, d0, d1, remaining, tol):
+                    continue
+                if count < 0:
+                    count = build_series(a_mode, y, remaining, series)
                 tau = _first_root(
                     a_mode,
                     y,
@@ -574,6 +649,9 @@ def _step_exact(
                     d0,
                     d1,
                     tol,
+                    series,
+                    count,
+                    buffer,
                 )
                 if tau < best_tau:
                     best_tau = tau
@@ -596,10 +674,14 @@ def _step_exact(
                 deformation_rows,
                 energy,
                 contact_stats,
+                series,
+                count,
+                remaining,
             )
             y[:] = y_end
             break
-        y_event = matvec(expm(a_mode, best_tau), y)
+        y_event = work[2]
+        _piece_state(a_mode, y, best_tau, series, count, remaining, y_event)
         _accumulate_piece(
             y,
             y_event,
@@ -616,6 +698,9 @@ def _step_exact(
             deformation_rows,
             energy,
             contact_stats,
+            series,
+            count,
+            remaining,
         )
         y[:] = y_event
         _transition(
@@ -856,7 +941,7 @@ def _observe(
     out[6] = y[n_dof + contact_dof[c]]
 
 
-@jit
+@jit_inline
 def _save(
     position,
     t,
@@ -968,6 +1053,8 @@ def run(method, n_steps, dt, system, state, laws, outputs):
     ) = outputs
     nc = stuck.shape[0]
     n_save = save_steps.shape[0]
+    work = np.empty((3, y.shape[0]))
+    series = np.empty((SERIES_TERMS, y.shape[0]))
     while True:
         k = counters[C_STEP]
         t = k * dt
@@ -1147,6 +1234,8 @@ def run(method, n_steps, dt, system, state, laws, outputs):
                 energy,
                 contact_stats,
                 counters,
+                work,
+                series,
             )
         else:
             status = _step_lu(

@@ -11,8 +11,10 @@ from __future__ import annotations
 import numpy as np
 
 from ._jit import jit as _jit
+from ._jit import jit_inline as _jit_inline
 
 jit = _jit(globals())
+jit_inline = _jit_inline(globals())
 
 TAYLOR_TERMS = 18
 
@@ -43,6 +45,17 @@ def matvec(a, x):
             acc += a[i, k] * x[k]
         out[i] = acc
     return out
+
+
+@jit_inline
+def matvec_into(out, a, x):
+    """out = a @ x without allocating."""
+    n, m = a.shape
+    for i in range(n):
+        acc = 0.0
+        for k in range(m):
+            acc += a[i, k] * x[k]
+        out[i] = acc
 
 
 @jit
@@ -95,7 +108,7 @@ def van_loan(a, q, tau):
     return 0.5 * (w + w.T)
 
 
-@jit
+@jit_inline
 def quadratic(w, y):
     """y' w y."""
     n = y.shape[0]
@@ -108,10 +121,89 @@ def quadratic(w, y):
     return acc
 
 
-@jit
+@jit_inline
 def dot(a, b):
     """Inner product of two vectors."""
     acc = 0.0
     for i in range(a.shape[0]):
         acc += a[i] * b[i]
     return acc
+
+
+SERIES_TERMS = 48
+
+
+@jit
+def build_series(a, y0, h, series):
+    """Taylor vectors of y(s h) = exp(a s h) y0: series[k] = (a h)^k y0 / k!, s in [0, 1].
+
+    Returns the number of terms needed for rounding-level truncation, or 0 when the series
+    would converge too slowly or cancel too much (then use expm); series has SERIES_TERMS
+    rows.
+    """
+    n = y0.shape[0]
+    size = 0.0
+    for i in range(n):
+        series[0, i] = y0[i]
+        size = max(size, abs(y0[i]))
+    if size == 0.0:
+        return 1
+    largest = size
+    small = 0
+    for k in range(1, series.shape[0]):
+        term = 0.0
+        for i in range(n):
+            acc = 0.0
+            for j in range(n):
+                acc += a[i, j] * series[k - 1, j]
+            acc *= h / k
+            series[k, i] = acc
+            term = max(term, abs(acc))
+        largest = max(largest, term)
+        if largest > 16.0 * size:
+            return 0
+        if term <= 1e-18 * size:
+            small += 1
+            if small == 2:
+                return k + 1
+        else:
+            small = 0
+    return 0
+
+
+@jit
+def series_state(series, count, s, out):
+    """out = y(s h) = sum_k s^k series[k] (Horner)."""
+    n = out.shape[0]
+    for i in range(n):
+        acc = 0.0
+        for k in range(count - 1, -1, -1):
+            acc = acc * s + series[k, i]
+        out[i] = acc
+
+
+@jit
+def series_energy(series, count, q, s, h):
+    """Integral over tau in [0, s h] of y(tau)' q y(tau), from the Taylor vectors."""
+    n = series.shape[1]
+    mq = np.zeros((count, n))
+    for k in range(count):
+        for i in range(n):
+            acc = 0.0
+            for j in range(n):
+                acc += q[i, j] * series[k, j]
+            mq[k, i] = acc
+    # coefficient of s^(m + 1) / (m + 1) is sum_{j + k = m} series[j] . q series[k]
+    total = 0.0
+    power = s
+    for m in range(2 * count - 1):
+        coefficient = 0.0
+        for j in range(max(0, m - count + 1), min(m, count - 1) + 1):
+            k = m - j
+            acc = 0.0
+            for i in range(n):
+                acc += series[j, i] * mq[k, i]
+            coefficient += acc
+        total += coefficient * power / (m + 1)
+        power *= s
+    return total * h

@@ -119,8 +119,12 @@ def split_excitation(excitation) -> tuple[list[Harmonic], list[ForceSeries], Bas
     return harmonics, series, (bases[0] if bases else None)
 
 
-def pack(plant, contacts, excitation, dt: float, n_steps: int) -> Packed:
-    """Build every matrix of the problem (see the module docstring for the layout)."""
+def pack(plant, contacts, excitation, dt: float, n_steps: int, method: str = "exact") -> Packed:
+    """Build the matrices of the problem (see the module docstring for the layout).
+
+    Only the step matrices of ``method`` ("exact" or "lu2006") are computed; the other
+    method's arrays are left zero.
+    """
     n = plant.n_dof
     nc = len(contacts)
     if nc > MAX_CONTACTS:
@@ -297,26 +301,27 @@ def pack(plant, contacts, excitation, dt: float, n_steps: int) -> Packed:
     w_input_zoh = np.zeros((ns, ny, ny))
     w_viscous_zoh = np.zeros((ns, ny, ny))
     for mask in range(ns):
+        if method == "lu2006":
+            a_z, force_z, _ = mode_matrices(mask, False, True)
+            q_in_z = q_input_base.copy()
+            for c in np.flatnonzero(to_ground):
+                q_in_z -= _sym(force_z[c], vb)
+            phi_zoh[mask] = scipy.linalg.expm(a_z * dt)
+            force_rows_zoh[mask] = force_z
+            q_input_zoh[mask] = q_in_z
+            w_input_zoh[mask] = _van_loan(a_z, q_in_z, dt)
+            w_viscous_zoh[mask] = _van_loan(a_z, q_viscous, dt)
         a, force, proj = mode_matrices(mask, True, False)
         q_in = q_input_base.copy()
         for c in np.flatnonzero(to_ground):
             q_in -= _sym(force[c], vb)
         a_modes[mask], force_rows[mask], projection[mask], q_input[mask] = a, force, proj, q_in
-        phi_modes[mask] = scipy.linalg.expm(a * dt)
         force_rate_rows[mask] = force @ a
         rate_rate_rows[mask] = rate_rows @ a
-        w_input[mask] = _van_loan(a, q_in, dt)
-        w_viscous[mask] = _van_loan(a, q_viscous, dt)
-        # lu2006: only Jenkins bits matter; Coulomb forces are held inputs
-        a_z, force_z, _ = mode_matrices(mask, False, True)
-        q_in_z = q_input_base.copy()
-        for c in np.flatnonzero(to_ground):
-            q_in_z -= _sym(force_z[c], vb)
-        phi_zoh[mask] = scipy.linalg.expm(a_z * dt)
-        force_rows_zoh[mask] = force_z
-        q_input_zoh[mask] = q_in_z
-        w_input_zoh[mask] = _van_loan(a_z, q_in_z, dt)
-        w_viscous_zoh[mask] = _van_loan(a_z, q_viscous, dt)
+        if method != "lu2006":
+            phi_modes[mask] = scipy.linalg.expm(a * dt)
+            w_input[mask] = _van_loan(a, q_in, dt)
+            w_viscous[mask] = _van_loan(a, q_viscous, dt)
 
     if series:
         grid = np.arange(n_steps + 1) * dt

@@ -1,0 +1,99 @@
+"""Command line: thin; parses, calls the library, prints. Nothing imports it."""
+
+from __future__ import annotations
+
+import argparse
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+
+from . import __version__
+
+
+def _demo(out: Path, quiet: bool) -> int:
+    """Forced Coulomb oscillator: exact method against Den Hartog and against lu2006."""
+    import fricdamp as fd
+
+    out.mkdir(parents=True, exist_ok=True)
+    say = (lambda *a: None) if quiet else print
+    plant = fd.Oscillator(mass=1.0, stiffness=1.0, damping=0.0)
+    ratio, slip = 0.8, 0.3
+    omega = ratio * plant.natural_frequency
+    period = 2 * np.pi / omega
+    excitation = fd.Harmonic(amplitude=1.0, omega=omega)
+    start = time.perf_counter()
+    settle = fd.simulate(
+        plant,
+        fd.Coulomb(1.0),
+        fd.laws.Passive(slip),
+        excitation,
+        dt=period / 50,
+        duration=200 * period,
+        save_every=50,
+    )
+    last = fd.simulate(
+        plant,
+        fd.Coulomb(1.0),
+        fd.laws.Passive(slip),
+        excitation,
+        dt=period / 20000,
+        duration=period,
+        initial_state=settle.final_state,
+    )
+    lu = fd.simulate(
+        plant,
+        fd.Coulomb(1.0),
+        fd.laws.Passive(slip),
+        excitation,
+        dt=period / 50,
+        duration=200 * period,
+        method="lu2006",
+    )
+    elapsed = time.perf_counter() - start
+    u = np.sin(np.pi / ratio) / (ratio * (1 + np.cos(np.pi / ratio)))
+    den_hartog = np.sqrt(1 / (1 - ratio**2) ** 2 - (slip * u) ** 2)
+    amplitude = 0.5 * (last.displacement.max() - last.displacement.min())
+    x_lu = lu.displacement[-50:]
+    amplitude_lu = 0.5 * (x_lu.max() - x_lu.min())
+    say(f"fricdamp {__version__} demo: forced Coulomb oscillator, r = {ratio}, Ff/F0 = {slip}")
+    say(f"  Den Hartog closed form    X k/F0 = {den_hartog:.9f}")
+    say(f"  exact method (dt = T/50)  X k/F0 = {amplitude:.9f}")
+    say(f"  lu2006       (dt = T/50)  X k/F0 = {amplitude_lu:.9f}")
+    say(f"  ({elapsed:.2f} s including compilation on a first run)")
+    from .plotting import _pyplot
+
+    plt = _pyplot()
+    figure = last.plot(title="Steady state of the forced Coulomb oscillator (exact method)")
+    path = out / "coulomb_steady_state.png"
+    figure.savefig(path, dpi=120)
+    plt.close(figure)
+    say(f"  figure: {path}")
+    return 0
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = argparse.ArgumentParser(
+        prog="fricdamp",
+        description="Exact simulation of structures with semi-active friction dampers.",
+        epilog="example: fricdamp demo --out runs/demo",
+    )
+    parser.add_argument("--version", action="version", version=f"fricdamp {__version__}")
+    commands = parser.add_subparsers(dest="command", required=True)
+    demo = commands.add_parser("demo", help="run the demonstration (example: fricdamp demo)")
+    demo.add_argument(
+        "--out",
+        type=Path,
+        default=Path("runs/demo"),
+        help="folder for the figures (default runs/demo)",
+    )
+    demo.add_argument("--quiet", action="store_true", help="print nothing")
+    args = parser.parse_args(argv)
+    if args.command == "demo":
+        return _demo(args.out, args.quiet)
+    return 2  # pragma: no cover
+
+
+if __name__ == "__main__":  # pragma: no cover
+    sys.exit(main())

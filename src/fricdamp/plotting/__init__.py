@@ -1,0 +1,56 @@
+"""Figures. The only package that imports matplotlib, lazily; never calls plt.show()."""
+
+from __future__ import annotations
+
+
+def _pyplot():
+    try:
+        import matplotlib.pyplot as plt
+    except ImportError as error:  # pragma: no cover - depends on the environment
+        raise ImportError("plotting needs matplotlib: pip install 'fricdamp[plot]'") from error
+    return plt
+
+
+def plot_time_response(result, *, dof: int = 0, contact: int = 0, title: str | None = None):
+    """Displacement, friction force and normal force against time; returns the Figure.
+
+    Stuck intervals of the contact are shaded.
+    """
+    plt = _pyplot()
+    x = result.displacement if result.displacement.ndim == 1 else result.displacement[:, dof]
+    f = (
+        result.friction_force
+        if result.friction_force.ndim == 1
+        else result.friction_force[:, contact]
+    )
+    n = result.normal_force if result.normal_force.ndim == 1 else result.normal_force[:, contact]
+    stuck = result.sticking if result.sticking.ndim == 1 else result.sticking[:, contact]
+    figure, axes = plt.subplots(3, 1, sharex=True, figsize=(8, 6.5), layout="constrained")
+    t = result.time
+    axes[0].plot(t, x, color="C0")
+    axes[0].set_ylabel(f"displacement x[{dof}] (m)")
+    axes[1].plot(t, f, color="C3")
+    axes[1].set_ylabel(f"friction force f[{contact}] (N)")
+    axes[2].plot(t, n, color="C2")
+    axes[2].set_ylabel("normal force N (N)")
+    axes[2].set_xlabel("time (s)")
+    if stuck.size and stuck.any():
+        for axis in axes:
+            axis.fill_between(
+                t,
+                0,
+                1,
+                where=stuck,
+                transform=axis.get_xaxis_transform(),
+                color="0.85",
+                step="post",
+                label="stuck",
+            )
+        axes[0].legend(loc="upper right")
+    method = result.parameters.get("method", "")
+    axes[0].set_title(
+        title
+        or f"fricdamp {result.version}, method {method}, "
+        f"dt = {result.parameters.get('dt', float('nan')):.3g} s"
+    )
+    return figure
