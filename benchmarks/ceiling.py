@@ -78,8 +78,9 @@ def ceiling_loop(
     max_x = 0.0
     for k in range(n_steps + 1):
         t = k * dt
-        y[2] = np.cos(omega * t)
-        y[3] = np.sin(omega * t)
+        if k % 32 == 0:  # as fricdamp: exosystem reset every 32 steps
+            y[2] = np.cos(omega * t)
+            y[3] = np.sin(omega * t)
         if k == 0:
             f = force_row[1] @ y
             if abs(f) > slip_force:

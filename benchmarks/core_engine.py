@@ -12,7 +12,8 @@ Printed, per problem:
     tolerances, as the largest displacement error at the fricdamp sample times against a
     scipy run at rtol = 1e-13 (DOP853) taken as the exact answer;
   * speed per run: scipy at the loosest tolerance that is at least as accurate as fricdamp,
-    divided by fricdamp's time (target >= 300);
+    divided by fricdamp's time (target >= 300), with fricdamp saving every step of T/50,
+    and of T/20 (the exact method is exact at any step; the step only sets the output grid);
   * throughput (steps per second) of fricdamp's compiled loop over that of a minimal
     hand-written numba loop doing the same arithmetic (ceiling.py), with dt = 1e-4 s
     (1e6 steps), both saving every step (target >= 0.5).
@@ -94,16 +95,30 @@ def main():
                 f"   scipy DOP853 rtol {rtol:.0e}: {t_sp * 1e3:9.1f} ms, error {label}, "
                 f"{restarts} restarts{mark}"
             )
-        print(f"   speed-up per run: {chosen[1] / t_fd:.0f}x (scipy rtol {chosen[0]:.0e})")
+        print(f"   speed-up per run at T/50: {chosen[1] / t_fd:.0f}x (scipy rtol {chosen[0]:.0e})")
+        # the exact method's accuracy does not depend on the step: a coarser output grid
+        coarse = period / 20
+
+        def run_coarse(problem=problem, coarse=coarse):
+            return fd.simulate(*problem, dt=coarse, duration=DURATION)
+
+        run_coarse()
+        t_coarse, result_coarse = best_time(run_coarse, args.repeats)
+        truth_coarse, _ = run_scipy(1e-13, 1e-15, samples=result_coarse.time)
+        error_coarse = np.max(np.abs(result_coarse.displacement - truth_coarse))
+        print(
+            f"   at T/20 ({result_coarse.time.size - 1} steps): {t_coarse * 1e3:.2f} ms, max error "
+            f"{error_coarse:.2e} m, speed-up {chosen[1] / t_coarse:.0f}x"
+        )
 
         # throughput against the ceiling
         dt_fine = 1e-4
         n_steps = int(round(DURATION / dt_fine))
 
-        def run_fine(problem=problem):
+        def run_fine(problem=problem, dt_fine=dt_fine):
             return fd.simulate(*problem, dt=dt_fine, duration=DURATION)
 
-        def run_top(problem=problem, p=p):
+        def run_top(problem=problem, p=p, dt_fine=dt_fine):
             return run_ceiling(problem[0], p["slip_force"], p["omega"], dt_fine, DURATION)
 
         run_fine()

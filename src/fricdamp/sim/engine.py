@@ -292,6 +292,8 @@ def simulate(
         packed.projection,
         packed.q_input,
         packed.q_viscous,
+        packed.energy_factors,
+        packed.energy_signs,
         packed.w_input,
         packed.w_viscous,
         packed.phi_zoh,

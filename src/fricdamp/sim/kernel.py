@@ -39,10 +39,10 @@ dot, expm, matvec, matvec_into, quadratic, van_loan = (
     _linalg.quadratic,
     _linalg.van_loan,
 )
-build_series, series_state, series_energy = (
+build_series, series_state, series_energy_factored = (
     _linalg.build_series,
     _linalg.series_state,
-    _linalg.series_energy,
+    _linalg.series_energy_factored,
 )
 SERIES_TERMS = _linalg.SERIES_TERMS
 builtin_law = sibling(globals(), "law_kernels").builtin_law
@@ -73,6 +73,7 @@ MAX_EVENTS_PER_STEP = 200
 ZENO_RESOLVE_AFTER = 16
 FORCE_TOLERANCE = 1e-12  # relative tolerance on force limits (mu_s N)
 NO_EVENT = 1e300
+EXOSYSTEM_RESET = 32  # steps between resets of the harmonic exosystem to cos, sin
 
 # indices into the integer bookkeeping array `counters`
 C_STEP = 0  # next step to take
@@ -116,10 +117,17 @@ def _rounding_scale(row, y):
 
 @jit_inline
 def _reset_exosystem(y, t, offset_w, omegas, n_series, series_values, step, dt):
-    """Exact exosystem values at time t = step * dt (removes rotation drift)."""
-    for i in range(omegas.shape[0]):
-        y[offset_w + 2 * i] = np.cos(omegas[i] * t)
-        y[offset_w + 2 * i + 1] = np.sin(omegas[i] * t)
+    """Exosystem values at time t = step * dt.
+
+    Harmonic pairs are propagated exactly by the step matrices (a rotation); every
+    EXOSYSTEM_RESET steps they are reset to cos and sin of omega t so that rounding cannot
+    accumulate (a few ulps at most). Sampled force series get their value and slope every
+    step.
+    """
+    if step % EXOSYSTEM_RESET == 0:
+        for i in range(omegas.shape[0]):
+            y[offset_w + 2 * i] = np.cos(omegas[i] * t)
+            y[offset_w + 2 * i + 1] = np.sin(omegas[i] * t)
     base = offset_w + 2 * omegas.shape[0]
     last = series_values.shape[0] - 1
     for j in range(n_series):
@@ -185,16 +193,6 @@ def _piece_state(a_mode, y0, tau, series, count, h, out):
         series_state(series, count, tau / h, out)
     else:
         matvec_into(out, expm(a_mode, tau), y0)
-
-
-@jit
-def _piece_energy(a_mode, y0, q, tau, series, count, h):
-    """Integral of y' q y over [0, tau] of the piece."""
-    if tau <= 0.0:
-        return 0.0
-    if count > 0:
-        return series_energy(series, count, q, tau / h, h)
-    return quadratic(van_loan(a_mode, q, tau), y0)
 
 
 @jit
@@ -291,6 +289,8 @@ def _accumulate_piece(
     a_modes,
     q_input,
     q_viscous,
+    energy_factors,
+    energy_signs,
     w_input,
     w_viscous,
     stuck,
@@ -307,8 +307,16 @@ def _accumulate_piece(
         energy[0] += quadratic(w_input[mask], y0)
         energy[1] += quadratic(w_viscous[mask], y0)
     elif tau > 0.0:
-        energy[0] += _piece_energy(a_modes[mask], y0, q_input[mask], tau, series, count, h)
-        energy[1] += _piece_energy(a_modes[mask], y0, q_viscous, tau, series, count, h)
+        if count > 0:
+            energy[0] += series_energy_factored(
+                series, count, energy_factors[mask, 0], energy_signs[mask, 0], tau / h, h
+            )
+            energy[1] += series_energy_factored(
+                series, count, energy_factors[mask, 1], energy_signs[mask, 1], tau / h, h
+            )
+        else:
+            energy[0] += quadratic(van_loan(a_modes[mask], q_input[mask], tau), y0)
+            energy[1] += quadratic(van_loan(a_modes[mask], q_viscous, tau), y0)
     nc = stuck.shape[0]
     for c in range(nc):
         if stuck[c]:
@@ -317,6 +325,21 @@ def _accumulate_piece(
             du = dot(deformation_rows[c], y1) - dot(deformation_rows[c], y0)
             energy[2 + c] += y0[g_offset + c] * du
             contact_stats[c, S_SLIDING_DISTANCE] += abs(du)
+
+
+@jit
+def _project(y, matrix, masses, c, energy):
+    """Apply a stick projection (zero relative rates) and book the kinetic energy it removes
+    (an impulsive friction, at most rounding-level at a located event) on contact c."""
+    n = masses.shape[0]
+    before = 0.0
+    for i in range(n):
+        before += masses[i] * y[n + i] * y[n + i]
+    y[:] = matvec(matrix, y)
+    after = 0.0
+    for i in range(n):
+        after += masses[i] * y[n + i] * y[n + i]
+    energy[2 + c] += 0.5 * (before - after)
 
 
 @jit
@@ -484,6 +507,7 @@ def _transition(
     projection,
     energy,
     contact_stats,
+    masses,
 ):
     """Mode change of contact c at an event located inside the step (exact method)."""
     mask = _mask(stuck)
@@ -518,11 +542,11 @@ def _transition(
     if abs(force) <= mu_static[c] * normal[c] * (1.0 + FORCE_TOLERANCE) + noise:
         stuck[c] = 1
         y[g_offset + c] = 0.0
-        y[:] = matvec(projection[trial], y)
+        _project(y, projection[trial], masses, c, energy)
         contact_stats[c, S_STICK_EVENTS] += 1.0
     else:
         # reversal: the relative rate is zero here by definition of the event
-        y[:] = matvec(projection[trial], y)
+        _project(y, projection[trial], masses, c, energy)
         sigma[c] = _sign(force)
         y[g_offset + c] = sigma[c] * mu_kinetic[c] * normal[c]
 
@@ -549,6 +573,8 @@ def _step_exact(
     projection,
     q_input,
     q_viscous,
+    energy_factors,
+    energy_signs,
     w_input,
     w_viscous,
     energy,
@@ -556,6 +582,7 @@ def _step_exact(
     counters,
     work,
     series,
+    masses,
 ):
     """Advance y by one step dt, locating every mode change inside it. Returns a status."""
     nc = stuck.shape[0]
@@ -667,6 +694,8 @@ def _step_exact(
                 a_modes,
                 q_input,
                 q_viscous,
+                energy_factors,
+                energy_signs,
                 w_input,
                 w_viscous,
                 stuck,
@@ -691,6 +720,8 @@ def _step_exact(
             a_modes,
             q_input,
             q_viscous,
+            energy_factors,
+            energy_signs,
             w_input,
             w_viscous,
             stuck,
@@ -720,6 +751,7 @@ def _step_exact(
             projection,
             energy,
             contact_stats,
+            masses,
         )
         _enforce_limits(
             y,
@@ -753,7 +785,7 @@ def _step_exact(
                 if abs(force) <= mu_static[c] * normal[c] * (1.0 + 1e-6):
                     stuck[c] = 1
                     y[g_offset + c] = 0.0
-                    y[:] = matvec(projection[trial], y)
+                    _project(y, projection[trial], masses, c, energy)
                     resolved = True
             if resolved:
                 counters[C_ZENO] += 1
@@ -764,7 +796,7 @@ def _step_exact(
     # stuck Coulomb rates are zero in exact arithmetic: remove rounding drift
     for c in range(nc):
         if stuck[c] and not is_jenkins[c]:
-            y[:] = matvec(projection[_mask(stuck)], y)
+            _project(y, projection[_mask(stuck)], masses, c, energy)
             break
     counters[C_EVENTS] += events
     if events > counters[C_MAX_EVENTS]:
@@ -1018,6 +1050,8 @@ def run(method, n_steps, dt, system, state, laws, outputs):
         projection,
         q_input,
         q_viscous,
+        energy_factors,
+        energy_signs,
         w_input,
         w_viscous,
         phi_zoh,
@@ -1055,6 +1089,7 @@ def run(method, n_steps, dt, system, state, laws, outputs):
     n_save = save_steps.shape[0]
     work = np.empty((3, y.shape[0]))
     series = np.empty((SERIES_TERMS, y.shape[0]))
+    next_law = counters[C_STEP]  # next step at which some law is sampled
     while True:
         k = counters[C_STEP]
         t = k * dt
@@ -1089,12 +1124,38 @@ def run(method, n_steps, dt, system, state, laws, outputs):
                 )
                 counters[C_SAVE] += 1
             return 0
-        # law samples at step k: plain-Python laws first (the caller samples them)
-        for c in range(nc):
-            if law_kind[c] == KIND_PYTHON and k % law_every[c] == 0 and not external_ready[c]:
-                for d in range(nc):
+        if k >= next_law:
+            # law samples at step k: plain-Python laws first (the caller samples them)
+            for c in range(nc):
+                if law_kind[c] == KIND_PYTHON and k % law_every[c] == 0 and not external_ready[c]:
+                    for d in range(nc):
+                        _observe(
+                            d,
+                            y,
+                            t,
+                            stuck,
+                            normal,
+                            method,
+                            is_jenkins,
+                            deformation_rows,
+                            rate_rows,
+                            force_rows,
+                            force_rows_zoh,
+                            contact_dof,
+                            n_dof,
+                            observation[d],
+                        )
+                    return 1  # STATUS_NEEDS_LAW
+            changed = False
+            for c in range(nc):
+                if k % law_every[c] != 0:
+                    continue
+                if law_kind[c] == KIND_PYTHON:
+                    value = external_normal[c]
+                    external_ready[c] = 0
+                else:
                     _observe(
-                        d,
+                        c,
                         y,
                         t,
                         stuck,
@@ -1107,41 +1168,38 @@ def run(method, n_steps, dt, system, state, laws, outputs):
                         force_rows_zoh,
                         contact_dof,
                         n_dof,
-                        observation[d],
+                        observation[c],
                     )
-                return 1  # STATUS_NEEDS_LAW
-        changed = False
-        for c in range(nc):
-            if k % law_every[c] != 0:
-                continue
-            if law_kind[c] == KIND_PYTHON:
-                value = external_normal[c]
-                external_ready[c] = 0
-            else:
-                _observe(
-                    c,
-                    y,
-                    t,
-                    stuck,
-                    normal,
-                    method,
-                    is_jenkins,
-                    deformation_rows,
-                    rate_rows,
-                    force_rows,
-                    force_rows_zoh,
-                    contact_dof,
-                    n_dof,
-                    observation[c],
-                )
-                value = law_dispatch(law_kind[c], law_parameters[c], law_state[c], observation[c])
-            if not (value >= 0.0 and value < np.inf):
-                observation[c, 4] = value
-                return 2  # STATUS_BAD_LAW_OUTPUT
-            if value != normal[c]:
-                _set_normal(
-                    c,
-                    value,
+                    value = law_dispatch(
+                        law_kind[c], law_parameters[c], law_state[c], observation[c]
+                    )
+                if not (value >= 0.0 and value < np.inf):
+                    observation[c, 4] = value
+                    return 2  # STATUS_BAD_LAW_OUTPUT
+                if value != normal[c]:
+                    _set_normal(
+                        c,
+                        value,
+                        y,
+                        stuck,
+                        sigma,
+                        normal,
+                        method,
+                        is_jenkins,
+                        mu_kinetic,
+                        tangential_stiffness,
+                        g_offset,
+                        deformation_rows,
+                        rate_rows,
+                        force_rows,
+                        force_rows_zoh,
+                        projection,
+                        energy,
+                        contact_stats,
+                    )
+                    changed = True
+            if changed or k == 0:
+                _enforce_limits(
                     y,
                     stuck,
                     sigma,
@@ -1149,35 +1207,20 @@ def run(method, n_steps, dt, system, state, laws, outputs):
                     method,
                     is_jenkins,
                     mu_kinetic,
+                    mu_static,
                     tangential_stiffness,
                     g_offset,
-                    deformation_rows,
-                    rate_rows,
                     force_rows,
                     force_rows_zoh,
                     projection,
                     energy,
                     contact_stats,
                 )
-                changed = True
-        if changed or k == 0:
-            _enforce_limits(
-                y,
-                stuck,
-                sigma,
-                normal,
-                method,
-                is_jenkins,
-                mu_kinetic,
-                mu_static,
-                tangential_stiffness,
-                g_offset,
-                force_rows,
-                force_rows_zoh,
-                projection,
-                energy,
-                contact_stats,
-            )
+            next_law = n_steps + 1
+            for c in range(nc):
+                upcoming = (k // law_every[c] + 1) * law_every[c]
+                if upcoming < next_law:
+                    next_law = upcoming
         # samples show the state after the laws acted at this instant
         if counters[C_SAVE] < n_save and save_steps[counters[C_SAVE]] == k:
             _save(
@@ -1229,6 +1272,8 @@ def run(method, n_steps, dt, system, state, laws, outputs):
                 projection,
                 q_input,
                 q_viscous,
+                energy_factors,
+                energy_signs,
                 w_input,
                 w_viscous,
                 energy,
@@ -1236,6 +1281,7 @@ def run(method, n_steps, dt, system, state, laws, outputs):
                 counters,
                 work,
                 series,
+                masses,
             )
         else:
             status = _step_lu(

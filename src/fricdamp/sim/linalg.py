@@ -183,27 +183,29 @@ def series_state(series, count, s, out):
 
 
 @jit
-def series_energy(series, count, q, s, h):
-    """Integral over tau in [0, s h] of y(tau)' q y(tau), from the Taylor vectors."""
-    n = series.shape[1]
-    mq = np.zeros((count, n))
-    for k in range(count):
-        for i in range(n):
-            acc = 0.0
-            for j in range(n):
-                acc += q[i, j] * series[k, j]
-            mq[k, i] = acc
-    # coefficient of s^(m + 1) / (m + 1) is sum_{j + k = m} series[j] . q series[k]
+def series_energy_factored(series, count, factors, signs, s, h):
+    """Integral over tau in [0, s h] of y' Q y with Q = sum_i signs[i] factors[i] factors[i]'.
+
+    From the Taylor vectors: (factor . y) is a polynomial in s, squared and integrated.
+    """
     total = 0.0
-    power = s
-    for m in range(2 * count - 1):
-        coefficient = 0.0
-        for j in range(max(0, m - count + 1), min(m, count - 1) + 1):
-            k = m - j
+    p = np.empty(count)
+    for f in range(factors.shape[0]):
+        sign = signs[f]
+        if sign == 0.0:
+            continue
+        for k in range(count):
             acc = 0.0
-            for i in range(n):
-                acc += series[j, i] * mq[k, i]
-            coefficient += acc
-        total += coefficient * power / (m + 1)
-        power *= s
+            for i in range(series.shape[1]):
+                acc += factors[f, i] * series[k, i]
+            p[k] = acc
+        part = 0.0
+        power = s
+        for m in range(2 * count - 1):
+            coefficient = 0.0
+            for j in range(max(0, m - count + 1), min(m, count - 1) + 1):
+                coefficient += p[j] * p[m - j]
+            part += coefficient * power / (m + 1)
+            power *= s
+        total += sign * part
     return total * h

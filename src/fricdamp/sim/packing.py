@@ -22,10 +22,10 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
-import scipy.linalg
 
 from ..errors import ParameterError
 from ..models import GROUND, BaseMotion, ForceSeries, Harmonic, Jenkins
+from . import linalg
 
 MAX_CONTACTS = 8
 
@@ -57,6 +57,8 @@ class Packed:
     projection: np.ndarray  # (ns, ny, ny): makes stuck Coulomb rates exactly zero
     q_input: np.ndarray  # (ns, ny, ny) input power quadratic form
     q_viscous: np.ndarray  # (ny, ny) viscous power quadratic form
+    energy_factors: np.ndarray  # (ns, 2, R, ny): Q = sum_i sign_i u_i u_i' (input, viscous)
+    energy_signs: np.ndarray  # (ns, 2, R): +1, -1 or 0 (unused slot)
     w_input: np.ndarray  # (ns, ny, ny) input work over one full step
     w_viscous: np.ndarray  # (ns, ny, ny)
     # lu2006 method, per stuck-Jenkins mask (Coulomb forces are held inputs)
@@ -80,15 +82,18 @@ def _sym(a: np.ndarray, b: np.ndarray) -> np.ndarray:
     return 0.5 * (np.outer(a, b) + np.outer(b, a))
 
 
+def _factor(q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Factors u_i and signs of a symmetric form: q = sum_i sign_i u_i u_i'."""
+    values, vectors = np.linalg.eigh(q)
+    scale = np.max(np.abs(values)) if values.size else 0.0
+    keep = np.abs(values) > 1e-14 * scale if scale > 0 else np.zeros(values.size, dtype=bool)
+    factors = (vectors[:, keep] * np.sqrt(np.abs(values[keep]))).T
+    return factors, np.sign(values[keep])
+
+
 def _van_loan(a: np.ndarray, q: np.ndarray, dt: float) -> np.ndarray:
-    n = a.shape[0]
-    big = np.zeros((2 * n, 2 * n))
-    big[:n, :n] = -a.T
-    big[:n, n:] = q
-    big[n:, n:] = a
-    e = scipy.linalg.expm(big * dt)
-    w = e[n:, n:].T @ e[:n, n:]
-    return 0.5 * (w + w.T)
+    """Integral over [0, dt] of expm(a' s) q expm(a s) (compiled Van Loan, see linalg)."""
+    return linalg.van_loan(np.ascontiguousarray(a), np.ascontiguousarray(q), dt)
 
 
 def split_excitation(excitation) -> tuple[list[Harmonic], list[ForceSeries], BaseMotion | None]:
@@ -306,7 +311,7 @@ def pack(plant, contacts, excitation, dt: float, n_steps: int, method: str = "ex
             q_in_z = q_input_base.copy()
             for c in np.flatnonzero(to_ground):
                 q_in_z -= _sym(force_z[c], vb)
-            phi_zoh[mask] = scipy.linalg.expm(a_z * dt)
+            phi_zoh[mask] = linalg.expm(np.ascontiguousarray(a_z), dt)
             force_rows_zoh[mask] = force_z
             q_input_zoh[mask] = q_in_z
             w_input_zoh[mask] = _van_loan(a_z, q_in_z, dt)
@@ -319,9 +324,18 @@ def pack(plant, contacts, excitation, dt: float, n_steps: int, method: str = "ex
         force_rate_rows[mask] = force @ a
         rate_rate_rows[mask] = rate_rows @ a
         if method != "lu2006":
-            phi_modes[mask] = scipy.linalg.expm(a * dt)
+            phi_modes[mask] = linalg.expm(np.ascontiguousarray(a), dt)
             w_input[mask] = _van_loan(a, q_in, dt)
             w_viscous[mask] = _van_loan(a, q_viscous, dt)
+
+    factored = [[_factor(q_input[mask]), _factor(q_viscous)] for mask in range(ns)]
+    rank = max([1] + [f[0].shape[0] for pair in factored for f in pair])
+    energy_factors = np.zeros((ns, 2, rank, ny))
+    energy_signs = np.zeros((ns, 2, rank))
+    for mask in range(ns):
+        for j, (factors, signs) in enumerate(factored[mask]):
+            energy_factors[mask, j, : factors.shape[0]] = factors
+            energy_signs[mask, j, : signs.size] = signs
 
     if series:
         grid = np.arange(n_steps + 1) * dt
@@ -351,6 +365,8 @@ def pack(plant, contacts, excitation, dt: float, n_steps: int, method: str = "ex
         projection=projection,
         q_input=q_input,
         q_viscous=q_viscous,
+        energy_factors=energy_factors,
+        energy_signs=energy_signs,
         w_input=w_input,
         w_viscous=w_viscous,
         phi_zoh=phi_zoh,
