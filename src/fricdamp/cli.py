@@ -54,14 +54,20 @@ def _demo(out: Path, quiet: bool) -> int:
     elapsed = time.perf_counter() - start
     u = np.sin(np.pi / ratio) / (ratio * (1 + np.cos(np.pi / ratio)))
     den_hartog = np.sqrt(1 / (1 - ratio**2) ** 2 - (slip * u) ** 2)
-    amplitude = 0.5 * (last.displacement.max() - last.displacement.min())
+    x = last.displacement
+    i = int(np.argmax(x))
+    a, b, c = x[max(i - 1, 0)], x[i], x[min(i + 1, x.size - 1)]
+    # peak between output samples: vertex of the parabola through the top three samples
+    amplitude = b - 0.125 * (c - a) ** 2 / (a - 2 * b + c) if a - 2 * b + c < 0 else b
     x_lu = lu.displacement[-50:]
     amplitude_lu = 0.5 * (x_lu.max() - x_lu.min())
     say(f"fricdamp {__version__} demo: forced Coulomb oscillator, r = {ratio}, Ff/F0 = {slip}")
     say(f"  Den Hartog closed form    X k/F0 = {den_hartog:.9f}")
-    say(f"  exact method (dt = T/50)  X k/F0 = {amplitude:.9f}")
-    say(f"  lu2006       (dt = T/50)  X k/F0 = {amplitude_lu:.9f}")
-    say(f"  ({elapsed:.2f} s including compilation on a first run)")
+    say(f"  exact method (dt = T/50)  X k/F0 = {amplitude:.9f}  "
+        f"(relative difference {amplitude / den_hartog - 1:+.1e})")
+    say(f"  lu2006       (dt = T/50)  X k/F0 = {amplitude_lu:.9f}  "
+        f"(relative difference {amplitude_lu / den_hartog - 1:+.1e})")
+    say(f"  ({elapsed:.2f} s; the first run after installing also compiles the kernel, ~30 s)")
     from .plotting import _pyplot
 
     plt = _pyplot()
