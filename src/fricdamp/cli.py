@@ -63,10 +63,14 @@ def _demo(out: Path, quiet: bool) -> int:
     amplitude_lu = 0.5 * (x_lu.max() - x_lu.min())
     say(f"fricdamp {__version__} demo: forced Coulomb oscillator, r = {ratio}, Ff/F0 = {slip}")
     say(f"  Den Hartog closed form    X k/F0 = {den_hartog:.9f}")
-    say(f"  exact method (dt = T/50)  X k/F0 = {amplitude:.9f}  "
-        f"(relative difference {amplitude / den_hartog - 1:+.1e})")
-    say(f"  lu2006       (dt = T/50)  X k/F0 = {amplitude_lu:.9f}  "
-        f"(relative difference {amplitude_lu / den_hartog - 1:+.1e})")
+    say(
+        f"  exact method (dt = T/50)  X k/F0 = {amplitude:.9f}  "
+        f"(relative difference {amplitude / den_hartog - 1:+.1e})"
+    )
+    say(
+        f"  lu2006       (dt = T/50)  X k/F0 = {amplitude_lu:.9f}  "
+        f"(relative difference {amplitude_lu / den_hartog - 1:+.1e})"
+    )
     say(f"  ({elapsed:.2f} s; the first run after installing also compiles the kernel, ~30 s)")
     from .plotting import _pyplot
 

@@ -7,8 +7,33 @@ from .base import (
     Observation,
     Passive,
 )
+from .coelho import (
+    BoundaryLayer,
+    PeakOptimal,
+    PredictiveBoundaryLayer,
+    SemiActiveLaw,
+    SmartSpring,
+)
 
 #: Registry of law names for configs and the command line.
-REGISTRY: dict[str, type[Law]] = {"passive": Passive}
+REGISTRY: dict[str, type[Law]] = {
+    "passive": Passive,
+    "case-a": PeakOptimal,
+    "case-b": SmartSpring,
+    "case-c": BoundaryLayer,
+    "case-d": PredictiveBoundaryLayer,
+}
 
-__all__ = ["OBSERVATION_FIELDS", "REGISTRY", "CompiledLaw", "Law", "Observation", "Passive"]
+__all__ = [
+    "OBSERVATION_FIELDS",
+    "REGISTRY",
+    "BoundaryLayer",
+    "CompiledLaw",
+    "Law",
+    "Observation",
+    "Passive",
+    "PeakOptimal",
+    "PredictiveBoundaryLayer",
+    "SemiActiveLaw",
+    "SmartSpring",
+]

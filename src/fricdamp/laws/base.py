@@ -77,8 +77,12 @@ class Law:
     #: a constant law (its command never changes) is sampled only at t = 0
     constant: bool = False
 
-    def parameters(self) -> np.ndarray:
-        """Parameter array handed to the compiled law function."""
+    def parameters(self, contact=None, period: float | None = None) -> np.ndarray:
+        """Parameter array handed to the compiled law function.
+
+        ``contact`` is the contact the law drives and ``period`` its sample period (s); laws
+        whose defaults depend on them (such as the optimal gain kt / (2 mu)) use them.
+        """
         return np.zeros(0)
 
     def initial_state(self) -> np.ndarray:
@@ -110,7 +114,7 @@ class Passive(Law):
         if self.sample_period is not None:
             object.__setattr__(self, "sample_period", positive("sample_period", self.sample_period))
 
-    def parameters(self) -> np.ndarray:
+    def parameters(self, contact=None, period: float | None = None) -> np.ndarray:
         return np.array([self.normal_force])
 
     def step(self, observation: Observation, state: np.ndarray) -> tuple[float, np.ndarray]:
@@ -154,7 +158,7 @@ class CompiledLaw(Law):
         if self.sample_period is not None:
             object.__setattr__(self, "sample_period", positive("sample_period", self.sample_period))
 
-    def parameters(self) -> np.ndarray:
+    def parameters(self, contact=None, period: float | None = None) -> np.ndarray:
         return self.parameters_array.copy()
 
     def initial_state(self) -> np.ndarray:

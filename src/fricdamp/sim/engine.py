@@ -193,7 +193,10 @@ def simulate(
         kinds[c] = item.kind
         if item.kind == KIND_USER_COMPILED:
             user_functions.append(item.function)
-        parameter_arrays.append(np.asarray(item.parameters(), dtype=float))
+        period = float(every[c]) * dt if every[c] <= n_steps else dt
+        parameter_arrays.append(
+            np.asarray(item.parameters(contact=contacts[c], period=period), dtype=float)
+        )
         initial = item.initial_state()
         if item.kind == KIND_PYTHON:
             python_states[c] = initial

@@ -1,0 +1,186 @@
+"""Semi-active laws of Coelho et al. (cases A-D): energy per cycle, homogeneity, conditioning."""
+
+import math
+
+import numpy as np
+import pytest
+
+import fricdamp as fd
+from fricdamp.errors import ParameterError
+
+AMPLITUDE, KT, MU = 1e-3, 1e4, 0.5
+RIGID = fd.Oscillator(1e15, 0.0, 0.0)  # does not move: the support prescribes u
+
+
+def _cycle_energy(law, steps_per_period=200, phase=0.0, cycles=5):
+    """Friction energy over one cycle of prescribed deformation u = -X cos(t + phase)."""
+    result = fd.simulate(
+        RIGID,
+        fd.Jenkins(MU, KT),
+        law,
+        fd.BaseMotion(AMPLITUDE, 2 * np.pi, phase=phase),
+        dt=1.0 / steps_per_period,
+        duration=float(cycles),
+    )
+    end = result.time.size - 1 - steps_per_period // 4
+    return (
+        result.friction_dissipation[end] - result.friction_dissipation[end - steps_per_period]
+    ) / (KT * AMPLITUDE**2)
+
+
+def test_case_a_dissipates_kt_u_squared_per_cycle():
+    # peaks fall on samples, so P[u] = X exactly and the loop is the optimal parallelogram
+    assert _cycle_energy(fd.laws.PeakOptimal()) == pytest.approx(1.0, rel=1e-9)
+
+
+def test_case_a_default_gain_is_the_optimum():
+    gains = np.array([0.3, 0.4, 0.5, 0.6, 0.7]) * KT / MU
+    energies = [_cycle_energy(fd.laws.PeakOptimal(gain=g)) for g in gains]
+    assert int(np.argmax(energies)) == 2
+    # and each matches the parallelogram 4 Fs (X - Fs/kt) with Fs = mu g X
+    for g, e in zip(gains, energies, strict=True):
+        fs = MU * g * AMPLITUDE
+        assert e == pytest.approx(4 * fs * (AMPLITUDE - fs / KT) / (KT * AMPLITUDE**2), rel=1e-9)
+
+
+@pytest.mark.parametrize("on_factor, expected", [(0.5, 0.75), (1.0, 1.0)])
+def test_case_b_energy_converges_to_the_reconstruction(on_factor, expected):
+    # the on/off switch acts at law samples, so the energy converges as the sample shrinks
+    errors = []
+    for steps in (200, 800, 3200):
+        energy = _cycle_energy(fd.laws.SmartSpring(on_factor=on_factor), steps, phase=0.1)
+        errors.append(abs(energy - expected))
+    assert errors[-1] < 5e-3
+    assert errors[0] > errors[2]
+
+
+def test_case_a_is_homogeneous_of_degree_one():
+    plant = fd.Oscillator(1.0, (2 * np.pi) ** 2, 0.05)
+    contact = fd.Jenkins(MU, 3 * (2 * np.pi) ** 2)
+    runs = [
+        fd.simulate(
+            plant,
+            contact,
+            fd.laws.PeakOptimal(),
+            fd.Harmonic(f, 2 * np.pi * 1.1),
+            dt=0.005,
+            duration=10.0,
+        )
+        for f in (1.0, 3.0)
+    ]
+    scale = np.abs(runs[1].displacement).max()
+    np.testing.assert_allclose(
+        runs[1].displacement, 3.0 * runs[0].displacement, rtol=0, atol=1e-11 * scale
+    )
+    np.testing.assert_allclose(
+        runs[1].normal_force, 3.0 * runs[0].normal_force, rtol=1e-9, atol=1e-12
+    )
+    assert runs[0].normal_force.max() > 0.0
+
+
+@pytest.mark.parametrize(
+    "law",
+    [
+        fd.laws.BoundaryLayer(gain=KT, eta=1e-3),
+        fd.laws.PredictiveBoundaryLayer(gain=KT, eta=1e-3),
+        fd.laws.PredictiveBoundaryLayer(
+            gain=KT, eta=1e-3, predictor="harmonic", omega=2 * np.pi, horizon=0.01
+        ),
+        fd.laws.BoundaryLayer(gain=KT, eta=1e-3, phi="saturation"),
+    ],
+)
+def test_boundary_layer_laws_bound_the_force_by_gain_times_peak(law):
+    result = fd.simulate(
+        RIGID,
+        fd.Jenkins(MU, KT),
+        law,
+        fd.BaseMotion(AMPLITUDE, 2 * np.pi),
+        dt=1 / 200,
+        duration=3.0,
+    )
+    assert np.all(result.normal_force <= KT * AMPLITUDE * (1 + 1e-9))
+    # the force vanishes near velocity reversals (the boundary layer) and is large between
+    assert result.normal_force.max() > 0.9 * KT * AMPLITUDE
+    assert np.any(result.normal_force[200:] < 0.2 * KT * AMPLITUDE)
+
+
+def test_law_step_matches_the_formula_outside_a_simulation():
+    law = fd.laws.BoundaryLayer(gain=100.0, eta=0.5, initial_peak=0.02, sample_period=0.01)
+    observation = fd.laws.Observation(0.0, 0.01, 0.3, 0.0, 0.0, 0.01, 0.3)
+    force, state = law.step(observation, law.initial_state())
+    assert force == pytest.approx(100.0 * 0.02 * math.tanh(0.3 / 0.5))
+
+
+def test_conditioning_clips_lags_and_rate_limits():
+    base = dict(gain=1000.0, initial_peak=0.01, sample_period=0.01)
+    observation = fd.laws.Observation(0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
+    # raw command 10 N
+    assert fd.laws.PeakOptimal(**base).step(observation, np.zeros(6) + [0.01, 0, 0, 0, 0, 0])[
+        0
+    ] == pytest.approx(10.0)
+    state = fd.laws.PeakOptimal(**base).initial_state()
+    assert fd.laws.PeakOptimal(maximum_force=4.0, **base).step(observation, state)[0] == 4.0
+    assert (
+        fd.laws.PeakOptimal(minimum_force=12.0, **base).step(
+            observation, fd.laws.PeakOptimal(minimum_force=12.0, **base).initial_state()
+        )[0]
+        == 12.0
+    )
+    assert fd.laws.PeakOptimal(rate_limit=100.0, **base).step(observation, state)[0] == (
+        pytest.approx(1.0)
+    )
+    lagged = fd.laws.PeakOptimal(time_constant=0.01, **base).step(observation, state)[0]
+    assert lagged == pytest.approx(10.0 * (1 - math.exp(-1.0)))
+
+
+def test_peak_detector_band_ignores_noise():
+    rng = np.random.default_rng(0)
+    clean = fd.laws.PeakOptimal(gain=1.0, sample_period=1.0)
+    banded = fd.laws.PeakOptimal(gain=1.0, sample_period=1.0, peak_band=0.05)
+    t = np.linspace(0, 4 * np.pi, 400)
+    u = np.sin(t) + 0.01 * rng.normal(size=t.size)
+    peaks = {}
+    for name, law in (("clean", clean), ("banded", banded)):
+        state = law.initial_state()
+        values = []
+        for ui in u:
+            force, state = law.step(fd.laws.Observation(0, ui, 0, 0, 0, ui, 0), state)
+            values.append(force)
+        peaks[name] = np.unique(np.round(values, 12))
+    # noise makes the band-less detector see many spurious extrema; the band sees ~4
+    assert peaks["clean"].size > 20
+    assert peaks["banded"].size <= 6
+    assert np.all(peaks["banded"][1:] > 0.95)
+
+
+def test_gain_none_needs_a_jenkins_contact():
+    with pytest.raises(ParameterError, match="gain"):
+        fd.simulate(
+            fd.Oscillator(1.0, 1.0),
+            fd.Coulomb(0.3),
+            fd.laws.PeakOptimal(),
+            None,
+            dt=0.01,
+            duration=0.1,
+        )
+
+
+@pytest.mark.parametrize(
+    "factory, name",
+    [
+        (lambda: fd.laws.BoundaryLayer(gain=1.0, eta=0.0), "eta"),
+        (lambda: fd.laws.BoundaryLayer(gain=-1.0, eta=1.0), "gain"),
+        (lambda: fd.laws.BoundaryLayer(gain=1.0, phi="cubic"), "phi"),
+        (lambda: fd.laws.PeakOptimal(minimum_force=5.0, maximum_force=1.0), "maximum_force"),
+        (lambda: fd.laws.PeakOptimal(rate_limit=0.0), "rate_limit"),
+        (lambda: fd.laws.PredictiveBoundaryLayer(gain=1.0, predictor="oracle"), "predictor"),
+        (lambda: fd.laws.PredictiveBoundaryLayer(gain=1.0, predictor="harmonic"), "omega"),
+    ],
+)
+def test_bad_law_parameters(factory, name):
+    with pytest.raises(ParameterError, match=name):
+        factory()
+
+
+def test_registry_names():
+    assert set(fd.laws.REGISTRY) == {"passive", "case-a", "case-b", "case-c", "case-d"}
