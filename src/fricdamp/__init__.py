@@ -12,6 +12,7 @@ Quick start::
 __version__ = "0.1.0"
 
 from . import laws  # noqa: E402
+from .analysis import SteadyState, steady_state  # noqa: E402
 from .errors import FricdampError, ParameterError, SimulationError  # noqa: E402
 from .models import (  # noqa: E402
     GROUND,
@@ -39,7 +40,9 @@ __all__ = [
     "SimulationError",
     "SimulationResult",
     "SimulationStatistics",
+    "SteadyState",
     "__version__",
     "laws",
     "simulate",
+    "steady_state",
 ]

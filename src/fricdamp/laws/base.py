@@ -76,6 +76,9 @@ class Law:
     sample_period: float | None = None
     #: a constant law (its command never changes) is sampled only at t = 0
     constant: bool = False
+    #: indices of the state entries that vary continuously (shooting perturbs only these);
+    #: None means all
+    continuous_state: tuple[int, ...] | None = None
 
     def parameters(self, contact=None, period: float | None = None) -> np.ndarray:
         """Parameter array handed to the compiled law function.

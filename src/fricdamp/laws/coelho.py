@@ -90,6 +90,8 @@ class SemiActiveLaw(Law):
         Law sample period, s (None = every simulation step).
     """
 
+    continuous_state = (0, 1, 4, 5)  # peak, extremum, output, previous rate
+
     minimum_force: float = 0.0
     maximum_force: float = math.inf
     rate_limit: float = math.inf

@@ -26,6 +26,7 @@ _OPTIONS = (
     "compiled",
     "initial_state",
     "slider_position",
+    "law_state",
 )
 _USER_RUNS: dict[tuple[int, bool], object] = {}
 
@@ -107,6 +108,9 @@ def simulate(
         False runs the plain-Python reference path of the same algorithm (slow).
     initial_state : dict, optional
         ``result.final_state`` of an earlier run, to continue it (time restarts at 0).
+    law_state : array, optional
+        Initial state of every law, shape (n_contacts, width) as in ``final_state``;
+        default each law's ``initial_state()``.
     slider_position : float or array, optional
         Initial slider position s of each Jenkins contact (m, same coordinate as the
         deformation u); default: u at t = 0, so every tangential spring starts unloaded.
@@ -215,6 +219,14 @@ def simulate(
     for c in range(nc):
         law_parameters[c, : parameter_arrays[c].size] = parameter_arrays[c]
         law_state[c, : state_arrays[c].size] = state_arrays[c]
+    if options.get("law_state") is not None:
+        given = np.array(options["law_state"], dtype=float)
+        if given.shape != law_state.shape or not np.all(np.isfinite(given)):
+            raise ParameterError(
+                f"law_state must be a finite array of shape {law_state.shape} (as in "
+                f"final_state['law_state']), got shape {given.shape}"
+            )
+        law_state[:] = given
 
     packed = pack(plant, contacts, excitation, dt, n_steps, method)
     ny = packed.ny
@@ -390,6 +402,11 @@ def simulate(
     return result
 
 
+def _lu_force(packed, stuck, y, c) -> float:
+    mask = int(sum(1 << d for d in range(stuck.size) if stuck[d] and packed.is_jenkins[d]))
+    return float(packed.force_rows_zoh[mask][c] @ y)
+
+
 def _squeeze(array: np.ndarray) -> np.ndarray:
     return array[:, 0] if array.ndim == 2 and array.shape[1] == 1 else array
 
@@ -427,6 +444,14 @@ def _unpack(
 
     (_, time, x, v, force, normal, stuck, energy, stored) = outputs
     y, stuck_now, sigma, normal_now, _, _, _, _ = state
+    forces = np.array(
+        [
+            (packed.force_rows[int(np.dot(stuck_now, 1 << np.arange(stuck_now.size)))][c] @ y)
+            if method == "exact"
+            else _lu_force(packed, stuck_now, y, c)
+            for c in range(stuck_now.size)
+        ]
+    )
     simulated = max(int(counters[0]) * dt, 1e-300)
     statistics = SimulationStatistics(
         max_abs_displacement=dof_stats[:, 0].copy(),
@@ -458,6 +483,11 @@ def _unpack(
         "normal": normal_now.copy(),
         "law_state": law_state.copy(),
         "time": int(counters[0]) * dt,
+        # per contact at the end: deformation u (m), friction force f (N), slider s = u - f/kt
+        "deformation": packed.deformation_rows @ y,
+        "force": forces,
+        "slider_position": packed.deformation_rows @ y
+        - forces / np.where(packed.tangential_stiffness > 0, packed.tangential_stiffness, np.inf),
     }
     status_text = compiled_kernel.STATUS_MESSAGES.get(status, f"status {status}")
     return SimulationResult(

@@ -1,0 +1,280 @@
+"""Periodic steady state under harmonic excitation: shooting, with time marching as fallback.
+
+The one-period map P takes the continuous state z = (x, v, Jenkins slider positions, the
+laws' continuous memory) at t = 0 to its value at t = T = 2 pi / omega, integrated with the
+exact method. The periodic orbit solves P(z) = z; Newton's method with a finite-difference
+monodromy matrix finds it in a few periods where a lightly damped transient would take
+hundreds. If Newton does not converge, the map is iterated (time marching) until the
+cycle-to-cycle change is below the tolerance.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from .. import __version__
+from .._validate import positive
+from ..errors import ParameterError
+from ..models import Jenkins
+from ..sim.engine import simulate
+from ..sim.packing import split_excitation
+
+MAX_ORDER = 12
+
+
+def _unit(unit: str, doc: str = ""):
+    return field(metadata={"unit": unit, "doc": doc})
+
+
+@dataclass(frozen=True)
+class SteadyState:
+    """Periodic response at one forcing frequency (one orbit period, sampled every step).
+
+    Where several periodic solutions coexist, the one reached from ``start`` (the previous
+    frequency's orbit in a sweep, or rest) is returned.
+    """
+
+    omega: float = _unit("rad/s")
+    converged: bool = _unit("", "the periodicity residual is below the tolerance")
+    solver: str = _unit("", "'shooting' or 'marching'")
+    order: int = _unit(
+        "1",
+        "periods of forcing in one period of the orbit (1, or n for a "
+        "subharmonic found by marching)",
+    )
+    periods_integrated: int = _unit("1", "periods simulated in all, warm-up included")
+    residual: float = _unit("1", "max |P(z) - z| / scale at the returned orbit")
+    amplitude: np.ndarray = _unit("m", "max |x| over the period, per dof")
+    first_harmonic: np.ndarray = _unit("m", "complex amplitude X1 of x = Re(X1 e^{i w t})")
+    receptance: np.ndarray = _unit("m/N", "X1 / F0 of the first harmonic force (per dof)")
+    stick_fraction: np.ndarray = _unit("1", "fraction of the period stuck, per contact")
+    stops_per_cycle: np.ndarray = _unit("1", "slip-to-stick changes per period, per contact")
+    energy_per_cycle: np.ndarray = _unit("J", "friction dissipation per period, per contact")
+    orbit: object = _unit("", "SimulationResult of one period on the orbit")
+    state: dict = _unit("", "z and the discrete memory, to start a neighbour frequency")
+    version: str = _unit("", "fricdamp version")
+
+    def plot(self, **kwargs):
+        """Time response over the period (see SimulationResult.plot)."""
+        return self.orbit.plot(**kwargs)
+
+
+def _forcing(excitation) -> tuple[float, float]:
+    """(omega, reference force amplitude) of a periodic excitation."""
+    harmonics, series, base = split_excitation(excitation)
+    if series:
+        raise ParameterError(
+            "steady_state needs a harmonic excitation; a ForceSeries is not periodic"
+        )
+    omegas = {h.omega for h in harmonics} | ({base.omega} if base else set())
+    if len(omegas) != 1:
+        raise ParameterError(
+            f"steady_state needs one forcing frequency, got {sorted(omegas) or 'none'}"
+        )
+    omega = omegas.pop()
+    amplitude = harmonics[0].amplitude if harmonics else base.amplitude
+    return omega, amplitude
+
+
+def steady_state(
+    plant,
+    contact,
+    law,
+    excitation,
+    *,
+    steps_per_period: int = 100,
+    tolerance: float = 1e-10,
+    max_newton: int = 25,
+    max_periods: int = 2000,
+    warmup_periods: int = 3,
+    start: dict | None = None,
+) -> SteadyState:
+    """Periodic steady state of a friction-damped structure under harmonic excitation.
+
+    Parameters
+    ----------
+    plant, contact, law, excitation
+        As for :func:`fricdamp.simulate`; the excitation must be harmonic at one frequency.
+    steps_per_period : int
+        Simulation steps (and output samples) per period; law sample periods must divide
+        the period. The exact method's accuracy does not depend on it.
+    tolerance : float
+        Convergence on max |P(z) - z| relative to the orbit's scale.
+    max_newton, max_periods : int
+        Newton iterations, and periods of time marching in the fallback.
+    warmup_periods : int
+        Periods simulated from ``start`` (or rest) before shooting.
+    start : dict, optional
+        ``SteadyState.state`` of a nearby solution (continuation in frequency).
+    """
+    omega, force_amplitude = _forcing(excitation)
+    if not isinstance(steps_per_period, int) or steps_per_period < 4:
+        raise ParameterError(f"steps_per_period must be an integer >= 4, got {steps_per_period!r}")
+    tolerance = positive("tolerance", tolerance)
+    period = 2 * np.pi / omega
+    dt = period / steps_per_period
+    contacts = (
+        list(contact)
+        if isinstance(contact, (list, tuple))
+        else ([] if contact is None else [contact])
+    )
+    n = plant.n_dof
+    jenkins = [c for c, item in enumerate(contacts) if isinstance(item, Jenkins)]
+
+    def run(z_state, periods, **extra):
+        x0, v0, slider, law_state = z_state
+        kwargs = dict(x0=x0, v0=v0, law_state=law_state)
+        if contacts:
+            kwargs["slider_position"] = slider
+        return simulate(
+            plant, contact, law, excitation, dt=dt, duration=periods * period, **kwargs, **extra
+        )
+
+    def state_of(result):
+        final = result.final_state
+        return (
+            final["y"][:n].copy(),
+            final["y"][n : 2 * n].copy(),
+            final["slider_position"].copy(),
+            final["law_state"].copy(),
+        )
+
+    # law state entries that shooting may perturb
+    laws = list(law) if isinstance(law, (list, tuple)) else [law] * len(contacts)
+    continuous = []
+    for c, item in enumerate(laws):
+        indices = item.continuous_state
+        size = len(item.initial_state())
+        for i in range(size) if indices is None else indices:
+            if i < size:
+                continuous.append((c, i))
+
+    def pack_z(state):
+        x0, v0, slider, law_state = state
+        parts = [x0, v0, slider[jenkins]] + [np.array([law_state[c, i]]) for c, i in continuous]
+        return np.concatenate(parts)
+
+    def unpack_z(z, template):
+        x0, v0, slider, law_state = (a.copy() for a in template)
+        x0[:] = z[:n]
+        v0[:] = z[n : 2 * n]
+        k = 2 * n
+        for c in jenkins:
+            slider[c] = z[k]
+            k += 1
+        for c, i in continuous:
+            law_state[c, i] = z[k]
+            k += 1
+        return x0, v0, slider, law_state
+
+    if start is not None:
+        current = tuple(np.array(a, dtype=float).copy() for a in start["state"])
+    else:
+        zeros = np.zeros(n)
+        blank = simulate(plant, contact, law, excitation, dt=dt, duration=dt, save_at=[0.0])
+        law_state = blank.final_state["law_state"] * 0.0
+        for c, item in enumerate(laws):
+            init = item.initial_state()
+            law_state[c, : len(init)] = init
+        current = (zeros, zeros.copy(), np.zeros(len(contacts)), law_state)
+    periods = 0
+    if warmup_periods > 0:
+        current = state_of(run(current, warmup_periods, save_every=steps_per_period))
+        periods += warmup_periods
+
+    def period_map(state):
+        nonlocal periods
+        periods += 1
+        return state_of(run(state, 1, save_every=steps_per_period))
+
+    z = pack_z(current)
+    mapped = period_map(current)
+    residual_vector = pack_z(mapped) - z
+    scale_x = max(np.max(np.abs(np.concatenate([z[:n], pack_z(mapped)[:n]]))), 1e-300)
+    scale_v = max(np.max(np.abs(z[n : 2 * n])), omega * scale_x, 1e-300)
+    scales = np.full(z.size, scale_x)
+    scales[n : 2 * n] = scale_v
+    for k, (_, i) in enumerate(continuous):
+        if i == 4:  # actuator output (normal force)
+            scales[2 * n + len(jenkins) + k] = max(abs(z[2 * n + len(jenkins) + k]), 1e-300)
+        elif i == 5:  # previous rate
+            scales[2 * n + len(jenkins) + k] = scale_v
+    residual = np.max(np.abs(residual_vector) / scales)
+    solver = "shooting"
+    newton = 0
+    while residual > tolerance and newton < max_newton:
+        newton += 1
+        jacobian = np.empty((z.size, z.size))
+        for j in range(z.size):
+            h = 1e-6 * (abs(z[j]) + scales[j])
+            zp = z.copy()
+            zp[j] += h
+            jacobian[:, j] = (pack_z(period_map(unpack_z(zp, current))) - pack_z(mapped)) / h
+        matrix = jacobian - np.eye(z.size)
+        try:
+            step = np.linalg.solve(matrix, -residual_vector)
+        except np.linalg.LinAlgError:
+            break
+        accepted = False
+        factor = 1.0
+        for _ in range(6):
+            trial_z = z + factor * step
+            trial = unpack_z(trial_z, current)
+            trial_mapped = period_map(trial)
+            trial_residual_vector = pack_z(trial_mapped) - trial_z
+            trial_residual = np.max(np.abs(trial_residual_vector) / scales)
+            if trial_residual < residual:
+                z, current, mapped = trial_z, trial, trial_mapped
+                residual_vector, residual = trial_residual_vector, trial_residual
+                accepted = True
+                break
+            factor *= 0.5
+        if not accepted:
+            break
+    order = 1
+    if residual > tolerance:
+        solver = "marching"
+        history = [z]
+        while residual > tolerance and periods < max_periods:
+            current = mapped
+            z = pack_z(current)
+            mapped = period_map(current)
+            residual_vector = pack_z(mapped) - z
+            residual = np.max(np.abs(residual_vector) / scales)
+            # an orbit of several periods (subharmonic): z returns after `order` periods
+            history.append(z)
+            history = history[-MAX_ORDER:]
+            for m in range(2, len(history)):
+                back = np.max(np.abs(history[-1] - history[-1 - m]) / scales)
+                if back <= tolerance:
+                    order, residual = m, back
+                    break
+            if order > 1:
+                break
+    orbit = run(current, order)
+    periods += order
+    x = orbit.displacement if orbit.displacement.ndim == 2 else orbit.displacement[:, None]
+    t = orbit.time[:-1]
+    first = 2.0 / t.size * (x[:-1] * np.exp(-1j * omega * t)[:, None]).sum(axis=0)
+    stats = orbit.statistics
+    energy = orbit.friction_dissipation
+    energy = energy[-1] - energy[0] if energy.ndim == 1 else energy[-1] - energy[0]
+    return SteadyState(
+        omega=omega,
+        converged=bool(residual <= tolerance),
+        solver=solver,
+        order=order,
+        periods_integrated=periods,
+        residual=float(residual),
+        amplitude=np.max(np.abs(x), axis=0),
+        first_harmonic=first,
+        receptance=first / force_amplitude if force_amplitude else first * np.nan,
+        stick_fraction=stats.stuck_fraction.copy(),
+        stops_per_cycle=stats.stick_events.copy(),
+        energy_per_cycle=np.atleast_1d(energy),
+        orbit=orbit,
+        state={"state": current},
+        version=__version__,
+    )

@@ -1,0 +1,75 @@
+"""Periodic steady state by shooting against closed forms and long time marching."""
+
+import numpy as np
+import pytest
+from conftest import den_hartog_amplitude, linear_receptance
+
+import fricdamp as fd
+
+MASS, STIFFNESS = 1.0, 2.5e4
+DAMPING = 2 * 0.01 * np.sqrt(STIFFNESS * MASS)
+KT = 2 * STIFFNESS
+WN = np.sqrt(STIFFNESS / MASS)
+PLANT = fd.Oscillator(MASS, STIFFNESS, DAMPING)
+
+
+@pytest.mark.parametrize("ratio", [0.6, 1.0, 1.4])
+def test_open_contact_gives_the_linear_receptance(ratio):
+    omega = ratio * WN
+    ss = fd.steady_state(PLANT, fd.Jenkins(0.2, KT), fd.laws.Passive(0.0), fd.Harmonic(1.0, omega))
+    assert ss.converged and ss.solver == "shooting"
+    # a lightly damped transient (zeta = 1%) would need hundreds of periods to die
+    assert ss.periods_integrated < 30
+    expected = linear_receptance(MASS, STIFFNESS, DAMPING, omega)
+    assert abs(ss.receptance[0] - expected) <= 1e-9 * abs(expected)
+
+
+@pytest.mark.parametrize("ratio", [1.2, np.sqrt(3.0), 2.0])
+def test_stuck_damper_moves_the_resonance_to_k_plus_kt(ratio):
+    omega = ratio * WN
+    ss = fd.steady_state(PLANT, fd.Jenkins(0.2, KT), fd.laws.Passive(1e9), fd.Harmonic(1.0, omega))
+    assert ss.converged and ss.stick_fraction[0] == pytest.approx(1.0, abs=1e-12)
+    expected = linear_receptance(MASS, STIFFNESS + KT, DAMPING, omega)
+    assert abs(ss.receptance[0] - expected) <= 1e-9 * abs(expected)
+
+
+@pytest.mark.parametrize("normal_force", [0.5, 2.0])
+def test_shooting_agrees_with_long_time_marching(normal_force):
+    # the contact slips twice a cycle, so the orbit is isolated (a contact that never slips
+    # has a family of orbits, one per slider offset, and marching picks one by its history)
+    omega = 0.8 * WN
+    period = 2 * np.pi / omega
+    contact, law, force = (
+        fd.Jenkins(0.2, KT),
+        fd.laws.Passive(normal_force),
+        fd.Harmonic(1.0, omega),
+    )
+    ss = fd.steady_state(PLANT, contact, law, force, steps_per_period=100)
+    assert ss.converged and ss.stops_per_cycle[0] == 2
+    marched = fd.simulate(
+        PLANT, contact, law, force, dt=period / 100, duration=1500 * period, save_every=100
+    )
+    shot = ss.orbit.displacement[0]
+    assert abs(marched.displacement[-1] - shot) <= 1e-8 * ss.amplitude[0]
+    assert ss.periods_integrated < 60
+
+
+def test_den_hartog_through_steady_state():
+    plant = fd.Oscillator(1.0, 1.0, 0.0)
+    ss = fd.steady_state(
+        plant, fd.Coulomb(1.0), fd.laws.Passive(0.3), fd.Harmonic(1.0, 0.8), steps_per_period=4000
+    )
+    assert ss.converged and ss.stick_fraction[0] == 0.0
+    assert ss.amplitude[0] == pytest.approx(den_hartog_amplitude(1.0, 0.3, 1.0, 0.8), rel=1e-6)
+
+
+def test_subharmonic_orbit_is_detected_and_is_periodic():
+    # case A at 0.8 of resonance settles on an orbit of five forcing periods here
+    omega = 0.8 * WN
+    ss = fd.steady_state(PLANT, fd.Jenkins(0.2, KT), fd.laws.PeakOptimal(), fd.Harmonic(1.0, omega))
+    assert ss.converged and ss.order > 1
+    x = ss.orbit.displacement
+    n = (x.size - 1) // ss.order
+    # the orbit returns to its start after `order` periods, not after one
+    assert abs(x[-1] - x[0]) <= 1e-8 * ss.amplitude[0]
+    assert abs(x[n] - x[0]) > 1e-3 * ss.amplitude[0]
