@@ -8,6 +8,7 @@ of exactly the same algorithm (used by tests to check compiled == interpreted).
 
 from __future__ import annotations
 
+import hashlib
 import importlib
 import importlib.util
 from pathlib import Path
@@ -15,6 +16,34 @@ from pathlib import Path
 from numba import njit
 
 _PURE_MODULES: dict[str, object] = {}
+_HERE = Path(__file__).resolve().parent
+
+
+def _guard_disk_cache() -> None:
+    """Drop numba's on-disk cache of the kernel modules when any kernel source changed.
+
+    numba keys a cached function on its own file only, but the kernel inlines helpers from
+    sibling modules; after editing one of those (a git pull in an editable install) the old
+    machine code would otherwise be reused. The cache lives in __pycache__ next to the
+    sources; where that folder is not writable numba uses its own location and this guard
+    does nothing (a reinstall rewrites every file, which invalidates numba's cache anyway).
+    """
+    sources = sorted(_HERE.glob("*.py")) + [_HERE.parent / "laws" / "base.py"]
+    digest = hashlib.sha256(b"".join(path.read_bytes() for path in sources)).hexdigest()
+    cache = _HERE / "__pycache__"
+    stamp = cache / "fricdamp-kernel-sources.sha256"
+    try:
+        if stamp.exists() and stamp.read_text() == digest:
+            return
+        cache.mkdir(exist_ok=True)
+        for path in list(cache.glob("*.nbi")) + list(cache.glob("*.nbc")):
+            path.unlink(missing_ok=True)
+        stamp.write_text(digest)
+    except OSError:
+        return
+
+
+_guard_disk_cache()
 
 
 def is_pure(module_globals: dict) -> bool:

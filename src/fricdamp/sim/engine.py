@@ -308,7 +308,6 @@ def simulate(
         packed.q_input,
         packed.q_viscous,
         packed.energy_factors,
-        packed.energy_signs,
         packed.w_input,
         packed.w_viscous,
         packed.phi_zoh,

@@ -39,10 +39,10 @@ dot, expm, matvec, matvec_into, quadratic, van_loan = (
     _linalg.quadratic,
     _linalg.van_loan,
 )
-build_series, series_state, series_energy_factored = (
+build_series, series_state, series_energy_pairs = (
     _linalg.build_series,
     _linalg.series_state,
-    _linalg.series_energy_factored,
+    _linalg.series_energy_pairs,
 )
 SERIES_TERMS = _linalg.SERIES_TERMS
 builtin_law = sibling(globals(), "law_kernels").builtin_law
@@ -290,7 +290,6 @@ def _accumulate_piece(
     q_input,
     q_viscous,
     energy_factors,
-    energy_signs,
     w_input,
     w_viscous,
     stuck,
@@ -308,12 +307,8 @@ def _accumulate_piece(
         energy[1] += quadratic(w_viscous[mask], y0)
     elif tau > 0.0:
         if count > 0:
-            energy[0] += series_energy_factored(
-                series, count, energy_factors[mask, 0], energy_signs[mask, 0], tau / h, h
-            )
-            energy[1] += series_energy_factored(
-                series, count, energy_factors[mask, 1], energy_signs[mask, 1], tau / h, h
-            )
+            energy[0] += series_energy_pairs(series, count, energy_factors[mask, 0], tau / h, h)
+            energy[1] += series_energy_pairs(series, count, energy_factors[mask, 1], tau / h, h)
         else:
             energy[0] += quadratic(van_loan(a_modes[mask], q_input[mask], tau), y0)
             energy[1] += quadratic(van_loan(a_modes[mask], q_viscous, tau), y0)
@@ -574,7 +569,6 @@ def _step_exact(
     q_input,
     q_viscous,
     energy_factors,
-    energy_signs,
     w_input,
     w_viscous,
     energy,
@@ -695,7 +689,6 @@ def _step_exact(
                 q_input,
                 q_viscous,
                 energy_factors,
-                energy_signs,
                 w_input,
                 w_viscous,
                 stuck,
@@ -721,7 +714,6 @@ def _step_exact(
             q_input,
             q_viscous,
             energy_factors,
-            energy_signs,
             w_input,
             w_viscous,
             stuck,
@@ -1051,7 +1043,6 @@ def run(method, n_steps, dt, system, state, laws, outputs):
         q_input,
         q_viscous,
         energy_factors,
-        energy_signs,
         w_input,
         w_viscous,
         phi_zoh,
@@ -1273,7 +1264,6 @@ def run(method, n_steps, dt, system, state, laws, outputs):
                 q_input,
                 q_viscous,
                 energy_factors,
-                energy_signs,
                 w_input,
                 w_viscous,
                 energy,

@@ -137,32 +137,39 @@ SERIES_TERMS = 48
 def build_series(a, y0, h, series):
     """Taylor vectors of y(s h) = exp(a s h) y0: series[k] = (a h)^k y0 / k!, s in [0, 1].
 
-    Returns the number of terms needed for rounding-level truncation, or 0 when the series
-    would converge too slowly or cancel too much (then use expm); series has SERIES_TERMS
-    rows.
+    Returns the number of terms after which every component's terms are below 1e-18 of
+    that component's size (so small components, such as a displacement next to the unit
+    exosystem states, are as accurate as large ones), or 0 when the series would converge
+    too slowly or cancel too much (then use expm); series has SERIES_TERMS rows.
     """
     n = y0.shape[0]
     size = 0.0
+    magnitude = np.empty(n)
     for i in range(n):
         series[0, i] = y0[i]
+        magnitude[i] = abs(y0[i])
         size = max(size, abs(y0[i]))
     if size == 0.0:
         return 1
     largest = size
     small = 0
     for k in range(1, series.shape[0]):
-        term = 0.0
+        converged = True
         for i in range(n):
             acc = 0.0
             for j in range(n):
                 acc += a[i, j] * series[k - 1, j]
             acc *= h / k
             series[k, i] = acc
-            term = max(term, abs(acc))
-        largest = max(largest, term)
+            term = abs(acc)
+            if term > magnitude[i]:
+                magnitude[i] = term
+            if term > 1e-18 * magnitude[i]:
+                converged = False
+            largest = max(largest, term)
         if largest > 16.0 * size:
             return 0
-        if term <= 1e-18 * size:
+        if converged:
             small += 1
             if small == 2:
                 return k + 1
@@ -183,29 +190,37 @@ def series_state(series, count, s, out):
 
 
 @jit
-def series_energy_factored(series, count, factors, signs, s, h):
-    """Integral over tau in [0, s h] of y' Q y with Q = sum_i signs[i] factors[i] factors[i]'.
+def series_energy_pairs(series, count, pairs, s, h):
+    """Integral over tau in [0, s h] of sum_i (a_i . y)(b_i . y), from the Taylor vectors.
 
-    From the Taylor vectors: (factor . y) is a polynomial in s, squared and integrated.
+    pairs[i, 0] = a_i, pairs[i, 1] = b_i; each product of two polynomials in s is integrated
+    exactly. Zero pairs are skipped.
     """
     total = 0.0
     p = np.empty(count)
-    for f in range(factors.shape[0]):
-        sign = signs[f]
-        if sign == 0.0:
+    q = np.empty(count)
+    n = series.shape[1]
+    for f in range(pairs.shape[0]):
+        empty = True
+        for i in range(n):
+            if pairs[f, 0, i] != 0.0:
+                empty = False
+                break
+        if empty:
             continue
         for k in range(count):
-            acc = 0.0
-            for i in range(series.shape[1]):
-                acc += factors[f, i] * series[k, i]
-            p[k] = acc
-        part = 0.0
+            acc_a = 0.0
+            acc_b = 0.0
+            for i in range(n):
+                acc_a += pairs[f, 0, i] * series[k, i]
+                acc_b += pairs[f, 1, i] * series[k, i]
+            p[k] = acc_a
+            q[k] = acc_b
         power = s
         for m in range(2 * count - 1):
             coefficient = 0.0
             for j in range(max(0, m - count + 1), min(m, count - 1) + 1):
-                coefficient += p[j] * p[m - j]
-            part += coefficient * power / (m + 1)
+                coefficient += p[j] * q[m - j]
+            total += coefficient * power / (m + 1)
             power *= s
-        total += sign * part
     return total * h

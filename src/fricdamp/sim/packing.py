@@ -57,8 +57,9 @@ class Packed:
     projection: np.ndarray  # (ns, ny, ny): makes stuck Coulomb rates exactly zero
     q_input: np.ndarray  # (ns, ny, ny) input power quadratic form
     q_viscous: np.ndarray  # (ny, ny) viscous power quadratic form
-    energy_factors: np.ndarray  # (ns, 2, R, ny): Q = sum_i sign_i u_i u_i' (input, viscous)
-    energy_signs: np.ndarray  # (ns, 2, R): +1, -1 or 0 (unused slot)
+    # power as a sum of products (a_i . y)(b_i . y), free of cancellation between large and
+    # small state components: (ns, 2 [input, viscous], R, 2 [a, b], ny); unused pairs are 0
+    energy_factors: np.ndarray
     w_input: np.ndarray  # (ns, ny, ny) input work over one full step
     w_viscous: np.ndarray  # (ns, ny, ny)
     # lu2006 method, per stuck-Jenkins mask (Coulomb forces are held inputs)
@@ -80,15 +81,6 @@ class Packed:
 def _sym(a: np.ndarray, b: np.ndarray) -> np.ndarray:
     """Quadratic form of the product (a . y)(b . y)."""
     return 0.5 * (np.outer(a, b) + np.outer(b, a))
-
-
-def _factor(q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """Factors u_i and signs of a symmetric form: q = sum_i sign_i u_i u_i'."""
-    values, vectors = np.linalg.eigh(q)
-    scale = np.max(np.abs(values)) if values.size else 0.0
-    keep = np.abs(values) > 1e-14 * scale if scale > 0 else np.zeros(values.size, dtype=bool)
-    factors = (vectors[:, keep] * np.sqrt(np.abs(values[keep]))).T
-    return factors, np.sign(values[keep])
 
 
 def _van_loan(a: np.ndarray, q: np.ndarray, dt: float) -> np.ndarray:
@@ -201,6 +193,8 @@ def pack(plant, contacts, excitation, dt: float, n_steps: int, method: str = "ex
     element_rows, element_stiffness = [], []
     q_viscous = np.zeros((ny, ny))
     q_input_base = np.zeros((ny, ny))
+    pairs_input_base: list[tuple[np.ndarray, np.ndarray]] = []
+    pairs_viscous: list[tuple[np.ndarray, np.ndarray]] = []
     for element in plant.elements:
         other = None if element.other == GROUND else element.other
         d_row, r_row, _ = side_rows(element.dof, other)
@@ -210,17 +204,22 @@ def pack(plant, contacts, excitation, dt: float, n_steps: int, method: str = "ex
             forces_free[other] += force
         else:
             q_input_base -= _sym(force, vb)
+            pairs_input_base.append((-force, vb))
         element_rows.append(d_row)
         element_stiffness.append(element.stiffness)
         q_viscous += element.damping * np.outer(r_row, r_row)
+        if element.damping:
+            pairs_viscous.append((element.damping * r_row, r_row))
     for item in harmonics:
         row = harmonic_row(item.amplitude, item.omega, item.phase)
         forces_free[item.dof] += row
         q_input_base += _sym(row, e(n + item.dof))
+        pairs_input_base.append((row, e(n + item.dof)))
     for j, item in enumerate(series):
         value_index = offset_w + 2 * nh + 2 * j
         forces_free[item.dof] += e(value_index)
         q_input_base += _sym(e(value_index), e(n + item.dof))
+        pairs_input_base.append((e(value_index), e(n + item.dof)))
 
     # contacts
     is_jenkins = np.array([isinstance(c, Jenkins) for c in contacts], dtype=np.int64)
@@ -305,6 +304,7 @@ def pack(plant, contacts, excitation, dt: float, n_steps: int, method: str = "ex
     q_input_zoh = np.zeros((ns, ny, ny))
     w_input_zoh = np.zeros((ns, ny, ny))
     w_viscous_zoh = np.zeros((ns, ny, ny))
+    pairs_input: list[list[tuple[np.ndarray, np.ndarray]]] = []
     for mask in range(ns):
         if method == "lu2006":
             a_z, force_z, _ = mode_matrices(mask, False, True)
@@ -318,8 +318,11 @@ def pack(plant, contacts, excitation, dt: float, n_steps: int, method: str = "ex
             w_viscous_zoh[mask] = _van_loan(a_z, q_viscous, dt)
         a, force, proj = mode_matrices(mask, True, False)
         q_in = q_input_base.copy()
+        pairs = list(pairs_input_base)
         for c in np.flatnonzero(to_ground):
             q_in -= _sym(force[c], vb)
+            pairs.append((-force[c], vb))
+        pairs_input.append(pairs)
         a_modes[mask], force_rows[mask], projection[mask], q_input[mask] = a, force, proj, q_in
         force_rate_rows[mask] = force @ a
         rate_rate_rows[mask] = rate_rows @ a
@@ -328,14 +331,13 @@ def pack(plant, contacts, excitation, dt: float, n_steps: int, method: str = "ex
             w_input[mask] = _van_loan(a, q_in, dt)
             w_viscous[mask] = _van_loan(a, q_viscous, dt)
 
-    factored = [[_factor(q_input[mask]), _factor(q_viscous)] for mask in range(ns)]
-    rank = max([1] + [f[0].shape[0] for pair in factored for f in pair])
-    energy_factors = np.zeros((ns, 2, rank, ny))
-    energy_signs = np.zeros((ns, 2, rank))
+    rank = max([1, len(pairs_viscous)] + [len(p) for p in pairs_input])
+    energy_factors = np.zeros((ns, 2, rank, 2, ny))
     for mask in range(ns):
-        for j, (factors, signs) in enumerate(factored[mask]):
-            energy_factors[mask, j, : factors.shape[0]] = factors
-            energy_signs[mask, j, : signs.size] = signs
+        for j, pairs in enumerate((pairs_input[mask], pairs_viscous)):
+            for i, (a, b) in enumerate(pairs):
+                energy_factors[mask, j, i, 0] = a
+                energy_factors[mask, j, i, 1] = b
 
     if series:
         grid = np.arange(n_steps + 1) * dt
@@ -366,7 +368,6 @@ def pack(plant, contacts, excitation, dt: float, n_steps: int, method: str = "ex
         q_input=q_input,
         q_viscous=q_viscous,
         energy_factors=energy_factors,
-        energy_signs=energy_signs,
         w_input=w_input,
         w_viscous=w_viscous,
         phi_zoh=phi_zoh,
