@@ -12,7 +12,7 @@ Quick start::
 __version__ = "0.1.0"
 
 from . import laws  # noqa: E402
-from .analysis import SteadyState, steady_state  # noqa: E402
+from .analysis import FrequencySweep, SteadyState, frequency_sweep, steady_state  # noqa: E402
 from .errors import FricdampError, ParameterError, SimulationError  # noqa: E402
 from .models import (  # noqa: E402
     GROUND,
@@ -32,6 +32,7 @@ __all__ = [
     "Chain",
     "Coulomb",
     "ForceSeries",
+    "FrequencySweep",
     "FricdampError",
     "Harmonic",
     "Jenkins",
@@ -43,6 +44,7 @@ __all__ = [
     "SteadyState",
     "__version__",
     "laws",
+    "frequency_sweep",
     "simulate",
     "steady_state",
 ]

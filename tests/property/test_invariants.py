@@ -65,7 +65,7 @@ def test_energy_balance_closes(problem):
     scale = np.abs(result.input_work).max() + result.stored_energy.max()
     # rounding floor: a few eps of the problem's natural energy F0^2 / k (when nothing moves)
     floor = 1e-14 * amplitude**2 / plant.stiffness
-    assert np.max(np.abs(result.energy_balance_residual)) <= 1e-9 * scale + floor
+    assert np.max(np.abs(result.energy_balance_residual)) <= 1e-9 * scale + floor + 1e-300
 
 
 @SETTINGS

@@ -54,3 +54,27 @@ def plot_time_response(result, *, dof: int = 0, contact: int = 0, title: str | N
         f"dt = {result.parameters.get('dt', float('nan')):.3g} s"
     )
     return figure
+
+
+def plot_sweep(sweep, *, title: str | None = None):
+    """Receptance magnitude (log) and phase against frequency; the down branch dashed."""
+    import numpy as np
+
+    plt = _pyplot()
+    figure, axes = plt.subplots(2, 1, sharex=True, figsize=(8, 6), layout="constrained")
+    branches = [(sweep, "-", sweep.direction)]
+    if sweep.down is not None:
+        branches.append((sweep.down, "--", "down"))
+    for branch, style, label in branches:
+        f = branch.omega / (2 * np.pi)
+        axes[0].semilogy(f, np.abs(branch.receptance), style, label=f"sweep {label}")
+        axes[1].plot(f, np.degrees(branch.phase), style)
+        bad = ~branch.converged
+        if bad.any():
+            axes[0].semilogy(f[bad], np.abs(branch.receptance[bad]), "rx", label="not converged")
+    axes[0].set_ylabel("|receptance| (m/N)")
+    axes[1].set_ylabel("phase (deg)")
+    axes[1].set_xlabel("frequency (Hz)")
+    axes[0].legend()
+    axes[0].set_title(title or f"fricdamp {sweep.version}: F0 = {sweep.force_amplitude:g} N")
+    return figure

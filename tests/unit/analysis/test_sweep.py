@@ -1,0 +1,80 @@
+"""Frequency sweeps: linear limit, both directions, failures recorded, parallel == serial."""
+
+import numpy as np
+import pytest
+from conftest import linear_receptance
+
+import fricdamp as fd
+from fricdamp.errors import ParameterError
+
+MASS, STIFFNESS = 1.0, 2.5e4
+DAMPING = 2 * 0.01 * np.sqrt(STIFFNESS * MASS)
+WN = np.sqrt(STIFFNESS / MASS)
+PLANT = fd.Oscillator(MASS, STIFFNESS, DAMPING)
+OMEGAS = np.linspace(0.6, 1.6, 9) * WN
+
+
+def test_open_contact_sweep_is_the_linear_receptance():
+    sweep = fd.frequency_sweep(
+        PLANT,
+        fd.Jenkins(0.2, 2 * STIFFNESS),
+        fd.laws.Passive(0.0),
+        OMEGAS,
+        force_amplitude=2.0,
+        jobs=1,
+        progress=False,
+    )
+    assert sweep.converged.all() and all(e == "" for e in sweep.errors)
+    expected = linear_receptance(MASS, STIFFNESS, DAMPING, OMEGAS)
+    np.testing.assert_allclose(sweep.receptance, expected, rtol=1e-9)
+    np.testing.assert_allclose(sweep.phase, np.angle(expected), atol=1e-9)
+    assert np.all(sweep.friction_force_max == 0.0)
+
+
+def test_both_directions_and_parallel_blocks_agree_for_an_isolated_branch():
+    args = (PLANT, fd.Jenkins(0.2, 2 * STIFFNESS), fd.laws.Passive(2.0), OMEGAS)
+    serial = fd.frequency_sweep(
+        *args, force_amplitude=1.0, jobs=1, progress=False, direction="both"
+    )
+    parallel = fd.frequency_sweep(*args, force_amplitude=1.0, jobs=2, progress=False)
+    assert serial.down is not None and serial.down.direction == "down"
+    np.testing.assert_allclose(serial.amplitude, serial.down.amplitude, rtol=1e-7)
+    np.testing.assert_allclose(parallel.amplitude, serial.amplitude, rtol=1e-7)
+    assert np.all(serial.energy_per_cycle > 0.0)
+
+
+class _BreaksAbove(fd.laws.Law):
+    """Returns a negative force when driven fast: a law bug the sweep must survive."""
+
+    def step(self, observation, state):
+        return (-1.0 if abs(observation.deformation_rate) > 0.01 else 1.0), state
+
+
+def test_a_failure_at_one_frequency_is_recorded_not_fatal():
+    omegas = np.array([0.2, 1.0]) * WN
+    sweep = fd.frequency_sweep(
+        PLANT, fd.Coulomb(0.2), _BreaksAbove(), omegas, force_amplitude=1.0, jobs=1, progress=False
+    )
+    assert not sweep.converged[1] and "negative or non-finite" in sweep.errors[1]
+    assert np.isnan(sweep.amplitude[1])
+
+
+def test_sweep_rejects_bad_arguments():
+    with pytest.raises(ParameterError, match="direction"):
+        fd.frequency_sweep(PLANT, None, [], OMEGAS, force_amplitude=1.0, direction="sideways")
+    with pytest.raises(ParameterError, match="omegas"):
+        fd.frequency_sweep(PLANT, None, [], [1.0, 1.0], force_amplitude=1.0)
+    with pytest.raises(ParameterError, match="unknown options"):
+        fd.frequency_sweep(PLANT, None, [], OMEGAS, force_amplitude=1.0, steps=10)
+
+
+def test_sweep_plot_returns_a_figure():
+    import matplotlib
+
+    matplotlib.use("Agg")
+    sweep = fd.frequency_sweep(
+        PLANT, None, [], OMEGAS[:3], force_amplitude=1.0, jobs=1, progress=False, direction="both"
+    )
+    figure = sweep.plot()
+    assert len(figure.axes) == 2
+    assert len(figure.axes[0].lines) >= 2
