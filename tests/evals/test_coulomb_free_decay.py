@@ -59,3 +59,31 @@ def test_static_friction_keeps_a_mass_that_kinetic_friction_would_not():
         plant, contact, fd.laws.Passive(10.0), None, dt=0.01, duration=1.0, x0=0.15
     )
     assert np.all(result.sticking) and np.all(result.displacement == 0.15)
+
+
+def test_stiff_chain_is_step_independent():
+    # a stiff coupling (internal mode 141 rad/s) and coarse steps: the exact method sub-steps
+    # automatically so no stick-slip event inside a step is missed
+    plant = fd.Chain(
+        [1.0, 1.0], coupling_stiffness=[1e4], coupling_damping=[0.5], ground_stiffness=[10.0, 10.0]
+    )
+    contacts = [fd.Coulomb(1.0, dof=0), fd.Coulomb(1.0, dof=1)]
+    runs = [
+        fd.simulate(
+            plant,
+            contacts,
+            fd.laws.Passive(1.0),
+            fd.Harmonic(15.0, 3.0),
+            dt=dt,
+            duration=10.0,
+            x0=[0.5, -0.3],
+            save_at=np.arange(0.0, 10.01, 0.5),
+        )
+        for dt in (0.5, 0.05, 0.005)
+    ]
+    scale = np.abs(runs[-1].displacement).max()
+    for run in runs[:-1]:
+        np.testing.assert_allclose(
+            run.displacement, runs[-1].displacement, rtol=0, atol=1e-9 * scale
+        )
+        assert run.statistics.mode_changes == runs[-1].statistics.mode_changes

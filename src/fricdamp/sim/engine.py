@@ -319,6 +319,7 @@ def simulate(
         packed.series_values,
         packed.element_rows,
         packed.element_stiffness,
+        packed.substeps,
     )
     external_normal = np.zeros(nc)
     external_ready = np.zeros(nc, dtype=np.int64)

@@ -69,7 +69,7 @@ STATUS_MESSAGES = {
 }
 
 KIND_PYTHON = -1
-MAX_EVENTS_PER_STEP = 200
+MAX_EVENTS_PER_STEP = 2000  # a real accumulation (Zeno) reaches any bound
 ZENO_RESOLVE_AFTER = 16
 FORCE_TOLERANCE = 1e-12  # relative tolerance on force limits (mu_s N)
 NO_EVENT = 1e300
@@ -1054,6 +1054,7 @@ def run(method, n_steps, dt, system, state, laws, outputs):
         series_values,
         element_rows,
         element_stiffness,
+        substeps,
     ) = system
     y, stuck, sigma, normal, energy, contact_stats, dof_stats, counters = state
     (
@@ -1241,38 +1242,42 @@ def run(method, n_steps, dt, system, state, laws, outputs):
                 out_stored,
             )
             counters[C_SAVE] += 1
+        status = 0
         if method == METHOD_EXACT:
-            status = _step_exact(
-                y,
-                dt,
-                stuck,
-                sigma,
-                normal,
-                is_jenkins,
-                mu_kinetic,
-                mu_static,
-                tangential_stiffness,
-                g_offset,
-                deformation_rows,
-                rate_rows,
-                a_modes,
-                phi_modes,
-                force_rows,
-                force_rate_rows,
-                rate_rate_rows,
-                projection,
-                q_input,
-                q_viscous,
-                energy_factors,
-                w_input,
-                w_viscous,
-                energy,
-                contact_stats,
-                counters,
-                work,
-                series,
-                masses,
-            )
+            for _ in range(substeps):
+                status = _step_exact(
+                    y,
+                    dt / substeps,
+                    stuck,
+                    sigma,
+                    normal,
+                    is_jenkins,
+                    mu_kinetic,
+                    mu_static,
+                    tangential_stiffness,
+                    g_offset,
+                    deformation_rows,
+                    rate_rows,
+                    a_modes,
+                    phi_modes,
+                    force_rows,
+                    force_rate_rows,
+                    rate_rate_rows,
+                    projection,
+                    q_input,
+                    q_viscous,
+                    energy_factors,
+                    w_input,
+                    w_viscous,
+                    energy,
+                    contact_stats,
+                    counters,
+                    work,
+                    series,
+                    masses,
+                )
+                if status != 0:
+                    break
         else:
             status = _step_lu(
                 y,

@@ -28,6 +28,7 @@ from ..models import GROUND, BaseMotion, ForceSeries, Harmonic, Jenkins
 from . import linalg
 
 MAX_CONTACTS = 8
+SUBSTEP_ANGLE = 1.0  # rad: largest spectral radius * sub-step of the exact method
 
 
 @dataclass
@@ -76,6 +77,7 @@ class Packed:
     element_rows: np.ndarray  # (ne, ny) spring deformation rows
     element_stiffness: np.ndarray  # (ne,)
     dt: float
+    substeps: int  # exact method: sub-steps per step (phi_modes and w_* are for dt / substeps)
 
 
 def _sym(a: np.ndarray, b: np.ndarray) -> np.ndarray:
@@ -326,10 +328,20 @@ def pack(plant, contacts, excitation, dt: float, n_steps: int, method: str = "ex
         a_modes[mask], force_rows[mask], projection[mask], q_input[mask] = a, force, proj, q_in
         force_rate_rows[mask] = force @ a
         rate_rate_rows[mask] = rate_rows @ a
-        if method != "lu2006":
-            phi_modes[mask] = linalg.expm(np.ascontiguousarray(a), dt)
-            w_input[mask] = _van_loan(a, q_in, dt)
-            w_viscous[mask] = _van_loan(a, q_viscous, dt)
+
+    # exact method: sub-steps short enough that every event function varies slowly over one
+    # (spectral radius * sub-step <= 1 rad), so the end-point and Hermite tests cannot miss
+    # a crossing; dt itself can be as coarse as the user likes
+    substeps = 1
+    if method != "lu2006":
+        radius = max(np.max(np.abs(np.linalg.eigvals(a_modes[mask]))) for mask in range(ns))
+        substeps = max(1, int(np.ceil(radius * dt / SUBSTEP_ANGLE)))
+        h = dt / substeps
+        for mask in range(ns):
+            a = np.ascontiguousarray(a_modes[mask])
+            phi_modes[mask] = linalg.expm(a, h)
+            w_input[mask] = _van_loan(a, q_input[mask], h)
+            w_viscous[mask] = _van_loan(a, q_viscous, h)
 
     rank = max([1, len(pairs_viscous)] + [len(p) for p in pairs_input])
     energy_factors = np.zeros((ns, 2, rank, 2, ny))
@@ -381,4 +393,5 @@ def pack(plant, contacts, excitation, dt: float, n_steps: int, method: str = "ex
         element_rows=np.array(element_rows).reshape(-1, ny),
         element_stiffness=np.array(element_stiffness, dtype=float),
         dt=dt,
+        substeps=substeps,
     )
