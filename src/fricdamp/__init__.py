@@ -11,7 +11,7 @@ Quick start::
 
 __version__ = "0.1.0"
 
-from . import laws  # noqa: E402
+from . import analysis, laws  # noqa: E402
 from .analysis import FrequencySweep, SteadyState, frequency_sweep, steady_state  # noqa: E402
 from .errors import FricdampError, ParameterError, SimulationError  # noqa: E402
 from .models import (  # noqa: E402
@@ -43,6 +43,7 @@ __all__ = [
     "SimulationStatistics",
     "SteadyState",
     "__version__",
+    "analysis",
     "laws",
     "frequency_sweep",
     "simulate",

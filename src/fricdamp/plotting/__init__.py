@@ -78,3 +78,24 @@ def plot_sweep(sweep, *, title: str | None = None):
     axes[0].legend()
     axes[0].set_title(title or f"fricdamp {sweep.version}: F0 = {sweep.force_amplitude:g} N")
     return figure
+
+
+def plot_loop(loop, *, normalised: bool = True, axis=None, label: str | None = None):
+    """A hysteresis loop; normalised u/U against f/(kt U) when kt is known."""
+    plt = _pyplot()
+    if axis is None:
+        figure, axis = plt.subplots(figsize=(5.5, 4.5), layout="constrained")
+    else:
+        figure = axis.figure
+    if normalised and loop.tangential_stiffness is not None:
+        axis.plot(loop.normalised_deformation, loop.normalised_force, label=label)
+        axis.set_xlabel("u / U")
+        axis.set_ylabel("f / (kt U)")
+    else:
+        axis.plot(loop.deformation, loop.force, label=label)
+        axis.set_xlabel("deformation u (m)")
+        axis.set_ylabel("friction force f (N)")
+    if label:
+        axis.legend()
+    axis.grid(True, alpha=0.3)
+    return figure

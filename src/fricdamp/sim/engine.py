@@ -173,7 +173,7 @@ def simulate(
     else:
         save_steps = np.arange(0, n_steps + 1, int(save_every), dtype=np.int64)
     nc = len(contacts)
-    row_bytes = 8 * (1 + 2 * n + 3 * nc + 2 + nc + 1)
+    row_bytes = 8 * (1 + 2 * n + 4 * nc + 2 + nc + 1)
     limit = float(options.get("max_output_bytes", DEFAULT_MAX_OUTPUT_BYTES))
     if save_steps.size * row_bytes > limit:
         raise ParameterError(
@@ -286,6 +286,7 @@ def simulate(
         np.zeros((n_save, nc), dtype=np.int64),
         np.zeros((n_save, 2 + nc)),
         np.zeros(n_save),
+        np.zeros((n_save, nc)),
     )
     system = (
         n,
@@ -442,7 +443,7 @@ def _unpack(
         S_STUCK_TIME,
     )
 
-    (_, time, x, v, force, normal, stuck, energy, stored) = outputs
+    (_, time, x, v, force, normal, stuck, energy, stored, deformation) = outputs
     y, stuck_now, sigma, normal_now, _, _, _, _ = state
     forces = np.array(
         [
@@ -495,6 +496,7 @@ def _unpack(
         displacement=_squeeze(x[:done]).copy(),
         velocity=_squeeze(v[:done]).copy(),
         friction_force=_squeeze(force[:done]).copy(),
+        deformation=_squeeze(deformation[:done]).copy(),
         normal_force=_squeeze(normal[:done]).copy(),
         sticking=_squeeze(stuck[:done]).astype(bool),
         input_work=energy[:done, 0].copy(),

@@ -991,6 +991,7 @@ def _save(
     out_stuck,
     out_energy,
     out_stored,
+    out_deformation,
 ):
     out_time[position] = t
     stored = 0.0
@@ -1006,6 +1007,7 @@ def _save(
         out_force[position, c] = force
         out_normal[position, c] = normal[c]
         out_stuck[position, c] = stuck[c]
+        out_deformation[position, c] = dot(deformation_rows[c], y)
         if is_jenkins[c]:
             stored += force * force / (2.0 * tangential_stiffness[c])
     for j in range(energy.shape[0]):
@@ -1020,7 +1022,7 @@ def run(method, n_steps, dt, system, state, laws, outputs):
     system : tuple of the Packed arrays (see engine._system_tuple for the order)
     state : (y, stuck, sigma, normal, energy, contact_stats, dof_stats, counters)
     laws : (kind, every, parameters, law_state, external_normal, external_ready, observation)
-    outputs : (save_steps, time, x, v, force, normal, stuck, energy, stored)
+    outputs : (save_steps, time, x, v, force, normal, stuck, energy, stored, deformation)
     """
     (
         n_dof,
@@ -1076,6 +1078,7 @@ def run(method, n_steps, dt, system, state, laws, outputs):
         out_stuck,
         out_energy,
         out_stored,
+        out_deformation,
     ) = outputs
     nc = stuck.shape[0]
     n_save = save_steps.shape[0]
@@ -1113,6 +1116,7 @@ def run(method, n_steps, dt, system, state, laws, outputs):
                     out_stuck,
                     out_energy,
                     out_stored,
+                    out_deformation,
                 )
                 counters[C_SAVE] += 1
             return 0
@@ -1240,6 +1244,7 @@ def run(method, n_steps, dt, system, state, laws, outputs):
                 out_stuck,
                 out_energy,
                 out_stored,
+                out_deformation,
             )
             counters[C_SAVE] += 1
         status = 0

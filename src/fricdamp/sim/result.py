@@ -48,6 +48,10 @@ class SimulationResult:
         "N",
         "force of each contact resisting its positive deformation rate; it acts as -f on the dof",
     )
+    deformation: np.ndarray = _unit(
+        "m",
+        "contact deformation u = x[dof] - x[other] (the support's position for ground contacts)",
+    )
     normal_force: np.ndarray = _unit("N", "normal force held during the following step")
     sticking: np.ndarray = _unit("bool", "contact stuck at the sample")
     input_work: np.ndarray = _unit("J", "work done by the excitation since t = 0")

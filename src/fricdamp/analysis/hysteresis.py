@@ -1,0 +1,97 @@
+"""Force-deformation hysteresis loops of a contact over one cycle."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from .._validate import positive
+from ..errors import ParameterError
+from ..models import Jenkins
+
+
+def _unit(unit: str, doc: str = ""):
+    return field(metadata={"unit": unit, "doc": doc})
+
+
+@dataclass(frozen=True)
+class HysteresisLoop:
+    """One cycle of a contact's friction force against its deformation."""
+
+    deformation: np.ndarray = _unit("m", "u over the cycle (first sample repeated at the end)")
+    force: np.ndarray = _unit("N", "friction force f over the cycle")
+    amplitude: float = _unit("m", "U = max |u| over the cycle")
+    energy: float = _unit("J", "friction energy dissipated over the cycle (exact)")
+    tangential_stiffness: float | None = _unit("N/m", "kt of a Jenkins contact, else None")
+
+    @property
+    def normalised_deformation(self) -> np.ndarray:
+        """u / U (the paper's Fig. 2 abscissa)."""
+        return self.deformation / self.amplitude
+
+    @property
+    def normalised_force(self) -> np.ndarray:
+        """f / (kt U) (the paper's Fig. 2 ordinate); needs a Jenkins contact."""
+        if self.tangential_stiffness is None:
+            raise ParameterError("normalised_force needs a Jenkins contact (kt)")
+        return self.force / (self.tangential_stiffness * self.amplitude)
+
+    @property
+    def energy_ratio(self) -> float:
+        """W / (kt U^2): 1 for the optimal Jenkins loop (case A), 0 for a stuck element."""
+        if self.tangential_stiffness is None:
+            raise ParameterError("energy_ratio needs a Jenkins contact (kt)")
+        return self.energy / (self.tangential_stiffness * self.amplitude**2)
+
+    def plot(self, *, normalised: bool = True, axis=None, label: str | None = None):
+        """The loop (normalised as in Coelho et al. Fig. 2 when kt is known)."""
+        from ..plotting import plot_loop
+
+        return plot_loop(self, normalised=normalised, axis=axis, label=label)
+
+
+def hysteresis_loop(source, *, contact: int = 0, period: float | None = None) -> HysteresisLoop:
+    """The last full cycle of contact ``contact`` in a SteadyState or SimulationResult.
+
+    For a SimulationResult give ``period`` (s, a multiple of its sample spacing); a
+    SteadyState uses its orbit (all of it for an orbit of several periods).
+    """
+    orbit = getattr(source, "orbit", source)
+    time = orbit.time
+    if period is None:
+        if orbit is source:
+            raise ParameterError("hysteresis_loop of a SimulationResult needs period= (s)")
+        count = time.size - 1
+    else:
+        period = positive("period", period)
+        spacing = time[1] - time[0]
+        count = int(round(period / spacing))
+        if count < 2 or abs(count * spacing - period) > 1e-9 * period or count >= time.size:
+            raise ParameterError(
+                f"period = {period!r} s must be a multiple of the sample spacing "
+                f"{spacing!r} s and shorter than the record"
+            )
+    contacts = orbit.parameters["contacts"]
+    if not 0 <= contact < len(contacts):
+        raise ParameterError(f"contact must be in [0, {len(contacts)}), got {contact!r}")
+
+    def column(a):
+        return a if a.ndim == 1 else a[:, contact]
+
+    u = column(orbit.deformation)[-count - 1 :]
+    f = column(orbit.friction_force)[-count - 1 :]
+    dissipated = column(orbit.friction_dissipation)
+    energy = float(dissipated[-1] - dissipated[-count - 1])
+    item = contacts[contact]
+    kt = item.tangential_stiffness if isinstance(item, Jenkins) else None
+    amplitude = float(np.max(np.abs(u)))
+    if amplitude == 0.0:
+        raise ParameterError("the contact does not deform over the cycle (U = 0)")
+    return HysteresisLoop(
+        deformation=u.copy(),
+        force=f.copy(),
+        amplitude=amplitude,
+        energy=energy,
+        tangential_stiffness=kt,
+    )
