@@ -83,6 +83,25 @@ def _demo(out: Path, quiet: bool) -> int:
     return 0
 
 
+def _reproduce(args) -> int:
+    import json
+
+    from .studies import coelho2014
+
+    out = args.out or Path("runs") / args.study
+    if args.frequencies < 2:
+        print("fricdamp: --frequencies must be at least 2", file=sys.stderr)
+        return 2
+    start = time.perf_counter()
+    summary = coelho2014.run(
+        out, n_frequencies=args.frequencies, jobs=args.jobs, progress=not args.quiet
+    )
+    if not args.quiet:
+        print(f"coelho2014 re-created in {time.perf_counter() - start:.0f} s: {out}/")
+        print(json.dumps(summary["paper_claims"], indent=2))
+    return 0
+
+
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(
         prog="fricdamp",
@@ -99,9 +118,28 @@ def main(argv: list[str] | None = None) -> int:
         help="folder for the figures (default runs/demo)",
     )
     demo.add_argument("--quiet", action="store_true", help="print nothing")
+    reproduce = commands.add_parser(
+        "reproduce", help="re-create a paper's figures (example: fricdamp reproduce coelho2014)"
+    )
+    reproduce.add_argument("study", choices=["coelho2014"], help="which paper")
+    reproduce.add_argument(
+        "--out", type=Path, default=None, help="output folder (default runs/<study>)"
+    )
+    reproduce.add_argument(
+        "--frequencies",
+        type=int,
+        default=120,
+        help="frequencies per receptance curve (default 120)",
+    )
+    reproduce.add_argument(
+        "--jobs", type=int, default=None, help="parallel processes (default: all cores)"
+    )
+    reproduce.add_argument("--quiet", action="store_true", help="no progress bars or output")
     args = parser.parse_args(argv)
     if args.command == "demo":
         return _demo(args.out, args.quiet)
+    if args.command == "reproduce":
+        return _reproduce(args)
     return 2  # pragma: no cover
 
 

@@ -1,0 +1,252 @@
+"""Coelho et al. (2014), "Control strategies for friction dampers": Figs. 2, 6 and 8 and metrics.
+
+The rig's numbers are not recoverable from the paper (its inline numbers were lost in
+extraction), so this study uses the placeholder rig of spec/equations.md section 3.2 and
+normalised axes: m = 1 kg, k = 2.5e4 N/m (f_n = 25.2 Hz), zeta = 1 %, kt = 2 k, mu = 0.2,
+F0 = 1 N. Every figure says so. Gains of cases C and D are not in the paper either; they are
+parameters here (defaults below) and recorded in summary.json.
+
+Outputs in out_dir: fig2_hysteresis.png, fig6_receptance.png, fig8_constant_normal_force.png,
+receptance_cases.csv, receptance_constant_normal_force.csv, hysteresis_loops.csv,
+metrics.csv and summary.json (metrics per law and the paper's qualitative claims checked).
+"""
+
+from __future__ import annotations
+
+import csv
+import json
+import math
+from dataclasses import asdict, dataclass
+from pathlib import Path
+
+import numpy as np
+
+from .. import __version__
+from ..analysis import frequency_sweep, hysteresis_loop, steady_state
+from ..laws import BoundaryLayer, Passive, PeakOptimal, PredictiveBoundaryLayer, SmartSpring
+from ..models import Harmonic, Jenkins, Oscillator
+
+PLACEHOLDER = "placeholder rig (spec 3.2), not the paper's numbers"
+
+
+@dataclass(frozen=True)
+class Rig:
+    """The placeholder rig of spec/equations.md section 3.2 (SI)."""
+
+    mass: float = 1.0
+    stiffness: float = 2.5e4
+    damping_ratio: float = 0.01
+    stiffness_ratio: float = 2.0  # kt / k
+    friction_coefficient: float = 0.2
+    force_amplitude: float = 1.0
+
+    @property
+    def plant(self) -> Oscillator:
+        return Oscillator.from_damping_ratio(self.mass, self.stiffness, self.damping_ratio)
+
+    @property
+    def contact(self) -> Jenkins:
+        return Jenkins(self.friction_coefficient, self.stiffness_ratio * self.stiffness)
+
+    @property
+    def natural_frequency(self) -> float:
+        """rad/s"""
+        return math.sqrt(self.stiffness / self.mass)
+
+
+def laws(rig: Rig, gain_factor: float = 4.0, eta: float = 1e-3) -> dict:
+    """The four cases and the passive references. Cases C and D use gain_factor times the
+    case-A gain kt / (2 mu) and boundary layer eta (m/s): the paper gives neither."""
+    gain = gain_factor * rig.contact.tangential_stiffness / (2 * rig.friction_coefficient)
+    return {
+        "passive N=0": Passive(0.0),
+        "case A": PeakOptimal(),
+        "case B": SmartSpring(),
+        "case C": BoundaryLayer(gain=gain, eta=eta),
+        "case D": PredictiveBoundaryLayer(gain=gain, eta=eta),
+    }
+
+
+def _write_csv(path: Path, header: list[str], rows) -> None:
+    with path.open("w", newline="") as handle:
+        writer = csv.writer(handle)
+        writer.writerow(header)
+        writer.writerows(rows)
+
+
+def run(
+    out_dir,
+    *,
+    n_frequencies: int = 120,
+    steps_per_period: int = 100,
+    jobs: int | None = None,
+    progress: bool = True,
+    rig: Rig | None = None,
+    gain_factor: float = 4.0,
+    eta: float = 1e-3,
+) -> dict:
+    """Re-create Figs. 2, 6, 8 and the metrics table; returns the summary dictionary."""
+    out = Path(out_dir)
+    out.mkdir(parents=True, exist_ok=True)
+    rig = rig or Rig()
+    plant, contact = rig.plant, rig.contact
+    wn = rig.natural_frequency
+    omegas = np.linspace(0.5, 2.0, n_frequencies) * wn
+    f0 = rig.force_amplitude
+    cases = laws(rig, gain_factor, eta)
+    options = dict(
+        force_amplitude=f0, jobs=jobs, progress=progress, steps_per_period=steps_per_period
+    )
+
+    # Fig. 6: receptance of each case (and the passive damper), and the stuck damper
+    sweeps = {
+        name: frequency_sweep(plant, contact, law, omegas, **options) for name, law in cases.items()
+    }
+    stuck = frequency_sweep(plant, contact, Passive(1e6), omegas, **options)
+    _write_csv(
+        out / "receptance_cases.csv",
+        ["omega_rad_s", "omega_over_wn"]
+        + [f"|H| {n} (m/N)" for n in sweeps]
+        + ["|H| stuck damper (m/N)"],
+        zip(
+            omegas,
+            omegas / wn,
+            *[np.abs(s.receptance) for s in sweeps.values()],
+            np.abs(stuck.receptance),
+            strict=True,
+        ),
+    )
+
+    # Fig. 8: constant normal force, force ratios F0 / N = 0.1, 0.5, 2.0
+    ratios = (0.1, 0.5, 2.0)
+    constant = {
+        r: frequency_sweep(plant, contact, Passive(f0 / r), omegas, **options) for r in ratios
+    }
+    _write_csv(
+        out / "receptance_constant_normal_force.csv",
+        ["omega_rad_s", "omega_over_wn"] + [f"|H| F0/N={r} (m/N)" for r in ratios],
+        zip(omegas, omegas / wn, *[np.abs(constant[r].receptance) for r in ratios], strict=True),
+    )
+
+    # Fig. 2 and metrics: steady state at the natural frequency
+    loops, metrics = {}, {}
+    passive_peak = float(np.nanmax(np.abs(sweeps["passive N=0"].receptance)))
+    stuck_peak = float(np.nanmax(np.abs(stuck.receptance)))
+    passive_at_wn = None
+    for name, law in cases.items():
+        ss = steady_state(plant, contact, law, Harmonic(f0, wn), steps_per_period=steps_per_period)
+        orbit = ss.orbit
+        periods = ss.order
+        normal = orbit.normal_force
+        h_wn = abs(ss.receptance[0])
+        if name == "passive N=0":
+            passive_at_wn = h_wn
+        peak = float(np.nanmax(np.abs(sweeps[name].receptance)))
+        metrics[name] = {
+            "peak_receptance_m_per_N": peak,
+            "peak_reduction_vs_passive_dB": 20 * math.log10(passive_peak / peak),
+            "peak_reduction_vs_stuck_dB": 20 * math.log10(stuck_peak / peak),
+            "receptance_at_wn_m_per_N": h_wn,
+            "reduction_at_wn_vs_passive": (passive_at_wn / h_wn) if passive_at_wn else 1.0,
+            "friction_force_max_N": float(np.max(np.abs(orbit.friction_force))),
+            "friction_force_rms_N": float(np.sqrt(np.mean(orbit.friction_force**2))),
+            "friction_work_per_cycle_J": float(np.sum(ss.energy_per_cycle)) / periods,
+            "sliding_distance_per_cycle_m": float(orbit.statistics.sliding_distance[0]) / periods,
+            "normal_force_max_N": float(np.max(normal)),
+            "normal_force_rms_N": float(np.sqrt(np.mean(normal**2))),
+            "actuator_travel_per_cycle_N": float(np.sum(np.abs(np.diff(normal)))) / periods,
+            "steady_state_converged": bool(ss.converged),
+            "orbit_periods": int(periods),
+        }
+        if name != "passive N=0":
+            loops[name] = hysteresis_loop(ss)
+    _write_csv(
+        out / "metrics.csv",
+        ["law"] + list(next(iter(metrics.values()))),
+        [[name] + list(values.values()) for name, values in metrics.items()],
+    )
+    rows = []
+    for name, loop in loops.items():
+        rows += [
+            [name, u, f]
+            for u, f in zip(loop.normalised_deformation, loop.normalised_force, strict=True)
+        ]
+    _write_csv(out / "hysteresis_loops.csv", ["law", "u/U", "f/(kt U)"], rows)
+
+    # the paper's qualitative claims, checked in this reconstruction
+    active = [n for n in cases if n != "passive N=0"]
+    peaks = {n: metrics[n]["peak_receptance_m_per_N"] for n in active}
+    friction = {n: metrics[n]["friction_force_max_N"] for n in active}
+    claims = {
+        "every law removes the resonance peak (lower peak than the passive N=0 damper)": all(
+            metrics[n]["peak_reduction_vs_passive_dB"] > 0 for n in active
+        ),
+        "case C about 100 times lower than passive at resonance (>= 30 dB)": metrics["case C"][
+            "reduction_at_wn_vs_passive"
+        ]
+        >= 10**1.5,
+        "case D has the lowest peak": min(peaks, key=peaks.get) == "case D",
+        "case D has the lowest friction force": min(friction, key=friction.get) == "case D",
+        "cases B and C perform similarly (peaks within 3 dB)": abs(
+            20 * math.log10(peaks["case B"] / peaks["case C"])
+        )
+        < 3.0,
+    }
+    summary = {
+        "study": "coelho2014",
+        "fricdamp_version": __version__,
+        "note": PLACEHOLDER,
+        "rig": asdict(rig),
+        "case_c_d_gain_factor_over_case_a": gain_factor,
+        "case_c_d_eta_m_per_s": eta,
+        "n_frequencies": n_frequencies,
+        "steps_per_period": steps_per_period,
+        "sweep_convergence": {n: int(np.sum(s.converged)) for n, s in sweeps.items()},
+        "metrics": metrics,
+        "paper_claims": {text: bool(value) for text, value in claims.items()},
+    }
+    (out / "summary.json").write_text(json.dumps(summary, indent=2))
+    _figures(out, rig, omegas, sweeps, stuck, constant, loops)
+    return summary
+
+
+def _figures(out, rig, omegas, sweeps, stuck, constant, loops) -> None:
+    from ..plotting import _pyplot
+
+    plt = _pyplot()
+    wn = rig.natural_frequency
+    k = rig.stiffness
+    figure, axis = plt.subplots(figsize=(7, 5), layout="constrained")
+    for name, sweep in sweeps.items():
+        style = "k--" if name.startswith("passive") else "-"
+        axis.semilogy(omegas / wn, k * np.abs(sweep.receptance), style, label=name)
+    axis.semilogy(omegas / wn, k * np.abs(stuck.receptance), ":", color="0.5", label="stuck damper")
+    axis.set_xlabel("omega / omega_n")
+    axis.set_ylabel("k |X / F0|")
+    axis.set_title(f"Fig. 6 re-created: receptance per control law\n({PLACEHOLDER})", fontsize=10)
+    axis.legend()
+    axis.grid(True, which="both", alpha=0.3)
+    figure.savefig(out / "fig6_receptance.png", dpi=120)
+    plt.close(figure)
+
+    figure, axis = plt.subplots(figsize=(7, 5), layout="constrained")
+    for ratio, sweep in constant.items():
+        axis.semilogy(omegas / wn, k * np.abs(sweep.receptance), label=f"F0 / N = {ratio}")
+    axis.set_xlabel("omega / omega_n")
+    axis.set_ylabel("k |X / F0|")
+    axis.set_title(
+        f"Fig. 8 re-created: constant normal force (numerical)\n({PLACEHOLDER})", fontsize=10
+    )
+    axis.legend()
+    axis.grid(True, which="both", alpha=0.3)
+    figure.savefig(out / "fig8_constant_normal_force.png", dpi=120)
+    plt.close(figure)
+
+    figure, axis = plt.subplots(figsize=(6, 5), layout="constrained")
+    for name, loop in loops.items():
+        loop.plot(axis=axis, label=name)
+    axis.set_title(
+        f"Fig. 2 re-created: normalised hysteresis at omega_n\n({PLACEHOLDER})", fontsize=10
+    )
+    figure.savefig(out / "fig2_hysteresis.png", dpi=120)
+    plt.close(figure)
