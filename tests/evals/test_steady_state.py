@@ -73,3 +73,26 @@ def test_subharmonic_orbit_is_detected_and_is_periodic():
     # the orbit returns to its start after `order` periods, not after one
     assert abs(x[-1] - x[0]) <= 1e-8 * ss.amplitude[0]
     assert abs(x[n] - x[0]) > 1e-3 * ss.amplitude[0]
+
+
+def test_increasing_passive_normal_force_lowers_the_peak_then_a_new_one_appears():
+    # Coelho et al. section 5: a larger passive N first damps the resonance, then the stuck
+    # damper's parallel stiffness makes a new resonance at sqrt((k + kt) / m)
+    omegas = np.concatenate([np.linspace(0.9, 1.1, 9), np.linspace(1.6, 1.85, 11)]) * WN
+    peaks = {}
+    for normal in (0.0, 0.5, 5.0, 1e6):
+        sweep = fd.frequency_sweep(
+            PLANT,
+            fd.Jenkins(0.2, KT),
+            fd.laws.Passive(normal),
+            omegas,
+            force_amplitude=1.0,
+            jobs=1,
+            progress=False,
+        )
+        magnitude = np.abs(sweep.receptance)
+        peaks[normal] = (magnitude.max(), omegas[np.argmax(magnitude)] / WN)
+    assert peaks[0.5][0] < peaks[0.0][0]  # friction lowers the peak
+    assert peaks[0.0][1] == pytest.approx(1.0, abs=0.03)
+    assert peaks[1e6][1] == pytest.approx(np.sqrt(3.0), abs=0.02)  # new resonance
+    assert peaks[1e6][0] > 10 * peaks[5.0][0]  # and it is a sharp peak again

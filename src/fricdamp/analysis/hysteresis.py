@@ -44,6 +44,13 @@ class HysteresisLoop:
             raise ParameterError("energy_ratio needs a Jenkins contact (kt)")
         return self.energy / (self.tangential_stiffness * self.amplitude**2)
 
+    def equivalent_damping_ratio(self, stiffness: float, amplitude: float | None = None) -> float:
+        """zeta_eq = W / (4 pi E_s), E_s = k X^2 / 2: the viscous damping ratio dissipating the
+        same energy per cycle at amplitude X (default the contact's U) on stiffness k (N/m)."""
+        stiffness = positive("stiffness", stiffness)
+        x = self.amplitude if amplitude is None else positive("amplitude", amplitude)
+        return self.energy / (4 * np.pi * 0.5 * stiffness * x * x)
+
     def plot(self, *, normalised: bool = True, axis=None, label: str | None = None):
         """The loop (normalised as in Coelho et al. Fig. 2 when kt is known)."""
         from ..plotting import plot_loop

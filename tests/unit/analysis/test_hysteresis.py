@@ -56,3 +56,16 @@ def test_loop_needs_a_period_for_a_plain_result():
         fd.analysis.hysteresis_loop(result)
     with pytest.raises(ParameterError, match="kt"):
         _ = fd.analysis.hysteresis_loop(result, period=2.0).energy_ratio
+
+
+def test_equivalent_damping_ratio_of_a_viscous_loop():
+    # a linear viscous damper c on an oscillator dissipates pi c omega X^2 per cycle, so the
+    # equivalent ratio of that energy is c omega / (2 k); build the loop from that energy
+    loop = fd.analysis.HysteresisLoop(
+        deformation=np.array([0.0, 1.0]),
+        force=np.zeros(2),
+        amplitude=0.01,
+        energy=np.pi * 2.0 * 10.0 * 0.01**2,
+        tangential_stiffness=None,
+    )
+    assert loop.equivalent_damping_ratio(400.0) == pytest.approx(2.0 * 10.0 / (2 * 400.0))
