@@ -78,3 +78,25 @@ def test_sweep_plot_returns_a_figure():
     figure = sweep.plot()
     assert len(figure.axes) == 2
     assert len(figure.axes[0].lines) >= 2
+
+
+def test_up_and_down_sweeps_expose_coexisting_branches():
+    # light damping and a Jenkins damper at N = 8 N: between about 1.2 and 1.3 omega_n a
+    # stuck (stiff, small amplitude) and a slipping orbit coexist; each sweep direction
+    # follows its own branch and both are reported
+    plant = fd.Oscillator(MASS, STIFFNESS, 2 * 0.002 * np.sqrt(STIFFNESS * MASS))
+    omegas = np.linspace(1.2, 1.4, 9) * WN
+    sweep = fd.frequency_sweep(
+        plant,
+        fd.Jenkins(0.2, 2 * STIFFNESS),
+        fd.laws.Passive(8.0),
+        omegas,
+        force_amplitude=1.0,
+        direction="both",
+        jobs=1,
+        progress=False,
+    )
+    assert sweep.converged.all() and sweep.down.converged.all()
+    difference = np.abs(sweep.amplitude - sweep.down.amplitude) / sweep.amplitude
+    assert difference.max() > 0.1  # two branches: a jump between them
+    assert difference[-1] < 1e-6  # one branch only above the band
