@@ -213,8 +213,11 @@ def steady_state(
             zp[j] += h
             jacobian[:, j] = (pack_z(period_map(unpack_z(zp, current))) - pack_z(mapped)) / h
         matrix = jacobian - np.eye(z.size)
+        # least squares: memory a law never changes (a neutral direction, eigenvalue 1 of the
+        # monodromy) makes the matrix singular; the minimum-norm step leaves it alone
         try:
-            step = np.linalg.solve(matrix, -residual_vector)
+            step = np.linalg.lstsq(matrix / scales[:, None] * scales[None, :],
+                                   -residual_vector / scales, rcond=1e-12)[0] * scales
         except np.linalg.LinAlgError:
             break
         accepted = False
