@@ -22,6 +22,7 @@ from ..sim.engine import simulate
 from ..sim.packing import split_excitation
 
 MAX_ORDER = 12
+SOLVERS = ("auto", "shooting", "marching")
 
 
 def _unit(unit: str, doc: str = ""):
@@ -45,6 +46,11 @@ class SteadyState:
         "subharmonic found by marching)",
     )
     periods_integrated: int = _unit("1", "periods simulated in all, warm-up included")
+    floquet_multiplier: float = _unit(
+        "1",
+        "largest |eigenvalue| of the finite-difference monodromy matrix at the last Newton "
+        "step (< 1: stable orbit); NaN when no Newton step was taken",
+    )
     residual: float = _unit("1", "max |P(z) - z| / scale at the returned orbit")
     amplitude: np.ndarray = _unit("m", "max |x| over the period, per dof")
     first_harmonic: np.ndarray = _unit("m", "complex amplitude X1 of x = Re(X1 e^{i w t})")
@@ -90,6 +96,7 @@ def steady_state(
     max_periods: int = 2000,
     warmup_periods: int = 3,
     start: dict | None = None,
+    solver: str = "auto",
 ) -> SteadyState:
     """Periodic steady state of a friction-damped structure under harmonic excitation.
 
@@ -108,7 +115,13 @@ def steady_state(
         Periods simulated from ``start`` (or rest) before shooting.
     start : dict, optional
         ``SteadyState.state`` of a nearby solution (continuation in frequency).
+    solver : {"auto", "shooting", "marching"}
+        "auto": shooting; if Newton fails, or finds an unstable orbit (largest Floquet
+        multiplier > 1, one an experiment would not see), march from the warm-up state
+        instead. "shooting" never marches; "marching" never shoots.
     """
+    if solver not in SOLVERS:
+        raise ParameterError(f"solver must be one of {SOLVERS}, got {solver!r}")
     omega, force_amplitude = _forcing(excitation)
     if not isinstance(steps_per_period, int) or steps_per_period < 4:
         raise ParameterError(f"steps_per_period must be an integer >= 4, got {steps_per_period!r}")
@@ -202,9 +215,13 @@ def steady_state(
         elif i == 5:  # previous rate
             scales[2 * n + len(jenkins) + k] = scale_v
     residual = np.max(np.abs(residual_vector) / scales)
+    requested = solver
     solver = "shooting"
+    warm = (z, current, mapped, residual_vector, residual)
     newton = 0
-    while residual > tolerance and newton < max_newton:
+    multiplier = np.nan
+    jacobian = None
+    while residual > tolerance and newton < max_newton and requested != "marching":
         newton += 1
         jacobian = np.empty((z.size, z.size))
         for j in range(z.size):
@@ -216,8 +233,14 @@ def steady_state(
         # least squares: memory a law never changes (a neutral direction, eigenvalue 1 of the
         # monodromy) makes the matrix singular; the minimum-norm step leaves it alone
         try:
-            step = np.linalg.lstsq(matrix / scales[:, None] * scales[None, :],
-                                   -residual_vector / scales, rcond=1e-12)[0] * scales
+            step = (
+                np.linalg.lstsq(
+                    matrix / scales[:, None] * scales[None, :],
+                    -residual_vector / scales,
+                    rcond=1e-12,
+                )[0]
+                * scales
+            )
         except np.linalg.LinAlgError:
             break
         accepted = False
@@ -236,8 +259,15 @@ def steady_state(
             factor *= 0.5
         if not accepted:
             break
+    if jacobian is not None:
+        values = np.linalg.eigvals(jacobian)
+        moving = np.abs(values - 1.0) > 1e-6  # exactly 1: memory the law never changes
+        multiplier = float(np.max(np.abs(values[moving]))) if moving.any() else 0.0
+    unstable = residual <= tolerance and multiplier > 1.0 + 1e-6
     order = 1
-    if residual > tolerance:
+    if requested != "shooting" and (residual > tolerance or unstable):
+        if unstable:
+            z, current, mapped, residual_vector, residual = warm
         solver = "marching"
         history = [z]
         while residual > tolerance and periods < max_periods:
@@ -269,6 +299,7 @@ def steady_state(
         converged=bool(residual <= tolerance),
         solver=solver,
         order=order,
+        floquet_multiplier=multiplier,
         periods_integrated=periods,
         residual=float(residual),
         amplitude=np.max(np.abs(x), axis=0),

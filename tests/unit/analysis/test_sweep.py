@@ -98,5 +98,5 @@ def test_up_and_down_sweeps_expose_coexisting_branches():
     )
     assert sweep.converged.all() and sweep.down.converged.all()
     difference = np.abs(sweep.amplitude - sweep.down.amplitude) / sweep.amplitude
-    assert difference.max() > 0.1  # two branches: a jump between them
+    assert difference.max() > 0.05  # two stable branches: a jump between them
     assert difference[-1] < 1e-6  # one branch only above the band
