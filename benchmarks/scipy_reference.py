@@ -103,7 +103,8 @@ def simulate_reference(
             t_end = sol.t[-1]
             x_end, v_end = sol.y[0, -1], sol.y[1, -1]
         mask = (sample_times >= t) & (sample_times <= t_end)
-        out[mask] = sol.sol(sample_times[mask])[0]
+        if mask.any():
+            out[mask] = sol.sol(sample_times[mask])[0]
         t, x, v = t_end, x_end, v_end
         restarts += 1
     return out, restarts

@@ -177,7 +177,13 @@ def frequency_sweep(
     force_amplitude = finite("force_amplitude", force_amplitude)
     if direction not in DIRECTIONS:
         raise ParameterError(f"direction must be one of {DIRECTIONS}, got {direction!r}")
-    unknown = set(options) - {"steps_per_period", "tolerance", "max_newton", "max_periods"}
+    unknown = set(options) - {
+        "steps_per_period",
+        "tolerance",
+        "max_newton",
+        "max_periods",
+        "solver",
+    }
     if unknown:
         raise ParameterError(f"unknown options for frequency_sweep: {sorted(unknown)}")
     if dof >= plant.n_dof or excitation_dof >= plant.n_dof:

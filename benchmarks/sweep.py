@@ -1,0 +1,123 @@
+"""Sweep speed: shooting against time marching, and per point against a scipy stepped sine.
+
+Run:  python benchmarks/sweep.py [--frequencies 400] [--points 6]
+
+1. The set of Coelho et al. Fig. 6 (passive N = 0 and cases A-D, the placeholder rig of the
+   study) swept over --frequencies frequencies from 0.5 to 2 omega_n, in this process (jobs=1):
+   fricdamp.frequency_sweep with solver="auto" (shooting, marching only where shooting fails
+   or finds an unstable orbit) against solver="marching" (iterating the period map until the
+   cycle-to-cycle change is below the same tolerance, 1e-10). Printed: time, converged points,
+   ratio (target >= 10).
+2. Per frequency point against a stepped-sine sweep built on the scipy events reference of
+   benchmarks/scipy_reference.py (Coulomb contact, which that reference supports): at each of
+   --points frequencies scipy integrates from rest for 10, 20, 40, ... periods until the
+   displacement at the last two period ends agrees to 1e-8 of the amplitude (looser than
+   fricdamp's 1e-10); fricdamp.steady_state solves the same point. Printed: time per point and
+   ratio (target >= 100).
+"""
+
+from __future__ import annotations
+
+import argparse
+import time
+
+import numpy as np
+from scipy_reference import simulate_reference
+
+import fricdamp as fd
+from fricdamp.studies.coelho2014 import Rig, laws
+
+
+def fig6_set(n_frequencies: int) -> None:
+    rig = Rig()
+    omegas = np.linspace(0.5, 2.0, n_frequencies) * rig.natural_frequency
+    totals = {"auto": 0.0, "marching": 0.0}
+    print(f"1. Fig. 6 set, {n_frequencies} frequencies per law, jobs = 1")
+    fd.steady_state(rig.plant, rig.contact, fd.laws.PeakOptimal(), fd.Harmonic(1.0, omegas[0]))
+    for name, law in laws(rig).items():
+        line = [f"   {name:12s}"]
+        for solver in ("auto", "marching"):
+            start = time.perf_counter()
+            sweep = fd.frequency_sweep(
+                rig.plant,
+                rig.contact,
+                law,
+                omegas,
+                force_amplitude=rig.force_amplitude,
+                jobs=1,
+                progress=False,
+                solver=solver,
+            )
+            elapsed = time.perf_counter() - start
+            totals[solver] += elapsed
+            line.append(
+                f"{solver}: {elapsed:7.2f} s ({int(sweep.converged.sum())}/{omegas.size} converged)"
+            )
+        print("  ".join(line))
+    print(
+        f"   all laws: auto {totals['auto']:.1f} s, marching {totals['marching']:.1f} s, "
+        f"ratio {totals['marching'] / totals['auto']:.1f}x"
+    )
+
+
+def per_point(points: int) -> None:
+    mass, stiffness, damping, slip, force = 1.0, (2 * np.pi) ** 2, 0.1, 0.3, 1.0
+    plant = fd.Oscillator(mass, stiffness, damping)
+    omegas = np.linspace(0.6, 1.6, points) * 2 * np.pi
+    print(
+        f"2. per point, Coulomb oscillator (m = 1, k = (2 pi)^2, c = 0.1, mu N = 0.3, "
+        f"F0 = 1), {points} frequencies"
+    )
+    fd.steady_state(plant, fd.Coulomb(1.0), fd.laws.Passive(slip), fd.Harmonic(force, 5.0))
+    t_fd = t_sp = 0.0
+    for omega in omegas:
+        period = 2 * np.pi / omega
+        start = time.perf_counter()
+        ss = fd.steady_state(
+            plant, fd.Coulomb(1.0), fd.laws.Passive(slip), fd.Harmonic(force, omega)
+        )
+        t_fd += time.perf_counter() - start
+        start = time.perf_counter()
+        periods = 10
+        while True:
+            ends = np.arange(periods + 1) * period
+            x, _ = simulate_reference(
+                mass,
+                stiffness,
+                damping,
+                slip,
+                force,
+                omega,
+                periods * period,
+                ends,
+                rtol=1e-10,
+                atol=1e-12,
+            )
+            if abs(x[-1] - x[-2]) <= 1e-8 * ss.amplitude[0] or periods >= 2560:
+                break
+            periods *= 2
+        t_sp += time.perf_counter() - start
+        agree = abs(x[-1] - ss.orbit.displacement[0]) / ss.amplitude[0]
+        print(
+            f"   omega/2pi = {omega / 2 / np.pi:5.2f} Hz: fricdamp {ss.periods_integrated:4d} "
+            f"periods, scipy {periods:5d} periods, difference {agree:.1e} of the amplitude"
+        )
+    print(
+        f"   per point: fricdamp {t_fd / points * 1e3:.1f} ms, scipy stepped sine "
+        f"{t_sp / points * 1e3:.1f} ms, ratio {t_sp / t_fd:.0f}x"
+    )
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--frequencies", type=int, default=400)
+    parser.add_argument("--points", type=int, default=6)
+    args = parser.parse_args()
+    print(f"fricdamp {fd.__version__}\n")
+    per_point(args.points)
+    print()
+    fig6_set(args.frequencies)
+
+
+if __name__ == "__main__":
+    main()
