@@ -23,6 +23,7 @@ from ..sim.packing import split_excitation
 
 MAX_ORDER = 12
 SOLVERS = ("auto", "shooting", "marching")
+STAGNATION_PERIODS = 300  # marching gives up when the residual has not halved for this long
 
 
 def _unit(unit: str, doc: str = ""):
@@ -110,7 +111,8 @@ def steady_state(
     tolerance : float
         Convergence on max |P(z) - z| relative to the orbit's scale.
     max_newton, max_periods : int
-        Newton iterations, and periods of time marching in the fallback.
+        Newton iterations, and periods of time marching in the fallback (marching also stops
+        when the cycle-to-cycle change has not halved in 300 periods: no periodic attractor).
     warmup_periods : int
         Periods simulated from ``start`` (or rest) before shooting.
     start : dict, optional
@@ -270,7 +272,13 @@ def steady_state(
             z, current, mapped, residual_vector, residual = warm
         solver = "marching"
         history = [z]
+        best, best_at = residual, periods
         while residual > tolerance and periods < max_periods:
+            # no periodic attractor within reach (chaotic or very long orbit): stop early
+            if residual < 0.5 * best:
+                best, best_at = residual, periods
+            elif periods - best_at > STAGNATION_PERIODS:
+                break
             current = mapped
             z = pack_z(current)
             mapped = period_map(current)
