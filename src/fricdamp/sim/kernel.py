@@ -1089,38 +1089,7 @@ def run(method, n_steps, dt, system, state, laws, outputs):
         k = counters[C_STEP]
         t = k * dt
         _reset_exosystem(y, t, offset_w, omegas, n_series, series_values, k, dt)
-        if k >= n_steps:
-            if counters[C_SAVE] < n_save and save_steps[counters[C_SAVE]] == k:
-                _save(
-                    counters[C_SAVE],
-                    t,
-                    y,
-                    stuck,
-                    normal,
-                    method,
-                    n_dof,
-                    is_jenkins,
-                    tangential_stiffness,
-                    deformation_rows,
-                    force_rows,
-                    force_rows_zoh,
-                    masses,
-                    element_rows,
-                    element_stiffness,
-                    energy,
-                    out_time,
-                    out_x,
-                    out_v,
-                    out_force,
-                    out_normal,
-                    out_stuck,
-                    out_energy,
-                    out_stored,
-                    out_deformation,
-                )
-                counters[C_SAVE] += 1
-            return 0
-        if k >= next_law:
+        if k < n_steps and k >= next_law:
             # law samples at step k: plain-Python laws first (the caller samples them)
             for c in range(nc):
                 if law_kind[c] == KIND_PYTHON and k % law_every[c] == 0 and not external_ready[c]:
@@ -1247,6 +1216,8 @@ def run(method, n_steps, dt, system, state, laws, outputs):
                 out_deformation,
             )
             counters[C_SAVE] += 1
+        if k >= n_steps:
+            return 0
         status = 0
         if method == METHOD_EXACT:
             for _ in range(substeps):
