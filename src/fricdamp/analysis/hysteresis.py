@@ -2,17 +2,14 @@
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 
 import numpy as np
 
+from .._records import unit as _unit
 from .._validate import positive
 from ..errors import ParameterError
 from ..models import Jenkins
-
-
-def _unit(unit: str, doc: str = ""):
-    return field(metadata={"unit": unit, "doc": doc})
 
 
 @dataclass(frozen=True)

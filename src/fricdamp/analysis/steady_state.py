@@ -10,11 +10,12 @@ cycle-to-cycle change is below the tolerance.
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 
 import numpy as np
 
 from .. import __version__
+from .._records import unit as _unit
 from .._validate import positive
 from ..errors import ParameterError
 from ..models import Jenkins
@@ -24,10 +25,6 @@ from ..sim.packing import split_excitation
 MAX_ORDER = 12
 SOLVERS = ("auto", "shooting", "marching")
 STAGNATION_PERIODS = 300  # marching gives up when the residual has not halved for this long
-
-
-def _unit(unit: str, doc: str = ""):
-    return field(metadata={"unit": unit, "doc": doc})
 
 
 @dataclass(frozen=True)

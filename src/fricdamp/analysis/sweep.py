@@ -10,21 +10,18 @@ from __future__ import annotations
 
 import os
 from concurrent.futures import ProcessPoolExecutor
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 
 import numpy as np
 
 from .. import __version__
+from .._records import unit as _unit
 from .._validate import array_1d, finite
 from ..errors import ParameterError
 from ..models import Harmonic
 from .steady_state import steady_state
 
 DIRECTIONS = ("up", "down", "both")
-
-
-def _unit(unit: str, doc: str = ""):
-    return field(metadata={"unit": unit, "doc": doc})
 
 
 @dataclass(frozen=True)

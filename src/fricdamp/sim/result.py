@@ -2,15 +2,12 @@
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from pathlib import Path
-from typing import Any
 
 import numpy as np
 
-
-def _unit(unit: str, doc: str = "") -> Any:
-    return field(metadata={"unit": unit, "doc": doc})
+from .._records import unit as _unit
 
 
 @dataclass(frozen=True)
