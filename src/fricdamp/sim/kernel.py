@@ -774,7 +774,13 @@ def _step_exact(
                     continue
                 trial = _mask(stuck) | (1 << c)
                 force = dot(force_rows[trial, c], y)
-                if abs(force) <= mu_static[c] * normal[c] * (1.0 + 1e-6):
+                rate = dot(rate_rows[c], y)
+                scale = abs(dot(rate_rate_rows[_mask(stuck), c], y)) * dt
+                # at rest, and strictly inside the limit (a force at the limit would be
+                # released at once, and sticking it again would loop)
+                if abs(rate) <= 1e-9 * scale and abs(force) < mu_static[c] * normal[c] * (
+                    1.0 - 1e-9
+                ):
                     stuck[c] = 1
                     y[g_offset + c] = 0.0
                     _project(y, projection[trial], masses, c, energy)
