@@ -649,8 +649,11 @@ def _step_exact(
                 rate_row = rate_rate_rows[mask, c]
                 d0 = s * dot(rate_row, y)
                 d1 = s * dot(rate_row, y_end)
-                # rounding-level rates (a rate just projected to zero) are not crossings
-                tol = 1e-13 * (abs(d0) + abs(d1)) * remaining
+                # rounding-level rates (a rate just projected to zero, or a difference of two
+                # equal velocities) are not crossings
+                tol = 1e-13 * (abs(d0) + abs(d1)) * remaining + 1e-14 * max(
+                    _rounding_scale(row, y), _rounding_scale(row, y_end)
+                )
                 g0 = s * dot(row, y)
                 g1 = s * dot(row, y_end)
                 if g0 >= 0.0 and _quiet(g0, g1, d0, d1, remaining, tol):
