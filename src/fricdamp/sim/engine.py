@@ -228,7 +228,7 @@ def simulate(
             )
         law_state[:] = given
 
-    packed = pack(plant, contacts, excitation, dt, n_steps, method)
+    packed = _packed(plant, contacts, excitation, dt, n_steps, method)
     ny = packed.ny
 
     # initial state
@@ -406,6 +406,36 @@ def simulate(
 def _lu_force(packed, stuck, y, c) -> float:
     mask = int(sum(1 << d for d in range(stuck.size) if stuck[d] and packed.is_jenkins[d]))
     return float(packed.force_rows_zoh[mask][c] @ y)
+
+
+_PACK_CACHE: list[tuple[tuple, object]] = []
+_PACK_CACHE_SIZE = 8
+
+
+def _packed(plant, contacts, excitation, dt, n_steps, method):
+    """pack(), reusing the matrices of a recent call on the very same objects.
+
+    Repeated runs of one problem (the period maps of shooting, a sweep's Newton steps) would
+    otherwise rebuild identical matrices each call. Entries match by object identity (the
+    models are frozen) and by dt, n_steps and method; the cache keeps its objects alive, so an
+    identity can not be reused by another object while its entry exists.
+    """
+    items = excitation if isinstance(excitation, (list, tuple)) else [excitation]
+    key = (plant, tuple(contacts), tuple(items), dt, n_steps, method)
+    for cached_key, packed in _PACK_CACHE:
+        if (
+            cached_key[3:] == key[3:]
+            and cached_key[0] is plant
+            and len(cached_key[1]) == len(key[1])
+            and all(a is b for a, b in zip(cached_key[1], key[1], strict=True))
+            and len(cached_key[2]) == len(key[2])
+            and all(a is b for a, b in zip(cached_key[2], key[2], strict=True))
+        ):
+            return packed
+    packed = pack(plant, contacts, excitation, dt, n_steps, method)
+    _PACK_CACHE.insert(0, (key, packed))
+    del _PACK_CACHE[_PACK_CACHE_SIZE:]
+    return packed
 
 
 def _squeeze(array: np.ndarray) -> np.ndarray:
