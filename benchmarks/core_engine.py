@@ -54,8 +54,10 @@ def main():
         dt = period / 50
         problem = fricdamp_args(name)
 
-        def run_fricdamp(problem=problem, dt=dt):
-            return fd.simulate(*problem, dt=dt, duration=DURATION)
+        # fresh model objects every run, so the timing includes building the step matrices
+        # (repeated runs of the very same objects would reuse them)
+        def run_fricdamp(name=name, dt=dt):
+            return fd.simulate(*fricdamp_args(name), dt=dt, duration=DURATION)
 
         run_fricdamp()  # warm-up
         t_fd, result = best_time(run_fricdamp, 10 * args.repeats)
@@ -100,8 +102,8 @@ def main():
         # the exact method's accuracy does not depend on the step: a coarser output grid
         coarse = period / 20
 
-        def run_coarse(problem=problem, coarse=coarse):
-            return fd.simulate(*problem, dt=coarse, duration=DURATION)
+        def run_coarse(name=name, coarse=coarse):
+            return fd.simulate(*fricdamp_args(name), dt=coarse, duration=DURATION)
 
         run_coarse()
         t_coarse, result_coarse = best_time(run_coarse, 10 * args.repeats)
