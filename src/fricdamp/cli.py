@@ -24,33 +24,14 @@ def _demo(out: Path, quiet: bool) -> int:
     period = 2 * np.pi / omega
     excitation = fd.Harmonic(amplitude=1.0, omega=omega)
     start = time.perf_counter()
-    settle = fd.simulate(
-        plant,
-        fd.Coulomb(1.0),
-        fd.laws.Passive(slip),
-        excitation,
-        dt=period / 50,
-        duration=200 * period,
-        save_every=50,
-    )
-    last = fd.simulate(
-        plant,
-        fd.Coulomb(1.0),
-        fd.laws.Passive(slip),
-        excitation,
-        dt=period / 20000,
-        duration=period,
-        initial_state=settle.final_state,
-    )
-    lu = fd.simulate(
-        plant,
-        fd.Coulomb(1.0),
-        fd.laws.Passive(slip),
-        excitation,
-        dt=period / 50,
-        duration=200 * period,
-        method="lu2006",
-    )
+    contact, law = fd.Coulomb(1.0), fd.laws.Passive(slip)
+
+    def run(**kwargs):
+        return fd.simulate(plant, contact, law, excitation, **kwargs)
+
+    settle = run(dt=period / 50, duration=200 * period, save_every=50)
+    last = run(dt=period / 20000, duration=period, initial_state=settle.final_state)
+    lu = run(dt=period / 50, duration=200 * period, method="lu2006")
     elapsed = time.perf_counter() - start
     u = np.sin(np.pi / ratio) / (ratio * (1 + np.cos(np.pi / ratio)))
     den_hartog = np.sqrt(1 / (1 - ratio**2) ** 2 - (slip * u) ** 2)

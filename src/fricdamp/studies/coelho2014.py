@@ -221,26 +221,24 @@ def _figures(out, rig, omegas, sweeps, stuck, constant, loops) -> None:
         style = "k--" if name.startswith("passive") else "-"
         axis.semilogy(omegas / wn, k * np.abs(sweep.receptance), style, label=name)
     axis.semilogy(omegas / wn, k * np.abs(stuck.receptance), ":", color="0.5", label="stuck damper")
-    axis.set_xlabel("omega / omega_n")
-    axis.set_ylabel("k |X / F0|")
-    axis.set_title(f"Fig. 6 re-created: receptance per control law\n({PLACEHOLDER})", fontsize=10)
-    axis.legend()
-    axis.grid(True, which="both", alpha=0.3)
-    figure.savefig(out / "fig6_receptance.png", dpi=120)
-    plt.close(figure)
+    _finish_receptance(
+        plt,
+        figure,
+        axis,
+        "Fig. 6 re-created: receptance per control law",
+        out / "fig6_receptance.png",
+    )
 
     figure, axis = plt.subplots(figsize=(7, 5), layout="constrained")
     for ratio, sweep in constant.items():
         axis.semilogy(omegas / wn, k * np.abs(sweep.receptance), label=f"F0 / N = {ratio}")
-    axis.set_xlabel("omega / omega_n")
-    axis.set_ylabel("k |X / F0|")
-    axis.set_title(
-        f"Fig. 8 re-created: constant normal force (numerical)\n({PLACEHOLDER})", fontsize=10
+    _finish_receptance(
+        plt,
+        figure,
+        axis,
+        "Fig. 8 re-created: constant normal force (numerical)",
+        out / "fig8_constant_normal_force.png",
     )
-    axis.legend()
-    axis.grid(True, which="both", alpha=0.3)
-    figure.savefig(out / "fig8_constant_normal_force.png", dpi=120)
-    plt.close(figure)
 
     figure, axis = plt.subplots(figsize=(6, 5), layout="constrained")
     for name, loop in loops.items():
@@ -249,4 +247,14 @@ def _figures(out, rig, omegas, sweeps, stuck, constant, loops) -> None:
         f"Fig. 2 re-created: normalised hysteresis at omega_n\n({PLACEHOLDER})", fontsize=10
     )
     figure.savefig(out / "fig2_hysteresis.png", dpi=120)
+    plt.close(figure)
+
+
+def _finish_receptance(plt, figure, axis, title, path) -> None:
+    axis.set_xlabel("omega / omega_n")
+    axis.set_ylabel("k |X / F0|")
+    axis.set_title(f"{title}\n({PLACEHOLDER})", fontsize=10)
+    axis.legend()
+    axis.grid(True, which="both", alpha=0.3)
+    figure.savefig(path, dpi=120)
     plt.close(figure)
