@@ -99,3 +99,48 @@ def plot_loop(loop, *, normalised: bool = True, axis=None, label: str | None = N
         axis.legend()
     axis.grid(True, alpha=0.3)
     return figure
+
+
+def plot_free_decay(fit, *, ax=None):
+    """Measured free decay with the fitted viscous + Coulomb model; returns the Figure."""
+    plt = _pyplot()
+    if ax is None:
+        figure, ax = plt.subplots(figsize=(7, 4), layout="constrained")
+    else:
+        figure = ax.figure
+    ax.plot(fit.time, fit.displacement, ".", markersize=2, color="0.4", label="measured")
+    ax.plot(
+        fit.time,
+        fit.fitted,
+        color="C3",
+        label=f"fit: zeta = {fit.damping_ratio:.4f}, wn = {fit.natural_frequency:.3f} rad/s",
+    )
+    ax.set_xlabel("time (s)")
+    ax.set_ylabel("displacement (m or rad)")
+    ax.legend()
+    ax.grid(True, alpha=0.3)
+    return figure
+
+
+def plot_friction_line(fit, *, ax=None):
+    """Friction against normal force with the fitted line; returns the Figure."""
+    import numpy as np
+
+    plt = _pyplot()
+    if ax is None:
+        figure, ax = plt.subplots(figsize=(6, 4), layout="constrained")
+    else:
+        figure = ax.figure
+    ax.plot(fit.normal_force, fit.friction, "o", label="measured")
+    grid = np.linspace(0.0, float(np.max(fit.normal_force)) * 1.1, 50)
+    ax.plot(
+        grid,
+        fit.coefficient * grid + fit.intercept,
+        label=f"fit: slope {fit.coefficient:.4g}, intercept {fit.intercept:.3g}, "
+        f"R^2 {fit.r_squared:.4f}",
+    )
+    ax.set_xlabel("normal force (N)")
+    ax.set_ylabel("friction (N or N m)")
+    ax.legend()
+    ax.grid(True, alpha=0.3)
+    return figure

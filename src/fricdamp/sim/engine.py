@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import dataclasses
 import difflib
 import math
 
@@ -11,7 +12,7 @@ from .. import __version__
 from .._validate import positive
 from ..errors import ParameterError, SimulationError
 from ..laws.base import KIND_PYTHON, KIND_USER_COMPILED, Law, Observation
-from ..models import Chain, Coulomb, Jenkins, Oscillator
+from ..models import Chain, Coulomb, ForceSeries, Jenkins, Oscillator
 from . import kernel as compiled_kernel
 from ._jit import load_pure
 from .packing import pack
@@ -429,13 +430,29 @@ def _packed(plant, contacts, excitation, dt, n_steps, method):
             and len(cached_key[1]) == len(key[1])
             and all(a is b for a, b in zip(cached_key[1], key[1], strict=True))
             and len(cached_key[2]) == len(key[2])
-            and all(a is b for a, b in zip(cached_key[2], key[2], strict=True))
+            and all(_same_matrices(a, b) for a, b in zip(cached_key[2], key[2], strict=True))
         ):
-            return packed
+            if all(a is b for a, b in zip(cached_key[2], key[2], strict=True)):
+                return packed
+            # force series on the same dofs: same matrices, only the samples differ
+            series = [item for item in items if isinstance(item, ForceSeries)]
+            grid = np.arange(n_steps + 1) * dt
+            values = np.column_stack([s.sample(grid) for s in series])
+            return dataclasses.replace(packed, series_values=values)
     packed = pack(plant, contacts, excitation, dt, n_steps, method)
     _PACK_CACHE.insert(0, (key, packed))
     del _PACK_CACHE[_PACK_CACHE_SIZE:]
     return packed
+
+
+def _same_matrices(cached, item) -> bool:
+    """Whether two excitation items give the same step matrices (identical objects, or
+    force series on the same dof, whose samples are not part of the matrices)."""
+    if cached is item:
+        return True
+    return (
+        isinstance(cached, ForceSeries) and isinstance(item, ForceSeries) and cached.dof == item.dof
+    )
 
 
 def _squeeze(array: np.ndarray) -> np.ndarray:

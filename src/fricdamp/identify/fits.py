@@ -1,0 +1,394 @@
+"""Parameter fits from measured records (free decay, friction line).
+
+Every fit returns a record with the estimates, their standard errors, the residuals, a
+fit-quality figure and ``.plot()``. Standard errors come from the Jacobian of the
+least-squares problem at the optimum: cov = s^2 (J^T J)^-1 with s^2 the residual variance.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+import scipy.optimize
+
+from .._records import unit
+from .._validate import array_1d, positive
+from ..errors import ParameterError
+
+
+def _pair(name_x: str, x, name_y: str, y) -> tuple[np.ndarray, np.ndarray]:
+    x = array_1d(name_x, x)
+    y = array_1d(name_y, y)
+    if x.size != y.size:
+        raise ParameterError(
+            f"{name_x} and {name_y} must have the same length, got {x.size} and {y.size}"
+        )
+    return x, y
+
+
+def _standard_errors(jacobian: np.ndarray, residuals: np.ndarray) -> np.ndarray:
+    dof = max(residuals.size - jacobian.shape[1], 1)
+    variance = float(residuals @ residuals) / dof
+    try:
+        covariance = np.linalg.pinv(jacobian.T @ jacobian) * variance
+    except np.linalg.LinAlgError:
+        return np.full(jacobian.shape[1], np.nan)
+    return np.sqrt(np.clip(np.diag(covariance), 0.0, None))
+
+
+# --- free decay --------------------------------------------------------------------------------
+def coulomb_viscous_decay(
+    time: np.ndarray,
+    start: float,
+    amplitude: float,
+    natural_frequency: float,
+    damping_ratio: float,
+    coulomb_displacement: float,
+    offset: float = 0.0,
+) -> np.ndarray:
+    """Closed-form free decay of a viscous oscillator with Coulomb friction, from rest.
+
+    x'' + 2 zeta w x' + w^2 (x - offset) = -w^2 a sgn(x'), released at rest at ``start`` (s)
+    from ``offset + amplitude``; a = Coulomb force / stiffness (m) with equal static and
+    kinetic friction. Each half cycle is a damped oscillation about offset +- a; the motion
+    stops at the first rest point with |x - offset| <= a. Before ``start`` returns the
+    release position.
+    """
+    time = np.asarray(time, dtype=float)
+    zeta = float(damping_ratio)
+    if not 0.0 <= zeta < 1.0:
+        raise ParameterError(f"damping_ratio must be in [0, 1), got {damping_ratio!r}")
+    omega = float(natural_frequency)
+    a = abs(float(coulomb_displacement))
+    damped = omega * math.sqrt(1.0 - zeta * zeta)
+    half = math.pi / damped
+    decay = math.exp(-zeta * omega * half)
+    ratio = zeta / math.sqrt(1.0 - zeta * zeta)
+    tau = np.maximum(time - start, 0.0)
+    result = np.empty_like(tau)
+    index = np.floor(tau / half).astype(np.int64)
+    # rest positions x_k (relative to offset) at the start of each half cycle
+    count = int(index.max()) + 1 if index.size else 1
+    rests = np.empty(count)
+    position = float(amplitude)
+    stopped_at = count
+    for k in range(count):
+        rests[k] = position
+        if abs(position) <= a:
+            stopped_at = k
+            rests[k:] = position
+            break
+        centre = math.copysign(a, position)
+        position = centre - (position - centre) * decay
+    k = np.minimum(index, count - 1)
+    local = tau - k * half
+    start_position = rests[k]
+    centre = np.where(np.abs(start_position) <= a, start_position, np.copysign(a, start_position))
+    envelope = np.exp(-zeta * omega * local) * (
+        np.cos(damped * local) + ratio * np.sin(damped * local)
+    )
+    result = centre + (start_position - centre) * envelope
+    result = np.where(k >= stopped_at, rests[np.minimum(stopped_at, count - 1)], result)
+    return offset + result
+
+
+@dataclass(frozen=True)
+class FreeDecayFit:
+    """Damping identified from a free decay released at rest."""
+
+    damping_ratio: float = unit("", "from the combined viscous + Coulomb fit")
+    natural_frequency: float = unit("rad/s", "undamped natural frequency")
+    coulomb_displacement: float = unit("m", "Coulomb force / stiffness (rad for a joint)")
+    amplitude: float = unit("m", "release displacement from the offset")
+    offset: float = unit("m", "equilibrium position")
+    start: float = unit("s", "release time")
+    standard_errors: dict = unit("", "standard error of each estimate, same units")
+    decrement_damping_ratio: float = unit("", "from the logarithmic decrement of the peaks")
+    decrement_peaks: int = unit("", "peaks the decrement used")
+    damping: float | None = unit("N s/m", "2 zeta m w_n, given the mass (N m s/rad for a joint)")
+    coulomb_force: float | None = unit("N", "k a, given the mass (N m for a joint)")
+    rms_residual: float = unit("m", "root-mean-square residual of the fit")
+    time: np.ndarray = unit("s", "the fitted record")
+    displacement: np.ndarray = unit("m", "the fitted record")
+    fitted: np.ndarray = unit("m", "the model at the estimates")
+
+    @property
+    def residuals(self) -> np.ndarray:
+        """Measured minus fitted displacement, m."""
+        return self.displacement - self.fitted
+
+    def plot(self, ax=None):
+        """Measured and fitted decay; returns the matplotlib figure."""
+        from ..plotting import plot_free_decay
+
+        return plot_free_decay(self, ax=ax)
+
+
+def _lobe_peaks(values: np.ndarray, band: float) -> np.ndarray:
+    """Index of the largest |value| in each lobe (half cycle) of an oscillation about zero.
+
+    A new lobe starts when the signal crosses the opposite side of a +-``band`` hysteresis
+    band, so measurement noise does not create spurious peaks. The first lobe starts at
+    index 0 and is not reported (it is the release).
+    """
+    peaks = []
+    side = 1.0 if values[0] >= 0.0 else -1.0
+    best, best_value, in_first = 0, abs(values[0]), True
+    for index in range(1, values.size):
+        value = values[index]
+        if side * value < -band:
+            if not in_first:
+                peaks.append(best)
+            in_first = False
+            side = -side
+            best, best_value = index, abs(value)
+        elif side * value > best_value:
+            best, best_value = index, side * value
+    if not in_first and best_value > band:
+        peaks.append(best)
+    return np.array(peaks, dtype=np.int64)
+
+
+def free_decay(
+    time,
+    displacement,
+    *,
+    mass: float | None = None,
+    peak_floor: float | None = None,
+    natural_frequency: float | None = None,
+    coulomb: bool = True,
+) -> FreeDecayFit:
+    """Identify damping ratio, natural frequency and Coulomb friction from a free decay.
+
+    The record must contain the release (the first extremum is taken as the release at
+    rest; samples before it are ignored). Two estimates:
+
+    * ``damping_ratio``: least-squares fit of the closed-form viscous + Coulomb decay
+      (:func:`coulomb_viscous_decay`) over the whole record, so a decay that stops early on
+      Coulomb friction (as in the VPDA paper after 0.8 s) does not bias the viscous part;
+    * ``decrement_damping_ratio``: the classic logarithmic decrement, a straight line through
+      ln|peak| against half cycles, using the peaks larger than ``peak_floor`` (default 10 %
+      of the first).
+
+    Parameters
+    ----------
+    time, displacement : arrays
+        The record, s and m (or rad).
+    mass : float, optional
+        Mass (inertia), kg (kg m^2): then ``damping`` and ``coulomb_force`` are given too.
+    peak_floor : float, optional
+        Smallest peak (m) used by the decrement.
+    natural_frequency : float, optional
+        A first guess of the natural frequency, rad/s; needed when the record has no
+        turning point after the release (heavily damped responses).
+    coulomb : bool
+        Fit the Coulomb term (default); ``False`` fits a purely viscous decay (the reference
+        model of a damping controller, for example).
+    """
+    time, displacement = _pair("time", time, "displacement", displacement)
+    if time.size < 8:
+        raise ParameterError(f"a free decay needs at least 8 samples, got {time.size}")
+    if np.any(np.diff(time) <= 0.0):
+        raise ParameterError("time must be strictly increasing")
+    offset_guess = float(np.median(displacement[-max(time.size // 10, 1) :]))
+    relative = displacement - offset_guess
+    release = int(np.argmax(np.abs(relative[: max(time.size // 2, 2)])))
+    time_fit = time[release:]
+    record = displacement[release:]
+    relative = record - offset_guess
+    # second differences of a smooth, well-sampled record are noise: std(d2) = sqrt(6) sigma
+    noise = float(np.std(np.diff(record, 2))) / math.sqrt(6.0)
+    band = max(0.005 * abs(float(relative[0])), 4.0 * noise)
+    extrema = _lobe_peaks(relative, band)
+    if extrema.size < 1 and natural_frequency is None:
+        raise ParameterError(
+            "the record shows no oscillation after the release (no turning point); pass "
+            "natural_frequency= (rad/s) as a first guess for a heavily damped record"
+        )
+    if natural_frequency is not None:
+        omega_guess = positive("natural_frequency", natural_frequency)
+    else:
+        half_period = float(time_fit[extrema[0]] - time_fit[0])
+        if extrema.size >= 2:
+            half_period = float(time_fit[extrema[-1]] - time_fit[0]) / extrema.size
+        omega_guess = math.pi / max(half_period, 1e-12)
+    amplitude_guess = float(relative[0])
+    # rest points obey |x_(k+1)| = d |x_k| - a (1 + d): a line through successive peaks
+    peaks_guess = np.abs(np.concatenate([[relative[0]], relative[extrema]]))
+    peaks_guess = peaks_guess[peaks_guess > 0.05 * peaks_guess[0]]
+    if peaks_guess.size >= 3:
+        d, c = np.polyfit(peaks_guess[:-1], peaks_guess[1:], 1)
+        d = min(max(d, 1e-3), 0.999)
+        coulomb_start = min(max(-c / (1.0 + d), 0.0), 0.5 * peaks_guess[0]) / peaks_guess[0]
+    else:
+        d = peaks_guess[-1] / peaks_guess[0] if peaks_guess.size > 1 else 0.05
+        d = min(max(d, 1e-3), 0.999)
+        coulomb_start = 0.0
+    log_d = -math.log(d)
+    zeta_guess = min(log_d / math.sqrt(math.pi**2 + log_d**2), 0.9)
+    scale = max(abs(amplitude_guess), 1e-300)
+
+    def model(p):
+        return coulomb_viscous_decay(
+            time_fit, p[0], p[1] * scale, p[2], p[3], p[4] * scale, p[5] * scale
+        )
+
+    def residual(p):
+        return (model(p) - record) / scale
+
+    dt = float(np.median(np.diff(time_fit)))
+    start = float(time_fit[0])
+    initial = np.array(
+        [start, amplitude_guess / scale, omega_guess, zeta_guess, 0.0, offset_guess / scale]
+    )
+    # noise moves the largest sample off the release: let the release lie up to a tenth of
+    # a half period earlier
+    earliest = max(float(time[0]), start - 0.1 * math.pi / omega_guess)
+    lower = [earliest - 2 * dt, -np.inf, 0.2 * omega_guess, 0.0, 0.0, -np.inf]
+    upper = [start + 2 * dt, np.inf, 5.0 * omega_guess, 0.99, 1.0, np.inf]
+    # the stop makes the cost rough in the Coulomb term: profile over it on a grid, then
+    # polish all parameters from the best grid point
+    free = [0, 1, 2, 3, 5]
+
+    def fixed_coulomb(q, coulomb):
+        full = np.insert(q, 4, coulomb)
+        return residual(full)
+
+    candidates = np.unique(np.concatenate([np.linspace(0.0, 0.15, 31), [coulomb_start]]))
+    if not coulomb:
+        candidates = np.zeros(1)
+    profile = []
+    for coulomb in candidates:
+        trial = scipy.optimize.least_squares(
+            fixed_coulomb,
+            initial[free],
+            args=(coulomb,),
+            bounds=([lower[i] for i in free], [upper[i] for i in free]),
+            x_scale="jac",
+            max_nfev=60,
+        )
+        profile.append((trial.cost, coulomb, trial.x))
+    _, coulomb_best, reduced = min(profile, key=lambda item: item[0])
+    if coulomb:
+        best = scipy.optimize.least_squares(
+            residual, np.insert(reduced, 4, coulomb_best), bounds=(lower, upper), x_scale="jac"
+        )
+    else:
+        best = scipy.optimize.least_squares(
+            fixed_coulomb,
+            reduced,
+            args=(0.0,),
+            bounds=([lower[i] for i in free], [upper[i] for i in free]),
+            x_scale="jac",
+        )
+        best.x = np.insert(best.x, 4, 0.0)
+        best.jac = np.insert(best.jac, 4, 0.0, axis=1)
+    p = best.x
+    errors = _standard_errors(best.jac, best.fun)
+    fitted = model(p)
+    # logarithmic decrement
+    floor = 0.1 * abs(amplitude_guess) if peak_floor is None else positive("peak_floor", peak_floor)
+    peaks = np.concatenate([[0], extrema])
+    values = np.abs(record[peaks] - p[5] * scale)
+    below = np.flatnonzero(values <= floor)
+    keep = np.arange(below[0] if below.size else values.size)
+    if keep.size >= 2:
+        slope = np.polyfit(keep.astype(float), np.log(values[keep]), 1)[0]
+        delta = -2.0 * slope
+        decrement_zeta = delta / math.sqrt(4.0 * math.pi**2 + delta**2)
+    else:
+        decrement_zeta = math.nan
+    zeta, omega = float(p[3]), float(p[2])
+    damping = coulomb_force = None
+    if mass is not None:
+        mass = positive("mass", mass)
+        damping = 2.0 * zeta * mass * omega
+        coulomb_force = mass * omega**2 * float(p[4]) * scale
+    names = (
+        "start",
+        "amplitude",
+        "natural_frequency",
+        "damping_ratio",
+        "coulomb_displacement",
+        "offset",
+    )
+    units_scale = (1.0, scale, 1.0, 1.0, scale, scale)
+    return FreeDecayFit(
+        damping_ratio=zeta,
+        natural_frequency=omega,
+        coulomb_displacement=float(p[4]) * scale,
+        amplitude=float(p[1]) * scale,
+        offset=float(p[5]) * scale,
+        start=float(p[0]),
+        standard_errors={
+            n: float(e * s) for n, e, s in zip(names, errors, units_scale, strict=True)
+        },
+        decrement_damping_ratio=float(decrement_zeta),
+        decrement_peaks=int(keep.size),
+        damping=damping,
+        coulomb_force=coulomb_force,
+        rms_residual=float(np.sqrt(np.mean((fitted - record) ** 2))),
+        time=time_fit,
+        displacement=record,
+        fitted=fitted,
+    )
+
+
+# --- friction line -------------------------------------------------------------------------
+@dataclass(frozen=True)
+class FrictionLineFit:
+    """Friction coefficient from friction force (torque) against normal force."""
+
+    coefficient: float = unit("", "slope: friction per unit normal force (m for a torque)")
+    intercept: float = unit("N", "friction at zero normal force (0 unless fitted)")
+    coefficient_error: float = unit("", "standard error of the coefficient")
+    intercept_error: float = unit("N", "standard error of the intercept (0 unless fitted)")
+    r_squared: float = unit("", "coefficient of determination")
+    normal_force: np.ndarray = unit("N", "the data")
+    friction: np.ndarray = unit("N", "the data")
+
+    @property
+    def residuals(self) -> np.ndarray:
+        """Measured minus fitted friction."""
+        return self.friction - (self.coefficient * self.normal_force + self.intercept)
+
+    def plot(self, ax=None):
+        """Data and fitted line; returns the matplotlib figure."""
+        from ..plotting import plot_friction_line
+
+        return plot_friction_line(self, ax=ax)
+
+
+def friction_line(normal_force, friction, *, intercept: bool = False) -> FrictionLineFit:
+    """Least-squares friction line friction = coefficient * normal_force (+ intercept).
+
+    ``friction`` is the friction magnitude (use |force| or the slip level of each test).
+    Through the origin by default (Coulomb's law); ``intercept=True`` also fits an offset
+    (for example a bearing friction present at every normal force).
+    """
+    normal, values = _pair("normal_force", normal_force, "friction", friction)
+    needed = 2 if intercept else 1
+    if normal.size < needed + 1:
+        raise ParameterError(
+            f"a friction line needs at least {needed + 1} points, got {normal.size}"
+        )
+    columns = [normal] + ([np.ones_like(normal)] if intercept else [])
+    design = np.column_stack(columns)
+    if np.linalg.matrix_rank(design) < design.shape[1]:
+        raise ParameterError("normal_force must take at least two different values")
+    solution, *_ = np.linalg.lstsq(design, values, rcond=None)
+    residuals = values - design @ solution
+    errors = _standard_errors(design, residuals)
+    total = values - (values.mean() if intercept else 0.0)
+    r_squared = 1.0 - float(residuals @ residuals) / max(float(total @ total), 1e-300)
+    return FrictionLineFit(
+        coefficient=float(solution[0]),
+        intercept=float(solution[1]) if intercept else 0.0,
+        coefficient_error=float(errors[0]),
+        intercept_error=float(errors[1]) if intercept else 0.0,
+        r_squared=r_squared,
+        normal_force=normal,
+        friction=values,
+    )

@@ -1,0 +1,228 @@
+"""A simulated VPDA rig: the exact simulator behind the :class:`~fricdamp.rig.Rig` interface."""
+
+from __future__ import annotations
+
+import math
+import time as wallclock
+from collections.abc import Callable
+
+import numpy as np
+
+from .._validate import finite
+from ..errors import ParameterError, SimulationError
+from ..laws.base import Law, Observation
+from ..models import ForceSeries
+from ..presets import Vpda
+from ..sim import simulate
+from .interface import SensorReading
+
+
+class _PiezoDrive(Law):
+    """Feeds the piezo force into the engine: advances the actuator model to each sample
+    (held amplifier command) and holds its force until the next one."""
+
+    def __init__(self, rig: SimulatedRig, step: float) -> None:
+        self.rig = rig
+        self.sample_period = step
+
+    def step(self, observation: Observation, state: np.ndarray) -> tuple[float, np.ndarray]:
+        rig = self.rig
+        rig._advance_piezo(rig._chunk_start + observation.time)
+        return rig.piezo_force + rig._bearing_normal, state
+
+
+class SimulatedRig:
+    """The VPDA on the exact simulator, with quantised and noisy sensors.
+
+    Between two samples the joint is integrated exactly (sticking included) with the piezo
+    force updated every ``sample_period / substeps`` from the actuator model under the held
+    amplifier command. Mechanical stops are applied at the sample instants (a crossing is
+    located to within one sample; the angle is set to the stop and the velocity reversed
+    times the restitution).
+
+    Parameters
+    ----------
+    device : Vpda
+        The rig (see :func:`fricdamp.presets.vpda2010`).
+    initial_angle, initial_velocity : float
+        Initial state, rad and rad/s.
+    external_torque : callable or None
+        ``external_torque(t)`` in N m for an array of times in s (a hand pushing the link).
+    seed : int
+        Seed of the sensor noise.
+    substeps : int
+        Actuator updates per sample.
+    realtime : bool
+        If True, ``wait()`` also sleeps until the wall clock reaches the next sample (to test
+        a loop's timing as on hardware); by default the model runs as fast as it can.
+    """
+
+    def __init__(
+        self,
+        device: Vpda,
+        *,
+        initial_angle: float = 0.0,
+        initial_velocity: float = 0.0,
+        external_torque: Callable[[np.ndarray], np.ndarray] | None = None,
+        seed: int = 0,
+        substeps: int = 10,
+        realtime: bool = False,
+    ) -> None:
+        if not isinstance(device, Vpda):
+            raise ParameterError(f"device must be a Vpda (see vpda2010()), got {device!r}")
+        if isinstance(substeps, bool) or not isinstance(substeps, int) or substeps < 1:
+            raise ParameterError(f"substeps must be a positive integer, got {substeps!r}")
+        angle = finite("initial_angle", initial_angle)
+        velocity = finite("initial_velocity", initial_velocity)
+        if device.stop_angle is not None and abs(angle) > device.stop_angle:
+            raise ParameterError(
+                f"initial_angle {angle!r} rad lies beyond the stops at +-{device.stop_angle:.4g} "
+                "rad; start inside them or pass vpda2010(stop_angle=None)"
+            )
+        if external_torque is not None and not callable(external_torque):
+            raise ParameterError(
+                f"external_torque must be callable or None, got {external_torque!r}"
+            )
+        self.device = device
+        self.sample_period = 1.0 / device.sample_rate
+        self.substeps = substeps
+        self.realtime = bool(realtime)
+        self.seed = seed
+        self._generator = np.random.default_rng(seed)
+        self._external_torque = external_torque
+        self._plant = device.plant
+        self._contact = device.contact
+        self._bearing_normal = device.bearing_friction_torque / device.friction_coefficient
+        self._drive = _PiezoDrive(self, self.sample_period / substeps)
+        self.time = 0.0
+        self._chunk_start = 0.0
+        self.command = 0.0
+        self._piezo_state = device.piezo.initial_state(0.0)
+        self._piezo_time = 0.0
+        self.piezo_force = device.piezo.force(self._piezo_state)
+        self._state: dict | None = None
+        self._angle, self._velocity = angle, velocity
+        self._friction_torque = self._holding_friction(angle)
+        self._wall_next: float | None = None
+        self._truth: list[tuple[float, ...]] = []
+
+    # --- the Rig interface ------------------------------------------------------------------
+    def read(self) -> SensorReading:
+        """Sample the encoder, the torque sensor (joint torque) and the load cell now."""
+        device = self.device
+        joint_torque = (
+            device.stiffness * self._angle + device.damping * self._velocity + self._friction_torque
+        )
+        return SensorReading(
+            time=self.time,
+            encoder=device.encoder.read(self._angle),
+            torque=device.torque_sensor.read(joint_torque, self._generator),
+            load_cell=device.load_cell.read(self.piezo_force, self._generator),
+        )
+
+    def write(self, command: float) -> None:
+        """Set the amplifier command, V (clipped to the amplifier range by the device)."""
+        value = float(command)
+        if not math.isfinite(value):
+            raise ParameterError(f"command must be a finite voltage, got {command!r}")
+        self.command = value
+
+    def wait(self) -> None:
+        """Advance the model by one sample period."""
+        self._truth.append(self._truth_row())
+        self._simulate_sample()
+        if self.realtime:
+            now = wallclock.perf_counter()
+            if self._wall_next is None:
+                self._wall_next = now
+            self._wall_next += self.sample_period
+            delay = self._wall_next - wallclock.perf_counter()
+            if delay > 0:
+                wallclock.sleep(delay)
+
+    # --- ground truth (what a real rig cannot give) ------------------------------------------
+    def truth(self) -> dict[str, np.ndarray]:
+        """True signals at every sample so far: time (s), angle (rad), velocity (rad/s),
+        piezo_force (N), friction_torque (N m; the torque resisting positive rotation: the link
+        feels minus it), external_torque (N m)."""
+        names = (
+            "time",
+            "angle",
+            "velocity",
+            "piezo_force",
+            "friction_torque",
+            "external_torque",
+        )
+        rows = np.array(self._truth, dtype=float).reshape(-1, len(names))
+        return {name: rows[:, i].copy() for i, name in enumerate(names)}
+
+    # --- internals --------------------------------------------------------------------------
+    def _truth_row(self) -> tuple[float, ...]:
+        torque = 0.0
+        if self._external_torque is not None:
+            torque = float(np.asarray(self._external_torque(np.array([self.time])))[0])
+        return (
+            self.time,
+            self._angle,
+            self._velocity,
+            self.piezo_force,
+            self._friction_torque,
+            torque,
+        )
+
+    def _holding_friction(self, angle: float) -> float:
+        """Resisting friction torque at rest at ``angle`` before the first step (holds the
+        spring if it can), N m."""
+        limit = self.device.friction_coefficient * (self.piezo_force + self._bearing_normal)
+        holding = -self.device.stiffness * angle
+        return float(np.clip(holding, -limit, limit)) if self._velocity == 0.0 else 0.0
+
+    def _advance_piezo(self, until: float) -> None:
+        step = self._drive.sample_period
+        count = round((until - self._piezo_time) / step)
+        piezo = self.device.piezo
+        for _ in range(count):
+            self.piezo_force, self._piezo_state = piezo.step(self._piezo_state, self.command, step)
+        self._piezo_time += count * step
+
+    def _simulate_sample(self) -> None:
+        period = self.sample_period
+        step = self._drive.sample_period
+        excitation = None
+        if self._external_torque is not None:
+            times = np.linspace(0.0, period, self.substeps + 1)
+            torque = np.asarray(self._external_torque(self.time + times), dtype=float)
+            excitation = ForceSeries(times, torque)
+        self._chunk_start = self.time
+        if self._state is None:
+            options = {"x0": self._angle, "v0": self._velocity}
+        else:
+            options = {"initial_state": self._state}
+        try:
+            result = simulate(
+                self._plant,
+                self._contact,
+                self._drive,
+                excitation,
+                dt=step,
+                duration=period,
+                **options,
+            )
+        except SimulationError as error:
+            raise SimulationError(
+                f"simulated rig failed at t = {self.time:.6f} s: {error}", result=error.result
+            ) from error
+        self._advance_piezo(self.time + period)
+        state = result.final_state
+        self.time = self._chunk_start + period
+        angle, velocity = float(state["y"][0]), float(state["y"][1])
+        stop = self.device.stop_angle
+        if stop is not None and abs(angle) > stop:
+            side = math.copysign(1.0, angle)
+            angle = side * stop
+            if velocity * side > 0.0:
+                velocity = -self.device.stop_restitution * velocity
+            state["y"][0], state["y"][1] = angle, velocity
+        self._state = state
+        self._angle, self._velocity = angle, velocity
+        self._friction_torque = float(state["force"][0])
