@@ -13,7 +13,7 @@ from . import __version__
 
 
 def _demo(out: Path, quiet: bool) -> int:
-    """Forced Coulomb oscillator: exact method against Den Hartog and against lu2006."""
+    """Den Hartog check, then both papers' key figures on reduced settings."""
     import fricdamp as fd
 
     out.mkdir(parents=True, exist_ok=True)
@@ -61,19 +61,62 @@ def _demo(out: Path, quiet: bool) -> int:
     figure.savefig(path, dpi=120)
     plt.close(figure)
     say(f"  figure: {path}")
+
+    from .studies import coelho2014, laffranchi2010
+
+    start = time.perf_counter()
+    coelho = coelho2014.run(out / "coelho2014", n_frequencies=30, progress=False)
+    say(
+        f"coelho2014 (30 frequencies; full study: fricdamp reproduce coelho2014), "
+        f"{time.perf_counter() - start:.0f} s: Figs. 2, 6, 8 in {out / 'coelho2014'}/"
+    )
+    for law, values in coelho["metrics"].items():
+        if law.startswith("case"):
+            say(f"  {law}: peak {values['peak_reduction_vs_passive_dB']:.1f} dB below passive N=0")
+    start = time.perf_counter()
+    laffranchi = laffranchi2010.run(out / "laffranchi2010", **DEMO_LAFFRANCHI)
+    say(
+        f"laffranchi2010 (reduced; full study: fricdamp reproduce laffranchi2010), "
+        f"{time.perf_counter() - start:.0f} s: Figs. 4-6, 9, 10 in {out / 'laffranchi2010'}/"
+    )
+    for row in laffranchi["free_response"]:
+        say(
+            f"  zeta desired {row['zeta_desired']:.2f} -> achieved {row['zeta_achieved']:.3f} "
+            f"(without force sensor {row['sensorless_zeta_achieved']:.3f})"
+        )
+    for row in laffranchi["damping_regulation"]:
+        say(
+            f"  damping desired {row['c_desired']:.2f} -> fitted {row['c_fitted']:.3f} N m s/rad "
+            f"(force saturated {100 * row['force_saturated_fraction']:.0f} % of the time)"
+        )
     return 0
+
+
+#: the demo's reduced VPDA study (the full one is ``fricdamp reproduce laffranchi2010``)
+DEMO_LAFFRANCHI = {
+    "damping_targets": (0.8, 4.0, 10.0),
+    "damping_ratio_targets": (0.2, 0.4, 0.7),
+    "friction_normal_forces": (30.0, 60.0, 90.0),
+    "force_loop_frequencies": (5.0, 20.0, 100.0, 300.0),
+}
 
 
 def _reproduce(args) -> int:
     import json
 
-    from .studies import coelho2014
+    from .studies import coelho2014, laffranchi2010
 
     out = args.out or Path("runs") / args.study
+    start = time.perf_counter()
+    if args.study == "laffranchi2010":
+        summary = laffranchi2010.run(out)
+        if not args.quiet:
+            print(f"laffranchi2010 re-created in {time.perf_counter() - start:.0f} s: {out}/")
+            print(json.dumps(summary["targets"], indent=2))
+        return 0
     if args.frequencies < 2:
         print("fricdamp: --frequencies must be at least 2", file=sys.stderr)
         return 2
-    start = time.perf_counter()
     summary = coelho2014.run(
         out, n_frequencies=args.frequencies, jobs=args.jobs, progress=not args.quiet
     )
@@ -102,7 +145,7 @@ def main(argv: list[str] | None = None) -> int:
     reproduce = commands.add_parser(
         "reproduce", help="re-create a paper's figures (example: fricdamp reproduce coelho2014)"
     )
-    reproduce.add_argument("study", choices=["coelho2014"], help="which paper")
+    reproduce.add_argument("study", choices=["coelho2014", "laffranchi2010"], help="which paper")
     reproduce.add_argument(
         "--out", type=Path, default=None, help="output folder (default runs/<study>)"
     )
@@ -110,7 +153,7 @@ def main(argv: list[str] | None = None) -> int:
         "--frequencies",
         type=int,
         default=120,
-        help="frequencies per receptance curve (default 120)",
+        help="frequencies per receptance curve (coelho2014; default 120)",
     )
     reproduce.add_argument(
         "--jobs", type=int, default=None, help="parallel processes (default: all cores)"

@@ -27,6 +27,14 @@ def test_demo_compares_with_den_hartog_and_writes_its_figure(tmp_path, capsys):
     difference = float(exact.split("relative difference")[1].strip(" ()"))
     assert abs(difference) < 1e-6
     assert (tmp_path / "coulomb_steady_state.png").stat().st_size > 1000
+    # both papers' key figures, each from its study
+    assert (tmp_path / "coelho2014" / "fig6_receptance.png").stat().st_size > 1000
+    assert (tmp_path / "laffranchi2010" / "fig10_free_response_damping_ratio.png").exists()
+    achieved = [line for line in out.splitlines() if "zeta desired" in line]
+    for line in achieved:  # the issue's target: within 10 % of the desired damping ratio
+        desired = float(line.split("desired")[1].split("->")[0])
+        value = float(line.split("achieved")[1].split("(")[0])
+        assert abs(value / desired - 1) <= 0.10, line
 
 
 def test_unknown_study_is_refused():

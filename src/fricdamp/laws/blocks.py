@@ -89,8 +89,8 @@ class PID:
     """Parallel PID u = kp e + ki int(e) + kd de/dt on a sampled error, with output limits.
 
     The derivative acts on the filtered error (first-order filter, ``derivative_cutoff_hz``);
-    anti-windup by conditional integration: the integral is frozen while the output is
-    saturated and the error would drive it further into saturation.
+    anti-windup by clamping: while the output is saturated and the error drives it further,
+    the integral grows only up to the value that just reaches the limit.
 
     Parameters
     ----------
@@ -145,15 +145,13 @@ class PID:
         derivative = pole * derivative + (1.0 - pole) * (error - last_error) / self.sample_period
         candidate = integral_term + self.integral * error * self.sample_period
         low, high = self.output_limits
-        unclipped = (
-            feedforward + self.proportional * error + candidate + self.derivative * derivative
-        )
+        rest = feedforward + self.proportional * error + self.derivative * derivative
+        unclipped = rest + candidate
         saturated = unclipped > high or unclipped < low
-        winding_up = (unclipped > high and error > 0.0) or (unclipped < low and error < 0.0)
-        if not winding_up:
-            integral_term = candidate
-        output = (
-            feedforward + self.proportional * error + integral_term + self.derivative * derivative
-        )
-        output = min(max(output, low), high)
+        if unclipped > high and error > 0.0:  # integrate only up to the limit
+            candidate = min(candidate, max(integral_term, high - rest))
+        elif unclipped < low and error < 0.0:
+            candidate = max(candidate, min(integral_term, low - rest))
+        integral_term = candidate
+        output = min(max(rest + integral_term, low), high)
         return output, (integral_term, float(error), derivative), saturated

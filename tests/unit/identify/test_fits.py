@@ -1,0 +1,75 @@
+"""Free-decay and friction-line fits on data the engine synthesised."""
+
+import math
+
+import numpy as np
+import pytest
+
+import fricdamp as fd
+from fricdamp.errors import ParameterError
+from fricdamp.identify import coulomb_viscous_decay, free_decay, friction_line
+
+J, K, C = 0.0342, 9.11, 0.12
+
+
+def decay_record(coulomb_torque, noise=2e-4, seed=1):
+    plant = fd.Oscillator.rotary(J, K, C)
+    result = fd.simulate(
+        plant,
+        fd.Coulomb(1.0),
+        fd.laws.Passive(coulomb_torque),
+        None,
+        dt=1e-3,
+        duration=3.0,
+        x0=0.35,
+    )
+    step = 2 * math.pi / 4096
+    quantised = np.round(result.displacement / step) * step
+    return result, quantised + np.random.default_rng(seed).normal(0.0, noise, quantised.size)
+
+
+@pytest.mark.parametrize("coulomb_torque", [0.0, 0.02, 0.05])
+def test_closed_form_decay_matches_the_exact_engine(coulomb_torque):
+    result, _ = decay_record(coulomb_torque)
+    zeta = C / (2 * math.sqrt(K * J))
+    model = coulomb_viscous_decay(
+        result.time, 0.0, 0.35, math.sqrt(K / J), zeta, coulomb_torque / K
+    )
+    assert np.max(np.abs(model - result.displacement)) < 1e-12
+
+
+@pytest.mark.parametrize("coulomb_torque", [0.0, 0.02, 0.05, 0.1])
+def test_free_decay_recovers_damping_despite_coulomb_stop(coulomb_torque):
+    _, measured = decay_record(coulomb_torque)
+    time = np.arange(measured.size) * 1e-3
+    fit = free_decay(time, measured, mass=J)
+    zeta = C / (2 * math.sqrt(K * J))
+    assert fit.damping_ratio == pytest.approx(zeta, rel=0.03)
+    assert fit.damping == pytest.approx(C, rel=0.03)
+    assert fit.natural_frequency == pytest.approx(math.sqrt(K / J), rel=0.005)
+    assert fit.coulomb_force == pytest.approx(coulomb_torque, abs=0.004)
+    if coulomb_torque >= 0.05:  # the classic decrement is biased by the friction
+        assert abs(fit.decrement_damping_ratio - zeta) > 5 * abs(fit.damping_ratio - zeta)
+
+
+def test_free_decay_refuses_records_without_a_turning_point():
+    time = np.linspace(0.0, 1.0, 100)
+    with pytest.raises(ParameterError, match="natural_frequency"):
+        free_decay(time, np.exp(-5 * time))
+    with pytest.raises(ParameterError, match="same length"):
+        free_decay(time, time[:-1])
+
+
+def test_friction_line_recovers_coefficient_and_intercept():
+    generator = np.random.default_rng(0)
+    normal = np.repeat([30.0, 60.0, 90.0, 120.0], 5)
+    torque = 3.3e-3 * normal + 0.03 + generator.normal(0.0, 0.002, normal.size)
+    fit = friction_line(normal, torque, intercept=True)
+    assert fit.coefficient == pytest.approx(3.3e-3, rel=0.02)
+    assert fit.intercept == pytest.approx(0.03, abs=0.003)
+    assert abs(fit.coefficient - 3.3e-3) < 4 * fit.coefficient_error
+    assert fit.r_squared > 0.99
+    through_origin = friction_line(normal, 3.3e-3 * normal)
+    assert through_origin.coefficient == pytest.approx(3.3e-3, rel=1e-12)
+    with pytest.raises(ParameterError, match="two different"):
+        friction_line([50.0, 50.0, 50.0], [0.1, 0.2, 0.1], intercept=True)

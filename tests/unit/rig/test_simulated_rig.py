@@ -1,0 +1,103 @@
+"""The simulated VPDA rig and the loop runner."""
+
+import math
+from dataclasses import replace
+
+import numpy as np
+import pytest
+
+from fricdamp.devices import AnalogSensor
+from fricdamp.errors import ParameterError
+from fricdamp.laws.laffranchi import ConstantCommand
+from fricdamp.presets import vpda2010
+from fricdamp.rig import Rig, SimulatedRig, read_log, run_loop
+
+QUIET = {"torque_sensor": AnalogSensor(), "load_cell": AnalogSensor()}
+
+
+def linear_free_response(t, x0, omega, zeta):
+    damped = omega * math.sqrt(1 - zeta**2)
+    return (
+        x0
+        * np.exp(-zeta * omega * t)
+        * (np.cos(damped * t) + zeta / math.sqrt(1 - zeta**2) * np.sin(damped * t))
+    )
+
+
+def test_uncontrolled_free_response_is_the_linear_closed_form():
+    device = vpda2010(stop_angle=None, **QUIET)
+    rig = SimulatedRig(device, initial_angle=0.35)
+    assert isinstance(rig, Rig)
+    log = run_loop(rig, ConstantCommand(0.0), 1.5)
+    truth = rig.truth()
+    assert device.damping_ratio == pytest.approx(0.1075, abs=5e-5)  # spec check 11
+    exact = linear_free_response(
+        truth["time"], 0.35, device.natural_frequency, device.damping_ratio
+    )
+    assert np.max(np.abs(truth["angle"] - exact)) < 1e-9
+    joint = device.stiffness * truth["angle"] + device.damping * truth["velocity"]
+    np.testing.assert_allclose(log["torque"], joint, atol=1e-12)
+    counts = np.array([device.encoder.read(a) for a in truth["angle"]])
+    np.testing.assert_array_equal(log["encoder"], counts)
+
+
+def test_preloaded_contact_holds_the_spring_and_the_torque_sensor_reads_zero():
+    device = vpda2010(**QUIET)
+    normal = 90.0
+    device = replace(
+        device, piezo=replace(device.piezo, gap=-normal / device.piezo.contact_stiffness)
+    )
+    angle = 0.5 * device.friction_coefficient * normal / device.stiffness  # inside the limit
+    rig = SimulatedRig(device, initial_angle=angle)
+    log = run_loop(rig, ConstantCommand(0.0), 0.2)
+    truth = rig.truth()
+    np.testing.assert_allclose(truth["angle"], angle, rtol=0, atol=1e-15)
+    np.testing.assert_allclose(log["load_cell"], normal, rtol=1e-9)
+    # joint torque = T_ext - J theta'' = 0 while held
+    np.testing.assert_allclose(log["torque"], 0.0, atol=1e-12)
+
+
+def test_stops_clamp_the_angle_and_bad_starts_are_refused():
+    device = vpda2010(stiffness=0.0, stop_angle=math.radians(18), **QUIET)
+    rig = SimulatedRig(device, external_torque=lambda t: np.full(np.shape(t), 0.5))
+    run_loop(rig, ConstantCommand(0.0), 1.0)
+    truth = rig.truth()
+    assert truth["angle"].max() == pytest.approx(math.radians(18))
+    assert truth["velocity"][-1] == 0.0
+    with pytest.raises(ParameterError, match="beyond the stops"):
+        SimulatedRig(vpda2010(), initial_angle=0.35)
+
+
+def test_loop_log_round_trips_and_is_never_left_partial(tmp_path):
+    device = vpda2010(stop_angle=None)
+    path = tmp_path / "run.csv"
+    rig = SimulatedRig(device, initial_angle=0.2, seed=5)
+    log = run_loop(rig, ConstantCommand(12.0), 0.1, log_path=path)
+    assert path.exists() and not (tmp_path / "run.csv.partial").exists()
+    again = read_log(path)
+    for name in ("time", "encoder", "torque", "load_cell", "command"):
+        np.testing.assert_array_equal(again[name], log[name])
+    assert again.units["torque"] == "N m"
+    assert log.timing.sample_period == pytest.approx(1e-3)
+    assert log.timing.achieved_period > 0 and log.timing.overruns >= 0
+    # same seed, same measurements: bit for bit
+    repeat = run_loop(SimulatedRig(device, initial_angle=0.2, seed=5), ConstantCommand(12.0), 0.1)
+    np.testing.assert_array_equal(repeat["torque"], log["torque"])
+
+
+def test_interrupted_controller_leaves_only_a_partial_file(tmp_path):
+    class Failing(ConstantCommand):
+        def step(self, reading, state):
+            if reading.time > 0.05:
+                raise RuntimeError("controller crashed")
+            return 0.0, state
+
+    path = tmp_path / "run.csv"
+    with pytest.raises(RuntimeError, match="crashed"):
+        run_loop(SimulatedRig(vpda2010()), Failing(), 0.1, log_path=path)
+    assert not path.exists()
+    assert (tmp_path / "run.csv.partial").exists()
+    with pytest.raises(FileNotFoundError, match="interrupted"):
+        read_log(path)
+    with pytest.raises(ParameterError, match="duration"):
+        run_loop(SimulatedRig(vpda2010()), ConstantCommand(), 0.0)
