@@ -11,9 +11,10 @@ Quick start::
 
 __version__ = "0.1.0"
 
-from . import analysis, laws  # noqa: E402
+from . import analysis, identify, laws, presets  # noqa: E402
 from .analysis import FrequencySweep, SteadyState, frequency_sweep, steady_state  # noqa: E402
 from .errors import FricdampError, ParameterError, SimulationError  # noqa: E402
+from .identify import read_measurements  # noqa: E402
 from .models import (  # noqa: E402
     GROUND,
     BaseMotion,
@@ -44,7 +45,10 @@ __all__ = [
     "SteadyState",
     "__version__",
     "analysis",
+    "identify",
     "laws",
+    "presets",
+    "read_measurements",
     "frequency_sweep",
     "simulate",
     "steady_state",

@@ -1,17 +1,50 @@
-"""Identification from measured data: fits of the papers' parameters."""
+"""Identification from measured data: readers and fits of the papers' parameters.
+
+Readers: :func:`read_measurements` (CSV with units, HDF5, UFF 58). Fits: :func:`free_decay`,
+:func:`friction_line`, :func:`jenkins_loop`, :func:`receptance`. FRFs from time records:
+:func:`stepped_sine`, :func:`h1`. Numerical against experimental: :func:`compare_receptance`.
+"""
 
 from .fits import (
     FreeDecayFit,
     FrictionLineFit,
+    JenkinsLoopFit,
     coulomb_viscous_decay,
     free_decay,
     friction_line,
+    jenkins_loop,
+    jenkins_response,
 )
+from .frf import (
+    FirstHarmonic,
+    FrfEstimate,
+    ReceptanceComparison,
+    ReceptanceFit,
+    compare_receptance,
+    h1,
+    receptance,
+    stepped_sine,
+)
+from .readers import Measurements, read_measurements, write_csv
 
 __all__ = [
+    "FirstHarmonic",
     "FreeDecayFit",
+    "FrfEstimate",
     "FrictionLineFit",
+    "JenkinsLoopFit",
+    "Measurements",
+    "ReceptanceComparison",
+    "ReceptanceFit",
+    "compare_receptance",
     "coulomb_viscous_decay",
     "free_decay",
     "friction_line",
+    "h1",
+    "jenkins_loop",
+    "jenkins_response",
+    "read_measurements",
+    "receptance",
+    "stepped_sine",
+    "write_csv",
 ]

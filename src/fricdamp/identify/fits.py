@@ -392,3 +392,103 @@ def friction_line(normal_force, friction, *, intercept: bool = False) -> Frictio
         normal_force=normal,
         friction=values,
     )
+
+
+# --- Jenkins loop ---------------------------------------------------------------------------
+def jenkins_response(
+    displacement: np.ndarray, slip_force: float, tangential_stiffness: float, start: float
+) -> np.ndarray:
+    """Force of a Jenkins element (spring kt in series with a slider at +-Fs) driven through
+    ``displacement`` (m), starting at force ``start`` (N): the elastic-perfectly-plastic
+    play operator, exact for any displacement history."""
+    force = np.empty_like(displacement)
+    current = min(max(float(start), -slip_force), slip_force)
+    force[0] = current
+    increments = np.diff(displacement) * tangential_stiffness
+    for index, step in enumerate(increments, start=1):
+        current = min(max(current + step, -slip_force), slip_force)
+        force[index] = current
+    return force
+
+
+@dataclass(frozen=True)
+class JenkinsLoopFit:
+    """Slip force and tangential stiffness from a measured force-displacement loop."""
+
+    slip_force: float = unit("N", "mu N")
+    tangential_stiffness: float = unit("N/m", "kt")
+    friction_coefficient: float | None = unit("", "slip_force / normal_force, if N was given")
+    standard_errors: dict = unit("", "standard error of each estimate, same units")
+    rms_residual: float = unit("N", "root-mean-square force residual")
+    displacement: np.ndarray = unit("m", "the data")
+    force: np.ndarray = unit("N", "the data")
+    fitted: np.ndarray = unit("N", "the model at the estimates")
+
+    @property
+    def residuals(self) -> np.ndarray:
+        """Measured minus fitted force, N."""
+        return self.force - self.fitted
+
+    def plot(self, ax=None):
+        """Measured and fitted loop; returns the matplotlib figure."""
+        from ..plotting import plot_jenkins_loop
+
+        return plot_jenkins_loop(self, ax=ax)
+
+
+def jenkins_loop(displacement, force, normal_force: float | None = None) -> JenkinsLoopFit:
+    """Identify a Jenkins element (Coelho et al. Fig. 1) from a measured loop.
+
+    The model is the exact play operator driven by the measured displacement, so every
+    stick-slip transition is where the physics puts it; the fit uses a robust (soft L1)
+    loss, so noise and outliers near the transitions do not pull the estimates. Give
+    ``normal_force`` (N) to get the friction coefficient too.
+    """
+    x, f = _pair("displacement", displacement, "force", force)
+    if x.size < 10:
+        raise ParameterError(f"a loop needs at least 10 samples, got {x.size}")
+    span = float(np.ptp(x))
+    if span <= 0.0:
+        raise ParameterError("displacement does not move: no loop to fit")
+    slip_guess = 0.5 * float(np.percentile(f, 98) - np.percentile(f, 2))
+    if slip_guess <= 0.0:
+        raise ParameterError("force does not change: no loop to fit")
+    # stiffness guess: force change over displacement change just after the reversals
+    stiffness_guess = 4.0 * slip_guess / span
+    scale_f, scale_k = slip_guess, stiffness_guess
+    noise = float(np.std(np.diff(f, 2))) / math.sqrt(6.0)
+
+    def residual(p):
+        model = jenkins_response(x, p[0] * scale_f, p[1] * scale_k, f[0])
+        return (model - f) / scale_f
+
+    best = None
+    for factor in (1.0, 3.0, 10.0, 0.5):
+        solution = scipy.optimize.least_squares(
+            residual,
+            [1.0, factor],
+            bounds=([1e-6, 1e-6], [np.inf, np.inf]),
+            loss="soft_l1",
+            f_scale=max(3.0 * noise / scale_f, 1e-6),
+        )
+        if best is None or solution.cost < best.cost:
+            best = solution
+    slip, stiffness = best.x[0] * scale_f, best.x[1] * scale_k
+    fitted = jenkins_response(x, slip, stiffness, f[0])
+    errors = _standard_errors(best.jac, (fitted - f) / scale_f)
+    coefficient = None
+    if normal_force is not None:
+        coefficient = slip / positive("normal_force", normal_force)
+    return JenkinsLoopFit(
+        slip_force=float(slip),
+        tangential_stiffness=float(stiffness),
+        friction_coefficient=coefficient,
+        standard_errors={
+            "slip_force": float(errors[0] * scale_f),
+            "tangential_stiffness": float(errors[1] * scale_k),
+        },
+        rms_residual=float(np.sqrt(np.mean((fitted - f) ** 2))),
+        displacement=x,
+        force=f,
+        fitted=fitted,
+    )

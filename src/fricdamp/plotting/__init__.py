@@ -144,3 +144,83 @@ def plot_friction_line(fit, *, ax=None):
     ax.legend()
     ax.grid(True, alpha=0.3)
     return figure
+
+
+def plot_jenkins_loop(fit, *, ax=None):
+    """Measured force-displacement loop with the fitted Jenkins element; returns the Figure."""
+    plt = _pyplot()
+    if ax is None:
+        figure, ax = plt.subplots(figsize=(6, 4.5), layout="constrained")
+    else:
+        figure = ax.figure
+    ax.plot(fit.displacement, fit.force, ".", markersize=2, color="0.4", label="measured")
+    ax.plot(
+        fit.displacement,
+        fit.fitted,
+        color="C3",
+        lw=1,
+        label=f"fit: Fs = {fit.slip_force:.4g} N, kt = {fit.tangential_stiffness:.4g} N/m",
+    )
+    ax.set_xlabel("displacement (m)")
+    ax.set_ylabel("force (N)")
+    ax.legend()
+    ax.grid(True, alpha=0.3)
+    return figure
+
+
+def plot_receptance_fit(fit):
+    """Measured receptance (points used and left out) with the 1-DOF fit; returns the Figure."""
+    import numpy as np
+
+    plt = _pyplot()
+    figure, axes = plt.subplots(2, 1, sharex=True, figsize=(7, 6), layout="constrained")
+    model = fit.model(fit.omega)
+    for mask, style, label in ((fit.used, "o", "used"), (~fit.used, "x", "left out")):
+        if mask.any():
+            axes[0].semilogy(
+                fit.omega[mask], np.abs(fit.receptance[mask]), style, ms=3, label=label
+            )
+            axes[1].plot(fit.omega[mask], np.degrees(np.angle(fit.receptance[mask])), style, ms=3)
+    axes[0].semilogy(
+        fit.omega,
+        np.abs(model),
+        color="C3",
+        label=f"fit: m = {fit.mass:.4g} kg, k = {fit.stiffness:.4g} N/m, "
+        f"c = {fit.damping:.4g} N s/m",
+    )
+    axes[1].plot(fit.omega, np.degrees(np.angle(model)), color="C3")
+    axes[0].set_ylabel("|X / F| (m/N)")
+    axes[1].set_ylabel("phase (deg)")
+    axes[1].set_xlabel("omega (rad/s)")
+    axes[0].legend(fontsize=8)
+    for axis in axes:
+        axis.grid(True, which="both", alpha=0.3)
+    return figure
+
+
+def plot_comparisons(comparisons, *, ax=None):
+    """Measured (points) against simulated (lines) receptances, one colour per curve, with
+    each curve's RMS error in the legend (Coelho et al. Fig. 8 style); returns the Figure."""
+    import numpy as np
+
+    plt = _pyplot()
+    if ax is None:
+        figure, ax = plt.subplots(figsize=(7, 5), layout="constrained")
+    else:
+        figure = ax.figure
+    for index, item in enumerate(comparisons):
+        colour = f"C{index}"
+        ax.semilogy(item.omega, np.abs(item.measured), "o", ms=3, color=colour)
+        ax.semilogy(
+            item.omega,
+            np.abs(item.simulated),
+            "-",
+            color=colour,
+            label=f"{item.label}: RMS error {item.rms_error_db:.2f} dB",
+        )
+    ax.set_xlabel("omega (rad/s)")
+    ax.set_ylabel("|X / F| (m/N)")
+    ax.set_title("measured (points) against simulated (lines)", fontsize=10)
+    ax.legend(fontsize=8)
+    ax.grid(True, which="both", alpha=0.3)
+    return figure

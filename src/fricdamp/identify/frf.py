@@ -1,0 +1,294 @@
+"""Frequency response functions from time records, receptance fits, and measured-against-
+simulated comparisons.
+
+Phasor convention (as in the rest of fricdamp): a signal ``Re(X exp(i omega t))``, so
+``a cos(omega t) + b sin(omega t)`` has phasor ``a - i b`` and the receptance is X / F.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+import scipy.optimize
+import scipy.signal
+
+from .._records import unit
+from .._validate import array_1d, positive
+from ..errors import ParameterError
+from .fits import _pair, _standard_errors
+
+
+# --- stepped sine ---------------------------------------------------------------------------
+@dataclass(frozen=True)
+class FirstHarmonic:
+    """First harmonic of a stepped-sine record at one frequency."""
+
+    omega: float = unit("rad/s", "excitation frequency")
+    force: complex = unit("N", "force phasor")
+    response: complex = unit("m", "response phasor")
+    receptance: complex = unit("m/N", "response / force")
+    periods: int = unit("", "whole periods used (the last ones of the record)")
+    distortion: float = unit("", "RMS of the response residual over its first-harmonic RMS")
+
+
+def _phasor(time: np.ndarray, signal: np.ndarray, omega: float) -> tuple[complex, np.ndarray]:
+    design = np.column_stack([np.cos(omega * time), np.sin(omega * time), np.ones_like(time)])
+    coefficients, *_ = np.linalg.lstsq(design, signal, rcond=None)
+    residual = signal - design @ coefficients
+    return complex(coefficients[0], -coefficients[1]), residual
+
+
+def stepped_sine(time, force, response, omega: float) -> FirstHarmonic:
+    """First-harmonic force and response (least-squares sine fit) over the last whole periods.
+
+    The record should be in steady state; pass only its settled part if it is not.
+    """
+    time, force = _pair("time", time, "force", force)
+    _, response = _pair("time", time, "response", response)
+    omega = positive("omega", omega)
+    if np.any(np.diff(time) <= 0.0):
+        raise ParameterError("time must be strictly increasing")
+    period = 2.0 * math.pi / omega
+    periods = int(math.floor((time[-1] - time[0]) / period + 1e-9))
+    if periods < 1:
+        raise ParameterError(
+            f"the record ({time[-1] - time[0]:.4g} s) is shorter than one period ({period:.4g} s)"
+        )
+    window = time >= time[-1] - periods * period - 1e-12
+    f_phasor, _ = _phasor(time[window], force[window], omega)
+    x_phasor, residual = _phasor(time[window], response[window], omega)
+    if abs(f_phasor) == 0.0:
+        raise ParameterError("the force has no component at omega")
+    harmonic_rms = abs(x_phasor) / math.sqrt(2.0)
+    distortion = float(np.sqrt(np.mean(residual**2)) / harmonic_rms) if harmonic_rms else math.inf
+    return FirstHarmonic(omega, f_phasor, x_phasor, x_phasor / f_phasor, periods, distortion)
+
+
+# --- H1 ---------------------------------------------------------------------------------------
+@dataclass(frozen=True)
+class FrfEstimate:
+    """An FRF estimated from broadband records."""
+
+    frequency: np.ndarray = unit("Hz", "")
+    omega: np.ndarray = unit("rad/s", "")
+    receptance: np.ndarray = unit("m/N", "H1 = S_fx / S_ff")
+    coherence: np.ndarray = unit("", "ordinary coherence, 0..1")
+    segments: int = unit("", "averaged segments")
+
+
+def h1(time, force, response, *, segment_duration: float, overlap: float = 0.5) -> FrfEstimate:
+    """H1 estimate of the receptance from broadband force and response records (Welch
+    averaging with Hann windows, ``segment_duration`` seconds per segment)."""
+    time, force = _pair("time", time, "force", force)
+    _, response = _pair("time", time, "response", response)
+    steps = np.diff(time)
+    if np.any(steps <= 0.0):
+        raise ParameterError("time must be strictly increasing")
+    step = float(np.median(steps))
+    if np.max(np.abs(steps - step)) > 1e-6 * step:
+        raise ParameterError("h1 needs uniformly sampled records; resample first")
+    length = int(round(positive("segment_duration", segment_duration) / step))
+    if length < 8 or length > time.size:
+        raise ParameterError(
+            f"segment_duration gives {length} samples per segment; need 8 to {time.size}"
+        )
+    if not 0.0 <= overlap < 1.0:
+        raise ParameterError(f"overlap must be in [0, 1), got {overlap!r}")
+    rate = 1.0 / step
+    overlap_samples = int(overlap * length)
+    frequency, s_ff = scipy.signal.welch(force, rate, nperseg=length, noverlap=overlap_samples)
+    _, s_xx = scipy.signal.welch(response, rate, nperseg=length, noverlap=overlap_samples)
+    _, s_fx = scipy.signal.csd(force, response, rate, nperseg=length, noverlap=overlap_samples)
+    keep = s_ff > 0.0
+    receptance = np.where(keep, s_fx / np.where(keep, s_ff, 1.0), np.nan)
+    coherence = np.where(keep, np.abs(s_fx) ** 2 / np.where(keep, s_ff * s_xx, 1.0), 0.0)
+    segments = 1 + (time.size - length) // max(length - overlap_samples, 1)
+    return FrfEstimate(
+        frequency[keep], 2 * math.pi * frequency[keep], receptance[keep], coherence[keep], segments
+    )
+
+
+# --- receptance fit ----------------------------------------------------------------------------
+@dataclass(frozen=True)
+class ReceptanceFit:
+    """Linear 1-DOF fit H = 1 / (k - m omega^2 + i c omega) to a measured receptance."""
+
+    mass: float = unit("kg", "")
+    stiffness: float = unit("N/m", "")
+    damping: float = unit("N s/m", "")
+    standard_errors: dict = unit("", "standard error of each estimate, same units")
+    rms_relative_error: float = unit("", "RMS of |H_fit - H| / |H| over the points used")
+    omega: np.ndarray = unit("rad/s", "the data")
+    receptance: np.ndarray = unit("m/N", "the data")
+    used: np.ndarray = unit("", "True where a point entered the fit")
+
+    @property
+    def natural_frequency(self) -> float:
+        """sqrt(k / m), rad/s."""
+        return math.sqrt(self.stiffness / self.mass)
+
+    @property
+    def damping_ratio(self) -> float:
+        """c / (2 sqrt(k m))."""
+        return self.damping / (2.0 * math.sqrt(self.stiffness * self.mass))
+
+    def model(self, omega) -> np.ndarray:
+        """The fitted receptance at ``omega`` (rad/s), m/N."""
+        omega = np.asarray(omega, dtype=float)
+        return 1.0 / (self.stiffness - self.mass * omega**2 + 1j * self.damping * omega)
+
+    @property
+    def residuals(self) -> np.ndarray:
+        """Measured minus fitted receptance at every data point, m/N."""
+        return self.receptance - self.model(self.omega)
+
+    def plot(self, ax=None):
+        """Measured and fitted receptance (magnitude and phase); returns the figure."""
+        from ..plotting import plot_receptance_fit
+
+        return plot_receptance_fit(self)
+
+
+def receptance(omega, receptance, *, exclude=(), band=None) -> ReceptanceFit:
+    """Fit mass, stiffness and damping of a linear 1-DOF model to a measured receptance.
+
+    Parameters
+    ----------
+    omega : array
+        Frequencies, rad/s.
+    receptance : array of complex
+        Measured X / F, m/N.
+    exclude : sequence of (low, high)
+        Bands (rad/s) left out, for example the peaks of the rig's secondary structures.
+    band : (low, high), optional
+        Only this band (rad/s) is used.
+
+    A linear least-squares solution of H (k - m omega^2 + i c omega) = 1 starts a nonlinear
+    fit of the relative error |H_model - H| / |H| (so every point counts alike, whatever
+    its magnitude).
+    """
+    omega = array_1d("omega", omega, strictly_positive=True)
+    values = np.asarray(receptance, dtype=complex).reshape(-1)
+    if values.size != omega.size:
+        raise ParameterError(
+            f"omega and receptance must have the same length, got {omega.size} and {values.size}"
+        )
+    if not np.all(np.isfinite(values)) or np.any(values == 0):
+        raise ParameterError("receptance must be finite and non-zero everywhere")
+    used = np.ones(omega.size, dtype=bool)
+    if band is not None:
+        low, high = band
+        used &= (omega >= low) & (omega <= high)
+    for low, high in exclude:
+        if not low < high:
+            raise ParameterError(
+                f"exclude bands must be (low, high) with low < high, got {(low, high)}"
+            )
+        used &= ~((omega >= low) & (omega <= high))
+    if used.sum() < 4:
+        raise ParameterError(f"only {int(used.sum())} points left after band/exclude; need 4")
+    w, h = omega[used], values[used]
+    # linear start: h (k - m w^2 + i c w) = 1, real and imaginary parts
+    design = np.vstack(
+        [
+            np.column_stack([h.real, -h.real * w**2, -h.imag * w]),
+            np.column_stack([h.imag, -h.imag * w**2, h.real * w]),
+        ]
+    )
+    target = np.concatenate([np.ones_like(w), np.zeros_like(w)])
+    start, *_ = np.linalg.lstsq(design, target, rcond=None)
+    k0, m0, c0 = start
+    if not (k0 > 0 and m0 > 0):
+        raise ParameterError(
+            "the data do not look like a 1-DOF receptance (no positive mass and stiffness fit); "
+            "restrict band= to one resonance"
+        )
+    c0 = max(c0, 1e-6 * math.sqrt(k0 * m0))
+    scale = np.array([k0, m0, c0])
+
+    def residual(p):
+        k, m, c = p * scale
+        model = 1.0 / (k - m * w**2 + 1j * c * w)
+        relative = (model - h) / np.abs(h)
+        return np.concatenate([relative.real, relative.imag])
+
+    solution = scipy.optimize.least_squares(residual, np.ones(3), bounds=(1e-9, np.inf))
+    k, m, c = solution.x * scale
+    errors = _standard_errors(solution.jac, solution.fun) * scale
+    model = 1.0 / (k - m * w**2 + 1j * c * w)
+    rms = float(np.sqrt(np.mean(np.abs(model - h) ** 2 / np.abs(h) ** 2)))
+    return ReceptanceFit(
+        mass=float(m),
+        stiffness=float(k),
+        damping=float(c),
+        standard_errors={
+            "stiffness": float(errors[0]),
+            "mass": float(errors[1]),
+            "damping": float(errors[2]),
+        },
+        rms_relative_error=rms,
+        omega=omega,
+        receptance=values,
+        used=used,
+    )
+
+
+# --- numerical against experimental ----------------------------------------------------------
+@dataclass(frozen=True)
+class ReceptanceComparison:
+    """A measured receptance against a simulated one, with error figures."""
+
+    label: str
+    omega: np.ndarray = unit("rad/s", "measured frequencies")
+    measured: np.ndarray = unit("m/N", "")
+    simulated: np.ndarray = unit("m/N", "simulated, interpolated onto the measured frequencies")
+    rms_error_db: float = unit("dB", "RMS of 20 log10(|simulated| / |measured|)")
+    peak_frequency_error: float = unit("", "relative error of the peak's frequency")
+    peak_amplitude_error_db: float = unit("dB", "simulated over measured peak")
+
+    def plot(self, ax=None):
+        """Overlay of the two curves; returns the figure."""
+        from ..plotting import plot_comparisons
+
+        return plot_comparisons([self], ax=ax)
+
+
+def compare_receptance(
+    measured_omega, measured, simulated_omega, simulated, *, label: str = ""
+) -> ReceptanceComparison:
+    """Compare measured and simulated receptances (as in Coelho et al. Fig. 8).
+
+    The simulated curve is interpolated (log magnitude and unwrapped phase, linear in
+    omega) onto the measured frequencies inside its range; points outside are left out.
+    """
+    omega = array_1d("measured_omega", measured_omega, strictly_positive=True)
+    sim_omega = array_1d("simulated_omega", simulated_omega, strictly_positive=True)
+    measured = np.asarray(measured, dtype=complex).reshape(-1)
+    simulated = np.asarray(simulated, dtype=complex).reshape(-1)
+    if measured.size != omega.size or simulated.size != sim_omega.size:
+        raise ParameterError("each receptance must have the length of its omega")
+    if np.any(np.diff(sim_omega) <= 0) or np.any(np.diff(omega) <= 0):
+        raise ParameterError("omega must be strictly increasing")
+    inside = (omega >= sim_omega[0]) & (omega <= sim_omega[-1])
+    if inside.sum() < 2:
+        raise ParameterError("the simulated range does not cover the measured frequencies")
+    w = omega[inside]
+    magnitude = np.exp(np.interp(w, sim_omega, np.log(np.abs(simulated))))
+    phase = np.interp(w, sim_omega, np.unwrap(np.angle(simulated)))
+    model = magnitude * np.exp(1j * phase)
+    data = measured[inside]
+    ratio_db = 20.0 * np.log10(np.abs(model) / np.abs(data))
+    i_data, i_model = int(np.argmax(np.abs(data))), int(np.argmax(np.abs(model)))
+    return ReceptanceComparison(
+        label=label,
+        omega=w,
+        measured=data,
+        simulated=model,
+        rms_error_db=float(np.sqrt(np.mean(ratio_db**2))),
+        peak_frequency_error=float(w[i_model] / w[i_data] - 1.0),
+        peak_amplitude_error_db=float(
+            20.0 * np.log10(np.abs(model[i_model]) / np.abs(data[i_data]))
+        ),
+    )
