@@ -1,0 +1,107 @@
+"""Identify every example data set and compare measured with simulated receptances.
+
+    python examples/identify_examples.py [OUT_DIR]
+
+The data in examples/data are synthesised (see make_example_data.py): the true values are
+in each file's header, so the printout shows how close each fit comes. The last step is the
+numerical-against-experimental overlay of Coelho et al. Fig. 8: the model identified from
+the N = 0 receptance and the Jenkins loop, simulated at constant normal force, against the
+"measured" receptances at N = 2 N and 10 N, with an error figure per curve.
+"""
+
+from __future__ import annotations
+
+import json
+import sys
+from pathlib import Path
+
+import matplotlib
+
+matplotlib.use("Agg")
+
+import fricdamp as fd  # noqa: E402
+from fricdamp import identify  # noqa: E402
+
+DATA = Path(__file__).parent / "data"
+
+
+def main(out: Path) -> dict:
+    out.mkdir(parents=True, exist_ok=True)
+    results = {}
+
+    decay = fd.read_measurements(DATA / "free_decay.csv", required=("time", "displacement"))
+    fit = identify.free_decay(decay["time"], decay["displacement"], mass=0.0342)
+    results["free_decay"] = {
+        "damping": fit.damping,
+        "damping_ratio": fit.damping_ratio,
+        "decrement_damping_ratio": fit.decrement_damping_ratio,
+        "coulomb_torque": fit.coulomb_force,
+    }
+    fit.plot().savefig(out / "free_decay.png", dpi=110)
+
+    line_data = fd.read_measurements(DATA / "friction_line.csv")
+    line = identify.friction_line(line_data["normal_force"], line_data["friction"], intercept=True)
+    results["friction_line"] = {"coefficient": line.coefficient, "intercept": line.intercept}
+    line.plot().savefig(out / "friction_line.png", dpi=110)
+
+    loop_data = fd.read_measurements(DATA / "jenkins_loop.csv")
+    loop = identify.jenkins_loop(loop_data["displacement"], loop_data["force"], normal_force=20.0)
+    results["jenkins_loop"] = {
+        "friction_coefficient": loop.friction_coefficient,
+        "tangential_stiffness": loop.tangential_stiffness,
+    }
+    loop.plot().savefig(out / "jenkins_loop.png", dpi=110)
+
+    frf = fd.read_measurements(DATA / "receptance_N0.uff")
+    linear = identify.receptance(frf["omega"], frf["receptance"])
+    results["receptance"] = {
+        "mass": linear.mass,
+        "stiffness": linear.stiffness,
+        "damping": linear.damping,
+    }
+    linear.plot().savefig(out / "receptance_fit.png", dpi=110)
+
+    broadband = fd.read_measurements(DATA / "broadband.h5")
+    estimate = identify.h1(
+        broadband["time"], broadband["force"], broadband["displacement"], segment_duration=2.0
+    )
+    results["h1_segments"] = estimate.segments
+
+    # numerical against experimental (Fig. 8 style)
+    plant = fd.Oscillator(linear.mass, linear.stiffness, linear.damping)
+    damper = fd.Jenkins(loop.friction_coefficient, loop.tangential_stiffness)
+    comparisons = []
+    for normal in (2.0, 10.0):
+        measured = fd.read_measurements(DATA / f"receptance_N{normal:g}.csv")
+        sweep = fd.frequency_sweep(
+            plant,
+            damper,
+            fd.laws.Passive(normal),
+            measured["omega"],
+            force_amplitude=1.0,
+            jobs=1,
+            progress=False,
+        )
+        comparisons.append(
+            identify.compare_receptance(
+                measured["omega"],
+                measured["receptance"],
+                sweep.omega,
+                sweep.receptance,
+                label=f"N = {normal:g} N",
+            )
+        )
+    from fricdamp.plotting import plot_comparisons
+
+    plot_comparisons(comparisons).savefig(out / "numerical_vs_experimental.png", dpi=110)
+    results["comparison"] = {
+        c.label: {"rms_error_db": c.rms_error_db, "peak_frequency_error": c.peak_frequency_error}
+        for c in comparisons
+    }
+    (out / "identification.json").write_text(json.dumps(results, indent=2))
+    return results
+
+
+if __name__ == "__main__":
+    target = Path(sys.argv[1]) if len(sys.argv) > 1 else Path("runs/identify_examples")
+    print(json.dumps(main(target), indent=2))

@@ -1,0 +1,45 @@
+"""The shipped example data sets and the identification example script.
+
+The data are synthesised with known parameters (in each file's header); the script must give
+them back within the issue's tolerances and its measured-against-simulated comparison must
+agree to a fraction of a dB.
+"""
+
+import importlib.util
+import json
+from pathlib import Path
+
+import pytest
+
+EXAMPLES = Path(__file__).resolve().parents[2] / "examples"
+
+
+def load(name):
+    spec = importlib.util.spec_from_file_location(name, EXAMPLES / f"{name}.py")
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module
+
+
+def test_every_example_file_says_it_is_synthesised():
+    for path in (EXAMPLES / "data").glob("*.csv"):
+        assert "SYNTHESISED" in path.read_text().splitlines()[0], path
+
+
+def test_identification_example_recovers_the_synthesis_parameters(tmp_path):
+    results = load("identify_examples").main(tmp_path)
+    assert results["free_decay"]["damping"] == pytest.approx(0.12, rel=0.03)
+    assert results["free_decay"]["coulomb_torque"] == pytest.approx(0.03, abs=0.005)
+    assert results["friction_line"]["coefficient"] == pytest.approx(3.3e-3, rel=0.02)
+    assert results["jenkins_loop"]["friction_coefficient"] == pytest.approx(0.2, rel=0.02)
+    assert results["jenkins_loop"]["tangential_stiffness"] == pytest.approx(5e4, rel=0.05)
+    linear = results["receptance"]
+    assert linear["mass"] == pytest.approx(1.0, rel=0.02)
+    assert linear["stiffness"] == pytest.approx(2.5e4, rel=0.02)
+    assert linear["damping"] == pytest.approx(3.1623, rel=0.03)  # 2 zeta sqrt(k m), zeta 1 %
+    for values in results["comparison"].values():
+        assert values["rms_error_db"] < 0.5
+    assert (tmp_path / "numerical_vs_experimental.png").stat().st_size > 1000
+    assert json.loads((tmp_path / "identification.json").read_text()) == json.loads(
+        json.dumps(results)
+    )
