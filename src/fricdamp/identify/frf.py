@@ -77,6 +77,12 @@ class FrfEstimate:
     coherence: np.ndarray = unit("", "ordinary coherence, 0..1")
     segments: int = unit("", "averaged segments")
 
+    def plot(self):
+        """Magnitude and coherence against frequency; returns the figure."""
+        from ..plotting import plot_frf_estimate
+
+        return plot_frf_estimate(self)
+
 
 def h1(time, force, response, *, segment_duration: float, overlap: float = 0.5) -> FrfEstimate:
     """H1 estimate of the receptance from broadband force and response records (Welch

@@ -224,3 +224,21 @@ def plot_comparisons(comparisons, *, ax=None):
     ax.legend(fontsize=8)
     ax.grid(True, which="both", alpha=0.3)
     return figure
+
+
+def plot_frf_estimate(estimate):
+    """H1 magnitude and coherence against frequency; returns the Figure."""
+    import numpy as np
+
+    plt = _pyplot()
+    figure, axes = plt.subplots(2, 1, sharex=True, figsize=(7, 5.5), layout="constrained")
+    axes[0].semilogy(estimate.frequency, np.abs(estimate.receptance))
+    axes[0].set_ylabel("|H1| (m/N)")
+    axes[1].plot(estimate.frequency, estimate.coherence)
+    axes[1].set_ylim(0, 1.05)
+    axes[1].set_ylabel("coherence")
+    axes[1].set_xlabel("frequency (Hz)")
+    axes[0].set_title(f"H1 estimate ({estimate.segments} segments)", fontsize=10)
+    for axis in axes:
+        axis.grid(True, which="both", alpha=0.3)
+    return figure
