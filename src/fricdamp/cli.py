@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import argparse
+import json
 import sys
 import time
 from pathlib import Path
@@ -10,13 +11,17 @@ from pathlib import Path
 import numpy as np
 
 from . import __version__
+from .errors import ParameterError
 
 
 def _demo(out: Path, quiet: bool) -> int:
     """Den Hartog check, then both papers' key figures on reduced settings."""
     import fricdamp as fd
 
+    from .runs import RunRecord
+
     out.mkdir(parents=True, exist_ok=True)
+    record = RunRecord(out, "demo", 0, "fricdamp demo: both papers on reduced settings")
     say = (lambda *a: None) if quiet else print
     plant = fd.Oscillator(mass=1.0, stiffness=1.0, damping=0.0)
     ratio, slip = 0.8, 0.3
@@ -89,6 +94,19 @@ def _demo(out: Path, quiet: bool) -> int:
             f"  damping desired {row['c_desired']:.2f} -> fitted {row['c_fitted']:.3f} N m s/rad "
             f"(force saturated {100 * row['force_saturated_fraction']:.0f} % of the time)"
         )
+    summary = {
+        "den_hartog": {
+            "closed_form": den_hartog,
+            "exact_method": amplitude,
+            "lu2006": amplitude_lu,
+        },
+        "coelho2014_paper_claims": coelho["paper_claims"],
+        "laffranchi2010_targets": laffranchi["targets"],
+        "laffranchi2010_free_response": laffranchi["free_response"],
+        "laffranchi2010_damping_regulation": laffranchi["damping_regulation"],
+    }
+    report = record.finish(summary)
+    say(f"report: {report}")
     return 0
 
 
@@ -102,53 +120,323 @@ DEMO_LAFFRANCHI = {
 
 
 def _reproduce(args) -> int:
-    import json
-
+    from .config import study_options
+    from .runs import RunRecord
     from .studies import coelho2014, laffranchi2010
 
+    study = {"coelho2014": coelho2014, "laffranchi2010": laffranchi2010}[args.study]
     out = args.out or Path("runs") / args.study
+    options = study_options(args.config, study.run) if args.config else {}
+    if args.study == "coelho2014":
+        options.setdefault("n_frequencies", args.frequencies)
+        if options["n_frequencies"] < 2:
+            raise ParameterError("--frequencies (n_frequencies) must be at least 2")
+        options.setdefault("jobs", args.jobs)
+        options.setdefault("progress", not args.quiet)
+    record = RunRecord(out, f"reproduce {args.study}", options.get("seed"))
     start = time.perf_counter()
-    if args.study == "laffranchi2010":
-        summary = laffranchi2010.run(out)
-        if not args.quiet:
-            print(f"laffranchi2010 re-created in {time.perf_counter() - start:.0f} s: {out}/")
-            print(json.dumps(summary["targets"], indent=2))
-        return 0
-    if args.frequencies < 2:
-        print("fricdamp: --frequencies must be at least 2", file=sys.stderr)
-        return 2
-    summary = coelho2014.run(
-        out, n_frequencies=args.frequencies, jobs=args.jobs, progress=not args.quiet
-    )
+    summary = study.run(out, **options)
+    report = record.finish(summary)
     if not args.quiet:
-        print(f"coelho2014 re-created in {time.perf_counter() - start:.0f} s: {out}/")
-        print(json.dumps(summary["paper_claims"], indent=2))
+        print(f"{args.study} re-created in {time.perf_counter() - start:.0f} s: {out}/")
+        key = "paper_claims" if args.study == "coelho2014" else "targets"
+        print(json.dumps(summary[key], indent=2))
+        print(f"report: {report}")
     return 0
+
+
+def _run_folder(args, config_path: Path) -> Path:
+    return args.out or Path("runs") / config_path.stem
+
+
+def _simulate(args) -> int:
+    import fricdamp as fd
+
+    from . import config as configs
+    from .runs import RunRecord, save_figure, write_config, write_json, write_table
+
+    settings = configs.load(args.config, "simulate")
+    plant, contact, law = configs.build(settings, args.config)
+    excitation = settings.excitation.build()
+    out = _run_folder(args, args.config)
+    record = RunRecord(out, "simulate", settings.seed, settings.title)
+    write_config(out / "config.toml", configs.resolved(settings))
+    run = settings.simulation
+    try:
+        result = fd.simulate(
+            plant,
+            contact,
+            law,
+            excitation,
+            dt=run.dt,
+            duration=run.duration,
+            x0=run.x0,
+            v0=run.v0,
+            method=run.method,
+            save_every=run.save_every,
+        )
+    except ParameterError as error:
+        raise configs.ConfigError(f"{args.config}: {error}") from None
+    result.save(out / "timeseries.npz")
+    statistics = {k: v for k, v in result.statistics.__dict__.items()}
+    summary = {
+        "status": result.status,
+        "samples": int(result.time.size),
+        "input_work_J": float(result.input_work[-1]),
+        "viscous_dissipation_J": float(result.viscous_dissipation[-1]),
+        "friction_dissipation_J": float(np.sum(np.atleast_1d(result.friction_dissipation[-1]))),
+        "stored_energy_J": float(result.stored_energy[-1]),
+        "energy_balance_residual_J": float(np.max(np.abs(result.energy_balance_residual))),
+        "statistics": statistics,
+    }
+    write_json(out / "summary.json", summary)
+    rows = [[name, value] for name, value in statistics.items()]
+    table = write_table(out / "statistics.csv", ["statistic", "value"], rows)
+    save_figure(result.plot(title=settings.title or None), out, "time_response")
+    report = record.finish(summary, {"statistics": table})
+    _say(args, f"simulated {run.duration} s ({result.status}): {out}/  report: {report}")
+    return 0
+
+
+def _sweep(args) -> int:
+    import fricdamp as fd
+
+    from . import config as configs
+    from .runs import RunRecord, save_figure, write_config, write_json, write_table
+
+    settings = configs.load(args.config, "sweep")
+    plant, contact, law = configs.build(settings, args.config)
+    out = _run_folder(args, args.config)
+    points = out / "points"
+    finished = sorted(points.glob("*.npz")) if points.exists() else []
+    if finished and not args.resume:
+        raise ParameterError(
+            f"{out} already holds {len(finished)} finished sweep points; pass --resume to "
+            "continue that sweep, or choose another --out"
+        )
+    record = RunRecord(out, "sweep", settings.seed, settings.title)
+    write_config(out / "config.toml", configs.resolved(settings))
+    sweep_settings = settings.sweep
+    omegas = sweep_settings.frequencies()
+    if finished:
+        _say(args, f"resuming: {len(finished)} finished points read from {points}/")
+    try:
+        sweep = fd.frequency_sweep(
+            plant,
+            contact,
+            law,
+            omegas,
+            force_amplitude=sweep_settings.force_amplitude,
+            direction=sweep_settings.direction,
+            jobs=args.jobs,
+            progress=not args.quiet,
+            checkpoint=points,
+            steps_per_period=sweep_settings.steps_per_period,
+            tolerance=sweep_settings.tolerance,
+            solver=sweep_settings.solver,
+            dof=sweep_settings.dof,
+            excitation_dof=sweep_settings.excitation_dof,
+        )
+    except ParameterError as error:
+        raise configs.ConfigError(f"{args.config}: {error}") from None
+    tables = {}
+    branches = [("up" if sweep.direction == "up" else sweep.direction, sweep)]
+    if sweep.down is not None:
+        branches.append(("down", sweep.down))
+    header = [
+        "omega [rad/s]",
+        "amplitude [m]",
+        "receptance_real [m/N]",
+        "receptance_imag [m/N]",
+        "phase [rad]",
+        "friction_force_max [N]",
+        "friction_force_rms [N]",
+        "normal_force_max [N]",
+        "normal_force_rms [N]",
+        "energy_per_cycle [J]",
+        "stick_fraction",
+        "converged",
+        "order",
+        "error",
+    ]
+    summary = {"direction": sweep_settings.direction, "frequencies": int(omegas.size)}
+    for name, branch in branches:
+        rows = [
+            [
+                branch.omega[i],
+                branch.amplitude[i],
+                branch.receptance[i].real,
+                branch.receptance[i].imag,
+                branch.phase[i],
+                branch.friction_force_max[i],
+                branch.friction_force_rms[i],
+                branch.normal_force_max[i],
+                branch.normal_force_rms[i],
+                branch.energy_per_cycle[i],
+                branch.stick_fraction[i],
+                bool(branch.converged[i]),
+                int(branch.order[i]),
+                branch.errors[i],
+            ]
+            for i in range(branch.omega.size)
+        ]
+        file = "sweep.csv" if name != "down" else "sweep_down.csv"
+        tables[f"{name} sweep"] = write_table(out / file, header, rows)
+        peak = int(np.nanargmax(branch.amplitude)) if np.any(np.isfinite(branch.amplitude)) else 0
+        summary[name] = {
+            "peak_amplitude_m": float(branch.amplitude[peak]),
+            "peak_omega_rad_s": float(branch.omega[peak]),
+            "converged": int(np.sum(branch.converged)),
+            "failed": [float(w) for w, e in zip(branch.omega, branch.errors, strict=True) if e],
+        }
+    write_json(out / "summary.json", summary)
+    save_figure(sweep.plot(title=settings.title or None), out, "receptance")
+    report = record.finish(summary, tables)
+    converged = summary[branches[0][0]]["converged"]
+    _say(args, f"swept {omegas.size} frequencies ({converged} converged): {out}/  report: {report}")
+    return 0
+
+
+_FIT_COLUMNS = {
+    "free_decay": (("time",), ("displacement", "angle")),
+    "friction_line": (("normal_force",), ("friction", "friction_force", "torque")),
+    "jenkins_loop": (("displacement", "deformation"), ("force", "friction_force")),
+    "receptance": (("omega",), ("receptance",)),
+}
+
+
+def _identify(args) -> int:
+    from . import config as configs
+    from . import identify
+    from .identify import read_measurements
+    from .runs import RunRecord, save_figure, write_config, write_json, write_table
+
+    settings = configs.load(args.config, "identify")
+    task = settings.identify
+    data_path = Path(task.file)
+    if not data_path.is_absolute():
+        data_path = Path(args.config).parent / data_path
+    out = _run_folder(args, args.config)
+    data = read_measurements(data_path)
+    columns = []
+    for choices in _FIT_COLUMNS[task.fit]:
+        name = next((c for c in choices if c in data), None)
+        if name is None:
+            raise configs.ConfigError(
+                f"{args.config}: identify.file {data_path} has no column {' or '.join(choices)} "
+                f"(it has {list(data.columns)})"
+            )
+        columns.append(data[name])
+    record = RunRecord(out, "identify", settings.seed, settings.title)
+    write_config(out / "config.toml", configs.resolved(settings))
+    if task.fit == "free_decay":
+        fit = identify.free_decay(*columns, mass=task.mass)
+        names = ["damping_ratio", "natural_frequency", "coulomb_displacement", "offset"]
+        estimates = {n: getattr(fit, n) for n in names} | {
+            "decrement_damping_ratio": fit.decrement_damping_ratio,
+            "damping": fit.damping,
+            "coulomb_force": fit.coulomb_force,
+        }
+        errors = fit.standard_errors
+    elif task.fit == "friction_line":
+        fit = identify.friction_line(*columns, intercept=task.intercept)
+        estimates = {
+            "coefficient": fit.coefficient,
+            "intercept": fit.intercept,
+            "r_squared": fit.r_squared,
+        }
+        errors = {"coefficient": fit.coefficient_error, "intercept": fit.intercept_error}
+    elif task.fit == "jenkins_loop":
+        fit = identify.jenkins_loop(*columns, normal_force=task.normal_force)
+        estimates = {
+            "slip_force": fit.slip_force,
+            "tangential_stiffness": fit.tangential_stiffness,
+            "friction_coefficient": fit.friction_coefficient,
+        }
+        errors = fit.standard_errors
+    else:
+        fit = identify.receptance(*columns, exclude=task.exclude, band=task.band)
+        estimates = {
+            "mass": fit.mass,
+            "stiffness": fit.stiffness,
+            "damping": fit.damping,
+            "natural_frequency": fit.natural_frequency,
+            "damping_ratio": fit.damping_ratio,
+            "rms_relative_error": fit.rms_relative_error,
+        }
+        errors = fit.standard_errors
+    rows = [[n, v, errors.get(n, "")] for n, v in estimates.items() if v is not None]
+    table = write_table(out / "estimates.csv", ["estimate", "value", "standard_error"], rows)
+    summary = {
+        "fit": task.fit,
+        "file": str(data_path),
+        "estimates": estimates,
+        "standard_errors": errors,
+    }
+    write_json(out / "summary.json", summary)
+    save_figure(fit.plot(), out, "fit")
+    report = record.finish(summary, {"estimates": table})
+    _say(
+        args,
+        f"{task.fit}: "
+        + ", ".join(f"{n} = {v:.6g}" for n, v in estimates.items() if isinstance(v, float)),
+    )
+    _say(args, f"{out}/  report: {report}")
+    return 0
+
+
+def _say(args, text: str) -> None:
+    if not getattr(args, "quiet", False):
+        print(text)
+
+
+_EXAMPLES = {
+    "demo": "example: fricdamp demo --out runs/demo",
+    "simulate": "example: fricdamp simulate examples/simulate_case_a.toml --out runs/case_a",
+    "sweep": "example: fricdamp sweep examples/sweep_case_c.toml --jobs 2  "
+    "(interrupted? run it again with --resume)",
+    "identify": "example: fricdamp identify examples/identify_free_decay.toml",
+    "reproduce": "example: fricdamp reproduce laffranchi2010 --out runs/vpda  or  "
+    "fricdamp reproduce coelho2014 --config examples/coelho2014.toml",
+}
 
 
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(
         prog="fricdamp",
         description="Exact simulation of structures with semi-active friction dampers.",
-        epilog="example: fricdamp demo --out runs/demo",
+        epilog="\n".join(_EXAMPLES.values()),
+        formatter_class=argparse.RawDescriptionHelpFormatter,
     )
     parser.add_argument("--version", action="version", version=f"fricdamp {__version__}")
     commands = parser.add_subparsers(dest="command", required=True)
-    demo = commands.add_parser("demo", help="run the demonstration (example: fricdamp demo)")
-    demo.add_argument(
-        "--out",
-        type=Path,
-        default=Path("runs/demo"),
-        help="folder for the figures (default runs/demo)",
-    )
-    demo.add_argument("--quiet", action="store_true", help="print nothing")
-    reproduce = commands.add_parser(
-        "reproduce", help="re-create a paper's figures (example: fricdamp reproduce coelho2014)"
-    )
+
+    def command(name, text):
+        sub = commands.add_parser(name, help=f"{text} ({_EXAMPLES[name]})", epilog=_EXAMPLES[name])
+        sub.add_argument("--quiet", action="store_true", help="no progress bars or output")
+        return sub
+
+    demo = command("demo", "reproduce the key figures of both papers on reduced settings")
+    demo.add_argument("--out", type=Path, default=Path("runs/demo"), help="run folder")
+    for name, text in (
+        ("simulate", "time response of the model in CONFIG"),
+        ("sweep", "receptance sweep of the model in CONFIG (resumable)"),
+        ("identify", "fit the model of CONFIG to a measurement file"),
+    ):
+        sub = command(name, text)
+        sub.add_argument("config", type=Path, help="TOML config (see examples/)")
+        sub.add_argument("--out", type=Path, default=None, help="run folder (runs/<config>)")
+        if name == "sweep":
+            sub.add_argument("--jobs", type=int, default=None, help="processes (all cores)")
+            sub.add_argument(
+                "--resume", action="store_true", help="continue an interrupted sweep in --out"
+            )
+    reproduce = command("reproduce", "re-create a paper's figures")
     reproduce.add_argument("study", choices=["coelho2014", "laffranchi2010"], help="which paper")
     reproduce.add_argument(
         "--out", type=Path, default=None, help="output folder (default runs/<study>)"
     )
+    reproduce.add_argument("--config", type=Path, default=None, help="TOML of study options")
     reproduce.add_argument(
         "--frequencies",
         type=int,
@@ -158,13 +446,19 @@ def main(argv: list[str] | None = None) -> int:
     reproduce.add_argument(
         "--jobs", type=int, default=None, help="parallel processes (default: all cores)"
     )
-    reproduce.add_argument("--quiet", action="store_true", help="no progress bars or output")
     args = parser.parse_args(argv)
-    if args.command == "demo":
-        return _demo(args.out, args.quiet)
-    if args.command == "reproduce":
-        return _reproduce(args)
-    return 2  # pragma: no cover
+    handlers = {
+        "demo": lambda a: _demo(a.out, a.quiet),
+        "simulate": _simulate,
+        "sweep": _sweep,
+        "identify": _identify,
+        "reproduce": _reproduce,
+    }
+    try:
+        return handlers[args.command](args)
+    except (ParameterError, FileNotFoundError) as error:
+        print(f"fricdamp: error: {error}", file=sys.stderr)
+        return 2
 
 
 if __name__ == "__main__":  # pragma: no cover

@@ -8,9 +8,11 @@ contiguous blocks run in parallel processes, each continued from its own start.
 
 from __future__ import annotations
 
+import json
 import os
 from concurrent.futures import ProcessPoolExecutor
 from dataclasses import dataclass
+from pathlib import Path
 
 import numpy as np
 
@@ -109,11 +111,68 @@ def _failed(message: str) -> dict:
     }
 
 
-def _continuation(plant, contact, law, omegas, force_amplitude, excitation_dof, dof, options):
-    """Steady states along omegas in the given order, each started from the previous one."""
+def _point_path(checkpoint, branch: str, index: int) -> Path:
+    return Path(checkpoint) / f"{branch}-{index:05d}.npz"
+
+
+def _save_point(path: Path, point: dict, state) -> None:
+    """Write one finished point and its continuation state atomically (temp + rename)."""
+    encoded = dict(point)
+    value = encoded["receptance"]
+    encoded["receptance"] = [value.real, value.imag]
+    arrays = {"point": np.array(json.dumps(encoded))}
+    if state is not None:
+        for name, array in zip(("x0", "v0", "slider", "law_state"), state["state"], strict=True):
+            arrays[name] = np.asarray(array)
+    partial = path.with_name(path.name + ".partial")
+    with open(partial, "wb") as handle:
+        np.savez(handle, **arrays)
+        handle.flush()
+        os.fsync(handle.fileno())
+    os.replace(partial, path)
+
+
+def _load_point(path: Path) -> tuple[dict, dict | None]:
+    with np.load(path, allow_pickle=False) as data:
+        point = json.loads(str(data["point"]))
+        state = None
+        if "x0" in data:
+            state = {"state": tuple(data[n].copy() for n in ("x0", "v0", "slider", "law_state"))}
+    point["receptance"] = complex(*point["receptance"])
+    return point, state
+
+
+def _continuation(
+    plant,
+    contact,
+    law,
+    omegas,
+    force_amplitude,
+    excitation_dof,
+    dof,
+    options,
+    checkpoint=None,
+    branch="up",
+    indices=None,
+):
+    """Steady states along omegas in the given order, each started from the previous one.
+
+    With ``checkpoint`` (a folder) every finished point is written as it completes and a
+    point already there is read instead of computed, continuing from its stored state: a
+    resumed block computes exactly what an uninterrupted one would.
+    """
     out = []
     start = None
-    for omega in omegas:
+    for position, omega in enumerate(omegas):
+        path = None
+        if checkpoint is not None:
+            path = _point_path(checkpoint, branch, int(indices[position]))
+            if path.exists():
+                point, state = _load_point(path)
+                out.append(point)
+                start = state if point["converged"] else None
+                continue
+        state = None
         try:
             ss = steady_state(
                 plant,
@@ -124,12 +183,42 @@ def _continuation(plant, contact, law, omegas, force_amplitude, excitation_dof, 
                 warmup_periods=0 if start else 3,
                 **options,
             )
-            out.append(_point(ss, dof))
+            point = _point(ss, dof)
+            state = ss.state
             start = ss.state if ss.converged else None
         except (ValueError, RuntimeError, ArithmeticError) as error:
-            out.append(_failed(f"{type(error).__name__}: {error}"))
+            point = _failed(f"{type(error).__name__}: {error}")
             start = None
+        out.append(point)
+        if path is not None:
+            _save_point(path, point, state)
     return out
+
+
+def _manifest(checkpoint, description: dict, tasks) -> list:
+    """Check or write the checkpoint's description; returns the blocks to run.
+
+    A checkpoint belongs to one sweep: resuming with other settings is refused. The blocks
+    (which frequencies continue from which) are those of the first run, whatever ``jobs``
+    is now, so the resumed result is the uninterrupted one.
+    """
+    folder = Path(checkpoint)
+    folder.mkdir(parents=True, exist_ok=True)
+    path = folder / "sweep.json"
+    if path.exists():
+        stored = json.loads(path.read_text())
+        for key, value in description.items():
+            if stored.get(key) != value:
+                raise ParameterError(
+                    f"checkpoint {folder} was written by a different sweep ({key} differs: "
+                    f"{stored.get(key)!r} there, {value!r} now); use another folder"
+                )
+        return [(branch, np.array(indices, dtype=int)) for branch, indices in stored["blocks"]]
+    blocks = [(branch, [int(i) for i in indices]) for branch, indices in tasks]
+    partial = path.with_name(path.name + ".partial")
+    partial.write_text(json.dumps(description | {"blocks": blocks}, indent=1))
+    os.replace(partial, path)
+    return [(branch, np.array(indices, dtype=int)) for branch, indices in blocks]
 
 
 def frequency_sweep(
@@ -144,6 +233,7 @@ def frequency_sweep(
     excitation_dof: int = 0,
     dof: int = 0,
     progress: bool = True,
+    checkpoint: str | os.PathLike | None = None,
     **options,
 ) -> FrequencySweep:
     """Steady-state receptance of a friction-damped structure over forcing frequencies.
@@ -165,6 +255,10 @@ def frequency_sweep(
         Degree of freedom whose response is reported.
     progress : bool
         Show a progress bar (tqdm) on stderr.
+    checkpoint : path, optional
+        A folder where every finished point is written as it completes (atomically). Run
+        again with the same folder and settings to resume: finished points are read, not
+        recomputed, and the result equals an uninterrupted run's.
     **options
         Passed to :func:`fricdamp.steady_state` (steps_per_period, tolerance, ...).
     """
@@ -191,35 +285,57 @@ def frequency_sweep(
     branches = ["up", "down"] if direction == "both" else [direction]
     tasks = []
     for branch in branches:
-        ordered = omegas if branch == "up" else omegas[::-1]
-        blocks = max(1, min(jobs // len(branches) or 1, ordered.size))
-        for block in np.array_split(ordered, blocks):
+        order = np.arange(omegas.size) if branch == "up" else np.arange(omegas.size)[::-1]
+        blocks = max(1, min(jobs // len(branches) or 1, order.size))
+        for block in np.array_split(order, blocks):
             if block.size:
                 tasks.append((branch, block))
+    if checkpoint is not None:
+        description = {
+            "omegas": [repr(float(w)) for w in omegas],
+            "direction": direction,
+            "force_amplitude": repr(force_amplitude),
+            "model": [repr(plant), repr(contact), repr(law)],
+            "excitation_dof": excitation_dof,
+            "dof": dof,
+            "options": {k: repr(v) for k, v in sorted(options.items())},
+            "version": __version__,
+        }
+        tasks = _manifest(checkpoint, description, tasks)
     args = (plant, contact, law)
     results: dict[str, dict[float, dict]] = {b: {} for b in branches}
     bar = _progress(omegas.size * len(branches), progress)
+
+    def block_arguments(branch, block):
+        return (
+            *args,
+            omegas[block],
+            force_amplitude,
+            excitation_dof,
+            dof,
+            options,
+            checkpoint,
+            branch,
+            block,
+        )
+
     if jobs == 1 or len(tasks) == 1:
         for branch, block in tasks:
-            for omega, point in zip(
-                block,
-                _continuation(*args, block, force_amplitude, excitation_dof, dof, options),
-                strict=True,
+            for index, point in zip(
+                block, _continuation(*block_arguments(branch, block)), strict=True
             ):
-                results[branch][float(omega)] = point
+                results[branch][float(omegas[index])] = point
             bar.update(block.size)
     else:
         with ProcessPoolExecutor(max_workers=min(jobs, len(tasks))) as pool:
             futures = {
-                pool.submit(
-                    _continuation, *args, block, force_amplitude, excitation_dof, dof, options
-                ): (branch, block)
+                pool.submit(_continuation, *block_arguments(branch, block)): (branch, block)
                 for branch, block in tasks
             }
             for future in _as_completed(futures):
                 branch, block = futures[future]
-                for omega, point in zip(block, future.result(), strict=True):
-                    results[branch][float(omega)] = point
+                for index, point in zip(block, future.result(), strict=True):
+                    results[branch][float(omegas[index])] = point
                 bar.update(block.size)
     bar.close()
     parameters = {

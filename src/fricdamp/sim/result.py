@@ -86,8 +86,13 @@ class SimulationResult:
         )
 
     def save(self, path: str | Path) -> Path:
-        """Save arrays and parameters to a compressed .npz file; returns the path."""
+        """Save arrays and parameters to a compressed .npz file (atomically); returns the path."""
+        import os
+
         path = Path(path)
+        if not path.name.endswith(".npz"):
+            path = path.with_name(path.name + ".npz")
+        partial = path.with_name(path.name[:-4] + ".partial.npz")
         arrays = {
             name: getattr(self, name)
             for name in (
@@ -104,13 +109,14 @@ class SimulationResult:
             )
         }
         np.savez_compressed(
-            path,
+            partial,
             **arrays,
             parameters=np.array(repr(self.parameters)),
             status=np.array(self.status),
             version=np.array(self.version),
         )
-        return path if path.name.endswith(".npz") else path.with_name(path.name + ".npz")
+        os.replace(partial, path)
+        return path
 
     def plot(self, **kwargs):
         """Displacement, friction force and normal force against time (matplotlib Figure)."""

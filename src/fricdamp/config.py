@@ -1,0 +1,426 @@
+"""TOML configs for the command line, validated into the objects the Python API uses.
+
+The structure (sections, key names, types, ranges) is checked by pydantic models with unknown
+keys forbidden; the physics (for example a gap smaller than the stroke) by the fricdamp
+objects themselves. Either way a :class:`ConfigError` names the file, the key path and what
+was expected. ``examples/*.toml`` shows every section.
+"""
+
+from __future__ import annotations
+
+import inspect
+import math
+import tomllib
+from pathlib import Path
+from typing import Annotated, Any, Literal
+
+import numpy as np
+from pydantic import (
+    BaseModel,
+    ConfigDict,
+    Field,
+    ValidationError,
+    field_validator,
+    model_validator,
+)
+
+from .errors import ParameterError
+
+Positive = Annotated[float, Field(gt=0, allow_inf_nan=False)]
+NonNegative = Annotated[float, Field(ge=0, allow_inf_nan=False)]
+Real = Annotated[float, Field(allow_inf_nan=False)]
+Dof = Annotated[int, Field(ge=0)]
+
+
+class ConfigError(ParameterError):
+    """A config file that cannot be used; the message names the file and the key path."""
+
+
+class _Section(BaseModel):
+    model_config = ConfigDict(extra="forbid", frozen=True, strict=False)
+
+
+# --- plants ------------------------------------------------------------------------------------
+class OscillatorConfig(_Section):
+    """[plant] type = "oscillator": mass (kg), stiffness (N/m), damping (N s/m) or damping_ratio."""
+
+    type: Literal["oscillator"]
+    mass: Positive
+    stiffness: NonNegative
+    damping: NonNegative | None = None
+    damping_ratio: NonNegative | None = None
+
+    @model_validator(mode="after")
+    def _one_damping(self):
+        if self.damping is not None and self.damping_ratio is not None:
+            raise ValueError("give damping or damping_ratio, not both")
+        return self
+
+    def build(self):
+        from .models import Oscillator
+
+        if self.damping_ratio is not None:
+            return Oscillator.from_damping_ratio(self.mass, self.stiffness, self.damping_ratio)
+        return Oscillator(self.mass, self.stiffness, self.damping or 0.0)
+
+
+class RotaryConfig(_Section):
+    """[plant] type = "rotary": inertia (kg m^2), torsional stiffness and damping."""
+
+    type: Literal["rotary"]
+    inertia: Positive
+    torsional_stiffness: NonNegative
+    torsional_damping: NonNegative = 0.0
+
+    def build(self):
+        from .models import Oscillator
+
+        return Oscillator.rotary(self.inertia, self.torsional_stiffness, self.torsional_damping)
+
+
+class ChainConfig(_Section):
+    """[plant] type = "chain": masses and neighbour/ground springs and dashpots (SI)."""
+
+    type: Literal["chain"]
+    masses: list[Positive] = Field(min_length=1)
+    coupling_stiffness: list[NonNegative] | None = None
+    coupling_damping: list[NonNegative] | None = None
+    ground_stiffness: list[NonNegative] | None = None
+    ground_damping: list[NonNegative] | None = None
+
+    def build(self):
+        from .models import Chain
+
+        return Chain(**{k: v for k, v in self.model_dump().items() if k != "type"})
+
+
+Plant = Annotated[OscillatorConfig | RotaryConfig | ChainConfig, Field(discriminator="type")]
+
+
+# --- contacts -----------------------------------------------------------------------------------
+class CoulombConfig(_Section):
+    """[contact] type = "coulomb": a rigid slider."""
+
+    type: Literal["coulomb"]
+    friction_coefficient: Positive
+    dof: Dof = 0
+    other_dof: Dof | None = None
+    static_friction_coefficient: Positive | None = None
+
+    def build(self):
+        from .models import Coulomb
+
+        return Coulomb(**{k: v for k, v in self.model_dump().items() if k != "type"})
+
+
+class JenkinsConfig(_Section):
+    """[contact] type = "jenkins": tangential spring (N/m) in series with a slider."""
+
+    type: Literal["jenkins"]
+    friction_coefficient: Positive
+    tangential_stiffness: Positive
+    dof: Dof = 0
+    other_dof: Dof | None = None
+    static_friction_coefficient: Positive | None = None
+
+    def build(self):
+        from .models import Jenkins
+
+        return Jenkins(**{k: v for k, v in self.model_dump().items() if k != "type"})
+
+
+Contact = Annotated[CoulombConfig | JenkinsConfig, Field(discriminator="type")]
+
+
+# --- laws ------------------------------------------------------------------------------------
+def _law_names() -> tuple[str, ...]:
+    from .laws import REGISTRY
+
+    return tuple(REGISTRY)
+
+
+class LawConfig(_Section):
+    """[law] name = one of the registry names; [law.parameters] its keyword arguments."""
+
+    name: Literal["passive", "case-a", "case-b", "case-c", "case-d"]
+    parameters: dict[str, float | int | str | bool] = Field(default_factory=dict)
+
+    def build(self):
+        from .laws import REGISTRY
+
+        kind = REGISTRY[self.name]
+        accepted = set(inspect.signature(kind).parameters)
+        unknown = sorted(set(self.parameters) - accepted)
+        if unknown:
+            raise ParameterError(
+                f"unknown parameter(s) {unknown} for law {self.name!r}; it takes {sorted(accepted)}"
+            )
+        return kind(**self.parameters)
+
+
+# --- excitations ----------------------------------------------------------------------------
+class HarmonicConfig(_Section):
+    """[excitation] type = "harmonic": amplitude*cos(omega t + phase) on dof (N, rad/s, rad)."""
+
+    type: Literal["harmonic"]
+    amplitude: Real
+    omega: Positive
+    phase: Real = 0.0
+    dof: Dof = 0
+
+    def build(self):
+        from .models import Harmonic
+
+        return Harmonic(self.amplitude, self.omega, self.phase, self.dof)
+
+
+class BaseMotionConfig(_Section):
+    """[excitation] type = "base_motion": support displacement amplitude*cos(omega t + phase)."""
+
+    type: Literal["base_motion"]
+    amplitude: NonNegative
+    omega: Positive
+    phase: Real = 0.0
+
+    def build(self):
+        from .models import BaseMotion
+
+        return BaseMotion(self.amplitude, self.omega, self.phase)
+
+
+class NoExcitation(_Section):
+    """[excitation] type = "none": a free response from x0, v0."""
+
+    type: Literal["none"]
+
+    def build(self):
+        return None
+
+
+Excitation = Annotated[
+    HarmonicConfig | BaseMotionConfig | NoExcitation, Field(discriminator="type")
+]
+
+
+# --- commands --------------------------------------------------------------------------------
+class SimulationConfig(_Section):
+    """[simulation]: step and length (s), method, initial state."""
+
+    dt: Positive
+    duration: Positive
+    method: Literal["exact", "lu2006"] = "exact"
+    x0: Real | list[Real] = 0.0
+    v0: Real | list[Real] = 0.0
+    save_every: Annotated[int, Field(ge=1)] = 1
+
+
+class SweepConfig(_Section):
+    """[sweep]: frequencies (rad/s) by start/stop/count or an explicit list, and the solver."""
+
+    force_amplitude: Positive
+    omega_start: Positive | None = None
+    omega_stop: Positive | None = None
+    count: Annotated[int, Field(ge=1, le=100_000)] | None = None
+    spacing: Literal["linear", "log"] = "linear"
+    omegas: list[Positive] | None = None
+    direction: Literal["up", "down", "both"] = "up"
+    steps_per_period: Annotated[int, Field(ge=8, le=100_000)] = 100
+    tolerance: Positive = 1e-10
+    solver: Literal["auto", "shooting", "marching"] = "auto"
+    dof: Dof = 0
+    excitation_dof: Dof = 0
+
+    @model_validator(mode="after")
+    def _frequencies(self):
+        by_range = (self.omega_start, self.omega_stop, self.count)
+        if self.omegas is not None:
+            if any(v is not None for v in by_range):
+                raise ValueError("give omegas or omega_start/omega_stop/count, not both")
+        elif any(v is None for v in by_range):
+            raise ValueError("give omegas, or all of omega_start, omega_stop and count")
+        elif not self.omega_start < self.omega_stop:
+            raise ValueError("omega_start must be below omega_stop")
+        return self
+
+    def frequencies(self) -> np.ndarray:
+        """The sweep's frequencies, rad/s."""
+        if self.omegas is not None:
+            return np.array(self.omegas, dtype=float)
+        if self.spacing == "log":
+            return np.geomspace(self.omega_start, self.omega_stop, self.count)
+        return np.linspace(self.omega_start, self.omega_stop, self.count)
+
+
+class _Model(_Section):
+    title: str = ""
+    seed: Annotated[int, Field(ge=0)] = 0
+    plant: Plant
+    #: one [contact] table or several [[contact]] tables (one law per contact)
+    contact: list[Contact] = Field(min_length=1)
+    law: list[LawConfig] = Field(min_length=1)
+
+    @field_validator("contact", "law", mode="before")
+    @classmethod
+    def _as_list(cls, value):
+        return [value] if isinstance(value, dict) else value
+
+    def build_model(self):
+        plant = self.plant.build()
+        contact = [c.build() for c in self.contact]
+        law = [item.build() for item in self.law]
+        if len(contact) != len(law):
+            raise ParameterError(
+                f"[[contact]] and [[law]]: {len(contact)} contacts but {len(law)} laws; give "
+                "one law per contact"
+            )
+        return plant, contact[0] if len(contact) == 1 else contact, law[0] if len(law) == 1 else law
+
+
+class SimulateFile(_Model):
+    """A ``fricdamp simulate`` config."""
+
+    excitation: Excitation = NoExcitation(type="none")
+    simulation: SimulationConfig
+
+
+class SweepFile(_Model):
+    """A ``fricdamp sweep`` config."""
+
+    sweep: SweepConfig
+
+
+class IdentifyConfig(_Section):
+    """[identify]: which fit, on which file (relative to the config), with its options."""
+
+    fit: Literal["free_decay", "friction_line", "jenkins_loop", "receptance"]
+    file: str
+    mass: Positive | None = None
+    normal_force: Positive | None = None
+    intercept: bool = False
+    exclude: list[tuple[Positive, Positive]] = Field(default_factory=list)
+    band: tuple[NonNegative, Positive] | None = None
+
+
+class IdentifyFile(_Section):
+    """A ``fricdamp identify`` config."""
+
+    title: str = ""
+    seed: Annotated[int, Field(ge=0)] = 0
+    identify: IdentifyConfig
+
+
+KINDS = {"simulate": SimulateFile, "sweep": SweepFile, "identify": IdentifyFile}
+
+
+def _describe(error: dict) -> str:
+    parts = []
+    for part in error["loc"]:
+        if isinstance(part, int):
+            parts.append(f"[{part}]")
+        elif part in _TAGS or "[" in part:  # union tags and validator names
+            continue
+        else:
+            parts.append(("." if parts else "") + part)
+    location = "".join(parts)
+    kind = error["type"]
+    if kind == "extra_forbidden":
+        return f"{location}: unknown key (remove it or check its spelling)"
+    if kind == "missing":
+        return f"{location}: required key missing"
+    value = error.get("input")
+    shown = "" if isinstance(value, dict) else f" (got {value!r})"
+    return f"{location or 'top level'}: {error['msg']}{shown}"
+
+
+_TAGS = {"oscillator", "rotary", "chain", "coulomb", "jenkins", "harmonic", "base_motion", "none"}
+
+
+def load(path: str | Path, kind: str):
+    """Read and validate a config file for command ``kind`` ("simulate", "sweep",
+    "identify"); returns the validated config."""
+    source = Path(path)
+    if kind not in KINDS:
+        raise ValueError(f"kind must be one of {sorted(KINDS)}")
+    try:
+        text = source.read_text()
+    except FileNotFoundError:
+        raise ConfigError(f"{source}: no such config file") from None
+    try:
+        data = tomllib.loads(text)
+    except tomllib.TOMLDecodeError as error:
+        raise ConfigError(f"{source}: not valid TOML: {error}") from None
+    try:
+        return KINDS[kind].model_validate(data)
+    except ValidationError as error:
+        problems = "\n  ".join(_describe(e) for e in error.errors())
+        raise ConfigError(f"{source}: invalid {kind} config:\n  {problems}") from None
+
+
+def build(config, source: str | Path):
+    """Build the fricdamp objects of a model config, naming the section of a physics error."""
+    try:
+        return config.build_model()
+    except ParameterError as error:
+        raise ConfigError(f"{source}: {error}") from None
+    except TypeError as error:
+        raise ConfigError(f"{source}: [law.parameters]: {error}") from None
+
+
+def resolved(config) -> dict:
+    """The config with every default filled in, ready for TOML (None values left out)."""
+
+    def clean(value):
+        if isinstance(value, dict):
+            return {k: clean(v) for k, v in value.items() if v is not None}
+        if isinstance(value, (list, tuple)):
+            return [clean(v) for v in value]
+        if isinstance(value, float) and not math.isfinite(value):
+            return str(value)
+        return value
+
+    return clean(config.model_dump())
+
+
+def study_options(path: str | Path, run_function) -> dict[str, Any]:
+    """Keyword arguments for a study's ``run`` from a TOML file: every key must be one of
+    its keyword parameters, with a value of the default's type."""
+    source = Path(path)
+    try:
+        data = tomllib.loads(source.read_text())
+    except FileNotFoundError:
+        raise ConfigError(f"{source}: no such config file") from None
+    except tomllib.TOMLDecodeError as error:
+        raise ConfigError(f"{source}: not valid TOML: {error}") from None
+    parameters = {
+        name: p
+        for name, p in inspect.signature(run_function).parameters.items()
+        if name != "out_dir"
+    }
+    options = {}
+    for key, value in data.items():
+        if key not in parameters:
+            raise ConfigError(f"{source}: {key}: unknown key; the study takes {sorted(parameters)}")
+        default = parameters[key].default
+        if default is None or not isinstance(default, (bool, int, float, tuple)):
+            if key == "jobs" and isinstance(value, int) and not isinstance(value, bool):
+                if value < 1:
+                    raise ConfigError(f"{source}: jobs: must be >= 1, got {value!r}")
+                options[key] = value
+                continue
+            raise ConfigError(f"{source}: {key}: cannot be set from a config file")
+        if isinstance(default, tuple):
+            if not isinstance(value, list) or not all(isinstance(v, (int, float)) for v in value):
+                raise ConfigError(f"{source}: {key}: expected a list of numbers, got {value!r}")
+            value = tuple(float(v) for v in value)
+        elif isinstance(default, bool):
+            if not isinstance(value, bool):
+                raise ConfigError(f"{source}: {key}: expected true or false, got {value!r}")
+        elif isinstance(default, (int, float)) and default is not None:
+            if isinstance(value, bool) or not isinstance(value, (int, float)):
+                raise ConfigError(f"{source}: {key}: expected a number, got {value!r}")
+            if isinstance(default, int) and not isinstance(value, int):
+                raise ConfigError(f"{source}: {key}: expected an integer, got {value!r}")
+            if value < 0:
+                raise ConfigError(f"{source}: {key}: must be >= 0, got {value!r}")
+        options[key] = value
+    return options

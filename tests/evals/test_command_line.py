@@ -1,0 +1,205 @@
+"""The command line end to end, as a newcomer uses it: every example config, bad configs,
+run folders, and a sweep killed with SIGKILL and resumed."""
+
+import json
+import os
+import shutil
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from fricdamp import __version__
+from fricdamp.cli import main
+
+EXAMPLES = Path(__file__).resolve().parents[2] / "examples"
+
+
+def run_cli(*args, cwd=None):
+    return subprocess.run(
+        [sys.executable, "-m", "fricdamp", *map(str, args)],
+        capture_output=True,
+        text=True,
+        cwd=cwd,
+        timeout=600,
+    )
+
+
+def test_simulate_writes_a_complete_run_folder_and_repeats_bit_for_bit(tmp_path):
+    out = tmp_path / "run"
+    assert (
+        main(["simulate", str(EXAMPLES / "simulate_case_a.toml"), "--out", str(out), "--quiet"])
+        == 0
+    )
+    for name in (
+        "config.toml",
+        "run.json",
+        "summary.json",
+        "timeseries.npz",
+        "statistics.csv",
+        "time_response.png",
+        "time_response.svg",
+        "report.html",
+    ):
+        assert (out / name).stat().st_size > 0, name
+    info = json.loads((out / "run.json").read_text())
+    assert info["fricdamp_version"] == __version__ and info["status"] == "finished"
+    assert info["command"] == "simulate" and info["seed"] == 0
+    report = (out / "report.html").read_text()
+    assert "data:image/png;base64," in report and "statistics" in report
+    summary = json.loads((out / "summary.json").read_text())
+    assert summary["energy_balance_residual_J"] < 1e-9 * max(summary["input_work_J"], 1.0)
+    # the resolved config reproduces the run exactly
+    again = tmp_path / "again"
+    assert main(["simulate", str(out / "config.toml"), "--out", str(again), "--quiet"]) == 0
+    first, second = np.load(out / "timeseries.npz"), np.load(again / "timeseries.npz")
+    for name in ("time", "displacement", "friction_force", "normal_force"):
+        np.testing.assert_array_equal(first[name], second[name])
+
+
+@pytest.mark.parametrize(
+    "name, expected",
+    [
+        ("identify_free_decay.toml", {"damping": (0.12, 0.03)}),
+        ("identify_friction_line.toml", {"coefficient": (3.3e-3, 0.02)}),
+        (
+            "identify_jenkins_loop.toml",
+            {"friction_coefficient": (0.2, 0.02), "tangential_stiffness": (5e4, 0.05)},
+        ),
+        ("identify_receptance.toml", {"mass": (1.0, 0.02), "stiffness": (2.5e4, 0.02)}),
+    ],
+)
+def test_identify_examples(tmp_path, name, expected):
+    out = tmp_path / "fit"
+    assert main(["identify", str(EXAMPLES / name), "--out", str(out), "--quiet"]) == 0
+    estimates = json.loads((out / "summary.json").read_text())["estimates"]
+    for key, (value, tolerance) in expected.items():
+        assert estimates[key] == pytest.approx(value, rel=tolerance)
+    assert (out / "fit.svg").exists() and (out / "estimates.csv").exists()
+
+
+BAD = {
+    "unknown key": (
+        '[plant]\ntype = "oscillator"\nmass = 1.0\nstiffness = 1.0\ncolour = 3\n',
+        "plant.colour: unknown key",
+    ),
+    "wrong type": (
+        '[plant]\ntype = "oscillator"\nmass = "heavy"\nstiffness = 1.0\n',
+        "plant.mass: Input should be a valid number",
+    ),
+    "out of range": (
+        '[plant]\ntype = "oscillator"\nmass = -1.0\nstiffness = 1.0\n',
+        "plant.mass: Input should be greater than 0",
+    ),
+}
+REST = (
+    '[contact]\ntype = "coulomb"\nfriction_coefficient = 0.3\n[law]\nname = "passive"\n'
+    "[law.parameters]\nnormal_force = 1.0\n[simulation]\ndt = 0.01\nduration = 1.0\n"
+)
+
+
+@pytest.mark.parametrize("case", sorted(BAD))
+def test_bad_config_names_file_key_and_expectation(tmp_path, case, capsys):
+    text, message = BAD[case]
+    path = tmp_path / "bad.toml"
+    path.write_text(text + REST)
+    assert main(["simulate", str(path), "--out", str(tmp_path / "out")]) == 2
+    error = capsys.readouterr().err
+    assert str(path) in error and message in error
+    assert not (tmp_path / "out").exists()  # nothing written for a refused config
+
+
+def test_bad_law_parameter_and_physics_errors(tmp_path, capsys):
+    path = tmp_path / "bad.toml"
+    path.write_text(
+        REST.replace("normal_force = 1.0", "normal_farce = 1.0").replace(
+            "[contact]", '[plant]\ntype = "oscillator"\nmass = 1.0\nstiffness = 1.0\n[contact]'
+        )
+    )
+    assert main(["simulate", str(path), "--quiet"]) == 2
+    assert "normal_farce" in capsys.readouterr().err
+
+
+def _sweep_config(tmp_path, count=60):
+    text = (EXAMPLES / "sweep_case_c.toml").read_text().replace("count = 24", f"count = {count}")
+    path = tmp_path / "sweep.toml"
+    path.write_text(text)
+    return path
+
+
+def test_sweep_killed_with_sigkill_resumes_without_loss_or_recomputation(tmp_path):
+    config = _sweep_config(tmp_path)
+    reference = tmp_path / "reference"
+    done = run_cli("sweep", config, "--out", reference, "--jobs", "1", "--quiet")
+    assert done.returncode == 0, done.stderr
+    out = tmp_path / "interrupted"
+    process = subprocess.Popen(
+        [
+            sys.executable,
+            "-m",
+            "fricdamp",
+            "sweep",
+            str(config),
+            "--out",
+            str(out),
+            "--jobs",
+            "1",
+            "--quiet",
+        ],
+        stdout=subprocess.DEVNULL,
+        stderr=subprocess.DEVNULL,
+    )
+    points = out / "points"
+    deadline = time.monotonic() + 300
+    while time.monotonic() < deadline:
+        if points.exists() and len(list(points.glob("*.npz"))) >= 5:
+            break
+        time.sleep(0.005)
+    os.kill(process.pid, signal.SIGKILL)
+    process.wait()
+    finished = {p.name: p.stat().st_mtime_ns for p in points.glob("*.npz")}
+    assert 5 <= len(finished) < 60, "the sweep was not interrupted in the middle"
+    for path in points.glob("*.npz"):  # every finished file is whole
+        np.load(path)
+    refused = run_cli("sweep", config, "--out", out, "--jobs", "1")
+    assert refused.returncode == 2 and "--resume" in refused.stderr
+    resumed = run_cli("sweep", config, "--out", out, "--jobs", "2", "--resume")
+    assert resumed.returncode == 0, resumed.stderr
+    assert f"resuming: {len(finished)} finished points" in resumed.stdout
+    for name, stamp in finished.items():  # none recomputed
+        assert (points / name).stat().st_mtime_ns == stamp
+    assert len(list(points.glob("*.npz"))) == 60
+    assert (out / "sweep.csv").read_text() == (reference / "sweep.csv").read_text()
+
+
+def test_example_study_configs(tmp_path):
+    from fricdamp.config import study_options
+    from fricdamp.studies import coelho2014, laffranchi2010
+
+    assert study_options(EXAMPLES / "coelho2014.toml", coelho2014.run)["n_frequencies"] == 40
+    options = study_options(EXAMPLES / "laffranchi2010.toml", laffranchi2010.run)
+    assert options["damping_ratio_targets"] == (0.2, 0.4, 0.7)
+    bad = tmp_path / "bad.toml"
+    bad.write_text("n_frequencies = 'many'\n")
+    with pytest.raises(ValueError, match="n_frequencies: expected a number"):
+        study_options(bad, coelho2014.run)
+    bad.write_text("rig = 3\n")
+    with pytest.raises(ValueError, match="cannot be set"):
+        study_options(bad, coelho2014.run)
+
+
+@pytest.mark.slow
+def test_reproduce_with_example_configs_writes_reports(tmp_path):
+    for study in ("coelho2014", "laffranchi2010"):
+        out = tmp_path / study
+        done = run_cli(
+            "reproduce", study, "--config", EXAMPLES / f"{study}.toml", "--out", out, "--quiet"
+        )
+        assert done.returncode == 0, done.stderr
+        assert (out / "report.html").stat().st_size > 10_000
+        assert json.loads((out / "run.json").read_text())["status"] == "finished"
+    shutil.rmtree(tmp_path)
