@@ -132,7 +132,7 @@ def _reproduce(args) -> int:
         if options["n_frequencies"] < 2:
             raise ParameterError("--frequencies (n_frequencies) must be at least 2")
         options.setdefault("jobs", args.jobs)
-        options.setdefault("progress", not args.quiet)
+    options.setdefault("progress", not args.quiet)
     record = RunRecord(out, f"reproduce {args.study}", options.get("seed"))
     start = time.perf_counter()
     summary = study.run(out, **options)

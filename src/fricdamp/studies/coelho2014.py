@@ -212,6 +212,7 @@ def run(
 
 def _figures(out, rig, omegas, sweeps, stuck, constant, loops) -> None:
     from ..plotting import _pyplot
+    from ..runs import save_figure
 
     plt = _pyplot()
     wn = rig.natural_frequency
@@ -246,15 +247,15 @@ def _figures(out, rig, omegas, sweeps, stuck, constant, loops) -> None:
     axis.set_title(
         f"Fig. 2 re-created: normalised hysteresis at omega_n\n({PLACEHOLDER})", fontsize=10
     )
-    figure.savefig(out / "fig2_hysteresis.png", dpi=120)
-    plt.close(figure)
+    save_figure(figure, out, "fig2_hysteresis")
 
 
 def _finish_receptance(plt, figure, axis, title, path) -> None:
+    from ..runs import save_figure
+
     axis.set_xlabel("omega / omega_n")
     axis.set_ylabel("k |X / F0|")
     axis.set_title(f"{title}\n({PLACEHOLDER})", fontsize=10)
     axis.legend()
     axis.grid(True, which="both", alpha=0.3)
-    figure.savefig(path, dpi=120)
-    plt.close(figure)
+    save_figure(figure, path.parent, path.stem)

@@ -295,8 +295,15 @@ def run(
     free_duration: float = 2.0,
     friction_normal_forces=(30.0, 60.0, 90.0, 120.0),
     force_loop_frequencies=(2.0, 5.0, 10.0, 20.0, 50.0, 100.0, 200.0, 300.0),
+    progress: bool = False,
 ) -> dict:
-    """Run the four experiments, write figures, CSVs and summary.json; return the summary."""
+    """Run the four experiments, write figures, CSVs and summary.json; return the summary.
+
+    ``progress`` shows a progress bar over the experiments on stderr.
+    """
+    from tqdm import tqdm
+
+    bar = tqdm(total=4, desc="laffranchi2010", unit="experiment", disable=not progress)
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
     device = vpda2010(bearing_friction_torque=bearing_friction_torque)
@@ -304,11 +311,16 @@ def run(
         device = replace(device, piezo=replace(device.piezo, hysteresis=BoucWen()))
 
     identification = _identify(device, seed, friction_normal_forces, 3.0)
+    bar.update()
     regulation, regulation_traces = _damping_regulation(
         device, damping_targets, seed, push_duration
     )
+    bar.update()
     responses, response_traces = _free_responses(device, damping_ratio_targets, seed, free_duration)
+    bar.update()
     force_loop = _force_loop(device, seed, np.array(force_loop_frequencies))
+    bar.update()
+    bar.close()
 
     decay, line = identification["decay"], identification["line"]
     summary = {
@@ -373,6 +385,7 @@ def _jsonable(value):
 
 def _figures(out, device, identification, regulation, responses, force_loop) -> None:
     from ..plotting import _pyplot
+    from ..runs import save_figure
 
     plt = _pyplot()
     note = "simulated VPDA (estimated actuator)"
@@ -387,8 +400,7 @@ def _figures(out, device, identification, regulation, responses, force_loop) -> 
     axes[0].legend()
     identification["line"].plot(ax=axes[1])
     axes[1].set_title("Fig. 5 re-created: friction torque against normal force", fontsize=9)
-    figure.savefig(out / "fig4_5_friction.png", dpi=120)
-    plt.close(figure)
+    save_figure(figure, out, "fig4_5_friction")
 
     figure, axis = plt.subplots(figsize=(7, 4), layout="constrained")
     axis.plot(identification["time"], identification["angle"], color="0.3", label="measured")
@@ -400,8 +412,7 @@ def _figures(out, device, identification, regulation, responses, force_loop) -> 
     axis.set_title(f"Fig. 6 re-created: free response without control ({note})", fontsize=9)
     axis.legend()
     axis.grid(True, alpha=0.3)
-    figure.savefig(out / "fig6_free_response_identification.png", dpi=120)
-    plt.close(figure)
+    save_figure(figure, out, "fig6_free_response_identification")
 
     shown = [c for c in (0.8, 4.0) if c in regulation]
     figure, axes = plt.subplots(1, max(len(shown), 1), figsize=(10, 4), layout="constrained")
@@ -415,8 +426,7 @@ def _figures(out, device, identification, regulation, responses, force_loop) -> 
         axis.set_ylabel("measured torque (N m)")
         axis.legend()
         axis.set_title(f"Fig. 9 re-created: C_des = {target:g} N m s/rad", fontsize=9)
-    figure.savefig(out / "fig9_damping_regulation.png", dpi=120)
-    plt.close(figure)
+    save_figure(figure, out, "fig9_damping_regulation")
 
     figure, axes = plt.subplots(1, 2, figsize=(12, 4.5), layout="constrained", sharey=True)
     for axis, variant in zip(axes, ("force_loop", "sensorless"), strict=True):
@@ -435,8 +445,7 @@ def _figures(out, device, identification, regulation, responses, force_loop) -> 
         axis.grid(True, alpha=0.3)
     axes[0].set_ylabel("angle (rad)")
     axes[0].legend(fontsize=8)
-    figure.savefig(out / "fig10_free_response_damping_ratio.png", dpi=120)
-    plt.close(figure)
+    save_figure(figure, out, "fig10_free_response_damping_ratio")
 
     figure, axes = plt.subplots(1, 2, figsize=(11, 4), layout="constrained")
     for variant, values in force_loop.items():
@@ -457,5 +466,4 @@ def _figures(out, device, identification, regulation, responses, force_loop) -> 
     for axis in axes:
         axis.legend(fontsize=8)
         axis.grid(True, which="both", alpha=0.3)
-    figure.savefig(out / "force_loop.png", dpi=120)
-    plt.close(figure)
+    save_figure(figure, out, "force_loop")
