@@ -401,6 +401,11 @@ def study_options(path: str | Path, run_function) -> dict[str, Any]:
         if key not in parameters:
             raise ConfigError(f"{source}: {key}: unknown key; the study takes {sorted(parameters)}")
         default = parameters[key].default
+        if isinstance(default, str):
+            if not isinstance(value, str):
+                raise ConfigError(f"{source}: {key}: expected a string, got {value!r}")
+            options[key] = value
+            continue
         if default is None or not isinstance(default, (bool, int, float, tuple)):
             if key == "jobs" and isinstance(value, int) and not isinstance(value, bool):
                 if value < 1:

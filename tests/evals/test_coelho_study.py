@@ -44,3 +44,29 @@ def test_reproduce_command(tmp_path, capsys):
     )
     assert "paper_claims" not in capsys.readouterr().err
     assert (tmp_path / "summary.json").exists()
+
+
+@pytest.mark.slow
+def test_figure8_ratio_can_be_read_either_way(tmp_path):
+    import numpy as np
+
+    with pytest.raises(ValueError, match="figure8_ratio"):
+        coelho2014.run(tmp_path, n_frequencies=4, figure8_ratio="N/F0")
+    coelho2014.run(tmp_path, n_frequencies=16, jobs=1, progress=False, figure8_ratio="muN/F0")
+    header = (tmp_path / "receptance_constant_normal_force.csv").read_text().splitlines()[0]
+    assert "muN/F0=2.0" in header
+    data = np.loadtxt(tmp_path / "receptance_constant_normal_force.csv", delimiter=",", skiprows=1)
+    # slip force mu N = 2 F0: where the stuck damper's spring force kt X stays below it the
+    # damper never slips (stuck receptance exactly); near the stuck resonance it slips
+    rig = coelho2014.Rig()
+    omega = data[:, 0]
+    kt = rig.contact.tangential_stiffness
+    c = rig.plant.damping
+    stuck = 1 / np.abs(rig.stiffness + kt - rig.mass * omega**2 + 1j * c * omega)
+    spring_force = kt * stuck * rig.force_amplitude
+    holds = spring_force < 2.0 * rig.force_amplitude
+    slips = spring_force > 1.02 * 2.0 * rig.force_amplitude
+    assert holds.sum() >= 8 and slips.sum() >= 2
+    np.testing.assert_allclose(data[holds, 4], stuck[holds], rtol=1e-7)
+    assert np.all(np.abs(data[slips, 4] / stuck[slips] - 1) > 1e-3)
+    assert json.loads((tmp_path / "summary.json").read_text())["figure8_ratio"] == "muN/F0"

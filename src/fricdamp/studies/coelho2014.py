@@ -27,6 +27,7 @@ from ..laws import BoundaryLayer, Passive, PeakOptimal, PredictiveBoundaryLayer,
 from ..models import Harmonic, Jenkins, Oscillator
 
 PLACEHOLDER = "placeholder rig (spec 3.2), not the paper's numbers"
+FIGURE8_READINGS = ("F0/N", "muN/F0")
 
 
 @dataclass(frozen=True)
@@ -84,8 +85,16 @@ def run(
     rig: Rig | None = None,
     gain_factor: float = 4.0,
     eta: float = 1e-3,
+    figure8_ratio: str = "F0/N",
 ) -> dict:
-    """Re-create Figs. 2, 6, 8 and the metrics table; returns the summary dictionary."""
+    """Re-create Figs. 2, 6, 8 and the metrics table; returns the summary dictionary.
+
+    ``figure8_ratio`` is how Fig. 8's ratios 0.1, 0.5 and 2.0 are read (the paper's text
+    lost the definition): "F0/N" (excitation over normal force, N = F0 / ratio) or "muN/F0"
+    (slip force over excitation, N = ratio F0 / mu).
+    """
+    if figure8_ratio not in FIGURE8_READINGS:
+        raise ValueError(f"figure8_ratio must be one of {FIGURE8_READINGS}, got {figure8_ratio!r}")
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
     rig = rig or Rig()
@@ -117,14 +126,21 @@ def run(
         ),
     )
 
-    # Fig. 8: constant normal force, force ratios F0 / N = 0.1, 0.5, 2.0
+    # Fig. 8: constant normal force at the ratios 0.1, 0.5, 2.0 (read as figure8_ratio says)
     ratios = (0.1, 0.5, 2.0)
+
+    def normal_for(ratio):
+        if figure8_ratio == "F0/N":
+            return f0 / ratio
+        return ratio * f0 / rig.friction_coefficient
+
     constant = {
-        r: frequency_sweep(plant, contact, Passive(f0 / r), omegas, **options) for r in ratios
+        r: frequency_sweep(plant, contact, Passive(normal_for(r)), omegas, **options)
+        for r in ratios
     }
     _write_csv(
         out / "receptance_constant_normal_force.csv",
-        ["omega_rad_s", "omega_over_wn"] + [f"|H| F0/N={r} (m/N)" for r in ratios],
+        ["omega_rad_s", "omega_over_wn"] + [f"|H| {figure8_ratio}={r} (m/N)" for r in ratios],
         zip(omegas, omegas / wn, *[np.abs(constant[r].receptance) for r in ratios], strict=True),
     )
 
@@ -200,17 +216,18 @@ def run(
         "case_c_d_gain_factor_over_case_a": gain_factor,
         "case_c_d_eta_m_per_s": eta,
         "n_frequencies": n_frequencies,
+        "figure8_ratio": figure8_ratio,
         "steps_per_period": steps_per_period,
         "sweep_convergence": {n: int(np.sum(s.converged)) for n, s in sweeps.items()},
         "metrics": metrics,
         "paper_claims": {text: bool(value) for text, value in claims.items()},
     }
     (out / "summary.json").write_text(json.dumps(summary, indent=2))
-    _figures(out, rig, omegas, sweeps, stuck, constant, loops)
+    _figures(out, rig, omegas, sweeps, stuck, constant, loops, figure8_ratio)
     return summary
 
 
-def _figures(out, rig, omegas, sweeps, stuck, constant, loops) -> None:
+def _figures(out, rig, omegas, sweeps, stuck, constant, loops, figure8_ratio) -> None:
     from ..plotting import _pyplot
     from ..runs import save_figure
 
@@ -232,7 +249,7 @@ def _figures(out, rig, omegas, sweeps, stuck, constant, loops) -> None:
 
     figure, axis = plt.subplots(figsize=(7, 5), layout="constrained")
     for ratio, sweep in constant.items():
-        axis.semilogy(omegas / wn, k * np.abs(sweep.receptance), label=f"F0 / N = {ratio}")
+        axis.semilogy(omegas / wn, k * np.abs(sweep.receptance), label=f"{figure8_ratio} = {ratio}")
     _finish_receptance(
         plt,
         figure,
