@@ -17,13 +17,15 @@ import numpy as np
 from .. import __version__
 from .._records import unit as _unit
 from .._validate import positive
-from ..errors import ParameterError
+from ..errors import ParameterError, SimulationError
 from ..models import Jenkins
 from ..sim.engine import simulate
 from ..sim.packing import split_excitation
 
 MAX_ORDER = 12
 SOLVERS = ("auto", "shooting", "marching")
+#: largest Newton step, in units of the orbit's scale
+MAX_STEP = 4.0
 STAGNATION_PERIODS = 300  # marching gives up when the residual has not halved for this long
 
 
@@ -219,15 +221,28 @@ def steady_state(
     warm = (z, current, mapped, residual_vector, residual)
     newton = 0
     multiplier = np.nan
-    jacobian = None
-    while residual > tolerance and newton < max_newton and requested != "marching":
-        newton += 1
-        jacobian = np.empty((z.size, z.size))
+
+    def finite_difference_jacobian():
+        matrix = np.empty((z.size, z.size))
         for j in range(z.size):
             h = 1e-6 * (abs(z[j]) + scales[j])
             zp = z.copy()
             zp[j] += h
-            jacobian[:, j] = (pack_z(period_map(unpack_z(zp, current))) - pack_z(mapped)) / h
+            matrix[:, j] = (pack_z(period_map(unpack_z(zp, current))) - pack_z(mapped)) / h
+        return matrix
+
+    # a neighbour's monodromy (continuation) starts Newton without finite differences;
+    # Broyden updates keep it current, and a fresh finite-difference one replaces it when a
+    # step fails
+    jacobian = None
+    fresh = False
+    given = None if start is None else start.get("jacobian")
+    if given is not None and np.shape(given) == (z.size, z.size) and np.all(np.isfinite(given)):
+        jacobian = np.array(given, dtype=float)
+    while residual > tolerance and newton < max_newton and requested != "marching":
+        newton += 1
+        if jacobian is None:
+            jacobian, fresh = finite_difference_jacobian(), True
         matrix = jacobian - np.eye(z.size)
         # least squares: memory a law never changes (a neutral direction, eigenvalue 1 of the
         # monodromy) makes the matrix singular; the minimum-norm step leaves it alone
@@ -242,26 +257,49 @@ def steady_state(
             )
         except np.linalg.LinAlgError:
             break
+        # trust region: a step far beyond the orbit's own size is not a Newton step to trust
+        length = float(np.max(np.abs(step) / scales))
+        if length > MAX_STEP:
+            step *= MAX_STEP / length
         accepted = False
         factor = 1.0
-        for _ in range(6):
+        for _ in range(6 if fresh else 2):
             trial_z = z + factor * step
             trial = unpack_z(trial_z, current)
-            trial_mapped = period_map(trial)
+            try:
+                trial_mapped = period_map(trial)
+            except SimulationError:
+                factor *= 0.5  # a trial state the engine refuses is a failed trial
+                continue
             trial_residual_vector = pack_z(trial_mapped) - trial_z
             trial_residual = np.max(np.abs(trial_residual_vector) / scales)
             if trial_residual < residual:
+                # Broyden's update in scaled coordinates
+                change = (trial_z - z) / scales
+                image = (pack_z(trial_mapped) - pack_z(mapped)) / scales
+                scaled = jacobian * scales[None, :] / scales[:, None]
+                scaled += np.outer(image - scaled @ change, change) / (change @ change)
+                jacobian = scaled * scales[:, None] / scales[None, :]
                 z, current, mapped = trial_z, trial, trial_mapped
                 residual_vector, residual = trial_residual_vector, trial_residual
                 accepted = True
+                fresh = False
                 break
             factor *= 0.5
         if not accepted:
-            break
+            if fresh:
+                break
+            jacobian = None  # the reused or updated Jacobian misled: differentiate afresh
     if jacobian is not None:
         values = np.linalg.eigvals(jacobian)
         moving = np.abs(values - 1.0) > 1e-6  # exactly 1: memory the law never changes
         multiplier = float(np.max(np.abs(values[moving]))) if moving.any() else 0.0
+        if not fresh and multiplier > 0.8 and residual <= tolerance:
+            # near a loss of stability an updated estimate is not enough to classify
+            jacobian = finite_difference_jacobian()
+            values = np.linalg.eigvals(jacobian)
+            moving = np.abs(values - 1.0) > 1e-6
+            multiplier = float(np.max(np.abs(values[moving]))) if moving.any() else 0.0
     unstable = residual <= tolerance and multiplier > 1.0 + 1e-6
     order = 1
     if requested != "shooting" and (residual > tolerance or unstable):
@@ -314,6 +352,6 @@ def steady_state(
         stops_per_cycle=stats.stick_events.copy(),
         energy_per_cycle=np.atleast_1d(energy),
         orbit=orbit,
-        state={"state": current},
+        state={"state": current, "jacobian": jacobian if solver == "shooting" else None},
         version=__version__,
     )

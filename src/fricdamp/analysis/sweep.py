@@ -124,6 +124,8 @@ def _save_point(path: Path, point: dict, state) -> None:
     if state is not None:
         for name, array in zip(("x0", "v0", "slider", "law_state"), state["state"], strict=True):
             arrays[name] = np.asarray(array)
+        if state.get("jacobian") is not None:
+            arrays["jacobian"] = np.asarray(state["jacobian"])
     partial = path.with_name(path.name + ".partial")
     with open(partial, "wb") as handle:
         np.savez(handle, **arrays)
@@ -138,6 +140,7 @@ def _load_point(path: Path) -> tuple[dict, dict | None]:
         state = None
         if "x0" in data:
             state = {"state": tuple(data[n].copy() for n in ("x0", "v0", "slider", "law_state"))}
+            state["jacobian"] = data["jacobian"].copy() if "jacobian" in data else None
     point["receptance"] = complex(*point["receptance"])
     return point, state
 

@@ -242,25 +242,38 @@ def _first_root(
         return NO_EVENT
     lo = 0.0
     glo = g0
+    shift = 0.0
     if g0 <= tol:
         # starts on the boundary: it must first move inwards (g > 0) for a later crossing
         s_max, p_neg = _hermite_min(-g0, -g1, -d0 * h, -d1 * h)
-        if s_max <= 0.0 or s_max * h >= hi or -p_neg <= 0.0:
+        gm = 0.0
+        if s_max > 0.0 and s_max * h < hi and -p_neg > 0.0:
+            gm, _ = _evaluate(
+                a_mode, y0, s_max * h, row, rate_row, scale, offset, series, count, h, buffer
+            )
+        if gm > 0.0:
+            lo = s_max * h
+            glo = gm
+        elif d0 > 0.0 and g0 > -tol:
+            # moving inwards (d0 is exact; g near the boundary is rounding noise), by less
+            # than rounding can show: the event is its return through -tol, not the start
+            # (else a contact released a hair before its true crossing chatters between
+            # stick and slip without time advancing)
+            shift = tol
+            glo = g0 + tol
+        else:
             return 0.0
-        gm, _ = _evaluate(
-            a_mode, y0, s_max * h, row, rate_row, scale, offset, series, count, h, buffer
-        )
-        if gm <= 0.0:
-            return 0.0
-        lo = s_max * h
-        glo = gm
-    ghi, _ = _evaluate(a_mode, y0, hi, row, rate_row, scale, offset, series, count, h, buffer)
+    ghi, _ = _evaluate(
+        a_mode, y0, hi, row, rate_row, scale, offset + shift, series, count, h, buffer
+    )
     if ghi >= 0.0:
         return hi
-    # safeguarded Newton on [lo, hi] with g(lo) > 0 > g(hi)
+    # safeguarded Newton on [lo, hi] with g(lo) > 0 > g(hi) (g shifted by `shift`)
     tau = lo + (hi - lo) * glo / (glo - ghi)
     for _ in range(100):
-        g, d = _evaluate(a_mode, y0, tau, row, rate_row, scale, offset, series, count, h, buffer)
+        g, d = _evaluate(
+            a_mode, y0, tau, row, rate_row, scale, offset + shift, series, count, h, buffer
+        )
         if g == 0.0:
             return tau
         if g > 0.0:

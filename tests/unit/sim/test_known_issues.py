@@ -34,3 +34,30 @@ def test_two_coulomb_chain_release_at_the_limit_does_not_loop():
     assert np.all(np.abs(result.friction_force) <= limits * (1 + 1e-9))
     scale = result.input_work.max() + result.stored_energy.max()
     assert np.max(np.abs(result.energy_balance_residual)) <= 1e-9 * scale
+
+
+def test_jenkins_at_its_limit_with_a_reversing_rate_does_not_chatter():
+    # found by Newton trial states of a sweep: a stuck Jenkins element exactly at its slip
+    # limit, its rate pointing inwards but reversed within ~1e-10 s by a huge spring force.
+    # The inward motion was below what rounding of the large state can show, so the stuck
+    # contact was released at once, saw a wrong-signed slip rate, stuck again, ... forever
+    # (STATUS_ZENO at t = 0). The release is now located where the force returns through
+    # the limit.
+    plant = fd.Oscillator(1.0, 2.5e4, 3.1622776601683795)
+    omega = 0.95 * np.sqrt(2.5e4)
+    for compiled in (True, False):
+        result = fd.simulate(
+            plant,
+            fd.Jenkins(0.2, 5e4),
+            fd.laws.Passive(5.0),
+            fd.Harmonic(1.0, omega),
+            dt=2 * np.pi / omega / 100,
+            duration=2 * np.pi / omega,
+            x0=1845.05062869,
+            v0=2.2424149e-3,
+            slider_position=1845.05064869,  # spring force -1 N = -mu N
+            compiled=compiled,
+        )
+        assert result.status == "ok"
+        assert result.statistics.max_mode_changes_per_step <= 4
+        assert np.all(np.abs(result.friction_force) <= 1.0 * (1 + 1e-9))
