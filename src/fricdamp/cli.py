@@ -134,6 +134,7 @@ def _reproduce(args) -> int:
         options.setdefault("jobs", args.jobs)
     options.setdefault("progress", not args.quiet)
     record = RunRecord(out, f"reproduce {args.study}", options.get("seed"))
+    _write_study_config(out, study.run, options)
     start = time.perf_counter()
     summary = study.run(out, **options)
     report = record.finish(summary)
@@ -143,6 +144,24 @@ def _reproduce(args) -> int:
         print(json.dumps(summary[key], indent=2))
         print(f"report: {report}")
     return 0
+
+
+def _write_study_config(out: Path, run_function, options: dict) -> None:
+    """config.toml of a study run: every option of its run(), defaults filled in."""
+    import inspect
+
+    from .runs import write_config
+
+    resolved = {}
+    for name, parameter in inspect.signature(run_function).parameters.items():
+        if name == "out_dir":
+            continue
+        value = options.get(name, parameter.default)
+        if isinstance(value, (bool, int, float, str)):
+            resolved[name] = value
+        elif isinstance(value, tuple) and all(isinstance(v, (int, float)) for v in value):
+            resolved[name] = list(value)
+    write_config(out / "config.toml", resolved)
 
 
 def _run_folder(args, config_path: Path) -> Path:

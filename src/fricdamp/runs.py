@@ -73,6 +73,13 @@ def write_table(path: Path, header: list[str], rows) -> Path:
     return atomic_write(path, buffer.getvalue())
 
 
+def write_npz(path: Path, **arrays) -> Path:
+    """Write arrays to a compressed .npz file atomically."""
+    buffer = io.BytesIO()
+    np.savez_compressed(buffer, **arrays)
+    return atomic_write(path, buffer.getvalue())
+
+
 def write_config(path: Path, resolved: dict) -> Path:
     """Write the resolved config as TOML (tomli-w), atomically."""
     import tomli_w

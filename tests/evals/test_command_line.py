@@ -202,4 +202,10 @@ def test_reproduce_with_example_configs_writes_reports(tmp_path):
         assert done.returncode == 0, done.stderr
         assert (out / "report.html").stat().st_size > 10_000
         assert json.loads((out / "run.json").read_text())["status"] == "finished"
+        import tomllib
+
+        resolved = tomllib.loads((out / "config.toml").read_text())
+        given = tomllib.loads((EXAMPLES / f"{study}.toml").read_text())
+        assert all(resolved[key] == value for key, value in given.items())  # and defaults too
+        assert len(resolved) > len(given)
     shutil.rmtree(tmp_path)

@@ -36,6 +36,8 @@ def test_files_are_written(summary):
         "fig9_damping_regulation.png",
         "fig10_free_response_damping_ratio.png",
         "force_loop.png",
+        "force_loop.svg",
+        "free_response_timeseries.npz",
     ):
         assert (out / name).stat().st_size > 0, name
     stored = json.loads((out / "summary.json").read_text())

@@ -13,8 +13,6 @@ metrics.csv and summary.json (metrics per law and the paper's qualitative claims
 
 from __future__ import annotations
 
-import csv
-import json
 import math
 from dataclasses import asdict, dataclass
 from pathlib import Path
@@ -25,6 +23,7 @@ from .. import __version__
 from ..analysis import frequency_sweep, hysteresis_loop, steady_state
 from ..laws import BoundaryLayer, Passive, PeakOptimal, PredictiveBoundaryLayer, SmartSpring
 from ..models import Harmonic, Jenkins, Oscillator
+from ..runs import write_json, write_table
 
 PLACEHOLDER = "placeholder rig (spec 3.2), not the paper's numbers"
 FIGURE8_READINGS = ("F0/N", "muN/F0")
@@ -68,13 +67,6 @@ def laws(rig: Rig, gain_factor: float = 4.0, eta: float = 1e-3) -> dict:
     }
 
 
-def _write_csv(path: Path, header: list[str], rows) -> None:
-    with path.open("w", newline="") as handle:
-        writer = csv.writer(handle)
-        writer.writerow(header)
-        writer.writerows(rows)
-
-
 def run(
     out_dir,
     *,
@@ -112,7 +104,7 @@ def run(
         name: frequency_sweep(plant, contact, law, omegas, **options) for name, law in cases.items()
     }
     stuck = frequency_sweep(plant, contact, Passive(1e6), omegas, **options)
-    _write_csv(
+    write_table(
         out / "receptance_cases.csv",
         ["omega_rad_s", "omega_over_wn"]
         + [f"|H| {n} (m/N)" for n in sweeps]
@@ -138,7 +130,7 @@ def run(
         r: frequency_sweep(plant, contact, Passive(normal_for(r)), omegas, **options)
         for r in ratios
     }
-    _write_csv(
+    write_table(
         out / "receptance_constant_normal_force.csv",
         ["omega_rad_s", "omega_over_wn"] + [f"|H| {figure8_ratio}={r} (m/N)" for r in ratios],
         zip(omegas, omegas / wn, *[np.abs(constant[r].receptance) for r in ratios], strict=True),
@@ -176,7 +168,7 @@ def run(
         }
         if name != "passive N=0":
             loops[name] = hysteresis_loop(ss)
-    _write_csv(
+    write_table(
         out / "metrics.csv",
         ["law"] + list(next(iter(metrics.values()))),
         [[name] + list(values.values()) for name, values in metrics.items()],
@@ -187,7 +179,7 @@ def run(
             [name, u, f]
             for u, f in zip(loop.normalised_deformation, loop.normalised_force, strict=True)
         ]
-    _write_csv(out / "hysteresis_loops.csv", ["law", "u/U", "f/(kt U)"], rows)
+    write_table(out / "hysteresis_loops.csv", ["law", "u/U", "f/(kt U)"], rows)
 
     # the paper's qualitative claims, checked in this reconstruction
     active = [n for n in cases if n != "passive N=0"]
@@ -222,7 +214,7 @@ def run(
         "metrics": metrics,
         "paper_claims": {text: bool(value) for text, value in claims.items()},
     }
-    (out / "summary.json").write_text(json.dumps(summary, indent=2))
+    write_json(out / "summary.json", summary)
     _figures(out, rig, omegas, sweeps, stuck, constant, loops, figure8_ratio)
     return summary
 

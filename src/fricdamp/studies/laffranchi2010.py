@@ -24,8 +24,6 @@ start lies beyond its own +-18 degree stops (20.05 degrees).
 
 from __future__ import annotations
 
-import csv
-import json
 import math
 from dataclasses import asdict, replace
 from pathlib import Path
@@ -39,6 +37,7 @@ from ..identify import coulomb_viscous_decay, free_decay, friction_line
 from ..laws.laffranchi import ConstantCommand, ForceTracking, VpdaController
 from ..presets import Vpda, vpda2010
 from ..rig import SimulatedRig, run_loop
+from ..runs import write_json, write_npz, write_table
 
 INITIAL_ANGLE = 0.35  # rad, the paper's release angle
 
@@ -88,13 +87,6 @@ def _crossing(time: np.ndarray, values: np.ndarray, level: float) -> float:
     """First time ``values`` reach ``level`` (NaN if never)."""
     reached = np.flatnonzero(values >= level)
     return float(time[reached[0]]) if reached.size else math.nan
-
-
-def _write_csv(path: Path, header, rows) -> None:
-    with open(path, "w", newline="") as handle:
-        writer = csv.writer(handle)
-        writer.writerow(header)
-        writer.writerows(rows)
 
 
 # --- 1. identification -------------------------------------------------------------------
@@ -364,11 +356,16 @@ def run(
             "published_force_loop_bandwidth_hz": 11.0,
         },
     }
-    (out / "summary.json").write_text(json.dumps(_jsonable(summary), indent=2))
-    _write_csv(
+    write_json(out / "summary.json", summary)
+    series = {}
+    for (zeta, variant), (time, angle, reference) in response_traces.items():
+        key = f"zeta{zeta:g}_{variant}"
+        series |= {f"{key}_time": time, f"{key}_angle": angle, f"{key}_reference": reference}
+    write_npz(out / "free_response_timeseries.npz", **series)
+    write_table(
         out / "damping_regulation.csv", list(regulation[0]), [r.values() for r in regulation]
     )
-    _write_csv(out / "free_response.csv", list(responses[0]), [r.values() for r in responses])
+    write_table(out / "free_response.csv", list(responses[0]), [r.values() for r in responses])
     _figures(out, device, identification, regulation_traces, response_traces, force_loop)
     return summary
 
