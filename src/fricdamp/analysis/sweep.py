@@ -43,7 +43,7 @@ class FrequencySweep:
     converged: np.ndarray = _unit("bool")
     order: np.ndarray = _unit("1", "orbit period in forcing periods")
     periods_integrated: np.ndarray = _unit("1")
-    errors: tuple = _unit("", "error message per frequency ('' where it worked)")
+    errors: tuple = _unit("", "why a frequency failed or did not converge ('' where it did)")
     direction: str = _unit("", "'up' or 'down'")
     force_amplitude: float = _unit("N")
     parameters: dict = _unit("")
@@ -90,7 +90,13 @@ def _point(ss, dof) -> dict:
         "converged": bool(ss.converged),
         "order": int(ss.order),
         "periods_integrated": int(ss.periods_integrated),
-        "error": "",
+        "error": ""
+        if ss.converged
+        else (
+            f"not converged: cycle-to-cycle change {ss.residual:.2g} of the orbit's scale "
+            f"after {ss.periods_integrated} periods ({ss.solver}); no periodic orbit of up to "
+            "12 periods within reach (a chaotic or very long response)"
+        ),
     }
 
 

@@ -100,3 +100,25 @@ def test_up_and_down_sweeps_expose_coexisting_branches():
     difference = np.abs(sweep.amplitude - sweep.down.amplitude) / sweep.amplitude
     assert difference.max() > 0.05  # two stable branches: a jump between them
     assert difference[-1] < 1e-6  # one branch only above the band
+
+
+def test_a_point_without_periodic_attractor_says_why():
+    # case A below resonance, continued up from 0.5 omega_n: the peak detector follows the
+    # extra local extrema of a response with superharmonic content; the normal force jumps
+    # irregularly and no orbit settles (from rest, another, periodic, attractor is reached)
+    from fricdamp.studies.coelho2014 import Rig
+
+    rig = Rig()
+    sweep = fd.frequency_sweep(
+        rig.plant,
+        rig.contact,
+        fd.laws.PeakOptimal(),
+        np.linspace(0.5, 2.0, 40)[:3] * rig.natural_frequency,
+        force_amplitude=1.0,
+        jobs=1,
+        progress=False,
+    )
+    assert sweep.converged[0] and sweep.errors[0] == ""
+    assert not sweep.converged[2]
+    assert "no periodic orbit" in sweep.errors[2]
+    assert np.isfinite(sweep.amplitude[2])  # the last orbit is still reported
