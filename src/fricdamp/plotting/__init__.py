@@ -11,6 +11,13 @@ def _pyplot():
     return plt
 
 
+def _axes(ax, figsize):
+    """(figure, axes): a new figure of ``figsize`` inches, or the given axes' figure."""
+    if ax is None:
+        return _pyplot().subplots(figsize=figsize, layout="constrained")
+    return ax.figure, ax
+
+
 def plot_time_response(result, *, dof: int = 0, contact: int = 0, title: str | None = None):
     """Displacement, friction force and normal force against time; returns the Figure.
 
@@ -103,11 +110,7 @@ def plot_loop(loop, *, normalised: bool = True, axis=None, label: str | None = N
 
 def plot_free_decay(fit, *, ax=None):
     """Measured free decay with the fitted viscous + Coulomb model; returns the Figure."""
-    plt = _pyplot()
-    if ax is None:
-        figure, ax = plt.subplots(figsize=(7, 4), layout="constrained")
-    else:
-        figure = ax.figure
+    figure, ax = _axes(ax, (7, 4))
     ax.plot(fit.time, fit.displacement, ".", markersize=2, color="0.4", label="measured")
     ax.plot(
         fit.time,
@@ -126,11 +129,7 @@ def plot_friction_line(fit, *, ax=None):
     """Friction against normal force with the fitted line; returns the Figure."""
     import numpy as np
 
-    plt = _pyplot()
-    if ax is None:
-        figure, ax = plt.subplots(figsize=(6, 4), layout="constrained")
-    else:
-        figure = ax.figure
+    figure, ax = _axes(ax, (6, 4))
     ax.plot(fit.normal_force, fit.friction, "o", label="measured")
     grid = np.linspace(0.0, float(np.max(fit.normal_force)) * 1.1, 50)
     ax.plot(
@@ -148,11 +147,7 @@ def plot_friction_line(fit, *, ax=None):
 
 def plot_jenkins_loop(fit, *, ax=None):
     """Measured force-displacement loop with the fitted Jenkins element; returns the Figure."""
-    plt = _pyplot()
-    if ax is None:
-        figure, ax = plt.subplots(figsize=(6, 4.5), layout="constrained")
-    else:
-        figure = ax.figure
+    figure, ax = _axes(ax, (6, 4.5))
     ax.plot(fit.displacement, fit.force, ".", markersize=2, color="0.4", label="measured")
     ax.plot(
         fit.displacement,
@@ -203,11 +198,7 @@ def plot_comparisons(comparisons, *, ax=None):
     each curve's RMS error in the legend (Coelho et al. Fig. 8 style); returns the Figure."""
     import numpy as np
 
-    plt = _pyplot()
-    if ax is None:
-        figure, ax = plt.subplots(figsize=(7, 5), layout="constrained")
-    else:
-        figure = ax.figure
+    figure, ax = _axes(ax, (7, 5))
     for index, item in enumerate(comparisons):
         colour = f"C{index}"
         ax.semilogy(item.omega, np.abs(item.measured), "o", ms=3, color=colour)
