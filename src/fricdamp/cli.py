@@ -321,6 +321,7 @@ _FIT_COLUMNS = {
     "friction_line": (("normal_force",), ("friction", "friction_force", "torque")),
     "jenkins_loop": (("displacement", "deformation"), ("force", "friction_force")),
     "receptance": (("omega",), ("receptance",)),
+    "compare_receptance": (("omega",), ("receptance",)),
 }
 
 
@@ -373,6 +374,29 @@ def _identify(args) -> int:
             "friction_coefficient": fit.friction_coefficient,
         }
         errors = fit.standard_errors
+    elif task.fit == "compare_receptance":
+        import fricdamp as fd
+
+        plant, contact, law = configs.build(settings, args.config)
+        sweep = fd.frequency_sweep(
+            plant,
+            contact,
+            law,
+            columns[0],
+            force_amplitude=task.force_amplitude,
+            jobs=1,
+            progress=not args.quiet,
+        )
+        fit = identify.compare_receptance(
+            columns[0], columns[1], sweep.omega, sweep.receptance, label=settings.title or "model"
+        )
+        estimates = {
+            "rms_error_db": fit.rms_error_db,
+            "peak_frequency_error": fit.peak_frequency_error,
+            "peak_amplitude_error_db": fit.peak_amplitude_error_db,
+            "points_not_converged": float(np.sum(~sweep.converged)),
+        }
+        errors = {}
     else:
         fit = identify.receptance(*columns, exclude=task.exclude, band=task.band)
         estimates = {

@@ -292,8 +292,10 @@ class SweepFile(_Model):
 class IdentifyConfig(_Section):
     """[identify]: which fit, on which file (relative to the config), with its options."""
 
-    fit: Literal["free_decay", "friction_line", "jenkins_loop", "receptance"]
+    fit: Literal["free_decay", "friction_line", "jenkins_loop", "receptance", "compare_receptance"]
     file: str
+    #: compare_receptance: the model ([plant], [contact], [law]) swept at this force, N
+    force_amplitude: Positive | None = None
     mass: Positive | None = None
     normal_force: Positive | None = None
     intercept: bool = False
@@ -302,11 +304,33 @@ class IdentifyConfig(_Section):
 
 
 class IdentifyFile(_Section):
-    """A ``fricdamp identify`` config."""
+    """A ``fricdamp identify`` config; ``fit = "compare_receptance"`` also needs the model
+    sections ([plant], [contact], [law]) and ``force_amplitude``."""
 
     title: str = ""
     seed: Annotated[int, Field(ge=0)] = 0
     identify: IdentifyConfig
+    plant: Plant | None = None
+    contact: list[Contact] | None = None
+    law: list[LawConfig] | None = None
+
+    @field_validator("contact", "law", mode="before")
+    @classmethod
+    def _as_list(cls, value):
+        return [value] if isinstance(value, dict) else value
+
+    @model_validator(mode="after")
+    def _model_for_comparison(self):
+        if self.identify.fit == "compare_receptance":
+            missing = [n for n in ("plant", "contact", "law") if getattr(self, n) is None]
+            if self.identify.force_amplitude is None:
+                missing.append("identify.force_amplitude")
+            if missing:
+                raise ValueError(f"compare_receptance needs {', '.join(missing)}")
+        return self
+
+    def build_model(self):
+        return _Model.build_model(self)
 
 
 KINDS = {"simulate": SimulateFile, "sweep": SweepFile, "identify": IdentifyFile}

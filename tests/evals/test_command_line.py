@@ -71,6 +71,7 @@ def test_simulate_writes_a_complete_run_folder_and_repeats_bit_for_bit(tmp_path)
             {"friction_coefficient": (0.2, 0.02), "tangential_stiffness": (5e4, 0.05)},
         ),
         ("identify_receptance.toml", {"mass": (1.0, 0.02), "stiffness": (2.5e4, 0.02)}),
+        ("identify_compare_receptance.toml", {"rms_error_db": (0.0, 0.5)}),
     ],
 )
 def test_identify_examples(tmp_path, name, expected):
@@ -78,8 +79,19 @@ def test_identify_examples(tmp_path, name, expected):
     assert main(["identify", str(EXAMPLES / name), "--out", str(out), "--quiet"]) == 0
     estimates = json.loads((out / "summary.json").read_text())["estimates"]
     for key, (value, tolerance) in expected.items():
-        assert estimates[key] == pytest.approx(value, rel=tolerance)
+        if value == 0.0:  # an error figure: below the tolerance, in its own unit
+            assert abs(estimates[key]) < tolerance
+        else:
+            assert estimates[key] == pytest.approx(value, rel=tolerance)
     assert (out / "fit.svg").exists() and (out / "estimates.csv").exists()
+
+
+def test_comparison_config_without_its_model_is_refused(tmp_path, capsys):
+    path = tmp_path / "compare.toml"
+    path.write_text('[identify]\nfit = "compare_receptance"\nfile = "x.csv"\n')
+    assert main(["identify", str(path)]) == 2
+    error = capsys.readouterr().err
+    assert "compare_receptance needs plant, contact, law, identify.force_amplitude" in error
 
 
 BAD = {
