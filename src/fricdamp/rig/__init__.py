@@ -6,11 +6,14 @@ the exact simulator; a real rig implements the same three methods on its I/O dri
 :func:`run_loop` runs the same controller on either, logging every sample.
 """
 
+from .hardware import Calibration, DaqRig
 from .interface import Rig, SensorReading
 from .runner import LoopLog, TimingStatistics, read_log, run_loop
 from .simulated import SimulatedRig
 
 __all__ = [
+    "Calibration",
+    "DaqRig",
     "LoopLog",
     "Rig",
     "SensorReading",
