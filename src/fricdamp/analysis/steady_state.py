@@ -294,8 +294,9 @@ def steady_state(
         values = np.linalg.eigvals(jacobian)
         moving = np.abs(values - 1.0) > 1e-6  # exactly 1: memory the law never changes
         multiplier = float(np.max(np.abs(values[moving]))) if moving.any() else 0.0
-        if not fresh and multiplier > 0.8 and residual <= tolerance:
-            # near a loss of stability an updated estimate is not enough to classify
+        if not fresh and residual <= tolerance:
+            # an updated (Broyden) estimate is accurate only along the steps taken: classify
+            # stability with a fresh monodromy (which also starts the next frequency)
             jacobian = finite_difference_jacobian()
             values = np.linalg.eigvals(jacobian)
             moving = np.abs(values - 1.0) > 1e-6
