@@ -129,3 +129,48 @@ def test_two_contact_chains_keep_limits_and_energy(problem):
     assert np.all(np.abs(result.friction_force) <= limits * (1 + 1e-9) + 1e-12)
     scale = np.abs(result.input_work).max() + result.stored_energy.max()
     assert np.max(np.abs(result.energy_balance_residual)) <= 1e-8 * scale + 1e-12
+
+
+@st.composite
+def contacts_on_their_limit(draw):
+    """A Jenkins contact started exactly on its slip limit, far from the origin (large states
+    make rounding of the holding force visible), with a small velocity; often the velocity
+    first moves the spring force inwards while the structure's spring reverses it at once
+    (the configuration of the chatter bug)."""
+    mass = draw(st.floats(0.1, 10.0))
+    stiffness = draw(st.floats(1e3, 1e5))
+    offset = draw(st.floats(1e2, 1e4))
+    velocity = draw(st.floats(1e-4, 1e-1))
+    kt = draw(st.floats(1e3, 1e5))
+    slip = draw(st.floats(0.1, 10.0))
+    side = draw(st.sampled_from([-1.0, 1.0]))
+    inward = draw(st.booleans())
+    offset *= side
+    velocity *= side if inward else -side
+    return mass, stiffness, offset, velocity, kt, slip, side
+
+
+@settings(max_examples=60, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(contacts_on_their_limit())
+def test_contacts_started_on_their_limit_never_chatter(problem):
+    # regression family of the Jenkins chatter found from Newton trial states (see
+    # tests/unit/sim/test_known_issues.py): no run may stop on an accumulation
+    mass, stiffness, offset, velocity, kt, slip, side = problem
+    plant = fd.Oscillator(mass, stiffness, 0.01 * np.sqrt(stiffness * mass))
+    omega = 0.9 * np.sqrt(stiffness / mass)
+    result = fd.simulate(
+        plant,
+        fd.Jenkins(1.0, kt),
+        fd.laws.Passive(slip),
+        fd.Harmonic(1.0, omega),
+        dt=2 * np.pi / omega / 50,
+        duration=2 * 2 * np.pi / omega,
+        x0=offset,
+        v0=velocity,
+        slider_position=offset + side * slip / kt,  # spring force -side * mu N
+    )
+    assert result.status == "ok", result.status
+    # the limit holds up to the rounding of the given state (kt times the ulp of the offset)
+    rounding = 1e-12 * kt * (abs(offset) + 1.0)
+    assert np.all(np.abs(result.friction_force) <= slip * (1 + 1e-9) + rounding)
+    assert result.statistics.max_mode_changes_per_step <= 8
