@@ -22,6 +22,16 @@ def _demo(out: Path, quiet: bool) -> int:
 
     out.mkdir(parents=True, exist_ok=True)
     record = RunRecord(out, "demo", 0, "fricdamp demo: both papers on reduced settings")
+    from .runs import write_config
+
+    write_config(
+        out / "config.toml",
+        {
+            "den_hartog": {"frequency_ratio": 0.8, "friction_over_force": 0.3, "steps": 50},
+            "coelho2014": {"n_frequencies": 30},
+            "laffranchi2010": {k: list(v) for k, v in DEMO_LAFFRANCHI.items()},
+        },
+    )
     say = (lambda *a: None) if quiet else print
     plant = fd.Oscillator(mass=1.0, stiffness=1.0, damping=0.0)
     ratio, slip = 0.8, 0.3

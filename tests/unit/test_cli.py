@@ -27,6 +27,7 @@ def test_demo_compares_with_den_hartog_and_writes_its_figure(tmp_path, capsys):
     difference = float(exact.split("relative difference")[1].strip(" ()"))
     assert abs(difference) < 1e-6
     assert (tmp_path / "coulomb_steady_state.png").stat().st_size > 1000
+    assert (tmp_path / "report.html").exists() and (tmp_path / "config.toml").exists()
     # both papers' key figures, each from its study
     assert (tmp_path / "coelho2014" / "fig6_receptance.png").stat().st_size > 1000
     assert (tmp_path / "laffranchi2010" / "fig10_free_response_damping_ratio.png").exists()
