@@ -133,12 +133,6 @@ Contact = Annotated[CoulombConfig | JenkinsConfig, Field(discriminator="type")]
 
 
 # --- laws ------------------------------------------------------------------------------------
-def _law_names() -> tuple[str, ...]:
-    from .laws import REGISTRY
-
-    return tuple(REGISTRY)
-
-
 class LawConfig(_Section):
     """[law] name = one of the registry names; [law.parameters] its keyword arguments."""
 

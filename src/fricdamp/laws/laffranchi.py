@@ -112,8 +112,6 @@ class VpdaController:
         object.__setattr__(
             self, "friction_compensation", non_negative("friction_compensation", compensation)
         )
-        object.__setattr__(self, "signal_names", type(self).signal_names)
-        object.__setattr__(self, "signal_units", type(self).signal_units)
 
     @property
     def sample_period(self) -> float:

@@ -227,9 +227,21 @@ def _figures(out, rig, omegas, sweeps, stuck, constant, loops, figure8_ratio) ->
     wn = rig.natural_frequency
     k = rig.stiffness
     figure, axis = plt.subplots(figsize=(7, 5), layout="constrained")
+    marked = False
     for name, sweep in sweeps.items():
         style = "k--" if name.startswith("passive") else "-"
-        axis.semilogy(omegas / wn, k * np.abs(sweep.receptance), style, label=name)
+        (line,) = axis.semilogy(omegas / wn, k * np.abs(sweep.receptance), style, label=name)
+        loose = ~sweep.converged
+        if loose.any():  # no periodic orbit within reach: the last orbit is shown, marked
+            axis.semilogy(
+                omegas[loose] / wn,
+                k * np.abs(sweep.receptance[loose]),
+                "x",
+                color=line.get_color(),
+                markersize=4,
+                label=None if marked else "x: not converged (irregular response)",
+            )
+            marked = True
     axis.semilogy(omegas / wn, k * np.abs(stuck.receptance), ":", color="0.5", label="stuck damper")
     _finish_receptance(
         plt,
