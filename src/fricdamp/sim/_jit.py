@@ -54,18 +54,40 @@ def is_pure(module_globals: dict) -> bool:
 def jit(module_globals: dict):
     """Decorator: numba.njit(cache=True), or the identity in the plain-Python copy.
 
-    Variants loaded with :func:`load_variant` compile without the disk cache.
+    Variants loaded with :func:`load_variant` compile without the disk cache. Division by
+    zero gives inf or nan as in numpy (caught by the loop's finiteness check) instead of
+    raising: a function that can raise pays reference-count updates on every call.
     """
     if is_pure(module_globals):
         return lambda function: function
-    return njit(cache=not module_globals.get("_FRICDAMP_VARIANT", False))
+    return njit(cache=not module_globals.get("_FRICDAMP_VARIANT", False), error_model="numpy")
 
 
 def jit_inline(module_globals: dict):
     """Like :func:`jit`, for small hot helpers inlined into their callers."""
     if is_pure(module_globals):
         return lambda function: function
-    return njit(cache=not module_globals.get("_FRICDAMP_VARIANT", False), inline="always")
+    return njit(
+        cache=not module_globals.get("_FRICDAMP_VARIANT", False),
+        inline="always",
+        error_model="numpy",
+    )
+
+
+def jit_plain(module_globals: dict):
+    """Like :func:`jit`, for functions that allocate nothing, compiled without numba's
+    reference counting.
+
+    numba copies array arguments (of inlined functions too) with atomic reference-count
+    updates and removes them only in simple control flow; in the stepping loop they cost
+    more than the arithmetic (measured: 2/3 of a step). Without the runtime there are none,
+    and such a function cannot allocate (no ``np.empty``, no ``a[:] = b`` slice copies).
+    """
+    if is_pure(module_globals):
+        return lambda function: function
+    return njit(
+        cache=not module_globals.get("_FRICDAMP_VARIANT", False), error_model="numpy", _nrt=False
+    )
 
 
 def sibling(module_globals: dict, name: str):

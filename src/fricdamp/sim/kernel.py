@@ -26,19 +26,29 @@ from numba import njit
 from . import _jit as _jit_module
 from ._jit import jit as _jit
 from ._jit import jit_inline as _jit_inline
+from ._jit import jit_plain as _jit_plain
 from ._jit import sibling
 
 jit = _jit(globals())
 jit_inline = _jit_inline(globals())
+jit_plain = _jit_plain(globals())
 _linalg = sibling(globals(), "linalg")
-dot, expm, matvec, matvec_into, quadratic, van_loan = (
+dot, expm_into, matvec, matvec_into, quadratic, van_loan_into = (
     _linalg.dot,
-    _linalg.expm,
+    _linalg.expm_into,
     _linalg.matvec,
     _linalg.matvec_into,
     _linalg.quadratic,
-    _linalg.van_loan,
+    _linalg.van_loan_into,
 )
+copy_into, dot_at, dot_at2, matvec_at, quadratic_at = (
+    _linalg.copy_into,
+    _linalg.dot_at,
+    _linalg.dot_at2,
+    _linalg.matvec_at,
+    _linalg.quadratic_at,
+)
+rounding_scale_at, rounding_scale_at2 = _linalg.rounding_scale_at, _linalg.rounding_scale_at2
 build_series, series_state, series_energy_pairs = (
     _linalg.build_series,
     _linalg.series_state,
@@ -106,16 +116,7 @@ def _sign(value):
     return 1.0 if value >= 0.0 else -1.0
 
 
-@jit_inline
-def _rounding_scale(row, y):
-    """Sum of |row_i y_i|: the size of the rounding error of row . y, divided by eps."""
-    acc = 0.0
-    for i in range(y.shape[0]):
-        acc += abs(row[i] * y[i])
-    return acc
-
-
-@jit_inline
+@jit_plain
 def _reset_exosystem(y, t, offset_w, omegas, n_series, series_values, step, dt):
     """Exosystem values at time t = step * dt.
 
@@ -141,13 +142,13 @@ def _reset_exosystem(y, t, offset_w, omegas, n_series, series_values, step, dt):
 def _contact_force(c, y, stuck, method, is_jenkins, force_rows, force_rows_zoh):
     """Friction force of contact c (resisting positive deformation rate), N."""
     if method == METHOD_EXACT:
-        return dot(force_rows[_mask(stuck), c], y)
+        return dot_at2(force_rows, _mask(stuck), c, y)
     # lu2006: Coulomb forces are held inputs; only the Jenkins bits select the mode
     mask = 0
     for d in range(stuck.shape[0]):
         if stuck[d] and is_jenkins[d]:
             mask |= 1 << d
-    return dot(force_rows_zoh[mask, c], y)
+    return dot_at2(force_rows_zoh, mask, c, y)
 
 
 @jit_inline
@@ -186,19 +187,24 @@ def _hermite_min(g0, g1, d0, d1):
     return best_s, best_p
 
 
-@jit
-def _piece_state(a_mode, y0, tau, series, count, h, out):
-    """out = y(tau) = exp(a_mode tau) y0, from the piece's Taylor vectors when they exist."""
+@jit_plain
+def _piece_state(a_mode, y0, tau, series, count, h, out, matrices):
+    """out = y(tau) = exp(a_mode tau) y0, from the piece's Taylor vectors when they exist.
+
+    matrices: scratch of shape (3, 2n, 2n) (see Workspace in run).
+    """
     if count > 0:
         series_state(series, count, tau / h, out)
     else:
-        matvec_into(out, expm(a_mode, tau), y0)
+        n = y0.shape[0]
+        expm_into(matrices[0, :n, :n], a_mode, tau, matrices[1, :n, :n])
+        matvec_into(out, matrices[0, :n, :n], y0)
 
 
-@jit
-def _evaluate(a_mode, y0, tau, row, rate_row, scale, offset, series, count, h, buffer):
+@jit_plain
+def _evaluate(a_mode, y0, tau, row, rate_row, scale, offset, series, count, h, buffer, matrices):
     """Event function scale * row . y(tau) + offset and its time derivative."""
-    _piece_state(a_mode, y0, tau, series, count, h, buffer)
+    _piece_state(a_mode, y0, tau, series, count, h, buffer, matrices)
     return scale * dot(row, buffer) + offset, scale * dot(rate_row, buffer)
 
 
@@ -213,9 +219,24 @@ def _quiet(g0, g1, d0, d1, h, tol):
     return min(g0, g1) - 0.25 * spread > tol
 
 
-@jit
+@jit_plain
 def _first_root(
-    a_mode, y0, h, row, rate_row, scale, offset, g0, g1, d0, d1, tol, series, count, buffer
+    a_mode,
+    y0,
+    h,
+    row,
+    rate_row,
+    scale,
+    offset,
+    g0,
+    g1,
+    d0,
+    d1,
+    tol,
+    series,
+    count,
+    buffer,
+    matrices,
 ):
     """First time in [0, h] at which g = scale * row . y + offset falls below -tol.
 
@@ -234,7 +255,7 @@ def _first_root(
     s_min, p_min = _hermite_min(g0, g1, d0 * h, d1 * h)
     if s_min > 0.0 and p_min < -tol and s_min * h < hi:
         gm, _ = _evaluate(
-            a_mode, y0, s_min * h, row, rate_row, scale, offset, series, count, h, buffer
+            a_mode, y0, s_min * h, row, rate_row, scale, offset, series, count, h, buffer, matrices
         )
         if gm < -tol:
             hi = s_min * h
@@ -249,7 +270,18 @@ def _first_root(
         gm = 0.0
         if s_max > 0.0 and s_max * h < hi and -p_neg > 0.0:
             gm, _ = _evaluate(
-                a_mode, y0, s_max * h, row, rate_row, scale, offset, series, count, h, buffer
+                a_mode,
+                y0,
+                s_max * h,
+                row,
+                rate_row,
+                scale,
+                offset,
+                series,
+                count,
+                h,
+                buffer,
+                matrices,
             )
         if gm > 0.0:
             lo = s_max * h
@@ -264,7 +296,7 @@ def _first_root(
         else:
             return 0.0
     ghi, _ = _evaluate(
-        a_mode, y0, hi, row, rate_row, scale, offset + shift, series, count, h, buffer
+        a_mode, y0, hi, row, rate_row, scale, offset + shift, series, count, h, buffer, matrices
     )
     if ghi >= 0.0:
         return hi
@@ -272,7 +304,18 @@ def _first_root(
     tau = lo + (hi - lo) * glo / (glo - ghi)
     for _ in range(100):
         g, d = _evaluate(
-            a_mode, y0, tau, row, rate_row, scale, offset + shift, series, count, h, buffer
+            a_mode,
+            y0,
+            tau,
+            row,
+            rate_row,
+            scale,
+            offset + shift,
+            series,
+            count,
+            h,
+            buffer,
+            matrices,
         )
         if g == 0.0:
             return tau
@@ -290,6 +333,41 @@ def _first_root(
             break
         tau = new
     return tau
+
+
+@jit_plain
+def _partial_piece_energy(
+    y0, tau, mask, a_modes, q_input, q_viscous, energy_factors, energy, workspace, count, h
+):
+    """Add the exact input work and viscous dissipation over a piece of length tau < step."""
+    series, _, pair_p, pair_q, matrices = workspace
+    if count > 0:
+        s = tau / h
+        energy[0] += series_energy_pairs(
+            series, count, energy_factors[mask, 0], s, h, pair_p, pair_q
+        )
+        energy[1] += series_energy_pairs(
+            series, count, energy_factors[mask, 1], s, h, pair_p, pair_q
+        )
+    else:
+        n = y0.shape[0]
+        integral = matrices[3, :n, :n]
+        van_loan_into(integral, a_modes[mask], q_input[mask], tau, matrices)
+        energy[0] += quadratic(integral, y0)
+        van_loan_into(integral, a_modes[mask], q_viscous, tau, matrices)
+        energy[1] += quadratic(integral, y0)
+
+
+@jit_inline
+def _piece_contacts(y0, y1, tau, stuck, g_offset, deformation_rows, energy, contact_stats):
+    """Add friction dissipation, stuck time and sliding distance over one piece."""
+    for c in range(stuck.shape[0]):
+        if stuck[c]:
+            contact_stats[c, S_STUCK_TIME] += tau
+        else:
+            du = dot_at(deformation_rows, c, y1) - dot_at(deformation_rows, c, y0)
+            energy[2 + c] += y0[g_offset + c] * du
+            contact_stats[c, S_SLIDING_DISTANCE] += abs(du)
 
 
 @jit_inline
@@ -310,47 +388,39 @@ def _accumulate_piece(
     deformation_rows,
     energy,
     contact_stats,
-    series,
+    workspace,
     count,
     h,
 ):
     """Add the exact input work, viscous and friction dissipation over one piece."""
     if full:
-        energy[0] += quadratic(w_input[mask], y0)
-        energy[1] += quadratic(w_viscous[mask], y0)
+        energy[0] += quadratic_at(w_input, mask, y0)
+        energy[1] += quadratic_at(w_viscous, mask, y0)
     elif tau > 0.0:
-        if count > 0:
-            energy[0] += series_energy_pairs(series, count, energy_factors[mask, 0], tau / h, h)
-            energy[1] += series_energy_pairs(series, count, energy_factors[mask, 1], tau / h, h)
-        else:
-            energy[0] += quadratic(van_loan(a_modes[mask], q_input[mask], tau), y0)
-            energy[1] += quadratic(van_loan(a_modes[mask], q_viscous, tau), y0)
-    nc = stuck.shape[0]
-    for c in range(nc):
-        if stuck[c]:
-            contact_stats[c, S_STUCK_TIME] += tau
-        else:
-            du = dot(deformation_rows[c], y1) - dot(deformation_rows[c], y0)
-            energy[2 + c] += y0[g_offset + c] * du
-            contact_stats[c, S_SLIDING_DISTANCE] += abs(du)
+        _partial_piece_energy(
+            y0, tau, mask, a_modes, q_input, q_viscous, energy_factors, energy, workspace, count, h
+        )
+    _piece_contacts(y0, y1, tau, stuck, g_offset, deformation_rows, energy, contact_stats)
 
 
-@jit
-def _project(y, matrix, masses, c, energy):
-    """Apply a stick projection (zero relative rates) and book the kinetic energy it removes
-    (an impulsive friction, at most rounding-level at a located event) on contact c."""
+@jit_inline
+def _project(y, projection, mask, masses, c, energy, buffer):
+    """Apply the stick projection of mode `mask` (zero relative rates) and book the kinetic
+    energy it removes (an impulsive friction, at most rounding-level at a located event) on
+    contact c. `buffer` is scratch space of y's size."""
     n = masses.shape[0]
     before = 0.0
     for i in range(n):
         before += masses[i] * y[n + i] * y[n + i]
-    y[:] = matvec(matrix, y)
+    matvec_at(buffer, projection, mask, y)
+    copy_into(y, buffer)
     after = 0.0
     for i in range(n):
         after += masses[i] * y[n + i] * y[n + i]
     energy[2 + c] += 0.5 * (before - after)
 
 
-@jit
+@jit_plain
 def _release(
     c,
     y,
@@ -378,7 +448,7 @@ def _release(
     contact_stats[c, S_SLIP_EVENTS] += 1.0
 
 
-@jit
+@jit_plain
 def _enforce_limits(
     y,
     stuck,
@@ -408,7 +478,7 @@ def _enforce_limits(
             force = _contact_force(c, y, stuck, method, is_jenkins, force_rows, force_rows_zoh)
             limit = mu_static[c] * normal[c]
             if method == METHOD_EXACT:
-                noise = 1e-14 * _rounding_scale(force_rows[_mask(stuck), c], y)
+                noise = 1e-14 * rounding_scale_at2(force_rows, _mask(stuck), c, y)
             else:
                 noise = 1e-14 * abs(y[g_offset + c])
             if limit <= 0.0 and is_jenkins[c]:
@@ -440,7 +510,7 @@ def _enforce_limits(
         )
 
 
-@jit
+@jit_plain
 def _set_normal(
     c,
     value,
@@ -460,6 +530,7 @@ def _set_normal(
     projection,
     energy,
     contact_stats,
+    buffer,
 ):
     """Apply a new normal force to contact c (limits are enforced afterwards)."""
     old = normal[c]
@@ -492,12 +563,13 @@ def _set_normal(
             stuck[c] = 1
             y[g_offset + c] = 0.0
             if method == METHOD_EXACT:
-                y[:] = matvec(projection[_mask(stuck)], y)
+                matvec_at(buffer, projection, _mask(stuck), y)
+                copy_into(y, buffer)
         else:
             y[g_offset + c] = 0.0
 
 
-@jit
+@jit_plain
 def _transition(
     c,
     direction,
@@ -516,11 +588,12 @@ def _transition(
     energy,
     contact_stats,
     masses,
+    buffer,
 ):
     """Mode change of contact c at an event located inside the step (exact method)."""
     mask = _mask(stuck)
     if stuck[c]:
-        force = dot(force_rows[mask, c], y)
+        force = dot_at2(force_rows, mask, c, y)
         _release(
             c,
             y,
@@ -541,25 +614,142 @@ def _transition(
     if is_jenkins[c]:
         force = y[g_offset + c]
         stuck[c] = 1
-        y[g_offset + c] = tangential_stiffness[c] * dot(deformation_rows[c], y) - force
+        y[g_offset + c] = tangential_stiffness[c] * dot_at(deformation_rows, c, y) - force
         contact_stats[c, S_STICK_EVENTS] += 1.0
         return
     trial = mask | (1 << c)
-    force = dot(force_rows[trial, c], y)
-    noise = 1e-14 * _rounding_scale(force_rows[trial, c], y)
+    force = dot_at2(force_rows, trial, c, y)
+    noise = 1e-14 * rounding_scale_at2(force_rows, trial, c, y)
     if abs(force) <= mu_static[c] * normal[c] * (1.0 + FORCE_TOLERANCE) + noise:
         stuck[c] = 1
         y[g_offset + c] = 0.0
-        _project(y, projection[trial], masses, c, energy)
+        _project(y, projection, trial, masses, c, energy, buffer)
         contact_stats[c, S_STICK_EVENTS] += 1.0
     else:
         # reversal: the relative rate is zero here by definition of the event
-        _project(y, projection[trial], masses, c, energy)
+        _project(y, projection, trial, masses, c, energy, buffer)
         sigma[c] = _sign(force)
         y[g_offset + c] = sigma[c] * mu_kinetic[c] * normal[c]
 
 
 @jit_inline
+def _contact_quiet(
+    c,
+    mask,
+    y,
+    y_end,
+    h,
+    stuck,
+    sigma,
+    normal,
+    mu_static,
+    rate_rows,
+    force_rows,
+    force_rate_rows,
+    rate_rate_rows,
+):
+    """True when contact c certainly keeps its mode over the piece y -> y_end of length h:
+    each of its event functions stays inside its bound by the Hermite test (no root to seek).
+    """
+    if stuck[c]:
+        limit = mu_static[c] * normal[c]
+        f0 = dot_at2(force_rows, mask, c, y)
+        f1 = dot_at2(force_rows, mask, c, y_end)
+        d0 = dot_at2(force_rate_rows, mask, c, y)
+        d1 = dot_at2(force_rate_rows, mask, c, y_end)
+        tol = FORCE_TOLERANCE * limit + 1e-14 * max(
+            rounding_scale_at2(force_rows, mask, c, y),
+            rounding_scale_at2(force_rows, mask, c, y_end),
+        )
+        for direction in (1.0, -1.0):
+            g0 = limit - direction * f0
+            g1 = limit - direction * f1
+            if not (g0 >= 0.0 and _quiet(g0, g1, -direction * d0, -direction * d1, h, tol)):
+                return False
+        return True
+    if mu_static[c] * normal[c] == 0.0:
+        return True  # open contact: zero force whatever the direction
+    s = sigma[c]
+    d0 = s * dot_at2(rate_rate_rows, mask, c, y)
+    d1 = s * dot_at2(rate_rate_rows, mask, c, y_end)
+    tol = 1e-13 * (abs(d0) + abs(d1)) * h + 1e-14 * max(
+        rounding_scale_at(rate_rows, c, y), rounding_scale_at(rate_rows, c, y_end)
+    )
+    g0 = s * dot_at(rate_rows, c, y)
+    g1 = s * dot_at(rate_rows, c, y_end)
+    return g0 >= 0.0 and _quiet(g0, g1, d0, d1, h, tol)
+
+
+@jit_inline
+def _remove_stuck_drift(y, stuck, is_jenkins, projection, masses, energy, buffer):
+    """Stuck Coulomb rates are zero in exact arithmetic: project out their rounding drift."""
+    for c in range(stuck.shape[0]):
+        if stuck[c] and not is_jenkins[c]:
+            _project(y, projection, _mask(stuck), masses, c, energy, buffer)
+            break
+
+
+@jit_plain
+def _step_quiet(
+    y,
+    dt,
+    stuck,
+    sigma,
+    normal,
+    is_jenkins,
+    mu_static,
+    g_offset,
+    deformation_rows,
+    rate_rows,
+    phi_modes,
+    force_rows,
+    force_rate_rows,
+    rate_rate_rows,
+    projection,
+    w_input,
+    w_viscous,
+    energy,
+    contact_stats,
+    masses,
+    y_end,
+    buffer,
+):
+    """The common step: no contact comes near a mode change (every one passes
+    _contact_quiet over the whole step). Then y advances by dt and energies and statistics
+    are booked exactly as _step_exact would, and True is returned; otherwise nothing changes
+    and False is returned (take _step_exact).
+
+    Compiled without reference counting (see _jit.jit_plain): with it, the atomic updates
+    on its array arguments took three times this step's arithmetic.
+    """
+    mask = _mask(stuck)
+    matvec_at(y_end, phi_modes, mask, y)
+    for c in range(stuck.shape[0]):
+        if not _contact_quiet(
+            c,
+            mask,
+            y,
+            y_end,
+            dt,
+            stuck,
+            sigma,
+            normal,
+            mu_static,
+            rate_rows,
+            force_rows,
+            force_rate_rows,
+            rate_rate_rows,
+        ):
+            return False
+    energy[0] += quadratic_at(w_input, mask, y)
+    energy[1] += quadratic_at(w_viscous, mask, y)
+    _piece_contacts(y, y_end, dt, stuck, g_offset, deformation_rows, energy, contact_stats)
+    copy_into(y, y_end)
+    _remove_stuck_drift(y, stuck, is_jenkins, projection, masses, energy, buffer)
+    return True
+
+
+@jit_plain
 def _step_exact(
     y,
     dt,
@@ -587,41 +777,58 @@ def _step_exact(
     energy,
     contact_stats,
     counters,
-    work,
-    series,
+    y_end,
+    buffer,
+    workspace,
     masses,
 ):
-    """Advance y by one step dt, locating every mode change inside it. Returns a status."""
+    """Advance y by one step dt, locating every mode change inside it. Returns a status.
+
+    y_end and buffer are scratch vectors of y's size; workspace as in run.
+    """
+    series, magnitude, _, _, matrices = workspace
     nc = stuck.shape[0]
     remaining = dt
     full = True
     events = 0
-    y_end = work[0]
-    buffer = work[1]
     while True:
         mask = _mask(stuck)
-        a_mode = a_modes[mask]
         # Taylor vectors of this piece: built when first needed (-1 = not built)
         count = -1
         if full:
-            matvec_into(y_end, phi_modes[mask], y)
+            matvec_at(y_end, phi_modes, mask, y)
         else:
-            count = build_series(a_mode, y, remaining, series)
-            _piece_state(a_mode, y, remaining, series, count, remaining, y_end)
+            count = build_series(a_modes[mask], y, remaining, series, magnitude)
+            _piece_state(a_modes[mask], y, remaining, series, count, remaining, y_end, matrices)
         best_tau = NO_EVENT
         best_c = -1
         best_direction = 0.0
         for c in range(nc):
+            if _contact_quiet(
+                c,
+                mask,
+                y,
+                y_end,
+                remaining,
+                stuck,
+                sigma,
+                normal,
+                mu_static,
+                rate_rows,
+                force_rows,
+                force_rate_rows,
+                rate_rate_rows,
+            ):
+                continue
             if stuck[c]:
                 limit = mu_static[c] * normal[c]
-                row = force_rows[mask, c]
-                rate_row = force_rate_rows[mask, c]
-                f0 = dot(row, y)
-                f1 = dot(row, y_end)
-                d0 = dot(rate_row, y)
-                d1 = dot(rate_row, y_end)
+                f0 = dot_at2(force_rows, mask, c, y)
+                f1 = dot_at2(force_rows, mask, c, y_end)
+                d0 = dot_at2(force_rate_rows, mask, c, y)
+                d1 = dot_at2(force_rate_rows, mask, c, y_end)
                 tol = FORCE_TOLERANCE * limit + 1e-14 * max(
-                    _rounding_scale(row, y), _rounding_scale(row, y_end)
+                    rounding_scale_at2(force_rows, mask, c, y),
+                    rounding_scale_at2(force_rows, mask, c, y_end),
                 )
                 for direction in (1.0, -1.0):
                     # g = limit - direction * f >= 0 while stuck
@@ -632,13 +839,13 @@ def _step_exact(
                     ):
                         continue
                     if count < 0:
-                        count = build_series(a_mode, y, remaining, series)
+                        count = build_series(a_modes[mask], y, remaining, series, magnitude)
                     tau = _first_root(
-                        a_mode,
+                        a_modes[mask],
                         y,
                         remaining,
-                        row,
-                        rate_row,
+                        force_rows[mask, c],
+                        force_rate_rows[mask, c],
                         -direction,
                         limit,
                         limit - direction * f0,
@@ -649,6 +856,7 @@ def _step_exact(
                         series,
                         count,
                         buffer,
+                        matrices,
                     )
                     if tau < best_tau:
                         best_tau = tau
@@ -658,37 +866,36 @@ def _step_exact(
                 if mu_static[c] * normal[c] == 0.0:
                     continue  # open contact: zero force whatever the direction
                 s = sigma[c]
-                row = rate_rows[c]
-                rate_row = rate_rate_rows[mask, c]
-                d0 = s * dot(rate_row, y)
-                d1 = s * dot(rate_row, y_end)
+                d0 = s * dot_at2(rate_rate_rows, mask, c, y)
+                d1 = s * dot_at2(rate_rate_rows, mask, c, y_end)
                 # rounding-level rates (a rate just projected to zero, or a difference of two
                 # equal velocities) are not crossings
                 tol = 1e-13 * (abs(d0) + abs(d1)) * remaining + 1e-14 * max(
-                    _rounding_scale(row, y), _rounding_scale(row, y_end)
+                    rounding_scale_at(rate_rows, c, y), rounding_scale_at(rate_rows, c, y_end)
                 )
-                g0 = s * dot(row, y)
-                g1 = s * dot(row, y_end)
+                g0 = s * dot_at(rate_rows, c, y)
+                g1 = s * dot_at(rate_rows, c, y_end)
                 if g0 >= 0.0 and _quiet(g0, g1, d0, d1, remaining, tol):
                     continue
                 if count < 0:
-                    count = build_series(a_mode, y, remaining, series)
+                    count = build_series(a_modes[mask], y, remaining, series, magnitude)
                 tau = _first_root(
-                    a_mode,
+                    a_modes[mask],
                     y,
                     remaining,
-                    row,
-                    rate_row,
+                    rate_rows[c],
+                    rate_rate_rows[mask, c],
                     s,
                     0.0,
-                    s * dot(row, y),
-                    s * dot(row, y_end),
+                    g0,
+                    g1,
                     d0,
                     d1,
                     tol,
                     series,
                     count,
                     buffer,
+                    matrices,
                 )
                 if tau < best_tau:
                     best_tau = tau
@@ -712,14 +919,15 @@ def _step_exact(
                 deformation_rows,
                 energy,
                 contact_stats,
-                series,
+                workspace,
                 count,
                 remaining,
             )
-            y[:] = y_end
+            copy_into(y, y_end)
             break
-        y_event = work[2]
-        _piece_state(a_mode, y, best_tau, series, count, remaining, y_event)
+        # the state at the event (y_end is recomputed for the next piece)
+        y_event = y_end
+        _piece_state(a_modes[mask], y, best_tau, series, count, remaining, y_event, matrices)
         _accumulate_piece(
             y,
             y_event,
@@ -737,11 +945,11 @@ def _step_exact(
             deformation_rows,
             energy,
             contact_stats,
-            series,
+            workspace,
             count,
             remaining,
         )
-        y[:] = y_event
+        copy_into(y, y_event)
         _transition(
             best_c,
             best_direction,
@@ -760,6 +968,7 @@ def _step_exact(
             energy,
             contact_stats,
             masses,
+            buffer,
         )
         _enforce_limits(
             y,
@@ -789,9 +998,9 @@ def _step_exact(
                 if stuck[c] or is_jenkins[c]:
                     continue
                 trial = _mask(stuck) | (1 << c)
-                force = dot(force_rows[trial, c], y)
-                rate = dot(rate_rows[c], y)
-                scale = abs(dot(rate_rate_rows[_mask(stuck), c], y)) * dt
+                force = dot_at2(force_rows, trial, c, y)
+                rate = dot_at(rate_rows, c, y)
+                scale = abs(dot_at2(rate_rate_rows, _mask(stuck), c, y)) * dt
                 # at rest, and strictly inside the limit (a force at the limit would be
                 # released at once, and sticking it again would loop)
                 if abs(rate) <= 1e-9 * scale and abs(force) < mu_static[c] * normal[c] * (
@@ -799,7 +1008,7 @@ def _step_exact(
                 ):
                     stuck[c] = 1
                     y[g_offset + c] = 0.0
-                    _project(y, projection[trial], masses, c, energy)
+                    _project(y, projection, trial, masses, c, energy, buffer)
                     resolved = True
             if resolved:
                 counters[C_ZENO] += 1
@@ -807,11 +1016,7 @@ def _step_exact(
             return 4  # STATUS_ZENO
         if remaining <= 1e-15 * dt:
             break
-    # stuck Coulomb rates are zero in exact arithmetic: remove rounding drift
-    for c in range(nc):
-        if stuck[c] and not is_jenkins[c]:
-            _project(y, projection[_mask(stuck)], masses, c, energy)
-            break
+    _remove_stuck_drift(y, stuck, is_jenkins, projection, masses, energy, buffer)
     counters[C_EVENTS] += events
     if events > counters[C_MAX_EVENTS]:
         counters[C_MAX_EVENTS] = events
@@ -853,14 +1058,14 @@ def _step_lu(
         for d in range(nc):
             if stuck[d] and is_jenkins[d]:
                 mask_now |= 1 << d
-        force_start[c] = dot(force_rows_zoh[mask_now, c], y0)
+        force_start[c] = dot_at2(force_rows_zoh, mask_now, c, y0)
     for c in range(nc):
         if mu_static[c] * normal[c] > 0.0:
             trial[c] = 1
             if is_jenkins[c]:
                 # stuck representation: g = kt s = kt u - f
                 y0[g_offset + c] = (
-                    tangential_stiffness[c] * dot(deformation_rows[c], y0) - force_start[c]
+                    tangential_stiffness[c] * dot_at(deformation_rows, c, y0) - force_start[c]
                 )
             else:
                 y0[g_offset + c] = 0.0
@@ -912,7 +1117,9 @@ def _step_lu(
             if not trial[c]:
                 continue
             if is_jenkins[c]:
-                force = tangential_stiffness[c] * dot(deformation_rows[c], y_end) - y0[g_offset + c]
+                force = (
+                    tangential_stiffness[c] * dot_at(deformation_rows, c, y_end) - y0[g_offset + c]
+                )
             else:
                 force = y0[g_offset + c]
             ratio = abs(force) / (mu_static[c] * normal[c])
@@ -925,10 +1132,10 @@ def _step_lu(
         trial[worst] = 0
         y0[g_offset + worst] = _sign(worst_force) * mu_kinetic[worst] * normal[worst]
     # energy over the step, with the held inputs in y0
-    energy[0] += quadratic(w_input_zoh[mask], y0)
-    energy[1] += quadratic(w_viscous_zoh[mask], y0)
+    energy[0] += quadratic_at(w_input_zoh, mask, y0)
+    energy[1] += quadratic_at(w_viscous_zoh, mask, y0)
     for c in range(nc):
-        du = dot(deformation_rows[c], y_end) - dot(deformation_rows[c], y0)
+        du = dot_at(deformation_rows, c, y_end) - dot_at(deformation_rows, c, y0)
         if trial[c] and is_jenkins[c]:
             contact_stats[c, S_STUCK_TIME] += dt
             continue
@@ -960,7 +1167,7 @@ def _step_lu(
     return 0
 
 
-@jit
+@jit_plain
 def _observe(
     c,
     y,
@@ -979,15 +1186,15 @@ def _observe(
 ):
     """Fill `out` with the observation of contact c (layout of laws.OBSERVATION_FIELDS)."""
     out[0] = t
-    out[1] = dot(deformation_rows[c], y)
-    out[2] = dot(rate_rows[c], y)
+    out[1] = dot_at(deformation_rows, c, y)
+    out[2] = dot_at(rate_rows, c, y)
     out[3] = _contact_force(c, y, stuck, method, is_jenkins, force_rows, force_rows_zoh)
     out[4] = normal[c]
     out[5] = y[contact_dof[c]]
     out[6] = y[n_dof + contact_dof[c]]
 
 
-@jit_inline
+@jit_plain
 def _save(
     position,
     t,
@@ -1022,19 +1229,39 @@ def _save(
         out_v[position, i] = y[n_dof + i]
         stored += 0.5 * masses[i] * y[n_dof + i] ** 2
     for e in range(element_rows.shape[0]):
-        d = dot(element_rows[e], y)
+        d = dot_at(element_rows, e, y)
         stored += 0.5 * element_stiffness[e] * d * d
     for c in range(stuck.shape[0]):
         force = _contact_force(c, y, stuck, method, is_jenkins, force_rows, force_rows_zoh)
         out_force[position, c] = force
         out_normal[position, c] = normal[c]
         out_stuck[position, c] = stuck[c]
-        out_deformation[position, c] = dot(deformation_rows[c], y)
+        out_deformation[position, c] = dot_at(deformation_rows, c, y)
         if is_jenkins[c]:
             stored += force * force / (2.0 * tangential_stiffness[c])
     for j in range(energy.shape[0]):
         out_energy[position, j] = energy[j]
     out_stored[position] = stored
+
+
+@jit_plain
+def _step_statistics(
+    y, n_dof, stuck, method, is_jenkins, force_rows, force_rows_zoh, dof_stats, contact_stats
+):
+    """Update the running maxima after a step; False when the state is not finite."""
+    for i in range(y.shape[0]):
+        if not np.isfinite(y[i]):
+            return False
+    for i in range(n_dof):
+        if abs(y[i]) > dof_stats[i, 0]:
+            dof_stats[i, 0] = abs(y[i])
+        if abs(y[n_dof + i]) > dof_stats[i, 1]:
+            dof_stats[i, 1] = abs(y[n_dof + i])
+    for c in range(stuck.shape[0]):
+        force = abs(_contact_force(c, y, stuck, method, is_jenkins, force_rows, force_rows_zoh))
+        if force > contact_stats[c, S_MAX_FORCE]:
+            contact_stats[c, S_MAX_FORCE] = force
+    return True
 
 
 @jit
@@ -1104,8 +1331,18 @@ def run(method, n_steps, dt, system, state, laws, outputs):
     ) = outputs
     nc = stuck.shape[0]
     n_save = save_steps.shape[0]
-    work = np.empty((3, y.shape[0]))
-    series = np.empty((SERIES_TERMS, y.shape[0]))
+    y_end = np.empty(y.shape[0])
+    buffer = np.empty(y.shape[0])
+    # workspace of the event search: Taylor vectors, their running magnitudes, two
+    # polynomial coefficient vectors and matrices for exponentials of partial steps
+    n = y.shape[0]
+    workspace = (
+        np.empty((SERIES_TERMS, n)),
+        np.empty(n),
+        np.empty(SERIES_TERMS),
+        np.empty(SERIES_TERMS),
+        np.empty((4, 2 * n, 2 * n)),
+    )
     next_law = counters[C_STEP]  # next step at which some law is sampled
     while True:
         k = counters[C_STEP]
@@ -1183,6 +1420,7 @@ def run(method, n_steps, dt, system, state, laws, outputs):
                         projection,
                         energy,
                         contact_stats,
+                        buffer,
                     )
                     changed = True
             if changed or k == 0:
@@ -1243,6 +1481,31 @@ def run(method, n_steps, dt, system, state, laws, outputs):
         status = 0
         if method == METHOD_EXACT:
             for _ in range(substeps):
+                if _step_quiet(
+                    y,
+                    dt / substeps,
+                    stuck,
+                    sigma,
+                    normal,
+                    is_jenkins,
+                    mu_static,
+                    g_offset,
+                    deformation_rows,
+                    rate_rows,
+                    phi_modes,
+                    force_rows,
+                    force_rate_rows,
+                    rate_rate_rows,
+                    projection,
+                    w_input,
+                    w_viscous,
+                    energy,
+                    contact_stats,
+                    masses,
+                    y_end,
+                    buffer,
+                ):
+                    continue
                 status = _step_exact(
                     y,
                     dt / substeps,
@@ -1270,8 +1533,9 @@ def run(method, n_steps, dt, system, state, laws, outputs):
                     energy,
                     contact_stats,
                     counters,
-                    work,
-                    series,
+                    y_end,
+                    buffer,
+                    workspace,
                     masses,
                 )
                 if status != 0:
@@ -1303,18 +1567,18 @@ def run(method, n_steps, dt, system, state, laws, outputs):
             )
         if status != 0:
             return status
-        for i in range(y.shape[0]):
-            if not np.isfinite(y[i]):
-                return 3  # STATUS_NONFINITE
-        for i in range(n_dof):
-            if abs(y[i]) > dof_stats[i, 0]:
-                dof_stats[i, 0] = abs(y[i])
-            if abs(y[n_dof + i]) > dof_stats[i, 1]:
-                dof_stats[i, 1] = abs(y[n_dof + i])
-        for c in range(nc):
-            force = abs(_contact_force(c, y, stuck, method, is_jenkins, force_rows, force_rows_zoh))
-            if force > contact_stats[c, S_MAX_FORCE]:
-                contact_stats[c, S_MAX_FORCE] = force
+        if not _step_statistics(
+            y,
+            n_dof,
+            stuck,
+            method,
+            is_jenkins,
+            force_rows,
+            force_rows_zoh,
+            dof_stats,
+            contact_stats,
+        ):
+            return 3  # STATUS_NONFINITE
         counters[C_STEP] = k + 1
 
 

@@ -12,26 +12,13 @@ import numpy as np
 
 from ._jit import jit as _jit
 from ._jit import jit_inline as _jit_inline
+from ._jit import jit_plain as _jit_plain
 
 jit = _jit(globals())
 jit_inline = _jit_inline(globals())
+jit_plain = _jit_plain(globals())
 
 TAYLOR_TERMS = 18
-
-
-@jit
-def matmul(a, b):
-    """Dense product of two small square/rectangular float64 matrices."""
-    n, m = a.shape
-    p = b.shape[1]
-    out = np.zeros((n, p))
-    for i in range(n):
-        for k in range(m):
-            aik = a[i, k]
-            if aik != 0.0:
-                for j in range(p):
-                    out[i, j] += aik * b[k, j]
-    return out
 
 
 @jit
@@ -58,9 +45,12 @@ def matvec_into(out, a, x):
         out[i] = acc
 
 
-@jit
-def expm(a, tau):
-    """exp(a * tau) for a small square matrix by scaling and squaring of a Taylor series."""
+@jit_plain
+def expm_into(out, a, tau, temp):
+    """out = exp(a * tau) by scaling and squaring of a Taylor series; temp: scratch like out.
+
+    Allocates nothing (usable in the reference-count-free stepping code).
+    """
     n = a.shape[0]
     norm = 0.0
     for j in range(n):
@@ -76,36 +66,95 @@ def expm(a, tau):
         norm *= 0.5
         scale *= 0.5
         squarings += 1
-    b = a * scale
-    result = np.eye(n)
+    for i in range(n):
+        for j in range(n):
+            out[i, j] = 1.0 if i == j else 0.0
     for k in range(TAYLOR_TERMS, 0, -1):
-        result = matmul(b, result) / k
+        # out = (a scale) out / k + I, the product skipping zero entries of a
         for i in range(n):
-            result[i, i] += 1.0
+            for j in range(n):
+                temp[i, j] = 0.0
+            for m in range(n):
+                aim = a[i, m] * scale
+                if aim != 0.0:
+                    for j in range(n):
+                        temp[i, j] += aim * out[m, j]
+        for i in range(n):
+            for j in range(n):
+                out[i, j] = temp[i, j] / k
+            out[i, i] += 1.0
     for _ in range(squarings):
-        result = matmul(result, result)
-    return result
+        _square_into(out, temp)
+
+
+@jit_plain
+def _square_into(out, temp):
+    """out = out @ out (temp: scratch like out)."""
+    n = out.shape[0]
+    for i in range(n):
+        for j in range(n):
+            temp[i, j] = 0.0
+        for m in range(n):
+            aim = out[i, m]
+            if aim != 0.0:
+                for j in range(n):
+                    temp[i, j] += aim * out[m, j]
+    for i in range(n):
+        for j in range(n):
+            out[i, j] = temp[i, j]
 
 
 @jit
-def van_loan(a, q, tau):
-    """Integral over s in [0, tau] of exp(a' s) q exp(a s) (Van Loan 1978).
+def expm(a, tau):
+    """exp(a * tau) for a small square matrix (allocating form of expm_into)."""
+    n = a.shape[0]
+    out = np.empty((n, n))
+    expm_into(out, a, tau, np.empty((n, n)))
+    return out
+
+
+@jit_plain
+def van_loan_into(out, a, q, tau, work):
+    """out = integral over s in [0, tau] of exp(a' s) q exp(a s) (Van Loan 1978).
 
     With z(s) = exp(a s) z0, the integral of z' q z over the piece is z0' W z0.
+    work: scratch of shape (3, 2n, 2n) at least; allocates nothing.
     """
     n = a.shape[0]
-    big = np.zeros((2 * n, 2 * n))
+    big = work[0, : 2 * n, : 2 * n]
+    e = work[1, : 2 * n, : 2 * n]
+    w = work[2, :n, :n]
+    for i in range(2 * n):
+        for j in range(2 * n):
+            big[i, j] = 0.0
     for i in range(n):
         for j in range(n):
             big[i, j] = -a[j, i]
             big[i, n + j] = q[i, j]
             big[n + i, n + j] = a[i, j]
-    e = expm(big, tau)
-    f12 = np.ascontiguousarray(e[:n, n:])
-    f22t = np.ascontiguousarray(e[n:, n:].T)
-    w = matmul(f22t, f12)
+    expm_into(e, big, tau, work[2, : 2 * n, : 2 * n])
+    # w = F22' F12, the product skipping zero entries of F22'
+    for i in range(n):
+        for j in range(n):
+            w[i, j] = 0.0
+        for m in range(n):
+            aim = e[n + m, n + i]
+            if aim != 0.0:
+                for j in range(n):
+                    w[i, j] += aim * e[m, n + j]
     # symmetrise: the integrand is symmetric, rounding is not
-    return 0.5 * (w + w.T)
+    for i in range(n):
+        for j in range(n):
+            out[i, j] = 0.5 * (w[i, j] + w[j, i])
+
+
+@jit
+def van_loan(a, q, tau):
+    """Allocating form of van_loan_into."""
+    n = a.shape[0]
+    out = np.empty((n, n))
+    van_loan_into(out, a, q, tau, np.empty((3, 2 * n, 2 * n)))
+    return out
 
 
 @jit_inline
@@ -130,21 +179,95 @@ def dot(a, b):
     return acc
 
 
+# Row and matrix helpers that index a stacked array instead of taking a view of it: in the
+# stepping loop a view (rows[i]) costs an atomic reference-count increment and decrement,
+# which measured as two thirds of the loop's time; these do the same arithmetic in the same
+# order as dot, quadratic and matvec_into on the view.
+
+
+@jit_inline
+def copy_into(out, x):
+    """out[:] = x element by element (a slice assignment needs numba's runtime)."""
+    for i in range(x.shape[0]):
+        out[i] = x[i]
+
+
+@jit_inline
+def dot_at(rows, i, y):
+    """rows[i] . y for a 2-D array."""
+    acc = 0.0
+    for k in range(y.shape[0]):
+        acc += rows[i, k] * y[k]
+    return acc
+
+
+@jit_inline
+def dot_at2(rows, i, j, y):
+    """rows[i, j] . y for a 3-D array."""
+    acc = 0.0
+    for k in range(y.shape[0]):
+        acc += rows[i, j, k] * y[k]
+    return acc
+
+
+@jit_inline
+def rounding_scale_at(rows, i, y):
+    """Sum of |rows[i, k] y_k|: the size of the rounding error of rows[i] . y, over eps."""
+    acc = 0.0
+    for k in range(y.shape[0]):
+        acc += abs(rows[i, k] * y[k])
+    return acc
+
+
+@jit_inline
+def rounding_scale_at2(rows, i, j, y):
+    """Sum of |rows[i, j, k] y_k|: the size of the rounding error of that product, over eps."""
+    acc = 0.0
+    for k in range(y.shape[0]):
+        acc += abs(rows[i, j, k] * y[k])
+    return acc
+
+
+@jit_inline
+def matvec_at(out, matrices, i, x):
+    """out = matrices[i] @ x without allocating (out must not be x)."""
+    n = out.shape[0]
+    m = x.shape[0]
+    for r in range(n):
+        acc = 0.0
+        for k in range(m):
+            acc += matrices[i, r, k] * x[k]
+        out[r] = acc
+
+
+@jit_inline
+def quadratic_at(matrices, i, y):
+    """y' matrices[i] y."""
+    n = y.shape[0]
+    acc = 0.0
+    for r in range(n):
+        row = 0.0
+        for k in range(n):
+            row += matrices[i, r, k] * y[k]
+        acc += y[r] * row
+    return acc
+
+
 SERIES_TERMS = 48
 
 
-@jit
-def build_series(a, y0, h, series):
+@jit_plain
+def build_series(a, y0, h, series, magnitude):
     """Taylor vectors of y(s h) = exp(a s h) y0: series[k] = (a h)^k y0 / k!, s in [0, 1].
 
     Returns the number of terms after which every component's terms are below 1e-18 of
     that component's size (so small components, such as a displacement next to the unit
     exosystem states, are as accurate as large ones), or 0 when the series would converge
-    too slowly or cancel too much (then use expm); series has SERIES_TERMS rows.
+    too slowly or cancel too much (then use expm); series has SERIES_TERMS rows; magnitude
+    is scratch of y0's size.
     """
     n = y0.shape[0]
     size = 0.0
-    magnitude = np.empty(n)
     for i in range(n):
         series[0, i] = y0[i]
         magnitude[i] = abs(y0[i])
@@ -178,7 +301,7 @@ def build_series(a, y0, h, series):
     return 0
 
 
-@jit
+@jit_plain
 def series_state(series, count, s, out):
     """out = y(s h) = sum_k s^k series[k] (Horner)."""
     n = out.shape[0]
@@ -189,16 +312,14 @@ def series_state(series, count, s, out):
         out[i] = acc
 
 
-@jit
-def series_energy_pairs(series, count, pairs, s, h):
+@jit_plain
+def series_energy_pairs(series, count, pairs, s, h, p, q):
     """Integral over tau in [0, s h] of sum_i (a_i . y)(b_i . y), from the Taylor vectors.
 
     pairs[i, 0] = a_i, pairs[i, 1] = b_i; each product of two polynomials in s is integrated
-    exactly. Zero pairs are skipped.
+    exactly. Zero pairs are skipped. p, q: scratch vectors of at least count entries.
     """
     total = 0.0
-    p = np.empty(count)
-    q = np.empty(count)
     n = series.shape[1]
     for f in range(pairs.shape[0]):
         empty = True
