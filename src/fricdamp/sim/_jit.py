@@ -74,7 +74,7 @@ def jit_inline(module_globals: dict):
     )
 
 
-def jit_plain(module_globals: dict):
+def jit_plain(module_globals: dict, inline: bool = False):
     """Like :func:`jit`, for functions that allocate nothing, compiled without numba's
     reference counting.
 
@@ -86,7 +86,10 @@ def jit_plain(module_globals: dict):
     if is_pure(module_globals):
         return lambda function: function
     return njit(
-        cache=not module_globals.get("_FRICDAMP_VARIANT", False), error_model="numpy", _nrt=False
+        cache=not module_globals.get("_FRICDAMP_VARIANT", False),
+        error_model="numpy",
+        _nrt=False,
+        inline="always" if inline else "never",
     )
 
 

@@ -277,17 +277,19 @@ def simulate(
     contact_stats = np.zeros((nc, compiled_kernel.N_CONTACT_STATS))
     dof_stats = np.zeros((n, 2))
     n_save = save_steps.size
+    # every row the loop reaches is written; the result holds views of these arrays (energy
+    # terms one per row, so that each is contiguous)
     outputs = (
         save_steps,
-        np.zeros(n_save),
-        np.zeros((n_save, n)),
-        np.zeros((n_save, n)),
-        np.zeros((n_save, nc)),
-        np.zeros((n_save, nc)),
-        np.zeros((n_save, nc), dtype=np.int64),
-        np.zeros((n_save, 2 + nc)),
-        np.zeros(n_save),
-        np.zeros((n_save, nc)),
+        np.empty(n_save),
+        np.empty((n_save, n)),
+        np.empty((n_save, n)),
+        np.empty((n_save, nc)),
+        np.empty((n_save, nc)),
+        np.empty((n_save, nc), dtype=bool),
+        np.empty((2 + nc, n_save)),
+        np.empty(n_save),
+        np.empty((n_save, nc)),
     )
     system = (
         n,
@@ -539,17 +541,19 @@ def _unpack(
     }
     status_text = compiled_kernel.STATUS_MESSAGES.get(status, f"status {status}")
     return SimulationResult(
-        time=time[:done].copy(),
-        displacement=_squeeze(x[:done]).copy(),
-        velocity=_squeeze(v[:done]).copy(),
-        friction_force=_squeeze(force[:done]).copy(),
-        deformation=_squeeze(deformation[:done]).copy(),
-        normal_force=_squeeze(normal[:done]).copy(),
-        sticking=_squeeze(stuck[:done]).astype(bool),
-        input_work=energy[:done, 0].copy(),
-        viscous_dissipation=energy[:done, 1].copy(),
-        friction_dissipation=_squeeze(energy[:done, 2:]).copy(),
-        stored_energy=stored[:done].copy(),
+        time=time[:done],
+        displacement=_squeeze(x[:done]),
+        velocity=_squeeze(v[:done]),
+        friction_force=_squeeze(force[:done]),
+        deformation=_squeeze(deformation[:done]),
+        normal_force=_squeeze(normal[:done]),
+        sticking=_squeeze(stuck[:done]),
+        input_work=energy[0, :done],
+        viscous_dissipation=energy[1, :done],
+        friction_dissipation=(
+            energy[2, :done] if energy.shape[0] == 3 else np.ascontiguousarray(energy[2:, :done].T)
+        ),
+        stored_energy=stored[:done],
         statistics=statistics,
         parameters=parameters,
         final_state=final_state,

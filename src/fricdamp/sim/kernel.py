@@ -32,6 +32,7 @@ from ._jit import sibling
 jit = _jit(globals())
 jit_inline = _jit_inline(globals())
 jit_plain = _jit_plain(globals())
+jit_plain_inline = _jit_plain(globals(), inline=True)
 _linalg = sibling(globals(), "linalg")
 dot, expm_into, matvec, matvec_into, quadratic, van_loan_into = (
     _linalg.dot,
@@ -91,7 +92,10 @@ C_SAVE = 1  # next position in save_steps
 C_EVENTS = 2  # total mode changes
 C_MAX_EVENTS = 3  # most mode changes in one step
 C_ZENO = 4  # accumulations resolved into sticking
-N_COUNTERS = 5
+C_NEXT_LAW = 5  # next step at which some law is sampled
+N_COUNTERS = 6
+
+ADVANCE_LAWS = -1  # _advance: a plain-Python or user law is due at step counters[C_STEP]
 
 # indices into the per-contact statistics array `contact_stats` (nc, N_CONTACT_STATS)
 S_STUCK_TIME = 0
@@ -116,7 +120,7 @@ def _sign(value):
     return 1.0 if value >= 0.0 else -1.0
 
 
-@jit_plain
+@jit_plain_inline
 def _reset_exosystem(y, t, offset_w, omegas, n_series, series_values, step, dt):
     """Exosystem values at time t = step * dt.
 
@@ -689,7 +693,7 @@ def _remove_stuck_drift(y, stuck, is_jenkins, projection, masses, energy, buffer
             break
 
 
-@jit_plain
+@jit_plain_inline
 def _step_quiet(
     y,
     dt,
@@ -1194,7 +1198,7 @@ def _observe(
     out[6] = y[n_dof + contact_dof[c]]
 
 
-@jit_plain
+@jit_plain_inline
 def _save(
     position,
     t,
@@ -1235,16 +1239,16 @@ def _save(
         force = _contact_force(c, y, stuck, method, is_jenkins, force_rows, force_rows_zoh)
         out_force[position, c] = force
         out_normal[position, c] = normal[c]
-        out_stuck[position, c] = stuck[c]
+        out_stuck[position, c] = stuck[c] != 0
         out_deformation[position, c] = dot_at(deformation_rows, c, y)
         if is_jenkins[c]:
             stored += force * force / (2.0 * tangential_stiffness[c])
     for j in range(energy.shape[0]):
-        out_energy[position, j] = energy[j]
+        out_energy[j, position] = energy[j]
     out_stored[position] = stored
 
 
-@jit_plain
+@jit_plain_inline
 def _step_statistics(
     y, n_dof, stuck, method, is_jenkins, force_rows, force_rows_zoh, dof_stats, contact_stats
 ):
@@ -1264,6 +1268,369 @@ def _step_statistics(
     return True
 
 
+@jit_plain
+def _apply_law_output(
+    c,
+    value,
+    y,
+    stuck,
+    sigma,
+    normal,
+    method,
+    is_jenkins,
+    mu_kinetic,
+    tangential_stiffness,
+    g_offset,
+    deformation_rows,
+    rate_rows,
+    force_rows,
+    force_rows_zoh,
+    projection,
+    energy,
+    contact_stats,
+    buffer,
+    observation,
+):
+    """Apply the normal force `value` a law commanded for contact c.
+
+    Returns -1 for an invalid value (negative, NaN or inf; kept in the observation for the
+    error message), 1 when the normal force changed, 0 otherwise.
+    """
+    if not (value >= 0.0 and value < np.inf):
+        observation[c, 4] = value
+        return -1
+    if value == normal[c]:
+        return 0
+    _set_normal(
+        c,
+        value,
+        y,
+        stuck,
+        sigma,
+        normal,
+        method,
+        is_jenkins,
+        mu_kinetic,
+        tangential_stiffness,
+        g_offset,
+        deformation_rows,
+        rate_rows,
+        force_rows,
+        force_rows_zoh,
+        projection,
+        energy,
+        contact_stats,
+        buffer,
+    )
+    return 1
+
+
+@jit_plain
+def _finish_laws(
+    k,
+    changed,
+    n_steps,
+    law_every,
+    y,
+    stuck,
+    sigma,
+    normal,
+    method,
+    is_jenkins,
+    mu_kinetic,
+    mu_static,
+    tangential_stiffness,
+    g_offset,
+    force_rows,
+    force_rows_zoh,
+    projection,
+    energy,
+    contact_stats,
+    counters,
+):
+    """After the laws sampled at step k: release contacts beyond their new limits, and
+    schedule the next law sample."""
+    if changed or k == 0:
+        _enforce_limits(
+            y,
+            stuck,
+            sigma,
+            normal,
+            method,
+            is_jenkins,
+            mu_kinetic,
+            mu_static,
+            tangential_stiffness,
+            g_offset,
+            force_rows,
+            force_rows_zoh,
+            projection,
+            energy,
+            contact_stats,
+        )
+    next_law = n_steps + 1
+    for c in range(stuck.shape[0]):
+        upcoming = (k // law_every[c] + 1) * law_every[c]
+        if upcoming < next_law:
+            next_law = upcoming
+    counters[C_NEXT_LAW] = next_law
+
+
+@jit_plain
+def _advance(n_steps, dt, system, state, laws, outputs, y_end, buffer, workspace):
+    """The exact method's steps, with built-in laws sampled and samples saved on the way.
+
+    Entered with step k = counters[C_STEP] < n_steps prepared (exosystem set, laws sampled,
+    sample saved). Returns a status (STATUS_OK once the last step is saved), or
+    ADVANCE_LAWS when a plain-Python or user law is due at step counters[C_STEP] (whose
+    exosystem is set; run samples the laws and saves, then calls again).
+
+    One call covers many steps: compiled without reference counting and with the step's
+    helpers inlined, a step costs its arithmetic only (with reference counting it cost four
+    times as much, with a call per step twice).
+    """
+    (
+        n_dof,
+        offset_w,
+        g_offset,
+        masses,
+        is_jenkins,
+        mu_kinetic,
+        mu_static,
+        tangential_stiffness,
+        contact_dof,
+        deformation_rows,
+        rate_rows,
+        a_modes,
+        phi_modes,
+        force_rows,
+        force_rate_rows,
+        rate_rate_rows,
+        projection,
+        q_input,
+        q_viscous,
+        energy_factors,
+        w_input,
+        w_viscous,
+        phi_zoh,
+        force_rows_zoh,
+        w_input_zoh,
+        w_viscous_zoh,
+        omegas,
+        n_series,
+        series_values,
+        element_rows,
+        element_stiffness,
+        substeps,
+    ) = system
+    y, stuck, sigma, normal, energy, contact_stats, dof_stats, counters = state
+    (
+        law_kind,
+        law_every,
+        law_parameters,
+        law_state,
+        external_normal,
+        external_ready,
+        observation,
+    ) = laws
+    (
+        save_steps,
+        out_time,
+        out_x,
+        out_v,
+        out_force,
+        out_normal,
+        out_stuck,
+        out_energy,
+        out_stored,
+        out_deformation,
+    ) = outputs
+    nc = stuck.shape[0]
+    n_save = save_steps.shape[0]
+    h = dt / substeps
+    while True:
+        for _ in range(substeps):
+            if _step_quiet(
+                y,
+                h,
+                stuck,
+                sigma,
+                normal,
+                is_jenkins,
+                mu_static,
+                g_offset,
+                deformation_rows,
+                rate_rows,
+                phi_modes,
+                force_rows,
+                force_rate_rows,
+                rate_rate_rows,
+                projection,
+                w_input,
+                w_viscous,
+                energy,
+                contact_stats,
+                masses,
+                y_end,
+                buffer,
+            ):
+                continue
+            status = _step_exact(
+                y,
+                h,
+                stuck,
+                sigma,
+                normal,
+                is_jenkins,
+                mu_kinetic,
+                mu_static,
+                tangential_stiffness,
+                g_offset,
+                deformation_rows,
+                rate_rows,
+                a_modes,
+                phi_modes,
+                force_rows,
+                force_rate_rows,
+                rate_rate_rows,
+                projection,
+                q_input,
+                q_viscous,
+                energy_factors,
+                w_input,
+                w_viscous,
+                energy,
+                contact_stats,
+                counters,
+                y_end,
+                buffer,
+                workspace,
+                masses,
+            )
+            if status != 0:
+                return status
+        if not _step_statistics(
+            y,
+            n_dof,
+            stuck,
+            METHOD_EXACT,
+            is_jenkins,
+            force_rows,
+            force_rows_zoh,
+            dof_stats,
+            contact_stats,
+        ):
+            return 3  # STATUS_NONFINITE
+        k = counters[C_STEP] + 1
+        counters[C_STEP] = k
+        t = k * dt
+        _reset_exosystem(y, t, offset_w, omegas, n_series, series_values, k, dt)
+        if k < n_steps and k >= counters[C_NEXT_LAW]:
+            for c in range(nc):
+                if k % law_every[c] == 0 and law_kind[c] < 0:
+                    return ADVANCE_LAWS
+            changed = False
+            for c in range(nc):
+                if k % law_every[c] != 0:
+                    continue
+                _observe(
+                    c,
+                    y,
+                    t,
+                    stuck,
+                    normal,
+                    METHOD_EXACT,
+                    is_jenkins,
+                    deformation_rows,
+                    rate_rows,
+                    force_rows,
+                    force_rows_zoh,
+                    contact_dof,
+                    n_dof,
+                    observation[c],
+                )
+                value = builtin_law(law_kind[c], law_parameters[c], law_state[c], observation[c])
+                outcome = _apply_law_output(
+                    c,
+                    value,
+                    y,
+                    stuck,
+                    sigma,
+                    normal,
+                    METHOD_EXACT,
+                    is_jenkins,
+                    mu_kinetic,
+                    tangential_stiffness,
+                    g_offset,
+                    deformation_rows,
+                    rate_rows,
+                    force_rows,
+                    force_rows_zoh,
+                    projection,
+                    energy,
+                    contact_stats,
+                    buffer,
+                    observation,
+                )
+                if outcome < 0:
+                    return 2  # STATUS_BAD_LAW_OUTPUT
+                if outcome > 0:
+                    changed = True
+            _finish_laws(
+                k,
+                changed,
+                n_steps,
+                law_every,
+                y,
+                stuck,
+                sigma,
+                normal,
+                METHOD_EXACT,
+                is_jenkins,
+                mu_kinetic,
+                mu_static,
+                tangential_stiffness,
+                g_offset,
+                force_rows,
+                force_rows_zoh,
+                projection,
+                energy,
+                contact_stats,
+                counters,
+            )
+        if counters[C_SAVE] < n_save and save_steps[counters[C_SAVE]] == k:
+            _save(
+                counters[C_SAVE],
+                t,
+                y,
+                stuck,
+                normal,
+                METHOD_EXACT,
+                n_dof,
+                is_jenkins,
+                tangential_stiffness,
+                deformation_rows,
+                force_rows,
+                force_rows_zoh,
+                masses,
+                element_rows,
+                element_stiffness,
+                energy,
+                out_time,
+                out_x,
+                out_v,
+                out_force,
+                out_normal,
+                out_stuck,
+                out_energy,
+                out_stored,
+                out_deformation,
+            )
+            counters[C_SAVE] += 1
+        if k >= n_steps:
+            return 0
+
+
 @jit
 def run(method, n_steps, dt, system, state, laws, outputs):
     """Run steps counters[C_STEP] .. n_steps - 1; returns a status code.
@@ -1271,7 +1638,8 @@ def run(method, n_steps, dt, system, state, laws, outputs):
     system : tuple of the Packed arrays (see engine._system_tuple for the order)
     state : (y, stuck, sigma, normal, energy, contact_stats, dof_stats, counters)
     laws : (kind, every, parameters, law_state, external_normal, external_ready, observation)
-    outputs : (save_steps, time, x, v, force, normal, stuck, energy, stored, deformation)
+    outputs : (save_steps, time, x, v, force, normal, stuck, energy, stored, deformation);
+        energy is (2 + n_contacts, n_samples), stuck boolean
     """
     (
         n_dof,
@@ -1343,12 +1711,12 @@ def run(method, n_steps, dt, system, state, laws, outputs):
         np.empty(SERIES_TERMS),
         np.empty((4, 2 * n, 2 * n)),
     )
-    next_law = counters[C_STEP]  # next step at which some law is sampled
+    counters[C_NEXT_LAW] = counters[C_STEP]  # laws are sampled on entry
     while True:
         k = counters[C_STEP]
         t = k * dt
         _reset_exosystem(y, t, offset_w, omegas, n_series, series_values, k, dt)
-        if k < n_steps and k >= next_law:
+        if k < n_steps and k >= counters[C_NEXT_LAW]:
             # law samples at step k: plain-Python laws first (the caller samples them)
             for c in range(nc):
                 if law_kind[c] == KIND_PYTHON and k % law_every[c] == 0 and not external_ready[c]:
@@ -1397,34 +1765,9 @@ def run(method, n_steps, dt, system, state, laws, outputs):
                     value = law_dispatch(
                         law_kind[c], law_parameters[c], law_state[c], observation[c]
                     )
-                if not (value >= 0.0 and value < np.inf):
-                    observation[c, 4] = value
-                    return 2  # STATUS_BAD_LAW_OUTPUT
-                if value != normal[c]:
-                    _set_normal(
-                        c,
-                        value,
-                        y,
-                        stuck,
-                        sigma,
-                        normal,
-                        method,
-                        is_jenkins,
-                        mu_kinetic,
-                        tangential_stiffness,
-                        g_offset,
-                        deformation_rows,
-                        rate_rows,
-                        force_rows,
-                        force_rows_zoh,
-                        projection,
-                        energy,
-                        contact_stats,
-                        buffer,
-                    )
-                    changed = True
-            if changed or k == 0:
-                _enforce_limits(
+                outcome = _apply_law_output(
+                    c,
+                    value,
                     y,
                     stuck,
                     sigma,
@@ -1432,20 +1775,44 @@ def run(method, n_steps, dt, system, state, laws, outputs):
                     method,
                     is_jenkins,
                     mu_kinetic,
-                    mu_static,
                     tangential_stiffness,
                     g_offset,
+                    deformation_rows,
+                    rate_rows,
                     force_rows,
                     force_rows_zoh,
                     projection,
                     energy,
                     contact_stats,
+                    buffer,
+                    observation,
                 )
-            next_law = n_steps + 1
-            for c in range(nc):
-                upcoming = (k // law_every[c] + 1) * law_every[c]
-                if upcoming < next_law:
-                    next_law = upcoming
+                if outcome < 0:
+                    return 2  # STATUS_BAD_LAW_OUTPUT
+                if outcome > 0:
+                    changed = True
+            _finish_laws(
+                k,
+                changed,
+                n_steps,
+                law_every,
+                y,
+                stuck,
+                sigma,
+                normal,
+                method,
+                is_jenkins,
+                mu_kinetic,
+                mu_static,
+                tangential_stiffness,
+                g_offset,
+                force_rows,
+                force_rows_zoh,
+                projection,
+                energy,
+                contact_stats,
+                counters,
+            )
         # samples show the state after the laws acted at this instant
         if counters[C_SAVE] < n_save and save_steps[counters[C_SAVE]] == k:
             _save(
@@ -1480,91 +1847,34 @@ def run(method, n_steps, dt, system, state, laws, outputs):
             return 0
         status = 0
         if method == METHOD_EXACT:
-            for _ in range(substeps):
-                if _step_quiet(
-                    y,
-                    dt / substeps,
-                    stuck,
-                    sigma,
-                    normal,
-                    is_jenkins,
-                    mu_static,
-                    g_offset,
-                    deformation_rows,
-                    rate_rows,
-                    phi_modes,
-                    force_rows,
-                    force_rate_rows,
-                    rate_rate_rows,
-                    projection,
-                    w_input,
-                    w_viscous,
-                    energy,
-                    contact_stats,
-                    masses,
-                    y_end,
-                    buffer,
-                ):
-                    continue
-                status = _step_exact(
-                    y,
-                    dt / substeps,
-                    stuck,
-                    sigma,
-                    normal,
-                    is_jenkins,
-                    mu_kinetic,
-                    mu_static,
-                    tangential_stiffness,
-                    g_offset,
-                    deformation_rows,
-                    rate_rows,
-                    a_modes,
-                    phi_modes,
-                    force_rows,
-                    force_rate_rows,
-                    rate_rate_rows,
-                    projection,
-                    q_input,
-                    q_viscous,
-                    energy_factors,
-                    w_input,
-                    w_viscous,
-                    energy,
-                    contact_stats,
-                    counters,
-                    y_end,
-                    buffer,
-                    workspace,
-                    masses,
-                )
-                if status != 0:
-                    break
-        else:
-            status = _step_lu(
-                y,
-                dt,
-                (k + 1) * dt,
-                stuck,
-                sigma,
-                normal,
-                is_jenkins,
-                mu_kinetic,
-                mu_static,
-                tangential_stiffness,
-                g_offset,
-                offset_w,
-                omegas,
-                deformation_rows,
-                rate_rows,
-                phi_zoh,
-                force_rows_zoh,
-                w_input_zoh,
-                w_viscous_zoh,
-                energy,
-                contact_stats,
-                counters,
-            )
+            status = _advance(n_steps, dt, system, state, laws, outputs, y_end, buffer, workspace)
+            if status == ADVANCE_LAWS:
+                continue  # prepare step counters[C_STEP] above
+            return status
+        status = _step_lu(
+            y,
+            dt,
+            (k + 1) * dt,
+            stuck,
+            sigma,
+            normal,
+            is_jenkins,
+            mu_kinetic,
+            mu_static,
+            tangential_stiffness,
+            g_offset,
+            offset_w,
+            omegas,
+            deformation_rows,
+            rate_rows,
+            phi_zoh,
+            force_rows_zoh,
+            w_input_zoh,
+            w_viscous_zoh,
+            energy,
+            contact_stats,
+            counters,
+        )
         if status != 0:
             return status
         if not _step_statistics(

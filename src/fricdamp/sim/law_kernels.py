@@ -12,9 +12,11 @@ import numpy as np
 from ..laws.base import KIND_PASSIVE
 from ._jit import jit as _jit
 from ._jit import jit_inline as _jit_inline
+from ._jit import jit_plain as _jit_plain
 
 jit = _jit(globals())
 jit_inline = _jit_inline(globals())
+jit_plain = _jit_plain(globals())
 
 KIND_CASE_A, KIND_CASE_B, KIND_CASE_C, KIND_CASE_D = 1, 2, 3, 4
 # common parameter block
@@ -92,7 +94,7 @@ def condition(parameters, state, command):
     return target
 
 
-@jit
+@jit_plain
 def builtin_law(kind, parameters, state, observation):
     """Normal force (N) commanded by built-in law ``kind``; NaN for an unknown kind."""
     if kind == KIND_PASSIVE:

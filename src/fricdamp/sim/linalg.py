@@ -157,6 +157,31 @@ def van_loan(a, q, tau):
     return out
 
 
+@jit
+def spectral_radius(matrices):
+    """Largest |eigenvalue| over a stack of real square matrices (one compiled call)."""
+    radius = 0.0
+    for k in range(matrices.shape[0]):
+        values = np.linalg.eigvals(matrices[k].astype(np.complex128))
+        for value in values:
+            radius = max(radius, abs(value))
+    return radius
+
+
+@jit
+def step_matrices(a_modes, q_input, q_viscous, h, phi, w_input, w_viscous):
+    """Per mode: phi = exp(a h) and the Van Loan integrals of q_input[mode] and q_viscous
+    over one step h (one compiled call for all modes)."""
+    n = a_modes.shape[1]
+    temp = np.empty((n, n))
+    work = np.empty((3, 2 * n, 2 * n))
+    for mask in range(a_modes.shape[0]):
+        a = np.ascontiguousarray(a_modes[mask])
+        expm_into(phi[mask], a, h, temp)
+        van_loan_into(w_input[mask], a, np.ascontiguousarray(q_input[mask]), h, work)
+        van_loan_into(w_viscous[mask], a, q_viscous, h, work)
+
+
 @jit_inline
 def quadratic(w, y):
     """y' w y."""
@@ -254,6 +279,7 @@ def quadratic_at(matrices, i, y):
 
 
 SERIES_TERMS = 48
+RECIPROCALS = 1.0 / np.arange(1.0, SERIES_TERMS + 1.0)  # 1 / (m + 1)
 
 
 @jit_plain
@@ -317,7 +343,9 @@ def series_energy_pairs(series, count, pairs, s, h, p, q):
     """Integral over tau in [0, s h] of sum_i (a_i . y)(b_i . y), from the Taylor vectors.
 
     pairs[i, 0] = a_i, pairs[i, 1] = b_i; each product of two polynomials in s is integrated
-    exactly. Zero pairs are skipped. p, q: scratch vectors of at least count entries.
+    term by term up to degree count - 1, the order to which the Taylor vectors themselves
+    are exact (the terms left out are below 1e-18 of the largest product). Zero pairs are
+    skipped. p, q: scratch vectors of at least count entries.
     """
     total = 0.0
     n = series.shape[1]
@@ -337,11 +365,12 @@ def series_energy_pairs(series, count, pairs, s, h, p, q):
                 acc_b += pairs[f, 1, i] * series[k, i]
             p[k] = acc_a
             q[k] = acc_b
-        power = s
-        for m in range(2 * count - 1):
+        # s * sum_m c_m s^m / (m + 1), c_m = sum_j p_j q_(m-j), by Horner's rule in s
+        acc = 0.0
+        for m in range(count - 1, -1, -1):
             coefficient = 0.0
-            for j in range(max(0, m - count + 1), min(m, count - 1) + 1):
+            for j in range(m + 1):
                 coefficient += p[j] * q[m - j]
-            total += coefficient * power / (m + 1)
-            power *= s
+            acc = acc * s + coefficient * RECIPROCALS[m]
+        total += acc * s
     return total * h

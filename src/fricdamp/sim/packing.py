@@ -334,14 +334,17 @@ def pack(plant, contacts, excitation, dt: float, n_steps: int, method: str = "ex
     # a crossing; dt itself can be as coarse as the user likes
     substeps = 1
     if method != "lu2006":
-        radius = max(np.max(np.abs(np.linalg.eigvals(a_modes[mask]))) for mask in range(ns))
+        radius = linalg.spectral_radius(a_modes)
         substeps = max(1, int(np.ceil(radius * dt / SUBSTEP_ANGLE)))
-        h = dt / substeps
-        for mask in range(ns):
-            a = np.ascontiguousarray(a_modes[mask])
-            phi_modes[mask] = linalg.expm(a, h)
-            w_input[mask] = _van_loan(a, q_input[mask], h)
-            w_viscous[mask] = _van_loan(a, q_viscous, h)
+        linalg.step_matrices(
+            a_modes,
+            q_input,
+            np.ascontiguousarray(q_viscous),
+            dt / substeps,
+            phi_modes,
+            w_input,
+            w_viscous,
+        )
 
     rank = max([1, len(pairs_viscous)] + [len(p) for p in pairs_input])
     energy_factors = np.zeros((ns, 2, rank, 2, ny))
