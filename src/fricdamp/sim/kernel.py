@@ -1,8 +1,17 @@
 """The compiled stepping loop.
 
 Everything here takes and returns arrays only and reports problems through a status code,
-never by raising. ``run`` is compiled with numba (cached on disk); ``run.py_func`` is the
-same algorithm interpreted by CPython and serves as the plain-Python reference path.
+never by raising. ``run`` is compiled with numba (cached on disk); the plain-Python copy of
+this module (``_jit.load_pure``) is the same algorithm interpreted by CPython and serves as
+the reference path.
+
+Structure: ``run`` prepares each step (exosystem, law samples, saving) and hands the exact
+method to ``_advance``, which takes step after step in one call: the common step first
+(``_step_quiet``: no contact near a mode change), the general one (``_step_exact``: events
+located and resolved) otherwise, built-in laws sampled on the way. ``_advance`` and everything
+it calls allocate nothing and are compiled without numba's reference counting
+(``_jit.jit_plain``), which otherwise cost more than the arithmetic. ``run`` itself keeps the
+runtime for plain-Python and user laws (which may allocate) and for the lu2006 method.
 
 Methods
 -------
