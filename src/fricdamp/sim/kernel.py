@@ -1208,33 +1208,18 @@ def _observe(
 
 
 @jit_plain_inline
-def _save(
-    position,
-    t,
-    y,
-    stuck,
-    normal,
-    method,
-    n_dof,
-    is_jenkins,
-    tangential_stiffness,
-    deformation_rows,
-    force_rows,
-    force_rows_zoh,
-    masses,
-    element_rows,
-    element_stiffness,
-    energy,
-    out_time,
-    out_x,
-    out_v,
-    out_force,
-    out_normal,
-    out_stuck,
-    out_energy,
-    out_stored,
-    out_deformation,
-):
+def _save_if_due(k, t, method, system, state, outputs):
+    """Write the sample of step k (time t) when k is the next step to save."""
+    save_steps, out_time, out_x, out_v, out_force, out_normal, out_stuck = outputs[:7]
+    out_energy, out_stored, out_deformation = outputs[7:]
+    y, stuck, _, normal, energy, _, _, counters = state
+    position = counters[C_SAVE]
+    if position >= save_steps.shape[0] or save_steps[position] != k:
+        return
+    n_dof, _, _, masses, is_jenkins, _, _, tangential_stiffness, _, deformation_rows = system[:10]
+    force_rows = system[13]
+    force_rows_zoh = system[23]
+    element_rows, element_stiffness = system[29], system[30]
     out_time[position] = t
     stored = 0.0
     for i in range(n_dof):
@@ -1255,6 +1240,7 @@ def _save(
     for j in range(energy.shape[0]):
         out_energy[j, position] = energy[j]
     out_stored[position] = stored
+    counters[C_SAVE] = position + 1
 
 
 @jit_plain_inline
@@ -1442,20 +1428,7 @@ def _advance(n_steps, dt, system, state, laws, outputs, y_end, buffer, workspace
         external_ready,
         observation,
     ) = laws
-    (
-        save_steps,
-        out_time,
-        out_x,
-        out_v,
-        out_force,
-        out_normal,
-        out_stuck,
-        out_energy,
-        out_stored,
-        out_deformation,
-    ) = outputs
     nc = stuck.shape[0]
-    n_save = save_steps.shape[0]
     h = dt / substeps
     while True:
         for _ in range(substeps):
@@ -1607,35 +1580,7 @@ def _advance(n_steps, dt, system, state, laws, outputs, y_end, buffer, workspace
                 contact_stats,
                 counters,
             )
-        if counters[C_SAVE] < n_save and save_steps[counters[C_SAVE]] == k:
-            _save(
-                counters[C_SAVE],
-                t,
-                y,
-                stuck,
-                normal,
-                METHOD_EXACT,
-                n_dof,
-                is_jenkins,
-                tangential_stiffness,
-                deformation_rows,
-                force_rows,
-                force_rows_zoh,
-                masses,
-                element_rows,
-                element_stiffness,
-                energy,
-                out_time,
-                out_x,
-                out_v,
-                out_force,
-                out_normal,
-                out_stuck,
-                out_energy,
-                out_stored,
-                out_deformation,
-            )
-            counters[C_SAVE] += 1
+        _save_if_due(k, t, METHOD_EXACT, system, state, outputs)
         if k >= n_steps:
             return 0
 
@@ -1694,20 +1639,7 @@ def run(method, n_steps, dt, system, state, laws, outputs):
         external_ready,
         observation,
     ) = laws
-    (
-        save_steps,
-        out_time,
-        out_x,
-        out_v,
-        out_force,
-        out_normal,
-        out_stuck,
-        out_energy,
-        out_stored,
-        out_deformation,
-    ) = outputs
     nc = stuck.shape[0]
-    n_save = save_steps.shape[0]
     y_end = np.empty(y.shape[0])
     buffer = np.empty(y.shape[0])
     # workspace of the event search: Taylor vectors, their running magnitudes, two
@@ -1823,35 +1755,7 @@ def run(method, n_steps, dt, system, state, laws, outputs):
                 counters,
             )
         # samples show the state after the laws acted at this instant
-        if counters[C_SAVE] < n_save and save_steps[counters[C_SAVE]] == k:
-            _save(
-                counters[C_SAVE],
-                t,
-                y,
-                stuck,
-                normal,
-                method,
-                n_dof,
-                is_jenkins,
-                tangential_stiffness,
-                deformation_rows,
-                force_rows,
-                force_rows_zoh,
-                masses,
-                element_rows,
-                element_stiffness,
-                energy,
-                out_time,
-                out_x,
-                out_v,
-                out_force,
-                out_normal,
-                out_stuck,
-                out_energy,
-                out_stored,
-                out_deformation,
-            )
-            counters[C_SAVE] += 1
+        _save_if_due(k, t, method, system, state, outputs)
         if k >= n_steps:
             return 0
         status = 0
