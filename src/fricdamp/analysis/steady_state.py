@@ -2,9 +2,13 @@
 
 The one-period map P takes the continuous state z = (x, v, Jenkins slider positions, the
 laws' continuous memory) at t = 0 to its value at t = T = 2 pi / omega, integrated with the
-exact method. The periodic orbit solves P(z) = z; Newton's method with a finite-difference
-monodromy matrix finds it in a few periods where a lightly damped transient would take
-hundreds. If Newton does not converge, the map is iterated (time marching) until the
+exact method. The periodic orbit solves P(z) = z; Newton's method finds it in a few periods
+where a lightly damped transient would take hundreds. Its monodromy matrix (dP/dz) is a
+finite-difference one, or in a sweep the neighbour's updated by Broyden's formula along the
+Newton steps; a sweep starts each point from the secant extrapolation of the two previous
+orbits. The largest multiplier of the monodromy classifies the orbit's stability (from a
+fresh finite-difference monodromy when the updated one is near 1 or old). If Newton does
+not converge, or finds an unstable orbit, the map is iterated (time marching) until the
 cycle-to-cycle change is below the tolerance.
 """
 
@@ -19,7 +23,7 @@ from .._records import unit as _unit
 from .._validate import positive
 from ..errors import ParameterError, SimulationError
 from ..models import Jenkins
-from ..sim.engine import simulate
+from ..sim.engine import prepare
 from ..sim.packing import split_excitation
 
 MAX_ORDER = 12
@@ -27,6 +31,16 @@ SOLVERS = ("auto", "shooting", "marching")
 #: largest Newton step, in units of the orbit's scale
 MAX_STEP = 4.0
 STAGNATION_PERIODS = 300  # marching gives up when the residual has not halved for this long
+#: multipliers within this of 1 are neutral directions (a family of orbits, memory a law
+#: never changes; a finite-difference monodromy gives them as 1 +- 1e-7): Newton leaves
+#: them alone (least squares with this relative cut-off) and stability ignores them
+NEUTRAL = 1e-5
+#: a Newton step at most this many tolerances long is expected to land on the orbit
+SAMPLED_STEP = 100.0
+#: a Broyden-updated monodromy classifies stability only if its largest multiplier is below
+#: this and it descends from a finite-difference one at most MAX_MONODROMY_AGE orbits back
+STABILITY_MARGIN = 0.9
+MAX_MONODROMY_AGE = 8
 
 
 @dataclass(frozen=True)
@@ -48,8 +62,14 @@ class SteadyState:
     periods_integrated: int = _unit("1", "periods simulated in all, warm-up included")
     floquet_multiplier: float = _unit(
         "1",
-        "largest |eigenvalue| of the finite-difference monodromy matrix at the last Newton "
-        "step (< 1: stable orbit); NaN when no Newton step was taken",
+        "largest |eigenvalue| of the monodromy matrix (see monodromy) at the orbit, neutral "
+        "directions (eigenvalue 1) left out (< 1: stable orbit); NaN after marching",
+    )
+    monodromy: str = _unit(
+        "",
+        "where floquet_multiplier comes from: 'finite-difference' (at this orbit), 'broyden' "
+        "(a neighbour's finite-difference monodromy updated along the Newton steps; used only "
+        "below a multiplier of 0.9) or 'none'",
     )
     residual: float = _unit("1", "max |P(z) - z| / scale at the returned orbit")
     amplitude: np.ndarray = _unit("m", "max |x| over the period, per dof")
@@ -115,7 +135,9 @@ def steady_state(
     warmup_periods : int
         Periods simulated from ``start`` (or rest) before shooting.
     start : dict, optional
-        ``SteadyState.state`` of a nearby solution (continuation in frequency).
+        ``SteadyState.state`` of a nearby solution (continuation in frequency). With
+        ``"previous"`` (the ``state`` of the solution before it) both solvers start from
+        the linear extrapolation of the two orbits to this frequency (a secant predictor).
     solver : {"auto", "shooting", "marching"}
         "auto": shooting; if Newton fails, or finds an unstable orbit (largest Floquet
         multiplier > 1, one an experiment would not see), march from the warm-up state
@@ -136,23 +158,16 @@ def steady_state(
     )
     n = plant.n_dof
     jenkins = [c for c, item in enumerate(contacts) if isinstance(item, Jenkins)]
+    # one period, packed once: the map keeps only the end state, the orbit run every step
+    one_period = prepare(
+        plant, contact, law, excitation, dt=dt, duration=period, save_every=steps_per_period
+    )
+    sampled = prepare(plant, contact, law, excitation, dt=dt, duration=period)
 
-    def run(z_state, periods, **extra):
+    def run(z_state, periods):
         x0, v0, slider, law_state = z_state
-        kwargs = dict(x0=x0, v0=v0, law_state=law_state)
-        if contacts:
-            kwargs["slider_position"] = slider
-        return simulate(
-            plant, contact, law, excitation, dt=dt, duration=periods * period, **kwargs, **extra
-        )
-
-    def state_of(result):
-        final = result.final_state
-        return (
-            final["y"][:n].copy(),
-            final["y"][n : 2 * n].copy(),
-            final["slider_position"].copy(),
-            final["law_state"].copy(),
+        return prepare(plant, contact, law, excitation, dt=dt, duration=periods * period).run(
+            x0, v0, slider_position=slider if contacts else None, law_state=law_state
         )
 
     # law state entries that shooting may perturb
@@ -185,36 +200,44 @@ def steady_state(
 
     if start is not None:
         current = tuple(np.array(a, dtype=float).copy() for a in start["state"])
+        previous = start.get("previous")
+        if previous is not None and "omega" in start and "omega" in previous:
+            current = _secant(current, previous, start["omega"], omega, pack_z, unpack_z)
     else:
         zeros = np.zeros(n)
-        blank = simulate(plant, contact, law, excitation, dt=dt, duration=dt, save_at=[0.0])
-        law_state = blank.final_state["law_state"] * 0.0
-        for c, item in enumerate(laws):
-            init = item.initial_state()
-            law_state[c, : len(init)] = init
+        law_state = one_period.initial_law_state.copy()
         current = (zeros, zeros.copy(), np.zeros(len(contacts)), law_state)
     periods = 0
-    if warmup_periods > 0:
-        current = state_of(run(current, warmup_periods, save_every=steps_per_period))
-        periods += warmup_periods
-
-    def period_map(state):
-        nonlocal periods
+    for _ in range(warmup_periods):
+        current = one_period.final_state(*current)
         periods += 1
-        return state_of(run(state, 1, save_every=steps_per_period))
+
+    # the orbit run (every step saved) of the state whose image is closest to it
+    orbit = None
+
+    def period_map(state, sample=False):
+        """P(state); with sample=True the period is saved step by step (a candidate orbit)."""
+        nonlocal periods, orbit
+        periods += 1
+        if not sample:
+            return one_period.final_state(*state)
+        x0, v0, slider, law_state = state
+        result = sampled.run(
+            x0, v0, slider_position=slider if contacts else None, law_state=law_state
+        )
+        orbit = (state, result)
+        final = result.final_state
+        return (
+            final["y"][:n].copy(),
+            final["y"][n : 2 * n].copy(),
+            final["slider_position"].copy(),
+            final["law_state"].copy(),
+        )
 
     z = pack_z(current)
     mapped = period_map(current)
     residual_vector = pack_z(mapped) - z
-    scale_x = max(np.max(np.abs(np.concatenate([z[:n], pack_z(mapped)[:n]]))), 1e-300)
-    scale_v = max(np.max(np.abs(z[n : 2 * n])), omega * scale_x, 1e-300)
-    scales = np.full(z.size, scale_x)
-    scales[n : 2 * n] = scale_v
-    for k, (_, i) in enumerate(continuous):
-        if i == 4:  # actuator output (normal force)
-            scales[2 * n + len(jenkins) + k] = max(abs(z[2 * n + len(jenkins) + k]), 1e-300)
-        elif i == 5:  # previous rate
-            scales[2 * n + len(jenkins) + k] = scale_v
+    scales = _scales(z, pack_z(mapped), n, omega, contacts, laws, continuous, jenkins, plant)
     residual = np.max(np.abs(residual_vector) / scales)
     requested = solver
     solver = "shooting"
@@ -236,22 +259,24 @@ def steady_state(
     # step fails
     jacobian = None
     fresh = False
+    age = 0  # finite-difference monodromies since this one was one (Broyden-updated)
     given = None if start is None else start.get("jacobian")
     if given is not None and np.shape(given) == (z.size, z.size) and np.all(np.isfinite(given)):
         jacobian = np.array(given, dtype=float)
+        age = int(start.get("monodromy_age", 0)) + 1
     while residual > tolerance and newton < max_newton and requested != "marching":
         newton += 1
         if jacobian is None:
-            jacobian, fresh = finite_difference_jacobian(), True
+            jacobian, fresh, age = finite_difference_jacobian(), True, 0
         matrix = jacobian - np.eye(z.size)
-        # least squares: memory a law never changes (a neutral direction, eigenvalue 1 of the
-        # monodromy) makes the matrix singular; the minimum-norm step leaves it alone
+        # least squares: a neutral direction (eigenvalue 1 of the monodromy) makes the matrix
+        # singular; the minimum-norm step leaves it alone
         try:
             step = (
                 np.linalg.lstsq(
                     matrix / scales[:, None] * scales[None, :],
                     -residual_vector / scales,
-                    rcond=1e-12,
+                    rcond=NEUTRAL,
                 )[0]
                 * scales
             )
@@ -261,13 +286,15 @@ def steady_state(
         length = float(np.max(np.abs(step) / scales))
         if length > MAX_STEP:
             step *= MAX_STEP / length
+            length = MAX_STEP
         accepted = False
         factor = 1.0
         for _ in range(6 if fresh else 2):
             trial_z = z + factor * step
             trial = unpack_z(trial_z, current)
             try:
-                trial_mapped = period_map(trial)
+                # a step this small lands on the orbit: save its period in passing
+                trial_mapped = period_map(trial, sample=factor * length <= SAMPLED_STEP * tolerance)
             except SimulationError:
                 factor *= 0.5  # a trial state the engine refuses is a failed trial
                 continue
@@ -290,34 +317,44 @@ def steady_state(
             if fresh:
                 break
             jacobian = None  # the reused or updated Jacobian misled: differentiate afresh
+    monodromy = "none"
     if jacobian is not None:
-        values = np.linalg.eigvals(jacobian)
-        moving = np.abs(values - 1.0) > 1e-6  # exactly 1: memory the law never changes
-        multiplier = float(np.max(np.abs(values[moving]))) if moving.any() else 0.0
-        if not fresh and residual <= tolerance:
-            # an updated (Broyden) estimate is accurate only along the steps taken: classify
-            # stability with a fresh monodromy (which also starts the next frequency)
-            jacobian = finite_difference_jacobian()
-            values = np.linalg.eigvals(jacobian)
-            moving = np.abs(values - 1.0) > 1e-6
-            multiplier = float(np.max(np.abs(values[moving]))) if moving.any() else 0.0
+        multiplier = _largest_multiplier(jacobian)
+        monodromy = "finite-difference" if fresh else "broyden"
+        if (
+            not fresh
+            and residual <= tolerance
+            and (multiplier > STABILITY_MARGIN or age >= MAX_MONODROMY_AGE)
+        ):
+            # an updated (Broyden) estimate is accurate only along the steps taken: near
+            # the stability limit, or when it is old, classify with a fresh monodromy (which
+            # also starts the next frequency)
+            jacobian, fresh, age = finite_difference_jacobian(), True, 0
+            multiplier = _largest_multiplier(jacobian)
+            monodromy = "finite-difference"
     unstable = residual <= tolerance and multiplier > 1.0 + 1e-6
     order = 1
     if requested != "shooting" and (residual > tolerance or unstable):
         if unstable:
             z, current, mapped, residual_vector, residual = warm
         solver = "marching"
+        monodromy, multiplier = "none", np.nan
         history = [z]
         best, best_at = residual, periods
+        last = np.inf
         while residual > tolerance and periods < max_periods:
             # no periodic attractor within reach (chaotic or very long orbit): stop early
             if residual < 0.5 * best:
                 best, best_at = residual, periods
             elif periods - best_at > STAGNATION_PERIODS:
                 break
+            # the change contracts by about residual / last a period: when the next one is
+            # expected below the tolerance, save that period in passing (it is the orbit)
+            sample = residual * min(residual / last, 1.0) <= tolerance
+            last = residual
             current = mapped
             z = pack_z(current)
-            mapped = period_map(current)
+            mapped = period_map(current, sample=sample)
             residual_vector = pack_z(mapped) - z
             residual = np.max(np.abs(residual_vector) / scales)
             # an orbit of several periods (subharmonic): z returns after `order` periods
@@ -330,13 +367,16 @@ def steady_state(
                     break
             if order > 1:
                 break
-    orbit = run(current, order)
-    periods += order
-    x = orbit.displacement if orbit.displacement.ndim == 2 else orbit.displacement[:, None]
-    t = orbit.time[:-1]
+    if order == 1 and orbit is not None and orbit[0] is current:
+        result = orbit[1]  # the period already saved from this state
+    else:
+        result = run(current, order)
+        periods += order
+    x = result.displacement if result.displacement.ndim == 2 else result.displacement[:, None]
+    t = result.time[:-1]
     first = 2.0 / t.size * (x[:-1] * np.exp(-1j * omega * t)[:, None]).sum(axis=0)
-    stats = orbit.statistics
-    energy = orbit.friction_dissipation
+    stats = result.statistics
+    energy = result.friction_dissipation
     energy = energy[-1] - energy[0] if energy.ndim == 1 else energy[-1] - energy[0]
     return SteadyState(
         omega=omega,
@@ -344,6 +384,7 @@ def steady_state(
         solver=solver,
         order=order,
         floquet_multiplier=multiplier,
+        monodromy=monodromy,
         periods_integrated=periods,
         residual=float(residual),
         amplitude=np.max(np.abs(x), axis=0),
@@ -352,7 +393,57 @@ def steady_state(
         stick_fraction=stats.stuck_fraction.copy(),
         stops_per_cycle=stats.stick_events.copy(),
         energy_per_cycle=np.atleast_1d(energy),
-        orbit=orbit,
-        state={"state": current, "jacobian": jacobian if solver == "shooting" else None},
+        orbit=result,
+        state={
+            "state": current,
+            "omega": omega,
+            "jacobian": jacobian if solver == "shooting" else None,
+            "monodromy_age": age,
+        },
         version=__version__,
     )
+
+
+def _largest_multiplier(jacobian) -> float:
+    """Largest |eigenvalue| of a monodromy, leaving out eigenvalues 1 (to within NEUTRAL):
+    memory the law never changes, or a family of orbits."""
+    values = np.linalg.eigvals(jacobian)
+    moving = np.abs(values - 1.0) > NEUTRAL
+    return float(np.max(np.abs(values[moving]))) if moving.any() else 0.0
+
+
+def _secant(current, previous, omega_current, omega, pack_z, unpack_z):
+    """The orbit extrapolated linearly from two neighbours (omega_previous, omega_current)
+    to omega; the neighbour itself where their discrete memory differs."""
+    before = tuple(np.asarray(a, dtype=float) for a in previous["state"])
+    omega_before = float(previous["omega"])
+    if omega_before == omega_current or any(
+        a.shape != b.shape for a, b in zip(before, current, strict=True)
+    ):
+        return current
+    z1, z0 = pack_z(current), pack_z(before)
+    if not np.array_equal(unpack_z(z1, before)[3], current[3]):
+        return current  # the laws' discrete memory (peak direction, start flags) differs
+    ratio = (omega - omega_current) / (omega_current - omega_before)
+    return unpack_z(z1 + ratio * (z1 - z0), current)
+
+
+def _scales(z, mapped, n, omega, contacts, laws, continuous, jenkins, plant) -> np.ndarray:
+    """Scale of each entry of z for the residual: displacements and sliders by the largest
+    displacement, velocities and rates by omega times it, normal forces (actuator output) by
+    the force that slips a contact at that displacement."""
+    scale_x = max(np.max(np.abs(np.concatenate([z[:n], mapped[:n]]))), 1e-300)
+    scale_v = max(np.max(np.abs(z[n : 2 * n])), omega * scale_x, 1e-300)
+    scales = np.full(z.size, scale_x)
+    scales[n : 2 * n] = scale_v
+    stiffness = max([e.stiffness for e in plant.elements] + [0.0])
+    offset = 2 * n + len(jenkins)
+    for k, (c, i) in enumerate(continuous):
+        if i == 4:  # actuator output (normal force)
+            kt = getattr(contacts[c], "tangential_stiffness", 0.0)
+            mu = contacts[c].friction_coefficient
+            slip = max(stiffness, kt) * scale_x / (mu if mu > 0.0 else 1.0)
+            scales[offset + k] = max(abs(z[offset + k]), abs(mapped[offset + k]), slip, 1e-300)
+        elif i == 5:  # previous rate
+            scales[offset + k] = scale_v
+    return scales

@@ -132,6 +132,8 @@ def _save_point(path: Path, point: dict, state) -> None:
             arrays[name] = np.asarray(array)
         if state.get("jacobian") is not None:
             arrays["jacobian"] = np.asarray(state["jacobian"])
+        arrays["omega"] = np.asarray(float(state["omega"]))
+        arrays["monodromy_age"] = np.asarray(int(state.get("monodromy_age", 0)))
     partial = path.with_name(path.name + ".partial")
     with open(partial, "wb") as handle:
         np.savez(handle, **arrays)
@@ -147,6 +149,8 @@ def _load_point(path: Path) -> tuple[dict, dict | None]:
         if "x0" in data:
             state = {"state": tuple(data[n].copy() for n in ("x0", "v0", "slider", "law_state"))}
             state["jacobian"] = data["jacobian"].copy() if "jacobian" in data else None
+            state["omega"] = float(data["omega"])
+            state["monodromy_age"] = int(data["monodromy_age"])
     point["receptance"] = complex(*point["receptance"])
     return point, state
 
@@ -179,7 +183,7 @@ def _continuation(
             if path.exists():
                 point, state = _load_point(path)
                 out.append(point)
-                start = state if point["converged"] else None
+                start = _next_start(start, state, point)
                 continue
         state = None
         try:
@@ -194,14 +198,24 @@ def _continuation(
             )
             point = _point(ss, dof)
             state = ss.state
-            start = ss.state if ss.converged else None
         except (ValueError, RuntimeError, ArithmeticError) as error:
             point = _failed(f"{type(error).__name__}: {error}")
-            start = None
+        start = _next_start(start, state, point)
         out.append(point)
         if path is not None:
             _save_point(path, point, state)
     return out
+
+
+def _next_start(start, state, point):
+    """Where the next frequency starts: this orbit, with the one before it for the secant
+    predictor when both are converged one-period orbits; rest (None) after a failure."""
+    if state is None or not point["converged"]:
+        return None
+    if start is None or point["order"] != 1 or start.get("order", 1) != 1:
+        return dict(state, order=point["order"])
+    before = {key: value for key, value in start.items() if key != "previous"}
+    return dict(state, order=point["order"], previous=before)
 
 
 def _manifest(checkpoint, description: dict, tasks) -> list:

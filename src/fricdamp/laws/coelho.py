@@ -90,8 +90,6 @@ class SemiActiveLaw(Law):
         Law sample period, s (None = every simulation step).
     """
 
-    continuous_state = (0, 1, 4, 5)  # peak, extremum, output, previous rate
-
     minimum_force: float = 0.0
     maximum_force: float = math.inf
     rate_limit: float = math.inf
@@ -118,6 +116,14 @@ class SemiActiveLaw(Law):
         object.__setattr__(self, "initial_peak", finite("initial_peak", self.initial_peak))
         if self.sample_period is not None:
             object.__setattr__(self, "sample_period", positive("sample_period", self.sample_period))
+
+    @property
+    def continuous_state(self) -> tuple[int, ...]:
+        """State entries a period map depends on continuously: the peak and the running
+        extremum; the actuator output only when a lag or rate limit remembers it (otherwise
+        each sample overwrites it before it is read)."""
+        remembers_output = self.time_constant > 0.0 or math.isfinite(self.rate_limit)
+        return (0, 1, 4) if remembers_output else (0, 1)
 
     def _common(self, period: float) -> list[float]:
         return [
@@ -254,6 +260,12 @@ class PredictiveBoundaryLayer(SemiActiveLaw):
             object.__setattr__(self, "omega", positive("omega", self.omega))
         if self.phi not in PHI_CODES:
             raise ParameterError(f"phi must be one of {sorted(PHI_CODES)}, got {self.phi!r}")
+
+    @property
+    def continuous_state(self) -> tuple[int, ...]:
+        """As for the other laws, plus the previous rate read by the linear predictor."""
+        entries = super().continuous_state
+        return entries + (5,) if self.predictor == "linear" else entries
 
     def parameters(self, contact=None, period: float | None = None) -> np.ndarray:
         if period is None:

@@ -3,7 +3,14 @@
 This is the only package that knows about numba.
 """
 
-from .engine import METHODS, simulate
+from .engine import METHODS, PreparedSimulation, prepare, simulate
 from .result import SimulationResult, SimulationStatistics
 
-__all__ = ["METHODS", "SimulationResult", "SimulationStatistics", "simulate"]
+__all__ = [
+    "METHODS",
+    "PreparedSimulation",
+    "SimulationResult",
+    "SimulationStatistics",
+    "prepare",
+    "simulate",
+]

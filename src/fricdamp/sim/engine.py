@@ -29,6 +29,8 @@ _OPTIONS = (
     "slider_position",
     "law_state",
 )
+_PREPARE_OPTIONS = ("save_every", "save_at", "max_output_bytes", "compiled")
+_START_OPTIONS = ("initial_state", "slider_position", "law_state")
 _USER_RUNS: dict[tuple[int, bool], object] = {}
 
 
@@ -131,6 +133,43 @@ def simulate(
             f"unknown keyword {key!r} for simulate(){hint} Valid options: "
             f"dt, duration, x0, v0, method, {', '.join(_OPTIONS)}"
         )
+    prepared = prepare(
+        plant,
+        contact,
+        law,
+        excitation,
+        dt=dt,
+        duration=duration,
+        method=method,
+        **{key: options[key] for key in _PREPARE_OPTIONS if key in options},
+    )
+    return prepared.run(
+        x0=x0,
+        v0=v0,
+        **{key: options[key] for key in _START_OPTIONS if key in options},
+    )
+
+
+def prepare(
+    plant,
+    contact,
+    law,
+    excitation=None,
+    *,
+    dt: float,
+    duration: float,
+    method: str = "exact",
+    save_every: int = 1,
+    save_at=None,
+    max_output_bytes: float = DEFAULT_MAX_OUTPUT_BYTES,
+    compiled: bool = True,
+) -> PreparedSimulation:
+    """Validate and pack one problem for repeated runs from different initial states.
+
+    Arguments as for :func:`simulate`. ``simulate(...)`` is ``prepare(...).run(x0, v0,
+    ...)``; keep the prepared object to run the same problem again (shooting, Monte Carlo
+    over initial conditions) without validating and packing each time.
+    """
     if not isinstance(plant, (Oscillator, Chain)):
         raise ParameterError(f"plant must be an Oscillator or a Chain, got {plant!r}")
     contacts = _as_list("contact", contact, (Coulomb, Jenkins))
@@ -147,19 +186,16 @@ def simulate(
         raise ParameterError(f"method must be one of {sorted(METHODS)}, got {method!r}")
     n_steps = _steps("duration", duration, dt)
     n = plant.n_dof
-    x0 = _initial_vector("x0", x0, n)
-    v0 = _initial_vector("v0", v0, n)
 
     # saving
-    save_every = options.get("save_every", 1)
     if (
         isinstance(save_every, bool)
         or not isinstance(save_every, (int, np.integer))
         or save_every < 1
     ):
         raise ParameterError(f"save_every must be a positive integer, got {save_every!r}")
-    if options.get("save_at") is not None:
-        times = np.array(options["save_at"], dtype=float).reshape(-1)
+    if save_at is not None:
+        times = np.array(save_at, dtype=float).reshape(-1)
         if not np.all(np.isfinite(times)):
             raise ParameterError("save_at must hold finite times")
         steps = np.round(times / dt)
@@ -175,7 +211,7 @@ def simulate(
         save_steps = np.arange(0, n_steps + 1, int(save_every), dtype=np.int64)
     nc = len(contacts)
     row_bytes = 8 * (1 + 2 * n + 4 * nc + 2 + nc + 1)
-    limit = float(options.get("max_output_bytes", DEFAULT_MAX_OUTPUT_BYTES))
+    limit = float(max_output_bytes)
     if save_steps.size * row_bytes > limit:
         raise ParameterError(
             f"saving {save_steps.size} samples would need {save_steps.size * row_bytes / 2**30:.1f}"
@@ -188,7 +224,6 @@ def simulate(
     every = np.ones(nc, dtype=np.int64)
     kinds = np.zeros(nc, dtype=np.int64)
     parameter_arrays, state_arrays = [], []
-    python_states: list = [None] * nc
     user_functions = []
     for c, item in enumerate(laws):
         if item.sample_period is not None:
@@ -203,11 +238,9 @@ def simulate(
             np.asarray(item.parameters(contact=contacts[c], period=period), dtype=float)
         )
         initial = item.initial_state()
-        if item.kind == KIND_PYTHON:
-            python_states[c] = initial
-            state_arrays.append(np.zeros(0))
-        else:
-            state_arrays.append(np.asarray(initial, dtype=float))
+        state_arrays.append(
+            np.zeros(0) if item.kind == KIND_PYTHON else np.asarray(initial, dtype=float)
+        )
     if len({id(f) for f in user_functions}) > 1:
         raise ParameterError(
             "all CompiledLaw objects of one simulation must share one function; select "
@@ -220,77 +253,16 @@ def simulate(
     for c in range(nc):
         law_parameters[c, : parameter_arrays[c].size] = parameter_arrays[c]
         law_state[c, : state_arrays[c].size] = state_arrays[c]
-    if options.get("law_state") is not None:
-        given = np.array(options["law_state"], dtype=float)
-        if given.shape != law_state.shape or not np.all(np.isfinite(given)):
-            raise ParameterError(
-                f"law_state must be a finite array of shape {law_state.shape} (as in "
-                f"final_state['law_state']), got shape {given.shape}"
-            )
-        law_state[:] = given
 
     packed = _packed(plant, contacts, excitation, dt, n_steps, method)
-    ny = packed.ny
-
-    # initial state
-    y = np.zeros(ny)
-    y[:n] = x0
-    y[n : 2 * n] = v0
-    # exosystem at t = 0, so that initial deformations include the support position
-    for i in range(packed.harmonic_omegas.size):
-        y[packed.offset_w + 2 * i] = 1.0
-    for j in range(packed.n_series):
-        y[packed.offset_w + 2 * packed.harmonic_omegas.size + 2 * j] = packed.series_values[0, j]
-    stuck = np.zeros(nc, dtype=np.int64)
-    sigma = np.ones(nc)
-    normal = np.zeros(nc)
-    energy = np.zeros(2 + nc)
-    initial_state = options.get("initial_state")
-    if initial_state is not None:
-        try:
-            y[:] = initial_state["y"]
-            stuck[:] = initial_state["stuck"]
-            sigma[:] = initial_state["sigma"]
-            normal[:] = initial_state["normal"]
-            law_state[:] = initial_state["law_state"]
-        except (KeyError, ValueError) as error:
-            raise ParameterError(
-                f"initial_state must be the final_state of a run of the same problem: {error}"
-            ) from None
+    compiled = bool(compiled)
+    if user_functions:
+        key = (id(user_functions[0]), compiled)
+        if key not in _USER_RUNS:
+            _USER_RUNS[key] = compiled_kernel.make_user_run(user_functions[0], pure=not compiled)
+        runner = _USER_RUNS[key]
     else:
-        slider = options.get("slider_position")
-        if slider is not None:
-            slider = _initial_vector("slider_position", slider, nc)
-        for c, item in enumerate(contacts):
-            u = packed.deformation_rows[c] @ y
-            rate = packed.rate_rows[c] @ y
-            if isinstance(item, Jenkins):
-                stuck[c] = 1
-                s0 = u if slider is None else slider[c]
-                y[packed.offset_g + c] = item.tangential_stiffness * s0
-            elif rate != 0.0:
-                sigma[c] = 1.0 if rate > 0 else -1.0
-            else:
-                stuck[c] = 1
-
-    counters = np.zeros(compiled_kernel.N_COUNTERS, dtype=np.int64)
-    contact_stats = np.zeros((nc, compiled_kernel.N_CONTACT_STATS))
-    dof_stats = np.zeros((n, 2))
-    n_save = save_steps.size
-    # every row the loop reaches is written; the result holds views of these arrays (energy
-    # terms one per row, so that each is contiguous)
-    outputs = (
-        save_steps,
-        np.empty(n_save),
-        np.empty((n_save, n)),
-        np.empty((n_save, n)),
-        np.empty((n_save, nc)),
-        np.empty((n_save, nc)),
-        np.empty((n_save, nc), dtype=bool),
-        np.empty((2 + nc, n_save)),
-        np.empty(n_save),
-        np.empty((n_save, nc)),
-    )
+        runner = compiled_kernel.run if compiled else load_pure("kernel").run
     system = (
         n,
         packed.offset_w,
@@ -325,85 +297,253 @@ def simulate(
         packed.element_stiffness,
         packed.substeps,
     )
-    external_normal = np.zeros(nc)
-    external_ready = np.zeros(nc, dtype=np.int64)
-    observation = np.zeros((nc, 8))
-    state = (y, stuck, sigma, normal, energy, contact_stats, dof_stats, counters)
-    law_arrays = (
-        kinds,
-        every,
-        law_parameters,
-        law_state,
-        external_normal,
-        external_ready,
-        observation,
+    return PreparedSimulation(
+        plant=plant,
+        contacts=tuple(contacts),
+        laws=tuple(laws),
+        excitation=excitation,
+        dt=dt,
+        duration=duration,
+        method=method,
+        n_steps=n_steps,
+        save_steps=save_steps,
+        packed=packed,
+        kinds=kinds,
+        every=every,
+        law_parameters=law_parameters,
+        initial_law_state=law_state,
+        runner=runner,
+        system=system,
     )
 
-    compiled = bool(options.get("compiled", True))
-    if user_functions:
-        key = (id(user_functions[0]), compiled)
-        if key not in _USER_RUNS:
-            _USER_RUNS[key] = compiled_kernel.make_user_run(user_functions[0], pure=not compiled)
-        runner = _USER_RUNS[key]
-    else:
-        runner = compiled_kernel.run if compiled else load_pure("kernel").run
 
-    method_code = METHODS[method]
-    status = compiled_kernel.STATUS_OK
-    while True:
-        status = runner(method_code, n_steps, dt, system, state, law_arrays, outputs)
-        if status != compiled_kernel.STATUS_NEEDS_LAW:
-            break
-        k = int(counters[compiled_kernel.C_STEP])
-        for c in range(nc):
-            if kinds[c] == KIND_PYTHON and k % every[c] == 0:
-                observed = Observation.from_array(observation[c])
-                value, python_states[c] = laws[c].step(observed, python_states[c])
-                external_normal[c] = float(value)
-                external_ready[c] = 1
+@dataclasses.dataclass(frozen=True, eq=False)
+class PreparedSimulation:
+    """One validated, packed problem (see :func:`prepare`); run it with :meth:`run`."""
 
-    done = int(counters[compiled_kernel.C_SAVE])
-    result = _unpack(
-        plant,
-        contacts,
-        laws,
-        excitation,
-        packed,
-        dt,
-        duration,
-        method,
-        save_steps,
-        outputs,
-        done,
-        state,
-        law_state,
-        contact_stats,
-        dof_stats,
-        counters,
-        status,
-        n_steps,
-    )
-    if status != compiled_kernel.STATUS_OK:
-        k = int(counters[compiled_kernel.C_STEP])
-        detail = compiled_kernel.STATUS_MESSAGES.get(status, f"status {status}")
-        if status == compiled_kernel.STATUS_BAD_LAW_OUTPUT:
-            bad = [
-                c
-                for c in range(nc)
-                if not (observation[c, 4] >= 0.0 and np.isfinite(observation[c, 4]))
-            ]
-            c = bad[0] if bad else 0
-            detail += (
-                f": law[{c}] ({type(laws[c]).__name__}) returned {observation[c, 4]!r} "
-                f"N; normal forces must be finite and >= 0"
-            )
-        error = SimulationError(
-            f"simulation stopped at t = {k * dt!r} s (step {k} of {n_steps}): {detail}. "
-            "The samples computed so far are in the exception's .result"
+    plant: object
+    contacts: tuple
+    laws: tuple
+    excitation: object
+    dt: float
+    duration: float
+    method: str
+    n_steps: int
+    save_steps: np.ndarray
+    packed: object
+    kinds: np.ndarray
+    every: np.ndarray
+    law_parameters: np.ndarray
+    initial_law_state: np.ndarray
+    runner: object
+    system: tuple
+
+    def run(
+        self, x0=0.0, v0=0.0, *, initial_state=None, slider_position=None, law_state=None
+    ) -> SimulationResult:
+        """Simulate from x0 (m), v0 (m/s) (or ``initial_state``); as :func:`simulate`."""
+        n = self.plant.n_dof
+        state, law_arrays = self._start(
+            _initial_vector("x0", x0, n),
+            _initial_vector("v0", v0, n),
+            initial_state,
+            slider_position,
+            self._law_state(law_state),
         )
-        error.result = result
-        raise error
-    return result
+        outputs = _outputs(self.save_steps, n, len(self.contacts))
+        status = self._execute(state, law_arrays, outputs)
+        return self._finish(state, law_arrays, outputs, status)
+
+    def final_state(self, x0, v0, slider_position, law_state) -> tuple:
+        """(x, v, slider positions, law state) at the end of a run from the given state.
+
+        The repeated one-period map of shooting and time marching: nothing saved but the
+        last sample and no result record. Arguments are float arrays shaped as in
+        ``final_state`` (x0, v0 per dof, one slider position per contact); a run that fails
+        raises SimulationError as :meth:`run` would.
+        """
+        n = self.plant.n_dof
+        law_state = np.array(law_state, dtype=float)
+        if law_state.shape != self.initial_law_state.shape or np.shape(x0) != (n,):
+            raise ParameterError(
+                f"final_state needs x0, v0 of shape ({n},) and law_state of shape "
+                f"{self.initial_law_state.shape}, got {np.shape(x0)} and {law_state.shape}"
+            )
+        state, law_arrays = self._start(
+            np.asarray(x0, dtype=float),
+            np.asarray(v0, dtype=float),
+            None,
+            np.asarray(slider_position, dtype=float),
+            law_state,
+        )
+        outputs = _outputs(self.save_steps[-1:], n, len(self.contacts))
+        status = self._execute(state, law_arrays, outputs)
+        if status != compiled_kernel.STATUS_OK:
+            # run again with every sample saved: the error carries what was computed
+            self.run(x0, v0, slider_position=slider_position, law_state=law_state)
+        y = state[0]
+        sliders = _sliders(self, y, _contact_forces(self, y, state[1]))
+        return y[:n].copy(), y[n : 2 * n].copy(), sliders, law_arrays[3]
+
+    # -- internals -------------------------------------------------------------------------
+    def _law_state(self, given) -> np.ndarray:
+        law_state = self.initial_law_state.copy()
+        if given is not None:
+            given = np.array(given, dtype=float)
+            if given.shape != law_state.shape or not np.all(np.isfinite(given)):
+                raise ParameterError(
+                    f"law_state must be a finite array of shape {law_state.shape} (as in "
+                    f"final_state['law_state']), got shape {given.shape}"
+                )
+            law_state[:] = given
+        return law_state
+
+    def _start(self, x0, v0, initial_state, slider, law_state) -> tuple:
+        """Kernel state and law arrays at t = 0."""
+        packed, contacts = self.packed, self.contacts
+        n, nc = self.plant.n_dof, len(contacts)
+        y = np.zeros(packed.ny)
+        y[:n] = x0
+        y[n : 2 * n] = v0
+        # exosystem at t = 0, so that initial deformations include the support position
+        for i in range(packed.harmonic_omegas.size):
+            y[packed.offset_w + 2 * i] = 1.0
+        for j in range(packed.n_series):
+            y[packed.offset_w + 2 * packed.harmonic_omegas.size + 2 * j] = packed.series_values[
+                0, j
+            ]
+        stuck = np.zeros(nc, dtype=np.int64)
+        sigma = np.ones(nc)
+        normal = np.zeros(nc)
+        if initial_state is not None:
+            try:
+                y[:] = initial_state["y"]
+                stuck[:] = initial_state["stuck"]
+                sigma[:] = initial_state["sigma"]
+                normal[:] = initial_state["normal"]
+                law_state[:] = initial_state["law_state"]
+            except (KeyError, ValueError) as error:
+                raise ParameterError(
+                    f"initial_state must be the final_state of a run of the same problem: {error}"
+                ) from None
+        else:
+            if slider is not None:
+                slider = _initial_vector("slider_position", slider, nc)
+            for c, item in enumerate(contacts):
+                u = packed.deformation_rows[c] @ y
+                rate = packed.rate_rows[c] @ y
+                if isinstance(item, Jenkins):
+                    stuck[c] = 1
+                    s0 = u if slider is None else slider[c]
+                    y[packed.offset_g + c] = item.tangential_stiffness * s0
+                elif rate != 0.0:
+                    sigma[c] = 1.0 if rate > 0 else -1.0
+                else:
+                    stuck[c] = 1
+        state = (
+            y,
+            stuck,
+            sigma,
+            normal,
+            np.zeros(2 + nc),
+            np.zeros((nc, compiled_kernel.N_CONTACT_STATS)),
+            np.zeros((n, 2)),
+            np.zeros(compiled_kernel.N_COUNTERS, dtype=np.int64),
+        )
+        law_arrays = (
+            self.kinds,
+            self.every,
+            self.law_parameters,
+            law_state,
+            np.zeros(nc),
+            np.zeros(nc, dtype=np.int64),
+            np.zeros((nc, 8)),
+        )
+        return state, law_arrays
+
+    def _execute(self, state, law_arrays, outputs) -> int:
+        """Run the compiled loop, sampling plain-Python laws where it asks; the status."""
+        counters = state[7]
+        kinds, every, _, _, external_normal, external_ready, observation = law_arrays
+        python_states = [
+            law.initial_state() if law.kind == KIND_PYTHON else None for law in self.laws
+        ]
+        system = self.system
+        method_code = METHODS[self.method]
+        while True:
+            status = self.runner(
+                method_code, self.n_steps, self.dt, system, state, law_arrays, outputs
+            )
+            if status != compiled_kernel.STATUS_NEEDS_LAW:
+                return status
+            k = int(counters[compiled_kernel.C_STEP])
+            for c in range(len(self.laws)):
+                if kinds[c] == KIND_PYTHON and k % every[c] == 0:
+                    observed = Observation.from_array(observation[c])
+                    value, python_states[c] = self.laws[c].step(observed, python_states[c])
+                    external_normal[c] = float(value)
+                    external_ready[c] = 1
+
+    def _finish(self, state, law_arrays, outputs, status) -> SimulationResult:
+        """The result record; raises SimulationError (result attached) on a failed run."""
+        counters = state[7]
+        nc = len(self.contacts)
+        done = int(counters[compiled_kernel.C_SAVE])
+        result = _unpack(self, outputs[0], outputs, done, state, law_arrays[3], status)
+        if status != compiled_kernel.STATUS_OK:
+            k = int(counters[compiled_kernel.C_STEP])
+            observation = law_arrays[6]
+            detail = compiled_kernel.STATUS_MESSAGES.get(status, f"status {status}")
+            if status == compiled_kernel.STATUS_BAD_LAW_OUTPUT:
+                bad = [
+                    c
+                    for c in range(nc)
+                    if not (observation[c, 4] >= 0.0 and np.isfinite(observation[c, 4]))
+                ]
+                c = bad[0] if bad else 0
+                detail += (
+                    f": law[{c}] ({type(self.laws[c]).__name__}) returned "
+                    f"{float(observation[c, 4])!r} N; normal forces must be finite and >= 0"
+                )
+            error = SimulationError(
+                f"simulation stopped at t = {k * self.dt!r} s (step {k} of {self.n_steps}): "
+                f"{detail}. The samples computed so far are in the exception's .result"
+            )
+            error.result = result
+            raise error
+        return result
+
+
+def _outputs(save_steps, n, nc) -> tuple:
+    """Output arrays for the saved steps; every row the loop reaches is written, and a result
+    holds views of them (energy terms one per row, so that each is contiguous)."""
+    n_save = save_steps.size
+    return (
+        save_steps,
+        np.empty(n_save),
+        np.empty((n_save, n)),
+        np.empty((n_save, n)),
+        np.empty((n_save, nc)),
+        np.empty((n_save, nc)),
+        np.empty((n_save, nc), dtype=bool),
+        np.empty((2 + nc, n_save)),
+        np.empty(n_save),
+        np.empty((n_save, nc)),
+    )
+
+
+def _contact_forces(prepared, y, stuck) -> np.ndarray:
+    """Friction force of each contact in state y with stuck flags ``stuck``, N."""
+    packed = prepared.packed
+    if stuck.size and prepared.method == "exact":
+        return packed.force_rows[int(np.dot(stuck, 1 << np.arange(stuck.size)))] @ y
+    return np.array([_lu_force(packed, stuck, y, c) for c in range(stuck.size)])
+
+
+def _sliders(prepared, y, forces) -> np.ndarray:
+    """Slider position s = u - f / kt of each contact (u for a Coulomb contact), m."""
+    kt = prepared.packed.tangential_stiffness
+    return prepared.packed.deformation_rows @ y - forces / np.where(kt > 0, kt, np.inf)
 
 
 def _lu_force(packed, stuck, y, c) -> float:
@@ -461,26 +601,7 @@ def _squeeze(array: np.ndarray) -> np.ndarray:
     return array[:, 0] if array.ndim == 2 and array.shape[1] == 1 else array
 
 
-def _unpack(
-    plant,
-    contacts,
-    laws,
-    excitation,
-    packed,
-    dt,
-    duration,
-    method,
-    save_steps,
-    outputs,
-    done,
-    state,
-    law_state,
-    contact_stats,
-    dof_stats,
-    counters,
-    status,
-    n_steps,
-) -> SimulationResult:
+def _unpack(prepared, save_steps, outputs, done, state, law_state, status) -> SimulationResult:
     from ..sim.kernel import (
         C_EVENTS,
         C_MAX_EVENTS,
@@ -493,15 +614,9 @@ def _unpack(
     )
 
     (_, time, x, v, force, normal, stuck, energy, stored, deformation) = outputs
-    y, stuck_now, sigma, normal_now, _, _, _, _ = state
-    forces = np.array(
-        [
-            (packed.force_rows[int(np.dot(stuck_now, 1 << np.arange(stuck_now.size)))][c] @ y)
-            if method == "exact"
-            else _lu_force(packed, stuck_now, y, c)
-            for c in range(stuck_now.size)
-        ]
-    )
+    y, stuck_now, sigma, normal_now, _, contact_stats, dof_stats, counters = state
+    packed, dt = prepared.packed, prepared.dt
+    forces = _contact_forces(prepared, y, stuck_now)
     simulated = max(int(counters[0]) * dt, 1e-300)
     statistics = SimulationStatistics(
         max_abs_displacement=dof_stats[:, 0].copy(),
@@ -516,14 +631,14 @@ def _unpack(
         zeno_resolutions=int(counters[C_ZENO]),
     )
     parameters = {
-        "plant": plant,
-        "contacts": tuple(contacts),
-        "laws": tuple(laws),
-        "excitation": excitation,
+        "plant": prepared.plant,
+        "contacts": prepared.contacts,
+        "laws": prepared.laws,
+        "excitation": prepared.excitation,
         "dt": dt,
-        "duration": duration,
-        "method": method,
-        "n_steps": n_steps,
+        "duration": prepared.duration,
+        "method": prepared.method,
+        "n_steps": prepared.n_steps,
         "saved_steps": save_steps[:done].copy(),
     }
     final_state = {
@@ -536,8 +651,7 @@ def _unpack(
         # per contact at the end: deformation u (m), friction force f (N), slider s = u - f/kt
         "deformation": packed.deformation_rows @ y,
         "force": forces,
-        "slider_position": packed.deformation_rows @ y
-        - forces / np.where(packed.tangential_stiffness > 0, packed.tangential_stiffness, np.inf),
+        "slider_position": _sliders(prepared, y, forces),
     }
     status_text = compiled_kernel.STATUS_MESSAGES.get(status, f"status {status}")
     return SimulationResult(

@@ -103,22 +103,24 @@ def test_up_and_down_sweeps_expose_coexisting_branches():
 
 
 def test_a_point_without_periodic_attractor_says_why():
-    # case A below resonance, continued up from 0.5 omega_n: the peak detector follows the
-    # extra local extrema of a response with superharmonic content; the normal force jumps
-    # irregularly and no orbit settles (from rest, another, periodic, attractor is reached)
+    # case B (on/off) at resonance: the switching and the peak memory keep the response
+    # wandering (cycle-to-cycle changes of a few per cent for hundreds of periods), while
+    # well above resonance it settles on a one-period orbit
     from fricdamp.studies.coelho2014 import Rig
 
     rig = Rig()
     sweep = fd.frequency_sweep(
         rig.plant,
         rig.contact,
-        fd.laws.PeakOptimal(),
-        np.linspace(0.5, 2.0, 40)[:3] * rig.natural_frequency,
+        fd.laws.SmartSpring(),
+        np.array([1.02, 1.6]) * rig.natural_frequency,
         force_amplitude=1.0,
         jobs=1,
         progress=False,
     )
-    assert sweep.converged[0] and sweep.errors[0] == ""
-    assert not sweep.converged[2]
-    assert "no periodic orbit" in sweep.errors[2]
-    assert np.isfinite(sweep.amplitude[2])  # the last orbit is still reported
+    assert sweep.converged[1] and sweep.errors[1] == ""
+    assert not sweep.converged[0]
+    assert "no periodic orbit" in sweep.errors[0]
+    # the change is a real wandering of the orbit, not an artefact of a vanishing scale
+    assert 1e-3 < float(sweep.errors[0].split("change ")[1].split(" ")[0]) < 1.0
+    assert np.isfinite(sweep.amplitude[0])  # the last orbit is still reported
