@@ -96,3 +96,121 @@ def test_increasing_passive_normal_force_lowers_the_peak_then_a_new_one_appears(
     assert peaks[0.0][1] == pytest.approx(1.0, abs=0.03)
     assert peaks[1e6][1] == pytest.approx(np.sqrt(3.0), abs=0.02)  # new resonance
     assert peaks[1e6][0] > 10 * peaks[5.0][0]  # and it is a sharp peak again
+
+
+def _rig_case_a(ratio):
+    from fricdamp.studies.coelho2014 import Rig
+
+    rig = Rig()
+    return rig, fd.laws.PeakOptimal(), ratio * rig.natural_frequency
+
+
+@pytest.mark.parametrize("ratio", [0.8, 1.2])
+@pytest.mark.parametrize("fresh", [True, False])
+def test_floquet_multiplier_is_the_contraction_of_a_perturbation(ratio, fresh):
+    # the largest multiplier of the monodromy (finite-difference, or the Broyden-updated
+    # estimate) against what marching from a perturbed orbit measures; a passive Jenkins
+    # contact that stops twice a cycle has a smooth period map
+    omega = ratio * WN
+    contact, law, force = fd.Jenkins(0.2, KT), fd.laws.Passive(0.5), fd.Harmonic(1.0, omega)
+    ss = fd.steady_state(PLANT, contact, law, force, fresh_monodromy=fresh)
+    assert ss.converged and ss.solver == "shooting" and ss.stops_per_cycle[0] == 2
+    assert ss.monodromy == ("finite-difference" if fresh else "broyden")
+    x0, v0, slider, law_state = ss.state["state"]
+    period = 2 * np.pi / omega
+    scale = ss.amplitude[0]
+    marched = fd.simulate(
+        PLANT,
+        contact,
+        law,
+        force,
+        dt=period / 100,
+        duration=31 * period,
+        save_every=100,
+        x0=x0 + 1e-5 * scale,
+        v0=v0,
+        slider_position=slider,
+        law_state=law_state,
+    )
+    # the cycle-to-cycle change decays as the largest multiplier to the power of periods
+    change = np.hypot(
+        np.diff(marched.displacement) / scale, np.diff(marched.velocity) / (omega * scale)
+    )
+    measured = (change[30] / change[10]) ** (1 / 20)
+    assert 0.5 < measured < 0.95
+    assert ss.floquet_multiplier == pytest.approx(measured, rel=0.02 if fresh else 0.05)
+
+
+def test_secant_predictor_finds_the_same_orbit_in_fewer_periods():
+    rig, law, omega = _rig_case_a(1.5)
+    contact = rig.contact
+    first = fd.steady_state(rig.plant, contact, law, fd.Harmonic(1.0, omega))
+    second = fd.steady_state(
+        rig.plant,
+        contact,
+        law,
+        fd.Harmonic(1.0, 1.004 * omega),
+        start=first.state,
+        warmup_periods=0,
+    )
+    target = fd.Harmonic(1.0, 1.008 * omega)
+    plain = fd.steady_state(rig.plant, contact, law, target, start=second.state, warmup_periods=0)
+    predicted = fd.steady_state(
+        rig.plant,
+        contact,
+        law,
+        target,
+        start=dict(second.state, previous=first.state),
+        warmup_periods=0,
+    )
+    assert plain.converged and predicted.converged
+    assert abs(predicted.receptance[0] - plain.receptance[0]) <= 1e-8 * abs(plain.receptance[0])
+    assert predicted.periods_integrated <= plain.periods_integrated
+
+
+def test_the_returned_orbit_is_the_period_from_the_returned_state():
+    # the orbit may be a period saved in passing during Newton or marching: it must be the
+    # period that starts from the state handed on to the next frequency
+    rig, law, omega = _rig_case_a(1.3)
+    force = fd.Harmonic(1.0, omega)
+    for solver in ("shooting", "marching"):
+        ss = fd.steady_state(rig.plant, rig.contact, law, force, solver=solver)
+        x0, v0, slider, law_state = ss.state["state"]
+        period = 2 * np.pi / omega
+        again = fd.simulate(
+            rig.plant,
+            rig.contact,
+            law,
+            force,
+            dt=period / 100,
+            duration=period,
+            x0=x0,
+            v0=v0,
+            slider_position=slider,
+            law_state=law_state,
+        )
+        assert ss.converged and ss.solver == solver
+        np.testing.assert_array_equal(again.displacement, ss.orbit.displacement)
+        np.testing.assert_array_equal(again.normal_force, ss.orbit.normal_force)
+
+
+def test_shooting_converges_along_a_family_of_orbits():
+    # case A of the rig near 1.1 omega_n: the monodromy has an eigenvalue 1 (to 3e-7 by
+    # finite differences) along which orbits form a family; Newton must step only across it.
+    # The sweep runs from one point to the next with shooting alone.
+    from fricdamp.studies.coelho2014 import Rig
+
+    rig = Rig()
+    omegas = np.linspace(0.5, 2.0, 400)[150:165] * rig.natural_frequency
+    sweep = fd.frequency_sweep(
+        rig.plant,
+        rig.contact,
+        fd.laws.PeakOptimal(),
+        omegas,
+        force_amplitude=1.0,
+        jobs=1,
+        progress=False,
+        solver="shooting",
+    )
+    assert sweep.converged.all()
+    assert sweep.periods_integrated[1:].max() <= 20

@@ -117,6 +117,7 @@ def steady_state(
     warmup_periods: int = 3,
     start: dict | None = None,
     solver: str = "auto",
+    fresh_monodromy: bool = False,
 ) -> SteadyState:
     """Periodic steady state of a friction-damped structure under harmonic excitation.
 
@@ -142,6 +143,15 @@ def steady_state(
         "auto": shooting; if Newton fails, or finds an unstable orbit (largest Floquet
         multiplier > 1, one an experiment would not see), march from the warm-up state
         instead. "shooting" never marches; "marching" never shoots.
+    fresh_monodromy : bool
+        True: the Floquet multiplier always comes from a finite-difference monodromy at the
+        orbit (one period more per entry of z). False (default): when Newton ends with a
+        Broyden-updated monodromy whose largest multiplier is below 0.9, that estimate is
+        reported and classifies the orbit as stable (within a few per cent of the
+        finite-difference value on smooth maps); ``SteadyState.monodromy`` says which.
+        Where the orbit sits on a kink of the period map (the peak-based laws of cases A-D
+        often do: a law decision or mode change pinned to a sample instant), derivatives
+        are one-sided and any monodromy describes one side only.
     """
     if solver not in SOLVERS:
         raise ParameterError(f"solver must be one of {SOLVERS}, got {solver!r}")
@@ -324,7 +334,7 @@ def steady_state(
         if (
             not fresh
             and residual <= tolerance
-            and (multiplier > STABILITY_MARGIN or age >= MAX_MONODROMY_AGE)
+            and (fresh_monodromy or multiplier > STABILITY_MARGIN or age >= MAX_MONODROMY_AGE)
         ):
             # an updated (Broyden) estimate is accurate only along the steps taken: near
             # the stability limit, or when it is old, classify with a fresh monodromy (which

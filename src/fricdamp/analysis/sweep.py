@@ -297,6 +297,7 @@ def frequency_sweep(
         "max_newton",
         "max_periods",
         "solver",
+        "fresh_monodromy",
     }
     if unknown:
         raise ParameterError(f"unknown options for frequency_sweep: {sorted(unknown)}")
