@@ -37,9 +37,13 @@ STAGNATION_PERIODS = 300  # marching gives up when the residual has not halved f
 NEUTRAL = 1e-5
 #: a Newton step at most this many tolerances long is expected to land on the orbit
 SAMPLED_STEP = 100.0
-#: a Broyden-updated monodromy classifies stability only if its largest multiplier is below
-#: this and it descends from a finite-difference one at most MAX_MONODROMY_AGE orbits back
+#: a Broyden-updated monodromy classifies stability only if its largest multiplier is clear
+#: of 1 by ESTIMATE_SAFETY times its error at the last check against a finite-difference
+#: one (at least MIN_STABILITY_MARGIN; 1 - STABILITY_MARGIN before any check), and it
+#: descends from a finite-difference one at most MAX_MONODROMY_AGE orbits back
 STABILITY_MARGIN = 0.9
+ESTIMATE_SAFETY = 3.0
+MIN_STABILITY_MARGIN = 0.02
 MAX_MONODROMY_AGE = 8
 
 
@@ -69,7 +73,8 @@ class SteadyState:
         "",
         "where floquet_multiplier comes from: 'finite-difference' (at this orbit), 'broyden' "
         "(a neighbour's finite-difference monodromy updated along the Newton steps; used only "
-        "below a multiplier of 0.9) or 'none'",
+        "when clear of 1 by three times its error at the last check, 0.1 before one) or "
+        "'none'",
     )
     residual: float = _unit("1", "max |P(z) - z| / scale at the returned orbit")
     amplitude: np.ndarray = _unit("m", "max |x| over the period, per dof")
@@ -146,9 +151,11 @@ def steady_state(
     fresh_monodromy : bool
         True: the Floquet multiplier always comes from a finite-difference monodromy at the
         orbit (one period more per entry of z). False (default): when Newton ends with a
-        Broyden-updated monodromy whose largest multiplier is below 0.9, that estimate is
-        reported and classifies the orbit as stable (within a few per cent of the
-        finite-difference value on smooth maps); ``SteadyState.monodromy`` says which.
+        Broyden-updated monodromy whose largest multiplier is clear of 1 (by 0.1, or in a
+        sweep by three times the estimate's error at the last check against a
+        finite-difference monodromy, at least 0.02), that estimate is reported and
+        classifies the orbit as stable (within a few per cent of the finite-difference
+        value on smooth maps); ``SteadyState.monodromy`` says which.
         Where the orbit sits on a kink of the period map (the peak-based laws of cases A-D
         often do: a law decision or mode change pinned to a sample instant), derivatives
         are one-sided and any monodromy describes one side only.
@@ -269,7 +276,10 @@ def steady_state(
     # step fails
     jacobian = None
     fresh = False
-    age = 0  # finite-difference monodromies since this one was one (Broyden-updated)
+    age = 0  # orbits since this monodromy was a finite-difference one (Broyden-updated)
+    # the Broyden estimate's largest multiplier minus the finite-difference one, the last
+    # time both were known (None: not yet)
+    estimate_error = None if start is None else start.get("multiplier_error")
     given = None if start is None else start.get("jacobian")
     if given is not None and np.shape(given) == (z.size, z.size) and np.all(np.isfinite(given)):
         jacobian = np.array(given, dtype=float)
@@ -331,16 +341,24 @@ def steady_state(
     if jacobian is not None:
         multiplier = _largest_multiplier(jacobian)
         monodromy = "finite-difference" if fresh else "broyden"
+        # an updated (Broyden) estimate is accurate only along the steps taken: classify
+        # with it only when it is clear of 1 by several times the error it had the last time
+        # it was checked against a finite-difference one, and is not old
+        margin = (
+            1.0 - STABILITY_MARGIN
+            if estimate_error is None
+            else max(ESTIMATE_SAFETY * estimate_error, MIN_STABILITY_MARGIN)
+        )
         if (
             not fresh
             and residual <= tolerance
-            and (fresh_monodromy or multiplier > STABILITY_MARGIN or age >= MAX_MONODROMY_AGE)
+            and (fresh_monodromy or multiplier + margin >= 1.0 or age >= MAX_MONODROMY_AGE)
         ):
-            # an updated (Broyden) estimate is accurate only along the steps taken: near
-            # the stability limit, or when it is old, classify with a fresh monodromy (which
-            # also starts the next frequency)
+            # a fresh monodromy, which also starts the next frequency
+            estimate = multiplier
             jacobian, fresh, age = finite_difference_jacobian(), True, 0
             multiplier = _largest_multiplier(jacobian)
+            estimate_error = abs(multiplier - estimate)
             monodromy = "finite-difference"
     unstable = residual <= tolerance and multiplier > 1.0 + 1e-6
     order = 1
@@ -409,6 +427,7 @@ def steady_state(
             "omega": omega,
             "jacobian": jacobian if solver == "shooting" else None,
             "monodromy_age": age,
+            "multiplier_error": estimate_error,
         },
         version=__version__,
     )

@@ -134,6 +134,8 @@ def _save_point(path: Path, point: dict, state) -> None:
             arrays["jacobian"] = np.asarray(state["jacobian"])
         arrays["omega"] = np.asarray(float(state["omega"]))
         arrays["monodromy_age"] = np.asarray(int(state.get("monodromy_age", 0)))
+        if state.get("multiplier_error") is not None:
+            arrays["multiplier_error"] = np.asarray(float(state["multiplier_error"]))
     partial = path.with_name(path.name + ".partial")
     with open(partial, "wb") as handle:
         np.savez(handle, **arrays)
@@ -151,6 +153,9 @@ def _load_point(path: Path) -> tuple[dict, dict | None]:
             state["jacobian"] = data["jacobian"].copy() if "jacobian" in data else None
             state["omega"] = float(data["omega"])
             state["monodromy_age"] = int(data["monodromy_age"])
+            state["multiplier_error"] = (
+                float(data["multiplier_error"]) if "multiplier_error" in data else None
+            )
     point["receptance"] = complex(*point["receptance"])
     return point, state
 

@@ -12,10 +12,10 @@ from .. import __version__
 from .._validate import positive
 from ..errors import ParameterError, SimulationError
 from ..laws.base import KIND_PYTHON, KIND_USER_COMPILED, Law, Observation
-from ..models import Chain, Coulomb, ForceSeries, Jenkins, Oscillator
+from ..models import Chain, Coulomb, ForceSeries, Harmonic, Jenkins, Oscillator
 from . import kernel as compiled_kernel
 from ._jit import load_pure
-from .packing import pack
+from .packing import pack, retune
 from .result import SimulationResult, SimulationStatistics
 
 METHODS = {"exact": compiled_kernel.METHOD_EXACT, "lu2006": compiled_kernel.METHOD_LU2006}
@@ -581,10 +581,43 @@ def _packed(plant, contacts, excitation, dt, n_steps, method):
             grid = np.arange(n_steps + 1) * dt
             values = np.column_stack([s.sample(grid) for s in series])
             return dataclasses.replace(packed, series_values=values)
-    packed = pack(plant, contacts, excitation, dt, n_steps, method)
+    packed = _retuned(key) or pack(plant, contacts, excitation, dt, n_steps, method)
     _PACK_CACHE.insert(0, (key, packed))
     del _PACK_CACHE[_PACK_CACHE_SIZE:]
     return packed
+
+
+def _retuned(key):
+    """A cached problem that differs only in its harmonic frequencies (and so dt), retuned
+    (see packing.retune); None if there is none."""
+    plant, contacts, items, dt, n_steps, method = key
+    if method != "exact" or not items or not all(type(item) is Harmonic for item in items):
+        return None
+    pattern = _frequency_pattern(items)
+    for (c_plant, c_contacts, c_items, _, c_steps, c_method), packed in _PACK_CACHE:
+        if (
+            c_plant is plant
+            and c_steps == n_steps
+            and c_method == method
+            and len(c_contacts) == len(contacts)
+            and all(a is b for a, b in zip(c_contacts, contacts, strict=True))
+            and len(c_items) == len(items)
+            and all(type(item) is Harmonic for item in c_items)
+            and all(
+                (a.amplitude, a.phase, a.dof) == (b.amplitude, b.phase, b.dof)
+                for a, b in zip(c_items, items, strict=True)
+            )
+            and _frequency_pattern(c_items) == pattern
+        ):
+            omegas = list(dict.fromkeys(item.omega for item in items))
+            return retune(packed, omegas, dt)
+    return None
+
+
+def _frequency_pattern(items) -> tuple:
+    """Which distinct frequency (in order of first appearance) each harmonic has."""
+    distinct = list(dict.fromkeys(item.omega for item in items))
+    return tuple(distinct.index(item.omega) for item in items)
 
 
 def _same_matrices(cached, item) -> bool:

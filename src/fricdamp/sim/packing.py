@@ -19,7 +19,7 @@ contacts (a bit mask). Every per-mode matrix is computed here once, with scipy.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 
@@ -395,6 +395,64 @@ def pack(plant, contacts, excitation, dt: float, n_steps: int, method: str = "ex
         series_values=series_values,
         element_rows=np.array(element_rows).reshape(-1, ny),
         element_stiffness=np.array(element_stiffness, dtype=float),
+        dt=dt,
+        substeps=substeps,
+    )
+
+
+def _exosystem(packed: Packed, omegas) -> np.ndarray:
+    """The harmonic exosystem block of A (ny x ny) for the distinct frequencies omegas."""
+    exo = np.zeros((packed.ny, packed.ny))
+    for i, omega in enumerate(omegas):
+        k = packed.offset_w + 2 * i
+        exo[k, k + 1] = -omega
+        exo[k + 1, k] = omega
+    return exo
+
+
+def retune(packed: Packed, omegas, dt: float) -> Packed:
+    """The exact method's matrices of the same problem with its harmonic frequencies
+    replaced by ``omegas`` (rad/s, one per distinct frequency, same order) and step dt (s).
+
+    Forcing amplitudes, phases and dofs enter the matrices independently of the frequency,
+    so only the exosystem block, the rows derived from A, the sub-step count and the step
+    matrices change; the result equals pack() of the retuned problem bit for bit. For a
+    sweep, where every point is a new frequency, this replaces most of pack()'s work.
+    Not for base motion (its rows depend on the frequency), force series or lu2006.
+    """
+    omegas = np.asarray(omegas, dtype=float)
+    if omegas.shape != packed.harmonic_omegas.shape or packed.n_series:
+        raise ParameterError("retune needs the same number of harmonic frequencies, no series")
+    a_modes = packed.a_modes - _exosystem(packed, packed.harmonic_omegas)[None]
+    a_modes += _exosystem(packed, omegas)[None]
+    force_rate_rows = np.empty_like(packed.force_rate_rows)
+    rate_rate_rows = np.empty_like(packed.rate_rate_rows)
+    for mask in range(a_modes.shape[0]):
+        force_rate_rows[mask] = packed.force_rows[mask] @ a_modes[mask]
+        rate_rate_rows[mask] = packed.rate_rows @ a_modes[mask]
+    radius = linalg.spectral_radius(a_modes)
+    substeps = max(1, int(np.ceil(radius * dt / SUBSTEP_ANGLE)))
+    phi_modes = np.zeros_like(packed.phi_modes)
+    w_input = np.zeros_like(packed.w_input)
+    w_viscous = np.zeros_like(packed.w_viscous)
+    linalg.step_matrices(
+        a_modes,
+        packed.q_input,
+        np.ascontiguousarray(packed.q_viscous),
+        dt / substeps,
+        phi_modes,
+        w_input,
+        w_viscous,
+    )
+    return replace(
+        packed,
+        a_modes=a_modes,
+        phi_modes=phi_modes,
+        force_rate_rows=force_rate_rows,
+        rate_rate_rows=rate_rate_rows,
+        w_input=w_input,
+        w_viscous=w_viscous,
+        harmonic_omegas=omegas,
         dt=dt,
         substeps=substeps,
     )
