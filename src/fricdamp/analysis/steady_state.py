@@ -197,22 +197,22 @@ def steady_state(
             if i < size:
                 continuous.append((c, i))
 
+    memory = (
+        np.array([c for c, _ in continuous], dtype=np.int64),
+        np.array([i for _, i in continuous], dtype=np.int64),
+    )
+    sliders = np.array(jenkins, dtype=np.int64)
+
     def pack_z(state):
         x0, v0, slider, law_state = state
-        parts = [x0, v0, slider[jenkins]] + [np.array([law_state[c, i]]) for c, i in continuous]
-        return np.concatenate(parts)
+        return np.concatenate((x0, v0, slider[sliders], law_state[memory]))
 
     def unpack_z(z, template):
         x0, v0, slider, law_state = (a.copy() for a in template)
         x0[:] = z[:n]
         v0[:] = z[n : 2 * n]
-        k = 2 * n
-        for c in jenkins:
-            slider[c] = z[k]
-            k += 1
-        for c, i in continuous:
-            law_state[c, i] = z[k]
-            k += 1
+        slider[sliders] = z[2 * n : 2 * n + sliders.size]
+        law_state[memory] = z[2 * n + sliders.size :]
         return x0, v0, slider, law_state
 
     if start is not None:
@@ -388,13 +388,13 @@ def steady_state(
             # an orbit of several periods (subharmonic): z returns after `order` periods
             history.append(z)
             history = history[-MAX_ORDER:]
-            for m in range(2, len(history)):
-                back = np.max(np.abs(history[-1] - history[-1 - m]) / scales)
-                if back <= tolerance:
-                    order, residual = m, back
+            if len(history) > 2:
+                # z against z 2, 3, ... periods back, all at once
+                back = np.max(np.abs(np.array(history[-3::-1]) - z) / scales, axis=1)
+                returns = np.flatnonzero(back <= tolerance)
+                if returns.size:
+                    order, residual = int(returns[0]) + 2, float(back[returns[0]])
                     break
-            if order > 1:
-                break
     if order == 1 and orbit is not None and orbit[0] is current:
         result = orbit[1]  # the period already saved from this state
     else:
