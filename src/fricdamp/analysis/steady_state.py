@@ -30,7 +30,6 @@ MAX_ORDER = 12
 SOLVERS = ("auto", "shooting", "marching")
 #: largest Newton step, in units of the orbit's scale
 MAX_STEP = 4.0
-STAGNATION_PERIODS = 300  # marching gives up when the residual has not halved for this long
 #: multipliers within this of 1 are neutral directions (a family of orbits, memory a law
 #: never changes; a finite-difference monodromy gives them as 1 +- 1e-7): Newton leaves
 #: them alone (least squares with this relative cut-off) and stability ignores them
@@ -119,6 +118,7 @@ def steady_state(
     tolerance: float = 1e-10,
     max_newton: int = 25,
     max_periods: int = 2000,
+    stagnation_periods: int = 300,
     warmup_periods: int = 3,
     start: dict | None = None,
     solver: str = "auto",
@@ -136,8 +136,12 @@ def steady_state(
     tolerance : float
         Convergence on max |P(z) - z| relative to the orbit's scale.
     max_newton, max_periods : int
-        Newton iterations, and periods of time marching in the fallback (marching also stops
-        when the cycle-to-cycle change has not halved in 300 periods: no periodic attractor).
+        Newton iterations, and periods of time marching in the fallback.
+    stagnation_periods : int
+        Marching also stops when the cycle-to-cycle change has not halved in this many
+        periods (no periodic attractor within reach: a chaotic or very long response). A
+        lightly damped orbit approached by marching halves its change every
+        ln 2 / (2 pi zeta omega_n / omega) periods, which must stay well below this.
     warmup_periods : int
         Periods simulated from ``start`` (or rest) before shooting.
     start : dict, optional
@@ -166,6 +170,14 @@ def steady_state(
     if not isinstance(steps_per_period, int) or steps_per_period < 4:
         raise ParameterError(f"steps_per_period must be an integer >= 4, got {steps_per_period!r}")
     tolerance = positive("tolerance", tolerance)
+    for name, value in (
+        ("max_newton", max_newton),
+        ("max_periods", max_periods),
+        ("stagnation_periods", stagnation_periods),
+        ("warmup_periods", warmup_periods),
+    ):
+        if isinstance(value, bool) or not isinstance(value, (int, np.integer)) or value < 0:
+            raise ParameterError(f"{name} must be an integer >= 0, got {value!r}")
     period = 2 * np.pi / omega
     dt = period / steps_per_period
     contacts = (
@@ -374,7 +386,7 @@ def steady_state(
             # no periodic attractor within reach (chaotic or very long orbit): stop early
             if residual < 0.5 * best:
                 best, best_at = residual, periods
-            elif periods - best_at > STAGNATION_PERIODS:
+            elif periods - best_at > stagnation_periods:
                 break
             # the change contracts by about residual / last a period: when the next one is
             # expected below the tolerance, save that period in passing (it is the orbit)

@@ -95,7 +95,8 @@ def _point(ss, dof) -> dict:
         else (
             f"not converged: cycle-to-cycle change {ss.residual:.2g} of the orbit's scale "
             f"after {ss.periods_integrated} periods ({ss.solver}); no periodic orbit of up to "
-            "12 periods within reach (a chaotic or very long response)"
+            "12 periods within reach (a chaotic or very long response; see max_periods and "
+            "stagnation_periods)"
         ),
     }
 
@@ -301,6 +302,7 @@ def frequency_sweep(
         "tolerance",
         "max_newton",
         "max_periods",
+        "stagnation_periods",
         "solver",
         "fresh_monodromy",
     }

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import dataclasses
 import difflib
+import functools
 import math
 
 import numpy as np
@@ -386,6 +387,26 @@ class PreparedSimulation:
         return y[:n].copy(), y[n : 2 * n].copy(), sliders, law_arrays[3]
 
     # -- internals -------------------------------------------------------------------------
+    @functools.cached_property
+    def _layout(self) -> dict:
+        """What every run starts from: the state vector at rest with the exosystem at t = 0,
+        the Jenkins and Coulomb contact indices, whether any law is plain Python."""
+        packed = self.packed
+        y0 = np.zeros(packed.ny)
+        for i in range(packed.harmonic_omegas.size):
+            y0[packed.offset_w + 2 * i] = 1.0
+        for j in range(packed.n_series):
+            y0[packed.offset_w + 2 * packed.harmonic_omegas.size + 2 * j] = packed.series_values[
+                0, j
+            ]
+        is_jenkins = np.array([isinstance(c, Jenkins) for c in self.contacts], dtype=bool)
+        return {
+            "y0": y0,
+            "jenkins": np.flatnonzero(is_jenkins),
+            "coulomb": np.flatnonzero(~is_jenkins),
+            "python_laws": any(law.kind == KIND_PYTHON for law in self.laws),
+        }
+
     def _law_state(self, given) -> np.ndarray:
         law_state = self.initial_law_state.copy()
         if given is not None:
@@ -402,16 +423,9 @@ class PreparedSimulation:
         """Kernel state and law arrays at t = 0."""
         packed, contacts = self.packed, self.contacts
         n, nc = self.plant.n_dof, len(contacts)
-        y = np.zeros(packed.ny)
+        y = self._layout["y0"].copy()  # exosystem at t = 0 (support position included)
         y[:n] = x0
         y[n : 2 * n] = v0
-        # exosystem at t = 0, so that initial deformations include the support position
-        for i in range(packed.harmonic_omegas.size):
-            y[packed.offset_w + 2 * i] = 1.0
-        for j in range(packed.n_series):
-            y[packed.offset_w + 2 * packed.harmonic_omegas.size + 2 * j] = packed.series_values[
-                0, j
-            ]
         stuck = np.zeros(nc, dtype=np.int64)
         sigma = np.ones(nc)
         normal = np.zeros(nc)
@@ -429,17 +443,15 @@ class PreparedSimulation:
         else:
             if slider is not None:
                 slider = _initial_vector("slider_position", slider, nc)
-            for c, item in enumerate(contacts):
-                u = packed.deformation_rows[c] @ y
-                rate = packed.rate_rows[c] @ y
-                if isinstance(item, Jenkins):
-                    stuck[c] = 1
-                    s0 = u if slider is None else slider[c]
-                    y[packed.offset_g + c] = item.tangential_stiffness * s0
-                elif rate != 0.0:
-                    sigma[c] = 1.0 if rate > 0 else -1.0
-                else:
-                    stuck[c] = 1
+            jenkins, coulomb = self._layout["jenkins"], self._layout["coulomb"]
+            if jenkins.size:
+                stuck[jenkins] = 1
+                s0 = packed.deformation_rows[jenkins] @ y if slider is None else slider[jenkins]
+                y[packed.offset_g + jenkins] = packed.tangential_stiffness[jenkins] * s0
+            if coulomb.size:
+                rate = packed.rate_rows[coulomb] @ y
+                sigma[coulomb] = np.where(rate < 0.0, -1.0, 1.0)
+                stuck[coulomb] = rate == 0.0
         state = (
             y,
             stuck,
@@ -465,9 +477,11 @@ class PreparedSimulation:
         """Run the compiled loop, sampling plain-Python laws where it asks; the status."""
         counters = state[7]
         kinds, every, _, _, external_normal, external_ready, observation = law_arrays
-        python_states = [
-            law.initial_state() if law.kind == KIND_PYTHON else None for law in self.laws
-        ]
+        python_states = (
+            [law.initial_state() if law.kind == KIND_PYTHON else None for law in self.laws]
+            if self._layout["python_laws"]
+            else None
+        )
         system = self.system
         method_code = METHODS[self.method]
         while True:
