@@ -263,6 +263,9 @@ def _sweep(args) -> int:
             steps_per_period=sweep_settings.steps_per_period,
             tolerance=sweep_settings.tolerance,
             solver=sweep_settings.solver,
+            max_periods=sweep_settings.max_periods,
+            stagnation_periods=sweep_settings.stagnation_periods,
+            fresh_monodromy=sweep_settings.fresh_monodromy,
             dof=sweep_settings.dof,
             excitation_dof=sweep_settings.excitation_dof,
         )

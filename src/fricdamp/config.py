@@ -221,6 +221,9 @@ class SweepConfig(_Section):
     steps_per_period: Annotated[int, Field(ge=8, le=100_000)] = 100
     tolerance: Positive = 1e-10
     solver: Literal["auto", "shooting", "marching"] = "auto"
+    max_periods: Annotated[int, Field(ge=1)] = 2000
+    stagnation_periods: Annotated[int, Field(ge=1)] = 300
+    fresh_monodromy: bool = False
     dof: Dof = 0
     excitation_dof: Dof = 0
 

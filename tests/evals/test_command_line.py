@@ -221,3 +221,25 @@ def test_reproduce_with_example_configs_writes_reports(tmp_path):
         assert all(resolved[key] == value for key, value in given.items())  # and defaults too
         assert len(resolved) > len(given)
     shutil.rmtree(tmp_path)
+
+
+def test_sweep_config_period_budgets_reach_the_solver(tmp_path):
+    import csv
+
+    text = (EXAMPLES / "sweep_case_c.toml").read_text().replace("count = 24", "count = 3")
+    path = tmp_path / "budget.toml"
+    path.write_text(
+        text.replace('solver = "auto"', 'solver = "marching"')
+        .replace("max_periods = 2000", "max_periods = 6")
+        .replace("stagnation_periods = 300", "stagnation_periods = 2")
+    )
+    out = tmp_path / "out"
+    assert main(["sweep", str(path), "--out", str(out), "--jobs", "1", "--quiet"]) == 0
+    rows = list(csv.DictReader((out / "sweep.csv").open()))
+    assert len(rows) == 3
+    for row in rows:  # marching stops at the budgets instead of converging
+        assert row["converged"] == "False" and "(marching)" in row["error"]
+        periods = int(row["error"].split(" periods")[0].rsplit(" ", 1)[1])
+        assert periods <= 6 + 2
+    path.write_text(text.replace("stagnation_periods = 300", "stagnation_periods = 0"))
+    assert main(["sweep", str(path), "--out", str(tmp_path / "refused"), "--quiet"]) == 2
