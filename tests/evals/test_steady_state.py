@@ -115,7 +115,8 @@ def test_floquet_multiplier_is_the_contraction_of_a_perturbation(ratio, fresh):
     contact, law, force = fd.Jenkins(0.2, KT), fd.laws.Passive(0.5), fd.Harmonic(1.0, omega)
     ss = fd.steady_state(PLANT, contact, law, force, fresh_monodromy=fresh)
     assert ss.converged and ss.solver == "shooting" and ss.stops_per_cycle[0] == 2
-    assert ss.monodromy == ("finite-difference" if fresh else "broyden")
+    # above 0.8 a Broyden estimate is not trusted: a finite-difference monodromy is made
+    assert ss.monodromy == "finite-difference"
     x0, v0, slider, law_state = ss.state["state"]
     period = 2 * np.pi / omega
     scale = ss.amplitude[0]
@@ -138,7 +139,7 @@ def test_floquet_multiplier_is_the_contraction_of_a_perturbation(ratio, fresh):
     )
     measured = (change[30] / change[10]) ** (1 / 20)
     assert 0.5 < measured < 0.95
-    assert ss.floquet_multiplier == pytest.approx(measured, rel=0.02 if fresh else 0.05)
+    assert ss.floquet_multiplier == pytest.approx(measured, rel=0.02)
 
 
 def test_secant_predictor_finds_the_same_orbit_in_fewer_periods():

@@ -36,13 +36,12 @@ MAX_STEP = 4.0
 NEUTRAL = 1e-5
 #: a Newton step at most this many tolerances long is expected to land on the orbit
 SAMPLED_STEP = 100.0
-#: a Broyden-updated monodromy classifies stability only if its largest multiplier is clear
-#: of 1 by ESTIMATE_SAFETY times its error at the last check against a finite-difference
-#: one (at least MIN_STABILITY_MARGIN; 1 - STABILITY_MARGIN before any check), and it
+#: a Broyden-updated monodromy classifies stability only if its largest multiplier is below
+#: STABILITY_MARGIN (its error was measured up to 0.16 on a smooth sweep) and below 1 by
+#: ESTIMATE_SAFETY times its error at the last check against a finite-difference one, and it
 #: descends from a finite-difference one at most MAX_MONODROMY_AGE orbits back
-STABILITY_MARGIN = 0.9
+STABILITY_MARGIN = 0.8
 ESTIMATE_SAFETY = 3.0
-MIN_STABILITY_MARGIN = 0.02
 MAX_MONODROMY_AGE = 8
 
 
@@ -72,7 +71,8 @@ class SteadyState:
         "",
         "where floquet_multiplier comes from: 'finite-difference' (at this orbit), 'broyden' "
         "(a neighbour's finite-difference monodromy updated along the Newton steps; used only "
-        "when clear of 1 by three times its error at the last check, 0.1 before one) or "
+        "when below 0.8 and clear of 1 by three times its error at the last check; an "
+        "estimate, measured up to 18 % off on smooth maps: use fresh_monodromy for values) or "
         "'none'",
     )
     residual: float = _unit("1", "max |P(z) - z| / scale at the returned orbit")
@@ -155,11 +155,12 @@ def steady_state(
     fresh_monodromy : bool
         True: the Floquet multiplier always comes from a finite-difference monodromy at the
         orbit (one period more per entry of z). False (default): when Newton ends with a
-        Broyden-updated monodromy whose largest multiplier is clear of 1 (by 0.1, or in a
-        sweep by three times the estimate's error at the last check against a
-        finite-difference monodromy, at least 0.02), that estimate is reported and
-        classifies the orbit as stable (within a few per cent of the finite-difference
-        value on smooth maps); ``SteadyState.monodromy`` says which.
+        Broyden-updated monodromy whose largest multiplier is below 0.8 (and, in a sweep,
+        below 1 by three times its error at the last check against a finite-difference
+        monodromy), that estimate is reported and classifies the orbit as stable. It is an
+        estimate: on a smooth sweep (passive Jenkins) it was up to 18 % below the
+        finite-difference value, so ask for fresh monodromies where the value matters;
+        ``SteadyState.monodromy`` says which was used.
         Where the orbit sits on a kink of the period map (the peak-based laws of cases A-D
         often do: a law decision or mode change pinned to a sample instant), derivatives
         are one-sided and any monodromy describes one side only.
@@ -359,7 +360,7 @@ def steady_state(
         margin = (
             1.0 - STABILITY_MARGIN
             if estimate_error is None
-            else max(ESTIMATE_SAFETY * estimate_error, MIN_STABILITY_MARGIN)
+            else max(ESTIMATE_SAFETY * estimate_error, 1.0 - STABILITY_MARGIN)
         )
         if (
             not fresh

@@ -40,6 +40,11 @@ class FrequencySweep:
     normal_force_rms: np.ndarray = _unit("N")
     energy_per_cycle: np.ndarray = _unit("J", "friction dissipation per forcing period")
     stick_fraction: np.ndarray = _unit("1", "mean over contacts")
+    floquet_multiplier: np.ndarray = _unit(
+        "1",
+        "largest |Floquet multiplier| of the orbit (< 1: stable; NaN where it was marched), "
+        "see SteadyState.floquet_multiplier",
+    )
     converged: np.ndarray = _unit("bool")
     order: np.ndarray = _unit("1", "orbit period in forcing periods")
     periods_integrated: np.ndarray = _unit("1")
@@ -66,6 +71,7 @@ _FIELDS = (
     "normal_force_rms",
     "energy_per_cycle",
     "stick_fraction",
+    "floquet_multiplier",
     "converged",
     "order",
     "periods_integrated",
@@ -87,6 +93,7 @@ def _point(ss, dof) -> dict:
         "normal_force_rms": float(np.sqrt(np.mean(normal**2))) if normal.size else 0.0,
         "energy_per_cycle": float(np.sum(ss.energy_per_cycle)) / ss.order,
         "stick_fraction": float(np.mean(ss.stick_fraction)) if ss.stick_fraction.size else 0.0,
+        "floquet_multiplier": float(ss.floquet_multiplier),
         "converged": bool(ss.converged),
         "order": int(ss.order),
         "periods_integrated": int(ss.periods_integrated),
@@ -111,6 +118,7 @@ def _failed(message: str) -> dict:
         "normal_force_rms": np.nan,
         "energy_per_cycle": np.nan,
         "stick_fraction": np.nan,
+        "floquet_multiplier": np.nan,
         "converged": False,
         "order": 0,
         "periods_integrated": 0,

@@ -124,3 +124,35 @@ def test_a_point_without_periodic_attractor_says_why():
     # the change is a real wandering of the orbit, not an artefact of a vanishing scale
     assert 1e-3 < float(sweep.errors[0].split("change ")[1].split(" ")[0]) < 1.0
     assert np.isfinite(sweep.amplitude[0])  # the last orbit is still reported
+
+
+def test_sweep_reports_floquet_multipliers_and_classifies_stability_like_fresh_ones():
+    # a passive Jenkins contact (smooth period map): where the sweep trusts a Broyden
+    # estimate (below 0.8) the finite-difference monodromy agrees that the orbit is stable;
+    # the estimate's value is only an estimate (here up to 18 % below), and every orbit is
+    # the same as with fresh monodromies
+    plant = fd.Oscillator(1.0, 2.5e4, 3.16)
+    omegas = np.linspace(0.7, 1.3, 12) * np.sqrt(2.5e4)
+    runs = {
+        fresh: fd.frequency_sweep(
+            plant,
+            fd.Jenkins(0.2, 5e4),
+            fd.laws.Passive(0.5),
+            omegas,
+            force_amplitude=1.0,
+            jobs=1,
+            progress=False,
+            fresh_monodromy=fresh,
+        )
+        for fresh in (False, True)
+    }
+    estimate, exact = runs[False].floquet_multiplier, runs[True].floquet_multiplier
+    assert runs[False].converged.all() and runs[True].converged.all()
+    assert np.all((exact > 0.3) & (exact < 1.0))
+    trusted = estimate < 0.8
+    assert trusted.any() and (~trusted).any()  # both kinds of point occur in this sweep
+    assert np.all(exact[trusted] < 1.0)
+    np.testing.assert_allclose(estimate[~trusted], exact[~trusted], rtol=1e-6)
+    np.testing.assert_allclose(estimate, exact, rtol=0.25)
+    np.testing.assert_allclose(runs[False].receptance, runs[True].receptance, rtol=1e-8)
+    assert runs[False].periods_integrated.sum() < runs[True].periods_integrated.sum()
