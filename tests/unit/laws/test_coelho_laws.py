@@ -184,3 +184,35 @@ def test_bad_law_parameters(factory, name):
 
 def test_registry_names():
     assert set(fd.laws.REGISTRY) == {"passive", "case-a", "case-b", "case-c", "case-d"}
+
+
+@pytest.mark.parametrize(
+    "law, remembered",
+    [
+        (fd.laws.PeakOptimal(), False),
+        (fd.laws.PeakOptimal(time_constant=2e-3), True),
+        (fd.laws.BoundaryLayer(gain=5e5, eta=1e-3, rate_limit=50.0), True),
+    ],
+)
+def test_state_left_out_of_shooting_is_state_the_period_map_cannot_depend_on(law, remembered):
+    # continuous_state leaves out the actuator output unless a lag or rate limit remembers
+    # it: the end of a period must then not depend on the output it started with
+    from fricdamp.sim import prepare
+
+    plant, contact = fd.Oscillator(1.0, 2.5e4, 3.16), fd.Jenkins(0.2, 5e4)
+    omega = 200.0
+    period = 2 * np.pi / omega
+    prepared = prepare(
+        plant, contact, law, fd.Harmonic(1.0, omega), dt=period / 100, duration=period
+    )
+    warm = prepared.run(0.0, 0.0).final_state
+    ends = []
+    for output in (warm["law_state"][0, 4], 3.0 * warm["law_state"][0, 4] + 1.0):
+        law_state = warm["law_state"].copy()
+        law_state[0, 4] = output
+        ends.append(
+            prepared.final_state(warm["y"][:1], warm["y"][1:2], warm["slider_position"], law_state)
+        )
+    same = all(np.array_equal(a, b) for a, b in zip(ends[0], ends[1], strict=True))
+    assert same is not remembered
+    assert (4 in law.continuous_state) is remembered
