@@ -330,14 +330,14 @@ class PreparedSimulation:
     duration: float
     method: str
     n_steps: int
-    save_steps: np.ndarray
-    packed: object
-    kinds: np.ndarray
-    every: np.ndarray
-    law_parameters: np.ndarray
-    initial_law_state: np.ndarray
-    runner: object
-    system: tuple
+    save_steps: np.ndarray = dataclasses.field(repr=False)
+    packed: object = dataclasses.field(repr=False)
+    kinds: np.ndarray = dataclasses.field(repr=False)
+    every: np.ndarray = dataclasses.field(repr=False)
+    law_parameters: np.ndarray = dataclasses.field(repr=False)
+    initial_law_state: np.ndarray = dataclasses.field(repr=False)
+    runner: object = dataclasses.field(repr=False)
+    system: tuple = dataclasses.field(repr=False)
 
     def run(
         self, x0=0.0, v0=0.0, *, initial_state=None, slider_position=None, law_state=None
