@@ -29,3 +29,16 @@ def den_hartog_amplitude(force_amplitude, friction_force, stiffness, frequency_r
 def oscillator():
     """Unit-mass oscillator with a 1 Hz natural frequency and light damping."""
     return fd.Oscillator(mass=1.0, stiffness=(2 * np.pi) ** 2, damping=0.1)
+
+
+def two_dof_chain():
+    """A grounded mass with a second mass hung on it (N/m, kg, N s/m), and its two
+    contacts: a Jenkins element to ground on dof 0, a Coulomb slider between the masses."""
+    chain = fd.Chain(
+        masses=[1.0, 0.5],
+        coupling_stiffness=[4e3],
+        coupling_damping=[0.5],
+        ground_stiffness=[1e4, 0.0],
+        ground_damping=[0.2, 0.0],
+    )
+    return chain, [fd.Jenkins(0.2, 2e3, dof=0), fd.Coulomb(0.4, dof=1, other_dof=0)]

@@ -2,19 +2,14 @@
 
 import numpy as np
 import pytest
+from conftest import two_dof_chain
 
 import fricdamp as fd
 from fricdamp.errors import ParameterError, SimulationError
 from fricdamp.sim import prepare
 
 PLANT = fd.Oscillator(1.0, 2.5e4, 3.0)
-CHAIN = fd.Chain(
-    masses=[1.0, 0.5],
-    coupling_stiffness=[4e3],
-    coupling_damping=[0.5],
-    ground_stiffness=[1e4, 0.0],
-    ground_damping=[0.2, 0.0],
-)
+CHAIN, CHAIN_CONTACTS = two_dof_chain()
 
 
 @pytest.mark.parametrize(

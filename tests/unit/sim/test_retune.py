@@ -4,20 +4,14 @@ import dataclasses
 
 import numpy as np
 import pytest
+from conftest import two_dof_chain
 
 import fricdamp as fd
 from fricdamp.errors import ParameterError
 from fricdamp.sim import engine
 from fricdamp.sim.packing import pack, retune
 
-CHAIN = fd.Chain(
-    masses=[1.0, 0.5],
-    coupling_stiffness=[4e3],
-    coupling_damping=[0.5],
-    ground_stiffness=[1e4, 0.0],
-    ground_damping=[0.2, 0.0],
-)
-CONTACTS = [fd.Jenkins(0.2, 2e3, dof=0), fd.Coulomb(0.4, dof=1, other_dof=0)]
+CHAIN, CONTACTS = two_dof_chain()
 
 
 def _assert_same(a, b):
