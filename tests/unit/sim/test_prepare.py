@@ -17,11 +17,7 @@ CHAIN, CHAIN_CONTACTS = two_dof_chain()
     [
         (PLANT, fd.Jenkins(0.2, 5e4), fd.laws.PeakOptimal()),
         (PLANT, fd.Coulomb(0.3), fd.laws.Passive(2.0)),
-        (
-            CHAIN,
-            [fd.Jenkins(0.2, 2e3, dof=0), fd.Coulomb(0.4, dof=1, other_dof=0)],
-            fd.laws.Passive(1.0),
-        ),
+        (CHAIN, CHAIN_CONTACTS, fd.laws.Passive(1.0)),
     ],
 )
 def test_final_state_and_run_repeat_simulate_bit_for_bit(plant, contact, law):
