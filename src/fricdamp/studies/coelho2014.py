@@ -215,11 +215,12 @@ def run(
         "paper_claims": {text: bool(value) for text, value in claims.items()},
     }
     write_json(out / "summary.json", summary)
-    _figures(out, rig, omegas, sweeps, stuck, constant, loops, figure8_ratio)
+    irregular = {name for name, values in metrics.items() if not values["steady_state_converged"]}
+    _figures(out, rig, omegas, sweeps, stuck, constant, loops, figure8_ratio, irregular)
     return summary
 
 
-def _figures(out, rig, omegas, sweeps, stuck, constant, loops, figure8_ratio) -> None:
+def _figures(out, rig, omegas, sweeps, stuck, constant, loops, figure8_ratio, irregular) -> None:
     from ..plotting import _pyplot
     from ..runs import save_figure
 
@@ -264,7 +265,8 @@ def _figures(out, rig, omegas, sweeps, stuck, constant, loops, figure8_ratio) ->
 
     figure, axis = plt.subplots(figsize=(6, 5), layout="constrained")
     for name, loop in loops.items():
-        loop.plot(axis=axis, label=name)
+        label = f"{name} (no periodic orbit: last period)" if name in irregular else name
+        loop.plot(axis=axis, label=label)
     axis.set_title(
         f"Fig. 2 re-created: normalised hysteresis at omega_n\n({PLACEHOLDER})", fontsize=10
     )
