@@ -7,7 +7,9 @@ where a lightly damped transient would take hundreds. Its monodromy matrix (dP/d
 finite-difference one, or in a sweep the neighbour's updated by Broyden's formula along the
 Newton steps; a sweep starts each point from the secant extrapolation of the two previous
 orbits. The largest multiplier of the monodromy classifies the orbit's stability (from a
-fresh finite-difference monodromy when the updated one is near 1 or old). If Newton does
+finite-difference monodromy when the updated one is near 1 or old: taken at the predicted
+orbit, where it also gives Newton its exact first step, and taken again at the orbit only
+if the map turned out nonlinear on the way). If Newton does
 not converge, or finds an unstable orbit, the map is iterated (time marching) until the
 cycle-to-cycle change is below the tolerance.
 """
@@ -43,6 +45,10 @@ SAMPLED_STEP = 100.0
 STABILITY_MARGIN = 0.8
 ESTIMATE_SAFETY = 3.0
 MAX_MONODROMY_AGE = 8
+#: a finite-difference monodromy taken on the way to the orbit is the orbit's when it
+#: predicted the map along every Newton step since to within this (relative, scaled units):
+#: the map is that close to linear between there and the orbit
+LINEAR_ENOUGH = 1e-3
 
 
 @dataclass(frozen=True)
@@ -69,7 +75,8 @@ class SteadyState:
     )
     monodromy: str = _unit(
         "",
-        "where floquet_multiplier comes from: 'finite-difference' (at this orbit), 'broyden' "
+        "where floquet_multiplier comes from: 'finite-difference' (at this orbit, or at the "
+        "predicted orbit of this solve where the map was linear to 1e-3 on the way), 'broyden' "
         "(a neighbour's finite-difference monodromy updated along the Newton steps; used only "
         "when below 0.8 and clear of 1 by three times its error at the last check; an "
         "estimate, measured up to 18 % off on smooth maps: use fresh_monodromy for values) or "
@@ -160,7 +167,10 @@ def steady_state(
         monodromy), that estimate is reported and classifies the orbit as stable. It is an
         estimate: on a smooth sweep (passive Jenkins) it was up to 18 % below the
         finite-difference value, so ask for fresh monodromies where the value matters;
-        ``SteadyState.monodromy`` says which was used.
+        ``SteadyState.monodromy`` says which was used. Otherwise a finite-difference
+        monodromy is taken at the predicted orbit and kept if the map is linear to 1e-3
+        (relative) along the Newton steps to the orbit (on the Fig. 6 sweeps it then
+        agreed with one at the orbit to 1e-3, except at kinks, below).
         Where the orbit sits on a kink of the period map (the peak-based laws of cases A-D
         often do: a law decision or mode change pinned to a sample instant), derivatives
         are one-sided and any monodromy describes one side only.
@@ -188,15 +198,18 @@ def steady_state(
     )
     n = plant.n_dof
     jenkins = [c for c, item in enumerate(contacts) if isinstance(item, Jenkins)]
-    # one period, packed once: the map keeps only the end state, the orbit run every step
-    one_period = prepare(
-        plant, contact, law, excitation, dt=dt, duration=period, save_every=steps_per_period
-    )
-    sampled = prepare(plant, contact, law, excitation, dt=dt, duration=period)
+    # one period, packed once: its final_state is the map (nothing saved but the end), its
+    # run the orbit (every step saved)
+    one_period = prepare(plant, contact, law, excitation, dt=dt, duration=period)
 
     def run(z_state, periods):
         x0, v0, slider, law_state = z_state
-        return prepare(plant, contact, law, excitation, dt=dt, duration=periods * period).run(
+        problem = (
+            one_period
+            if periods == 1
+            else prepare(plant, contact, law, excitation, dt=dt, duration=periods * period)
+        )
+        return problem.run(
             x0, v0, slider_position=slider if contacts else None, law_state=law_state
         )
 
@@ -251,10 +264,7 @@ def steady_state(
         periods += 1
         if not sample:
             return one_period.final_state(*state)
-        x0, v0, slider, law_state = state
-        result = sampled.run(
-            x0, v0, slider_position=slider if contacts else None, law_state=law_state
-        )
+        result = run(state, 1)
         orbit = (state, result)
         final = result.final_state
         return (
@@ -297,10 +307,35 @@ def steady_state(
     if given is not None and np.shape(given) == (z.size, z.size) and np.all(np.isfinite(given)):
         jacobian = np.array(given, dtype=float)
         age = int(start.get("monodromy_age", 0)) + 1
+    # an updated (Broyden) estimate is accurate only along the steps taken: it classifies
+    # stability only when it is clear of 1 by several times the error it had the last time
+    # it was checked against a finite-difference one, and is not old
+    margin = (
+        1.0 - STABILITY_MARGIN
+        if estimate_error is None
+        else max(ESTIMATE_SAFETY * estimate_error, 1.0 - STABILITY_MARGIN)
+    )
+
+    def needs_check(estimate):
+        return fresh_monodromy or estimate + margin >= 1.0 or age >= MAX_MONODROMY_AGE
+
+    # the last finite-difference monodromy of this solve, its largest multiplier (None: not
+    # yet computed), and the largest relative error of the linear prediction of the map
+    # along the Newton steps since (the map's departure from linear on the way)
+    differentiated = None
+    if jacobian is not None and residual > tolerance and requested != "marching":
+        estimate = _largest_multiplier(jacobian)
+        if not fresh_monodromy and needs_check(estimate):
+            # the orbit will need a fresh monodromy: take it now, at the predicted orbit,
+            # where it also serves Newton (one or two steps instead of several)
+            jacobian, fresh, age = finite_difference_jacobian(), True, 0
+            differentiated = [jacobian.copy(), _largest_multiplier(jacobian), 0.0]
+            estimate_error = abs(differentiated[1] - estimate)
     while residual > tolerance and newton < max_newton and requested != "marching":
         newton += 1
         if jacobian is None:
             jacobian, fresh, age = finite_difference_jacobian(), True, 0
+            differentiated = [jacobian.copy(), None, 0.0]
         matrix = jacobian - np.eye(z.size)
         # least squares: a neutral direction (eigenvalue 1 of the monodromy) makes the matrix
         # singular; the minimum-norm step leaves it alone
@@ -338,7 +373,11 @@ def steady_state(
                 change = (trial_z - z) / scales
                 image = (pack_z(trial_mapped) - pack_z(mapped)) / scales
                 scaled = jacobian * scales[None, :] / scales[:, None]
-                scaled += np.outer(image - scaled @ change, change) / (change @ change)
+                mismatch = image - scaled @ change
+                if differentiated is not None:
+                    departure = np.max(np.abs(mismatch)) / np.max(np.abs(change))
+                    differentiated[2] = max(differentiated[2], departure)
+                scaled += np.outer(mismatch, change) / (change @ change)
                 jacobian = scaled * scales[:, None] / scales[None, :]
                 z, current, mapped = trial_z, trial, trial_mapped
                 residual_vector, residual = trial_residual_vector, trial_residual
@@ -354,24 +393,21 @@ def steady_state(
     if jacobian is not None:
         multiplier = _largest_multiplier(jacobian)
         monodromy = "finite-difference" if fresh else "broyden"
-        # an updated (Broyden) estimate is accurate only along the steps taken: classify
-        # with it only when it is clear of 1 by several times the error it had the last time
-        # it was checked against a finite-difference one, and is not old
-        margin = (
-            1.0 - STABILITY_MARGIN
-            if estimate_error is None
-            else max(ESTIMATE_SAFETY * estimate_error, 1.0 - STABILITY_MARGIN)
-        )
-        if (
-            not fresh
-            and residual <= tolerance
-            and (fresh_monodromy or multiplier + margin >= 1.0 or age >= MAX_MONODROMY_AGE)
-        ):
-            # a fresh monodromy, which also starts the next frequency
-            estimate = multiplier
-            jacobian, fresh, age = finite_difference_jacobian(), True, 0
-            multiplier = _largest_multiplier(jacobian)
-            estimate_error = abs(multiplier - estimate)
+        if not fresh and residual <= tolerance and needs_check(multiplier):
+            if (
+                differentiated is not None
+                and not fresh_monodromy
+                and differentiated[2] <= LINEAR_ENOUGH
+            ):
+                # differentiated in this solve where the map was linear to the orbit
+                matrix, known, _ = differentiated
+                multiplier = _largest_multiplier(matrix) if known is None else known
+            else:
+                # a fresh monodromy, which also starts the next frequency
+                estimate = multiplier
+                jacobian, fresh, age = finite_difference_jacobian(), True, 0
+                multiplier = _largest_multiplier(jacobian)
+                estimate_error = abs(multiplier - estimate)
             monodromy = "finite-difference"
     unstable = residual <= tolerance and multiplier > 1.0 + 1e-6
     order = 1

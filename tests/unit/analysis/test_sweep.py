@@ -156,3 +156,26 @@ def test_sweep_reports_floquet_multipliers_and_classifies_stability_like_fresh_o
     np.testing.assert_allclose(estimate, exact, rtol=0.25)
     np.testing.assert_allclose(runs[False].receptance, runs[True].receptance, rtol=1e-8)
     assert runs[False].periods_integrated.sum() < runs[True].periods_integrated.sum()
+
+
+def test_a_monodromy_taken_at_the_predicted_orbit_serves_where_the_map_is_linear():
+    # an open contact (N = 0): the period map is affine, its largest multiplier (the slider's
+    # neutral one left out) exp(-c T / 2 m) in closed form, above 0.8, so every point needs a
+    # finite-difference monodromy. Taken at the predicted orbit, it also gives Newton its
+    # exact step, and the map is linear on the way, so it is the orbit's: the initial map,
+    # three differentiated periods, one Newton step and the orbit run, no second monodromy
+    omegas = np.linspace(0.9, 1.1, 12) * WN
+    sweep = fd.frequency_sweep(
+        PLANT,
+        fd.Jenkins(0.2, 2 * STIFFNESS),
+        fd.laws.Passive(0.0),
+        omegas,
+        force_amplitude=1.0,
+        jobs=1,
+        progress=False,
+    )
+    period = 2 * np.pi / omegas
+    expected = np.exp(-DAMPING * period / (2 * MASS))
+    assert np.all(expected > 0.8)
+    np.testing.assert_allclose(sweep.floquet_multiplier, expected, rtol=1e-7)
+    assert np.all(sweep.periods_integrated[1:] <= 6)
