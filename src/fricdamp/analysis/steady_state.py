@@ -8,8 +8,8 @@ finite-difference one, or in a sweep the neighbour's updated by Broyden's formul
 Newton steps; a sweep starts each point from the secant extrapolation of the two previous
 orbits. The largest multiplier of the monodromy classifies the orbit's stability (from a
 finite-difference monodromy when the updated one is near 1 or old: taken at the predicted
-orbit, where it also gives Newton its exact first step, and taken again at the orbit only
-if the map turned out nonlinear on the way). If Newton does
+orbit, where it also gives Newton its exact first step, and taken again at the orbit unless
+the map was linear on the way and z holds no law memory). If Newton does
 not converge, or finds an unstable orbit, the map is iterated (time marching) until the
 cycle-to-cycle change is below the tolerance.
 """
@@ -76,7 +76,8 @@ class SteadyState:
     monodromy: str = _unit(
         "",
         "where floquet_multiplier comes from: 'finite-difference' (at this orbit, or at the "
-        "predicted orbit of this solve where the map was linear to 1e-3 on the way), 'broyden' "
+        "predicted orbit of a memoryless law's solve where the map was linear to 1e-3 on the "
+        "way), 'broyden' "
         "(a neighbour's finite-difference monodromy updated along the Newton steps; used only "
         "when below 0.8 and clear of 1 by three times its error at the last check; an "
         "estimate, measured up to 18 % off on smooth maps: use fresh_monodromy for values) or "
@@ -167,10 +168,11 @@ def steady_state(
         monodromy), that estimate is reported and classifies the orbit as stable. It is an
         estimate: on a smooth sweep (passive Jenkins) it was up to 18 % below the
         finite-difference value, so ask for fresh monodromies where the value matters;
-        ``SteadyState.monodromy`` says which was used. Otherwise a finite-difference
-        monodromy is taken at the predicted orbit and kept if the map is linear to 1e-3
-        (relative) along the Newton steps to the orbit (on the Fig. 6 sweeps it then
-        agreed with one at the orbit to 1e-3, except at kinks, below).
+        ``SteadyState.monodromy`` says which was used. Where a check is due, the
+        finite-difference monodromy is taken at the predicted orbit (it gives Newton its
+        exact step) and kept as the orbit's if z holds no law memory and the map was
+        linear to 1e-3 (relative) along the Newton steps to the orbit; otherwise it is
+        taken again at the orbit.
         Where the orbit sits on a kink of the period map (the peak-based laws of cases A-D
         often do: a law decision or mode change pinned to a sample instant), derivatives
         are one-sided and any monodromy describes one side only.
@@ -397,9 +399,13 @@ def steady_state(
             if (
                 differentiated is not None
                 and not fresh_monodromy
+                and not continuous
                 and differentiated[2] <= LINEAR_ENOUGH
             ):
-                # differentiated in this solve where the map was linear to the orbit
+                # differentiated in this solve where the map was linear to the orbit, and
+                # no law memory is part of z (its decisions put kinks into the map, where a
+                # monodromy taken beside the orbit can describe the other side: on case A
+                # one gave 0.97 where perturbations of the orbit decay as 0.57 a period)
                 matrix, known, _ = differentiated
                 multiplier = _largest_multiplier(matrix) if known is None else known
             else:
