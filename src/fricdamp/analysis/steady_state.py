@@ -422,7 +422,11 @@ def steady_state(
             z, current, mapped, residual_vector, residual = warm
         solver = "marching"
         monodromy, multiplier = "none", np.nan
-        history = [z]
+        # the z of the last MAX_ORDER periods, newest first
+        recent = np.empty((MAX_ORDER, z.size))
+        recent[0] = z
+        filled = 1
+        mapped_z = pack_z(mapped)
         best, best_at = residual, periods
         last = np.inf
         while residual > tolerance and periods < max_periods:
@@ -435,20 +439,22 @@ def steady_state(
             # expected below the tolerance, save that period in passing (it is the orbit)
             sample = residual * min(residual / last, 1.0) <= tolerance
             last = residual
-            current = mapped
-            z = pack_z(current)
+            current, z = mapped, mapped_z
             mapped = period_map(current, sample=sample)
-            residual_vector = pack_z(mapped) - z
+            mapped_z = pack_z(mapped)
+            residual_vector = mapped_z - z
             residual = np.max(np.abs(residual_vector) / scales)
             # an orbit of several periods (subharmonic): z returns after `order` periods
-            history.append(z)
-            history = history[-MAX_ORDER:]
-            if len(history) > 2:
+            recent[1:] = recent[:-1]
+            recent[0] = z
+            filled = min(filled + 1, MAX_ORDER)
+            if filled > 2:
                 # z against z 2, 3, ... periods back, all at once
-                back = np.max(np.abs(np.array(history[-3::-1]) - z) / scales, axis=1)
-                returns = np.flatnonzero(back <= tolerance)
-                if returns.size:
-                    order, residual = int(returns[0]) + 2, float(back[returns[0]])
+                back = np.max(np.abs(recent[2:filled] - z) / scales, axis=1)
+                returns = back <= tolerance
+                if returns.any():
+                    first = int(returns.argmax())
+                    order, residual = first + 2, float(back[first])
                     break
     if order == 1 and orbit is not None and orbit[0] is current:
         result = orbit[1]  # the period already saved from this state

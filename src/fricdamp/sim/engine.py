@@ -62,7 +62,7 @@ def _initial_vector(name: str, value, n: int) -> np.ndarray:
         array = np.full(n, float(array[0]))
     if array.size != n:
         raise ParameterError(f"{name} must be a scalar or have {n} values, got {array.size}")
-    if not np.all(np.isfinite(array)):
+    if not np.isfinite(array).all():
         raise ParameterError(f"{name} must be finite, got {value!r}")
     return array
 
@@ -400,11 +400,19 @@ class PreparedSimulation:
                 0, j
             ]
         is_jenkins = np.array([isinstance(c, Jenkins) for c in self.contacts], dtype=bool)
+        kt = packed.tangential_stiffness
         return {
             "y0": y0,
             "jenkins": np.flatnonzero(is_jenkins),
             "coulomb": np.flatnonzero(~is_jenkins),
             "python_laws": any(law.kind == KIND_PYTHON for law in self.laws),
+            # the exact method's force rows are indexed by the stuck flags as bits
+            "mode_bits": 1 << np.arange(len(self.contacts)),
+            # slider s = u - f / kt (kt = inf: a Coulomb contact, s = u)
+            "slider_divisor": np.where(kt > 0, kt, np.inf),
+            # the Jenkins contacts' spring-force entries of the state vector and stiffnesses
+            "jenkins_rows": packed.offset_g + np.flatnonzero(is_jenkins),
+            "jenkins_stiffness": kt[is_jenkins],
         }
 
     def _law_state(self, given) -> np.ndarray:
@@ -427,7 +435,7 @@ class PreparedSimulation:
         y[:n] = x0
         y[n : 2 * n] = v0
         stuck = np.zeros(nc, dtype=np.int64)
-        sigma = np.ones(nc)
+        sigma = np.full(nc, 1.0)
         normal = np.zeros(nc)
         if initial_state is not None:
             try:
@@ -443,11 +451,12 @@ class PreparedSimulation:
         else:
             if slider is not None:
                 slider = _initial_vector("slider_position", slider, nc)
-            jenkins, coulomb = self._layout["jenkins"], self._layout["coulomb"]
+            layout = self._layout
+            jenkins, coulomb = layout["jenkins"], layout["coulomb"]
             if jenkins.size:
                 stuck[jenkins] = 1
                 s0 = packed.deformation_rows[jenkins] @ y if slider is None else slider[jenkins]
-                y[packed.offset_g + jenkins] = packed.tangential_stiffness[jenkins] * s0
+                y[layout["jenkins_rows"]] = layout["jenkins_stiffness"] * s0
             if coulomb.size:
                 rate = packed.rate_rows[coulomb] @ y
                 sigma[coulomb] = np.where(rate < 0.0, -1.0, 1.0)
@@ -550,14 +559,13 @@ def _contact_forces(prepared, y, stuck) -> np.ndarray:
     """Friction force of each contact in state y with stuck flags ``stuck``, N."""
     packed = prepared.packed
     if stuck.size and prepared.method == "exact":
-        return packed.force_rows[int(np.dot(stuck, 1 << np.arange(stuck.size)))] @ y
+        return packed.force_rows[int(stuck @ prepared._layout["mode_bits"])] @ y
     return np.array([_lu_force(packed, stuck, y, c) for c in range(stuck.size)])
 
 
 def _sliders(prepared, y, forces) -> np.ndarray:
     """Slider position s = u - f / kt of each contact (u for a Coulomb contact), m."""
-    kt = prepared.packed.tangential_stiffness
-    return prepared.packed.deformation_rows @ y - forces / np.where(kt > 0, kt, np.inf)
+    return prepared.packed.deformation_rows @ y - forces / prepared._layout["slider_divisor"]
 
 
 def _lu_force(packed, stuck, y, c) -> float:
