@@ -70,3 +70,11 @@ def test_figure8_ratio_can_be_read_either_way(tmp_path):
     np.testing.assert_allclose(data[holds, 4], stuck[holds], rtol=1e-7)
     assert np.all(np.abs(data[slips, 4] / stuck[slips] - 1) > 1e-3)
     assert json.loads((tmp_path / "summary.json").read_text())["figure8_ratio"] == "muN/F0"
+
+
+def test_a_rig_gives_the_same_plant_and_contact_objects_each_time():
+    # the engine reuses packed matrices for the very same model objects, so a loop over
+    # rig.plant must not build a new plant (and pack it again) on every read
+    rig = coelho2014.Rig()
+    assert rig.plant is rig.plant and rig.contact is rig.contact
+    assert rig == coelho2014.Rig() and hash(rig) == hash(coelho2014.Rig())

@@ -13,6 +13,7 @@ metrics.csv and summary.json (metrics per law and the paper's qualitative claims
 
 from __future__ import annotations
 
+import functools
 import math
 from dataclasses import asdict, dataclass
 from pathlib import Path
@@ -40,11 +41,12 @@ class Rig:
     friction_coefficient: float = 0.2
     force_amplitude: float = 1.0
 
-    @property
+    # built once per rig: the engine reuses packed matrices for the very same objects
+    @functools.cached_property
     def plant(self) -> Oscillator:
         return Oscillator.from_damping_ratio(self.mass, self.stiffness, self.damping_ratio)
 
-    @property
+    @functools.cached_property
     def contact(self) -> Jenkins:
         return Jenkins(self.friction_coefficient, self.stiffness_ratio * self.stiffness)
 
