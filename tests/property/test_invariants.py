@@ -113,11 +113,9 @@ def chains(draw):
     return chain, contacts, normals, excitation
 
 
-# derandomized: a rare release/re-stick loop of two coupled Coulomb contacts is a known bug
-# (tests/unit/sim/test_known_issues.py); fixed examples keep CI deterministic until it is fixed
-@settings(
-    max_examples=25, deadline=None, derandomize=True, suppress_health_check=[HealthCheck.too_slow]
-)
+# random examples: the release/re-stick loop of two coupled Coulomb contacts this test found
+# is fixed (regression in tests/unit/sim/test_known_issues.py); 1500 random examples passed
+@SETTINGS
 @given(chains())
 def test_two_contact_chains_keep_limits_and_energy(problem):
     chain, contacts, normals, excitation = problem
