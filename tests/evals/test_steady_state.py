@@ -215,3 +215,48 @@ def test_shooting_converges_along_a_family_of_orbits():
     )
     assert sweep.converged.all()
     assert sweep.periods_integrated[1:].max() <= 20
+
+
+def test_an_orbit_reported_stable_does_not_repel_perturbations():
+    # case C of the rig from rest at 1.526 omega_n: Newton reaches a periodic orbit along a
+    # long path whose Broyden-updated monodromy read 0.73 (an estimate, far from the map it
+    # had to predict) while perturbations of the orbit grow about 27 times in 150 periods.
+    # Its stability now comes from a finite-difference monodromy, so shooting alone reports
+    # it as unstable and auto does not return it.
+    from fricdamp.studies.coelho2014 import Rig, laws
+
+    rig = Rig()
+    law = laws(rig)["case C"]
+    omega = (0.5 + 1.5 * 273 / 399) * rig.natural_frequency
+    force = fd.Harmonic(rig.force_amplitude, omega)
+    period = 2 * np.pi / omega
+
+    def growth(ss):
+        # deviation of the period-end displacement from the orbit's, 150 periods after a
+        # perturbation of 1e-6 of the amplitude, over the deviation after one period
+        x0, v0, slider, law_state = ss.state["state"]
+        scale = ss.amplitude[0]
+        marched = fd.simulate(
+            rig.plant,
+            rig.contact,
+            law,
+            force,
+            dt=period / 100,
+            duration=150 * period,
+            save_every=100,
+            x0=x0 + 1e-6 * scale,
+            v0=v0,
+            slider_position=slider,
+            law_state=law_state,
+        )
+        deviation = np.abs(marched.displacement - ss.orbit.displacement[0]) / scale
+        return deviation[150] / deviation[1]
+
+    shot = fd.steady_state(rig.plant, rig.contact, law, force, solver="shooting")
+    assert shot.converged and shot.solver == "shooting"
+    assert growth(shot) > 5  # the orbit repels perturbations
+    assert shot.floquet_multiplier > 1.0 and shot.monodromy == "finite-difference"
+    auto = fd.steady_state(rig.plant, rig.contact, law, force)
+    assert auto.solver == "marching"
+    if auto.converged:  # an attractor reached by marching is one perturbations return to
+        assert growth(auto) < 2

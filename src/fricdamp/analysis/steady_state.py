@@ -39,12 +39,17 @@ NEUTRAL = 1e-5
 #: a Newton step at most this many tolerances long is expected to land on the orbit
 SAMPLED_STEP = 100.0
 #: a Broyden-updated monodromy classifies stability only if its largest multiplier is below
-#: STABILITY_MARGIN (its error was measured up to 0.16 on a smooth sweep) and below 1 by
+#: STABILITY_MARGIN (its error was measured up to 0.17 on a smooth sweep) and below 1 by
 #: ESTIMATE_SAFETY times its error at the last check against a finite-difference one, and it
 #: descends from a finite-difference one at most MAX_MONODROMY_AGE orbits back
 STABILITY_MARGIN = 0.8
 ESTIMATE_SAFETY = 3.0
-MAX_MONODROMY_AGE = 8
+MAX_MONODROMY_AGE = 4
+#: nor is a Broyden estimate trusted that descends from finite differences at an iterate of
+#: the same solve (from rest, or after a failed step) and mispredicted the map along a Newton
+#: step since by more than this (relative): on case C from rest one read 0.73 for an orbit
+#: whose perturbations grow (finite differences: above 1)
+TRUST_DEPARTURE = 0.1
 #: a finite-difference monodromy taken on the way to the orbit is the orbit's when it
 #: predicted the map along every Newton step since to within this (relative, scaled units):
 #: the map is that close to linear between there and the orbit
@@ -79,8 +84,10 @@ class SteadyState:
         "predicted orbit of a memoryless law's solve where the map was linear to 1e-3 on the "
         "way), 'broyden' "
         "(a neighbour's finite-difference monodromy updated along the Newton steps; used only "
-        "when below 0.8 and clear of 1 by three times its error at the last check; an "
-        "estimate, measured up to 18 % off on smooth maps: use fresh_monodromy for values) or "
+        "when below 0.8 and clear of 1 by three times its error at the last check, and, "
+        "descending from finite differences at an iterate of the solve, it predicted the "
+        "Newton steps since to 10 %; an "
+        "estimate, measured up to 20 % off on smooth maps: use fresh_monodromy for values) or "
         "'none'",
     )
     residual: float = _unit("1", "max |P(z) - z| / scale at the returned orbit")
@@ -165,8 +172,10 @@ def steady_state(
         orbit (one period more per entry of z). False (default): when Newton ends with a
         Broyden-updated monodromy whose largest multiplier is below 0.8 (and, in a sweep,
         below 1 by three times its error at the last check against a finite-difference
-        monodromy), that estimate is reported and classifies the orbit as stable. It is an
-        estimate: on a smooth sweep (passive Jenkins) it was up to 18 % below the
+        monodromy; and, if it descends from finite differences at an iterate of this solve,
+        from rest or after a failed step, predicted the map along every Newton step since
+        to within 10 %), that estimate is reported and classifies the orbit as stable. It is an
+        estimate: on a smooth sweep (passive Jenkins) it was up to 20 % below the
         finite-difference value, so ask for fresh monodromies where the value matters;
         ``SteadyState.monodromy`` says which was used. Where a check is due, the
         finite-difference monodromy is taken at the predicted orbit (it gives Newton its
@@ -325,19 +334,25 @@ def steady_state(
     # yet computed), and the largest relative error of the linear prediction of the map
     # along the Newton steps since (the map's departure from linear on the way)
     differentiated = None
+    # the largest relative error of the current Jacobian's linear prediction of the map along
+    # this solve's Newton steps since it was last differentiated (a neighbour's: since start)
+    departure = 0.0
+    # whether the Jacobian descends from finite differences at an iterate of this solve
+    # (from rest, or after a failed step) rather than at or near an orbit
+    from_iterate = False
     if jacobian is not None and residual > tolerance and requested != "marching":
         estimate = _largest_multiplier(jacobian)
         if not fresh_monodromy and needs_check(estimate):
             # the orbit will need a fresh monodromy: take it now, at the predicted orbit,
             # where it also serves Newton (one or two steps instead of several)
             jacobian, fresh, age = finite_difference_jacobian(), True, 0
-            differentiated = [jacobian.copy(), _largest_multiplier(jacobian), 0.0]
+            differentiated = [jacobian.copy(), _largest_multiplier(jacobian)]
             estimate_error = abs(differentiated[1] - estimate)
     while residual > tolerance and newton < max_newton and requested != "marching":
         newton += 1
         if jacobian is None:
             jacobian, fresh, age = finite_difference_jacobian(), True, 0
-            differentiated = [jacobian.copy(), None, 0.0]
+            differentiated, departure, from_iterate = [jacobian.copy(), None], 0.0, True
         matrix = jacobian - np.eye(z.size)
         # least squares: a neutral direction (eigenvalue 1 of the monodromy) makes the matrix
         # singular; the minimum-norm step leaves it alone
@@ -376,9 +391,7 @@ def steady_state(
                 image = (pack_z(trial_mapped) - pack_z(mapped)) / scales
                 scaled = jacobian * scales[None, :] / scales[:, None]
                 mismatch = image - scaled @ change
-                if differentiated is not None:
-                    departure = np.max(np.abs(mismatch)) / np.max(np.abs(change))
-                    differentiated[2] = max(differentiated[2], departure)
+                departure = max(departure, np.max(np.abs(mismatch)) / np.max(np.abs(change)))
                 scaled += np.outer(mismatch, change) / (change @ change)
                 jacobian = scaled * scales[:, None] / scales[None, :]
                 z, current, mapped = trial_z, trial, trial_mapped
@@ -395,18 +408,22 @@ def steady_state(
     if jacobian is not None:
         multiplier = _largest_multiplier(jacobian)
         monodromy = "finite-difference" if fresh else "broyden"
-        if not fresh and residual <= tolerance and needs_check(multiplier):
+        if (
+            not fresh
+            and residual <= tolerance
+            and (needs_check(multiplier) or (from_iterate and departure > TRUST_DEPARTURE))
+        ):
             if (
                 differentiated is not None
                 and not fresh_monodromy
                 and not continuous
-                and differentiated[2] <= LINEAR_ENOUGH
+                and departure <= LINEAR_ENOUGH
             ):
                 # differentiated in this solve where the map was linear to the orbit, and
                 # no law memory is part of z (its decisions put kinks into the map, where a
                 # monodromy taken beside the orbit can describe the other side: on case A
                 # one gave 0.97 where perturbations of the orbit decay as 0.57 a period)
-                matrix, known, _ = differentiated
+                matrix, known = differentiated
                 multiplier = _largest_multiplier(matrix) if known is None else known
             else:
                 # a fresh monodromy, which also starts the next frequency

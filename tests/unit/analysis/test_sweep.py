@@ -129,7 +129,7 @@ def test_a_point_without_periodic_attractor_says_why():
 def test_sweep_reports_floquet_multipliers_and_classifies_stability_like_fresh_ones():
     # a passive Jenkins contact (smooth period map): where the sweep trusts a Broyden
     # estimate (below 0.8) the finite-difference monodromy agrees that the orbit is stable;
-    # the estimate's value is only an estimate (here up to 18 % below), and every orbit is
+    # the estimate's value is only an estimate (here up to 20 % below), and every orbit is
     # the same as with fresh monodromies
     plant = fd.Oscillator(1.0, 2.5e4, 3.16)
     omegas = np.linspace(0.7, 1.3, 12) * np.sqrt(2.5e4)
