@@ -235,7 +235,7 @@ def test_sweep_config_period_budgets_reach_the_solver(tmp_path):
     )
     out = tmp_path / "out"
     assert main(["sweep", str(path), "--out", str(out), "--jobs", "1", "--quiet"]) == 0
-    rows = list(csv.DictReader((out / "sweep.csv").open()))
+    rows = list(csv.DictReader((out / "sweep.csv").read_text().splitlines()))
     assert len(rows) == 3
     for row in rows:  # marching stops at the budgets instead of converging
         assert row["converged"] == "False" and "(marching)" in row["error"]
