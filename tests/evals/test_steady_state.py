@@ -98,6 +98,26 @@ def test_increasing_passive_normal_force_lowers_the_peak_then_a_new_one_appears(
     assert peaks[1e6][0] > 10 * peaks[5.0][0]  # and it is a sharp peak again
 
 
+def _march_perturbed(ss, plant, contact, law, force, periods, relative):
+    """Period ends of a run from the steady state's orbit with x0 moved by ``relative`` times
+    its amplitude."""
+    x0, v0, slider, law_state = ss.state["state"]
+    period = 2 * np.pi / ss.omega
+    return fd.simulate(
+        plant,
+        contact,
+        law,
+        force,
+        dt=period / 100,
+        duration=periods * period,
+        save_every=100,
+        x0=x0 + relative * ss.amplitude[0],
+        v0=v0,
+        slider_position=slider,
+        law_state=law_state,
+    )
+
+
 def _rig_case_a(ratio):
     from fricdamp.studies.coelho2014 import Rig
 
@@ -117,22 +137,8 @@ def test_floquet_multiplier_is_the_contraction_of_a_perturbation(ratio, fresh):
     assert ss.converged and ss.solver == "shooting" and ss.stops_per_cycle[0] == 2
     # above 0.8 a Broyden estimate is not trusted: a finite-difference monodromy is made
     assert ss.monodromy == "finite-difference"
-    x0, v0, slider, law_state = ss.state["state"]
-    period = 2 * np.pi / omega
     scale = ss.amplitude[0]
-    marched = fd.simulate(
-        PLANT,
-        contact,
-        law,
-        force,
-        dt=period / 100,
-        duration=31 * period,
-        save_every=100,
-        x0=x0 + 1e-5 * scale,
-        v0=v0,
-        slider_position=slider,
-        law_state=law_state,
-    )
+    marched = _march_perturbed(ss, PLANT, contact, law, force, 31, 1e-5)
     # the cycle-to-cycle change decays as the largest multiplier to the power of periods
     change = np.hypot(
         np.diff(marched.displacement) / scale, np.diff(marched.velocity) / (omega * scale)
@@ -229,27 +235,12 @@ def test_an_orbit_reported_stable_does_not_repel_perturbations():
     law = laws(rig)["case C"]
     omega = (0.5 + 1.5 * 273 / 399) * rig.natural_frequency
     force = fd.Harmonic(rig.force_amplitude, omega)
-    period = 2 * np.pi / omega
 
     def growth(ss):
         # deviation of the period-end displacement from the orbit's, 150 periods after a
         # perturbation of 1e-6 of the amplitude, over the deviation after one period
-        x0, v0, slider, law_state = ss.state["state"]
-        scale = ss.amplitude[0]
-        marched = fd.simulate(
-            rig.plant,
-            rig.contact,
-            law,
-            force,
-            dt=period / 100,
-            duration=150 * period,
-            save_every=100,
-            x0=x0 + 1e-6 * scale,
-            v0=v0,
-            slider_position=slider,
-            law_state=law_state,
-        )
-        deviation = np.abs(marched.displacement - ss.orbit.displacement[0]) / scale
+        marched = _march_perturbed(ss, rig.plant, rig.contact, law, force, 150, 1e-6)
+        deviation = np.abs(marched.displacement - ss.orbit.displacement[0]) / ss.amplitude[0]
         return deviation[150] / deviation[1]
 
     shot = fd.steady_state(rig.plant, rig.contact, law, force, solver="shooting")
