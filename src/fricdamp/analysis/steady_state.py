@@ -330,9 +330,8 @@ def steady_state(
     def needs_check(estimate):
         return fresh_monodromy or estimate + margin >= 1.0 or age >= MAX_MONODROMY_AGE
 
-    # the last finite-difference monodromy of this solve, its largest multiplier (None: not
-    # yet computed), and the largest relative error of the linear prediction of the map
-    # along the Newton steps since (the map's departure from linear on the way)
+    # the last finite-difference monodromy of this solve and its largest multiplier (None:
+    # not yet computed)
     differentiated = None
     # the largest relative error of the current Jacobian's linear prediction of the map along
     # this solve's Newton steps since it was last differentiated (a neighbour's: since start)
