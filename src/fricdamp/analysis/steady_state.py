@@ -26,6 +26,7 @@ from .._validate import positive
 from ..errors import ParameterError, SimulationError
 from ..models import Jenkins
 from ..sim.engine import prepare
+from ..sim.linalg import largest_moving_eigenvalue, least_squares
 from ..sim.packing import split_excitation
 
 MAX_ORDER = 12
@@ -297,13 +298,22 @@ def steady_state(
     multiplier = np.nan
 
     def finite_difference_jacobian():
-        matrix = np.empty((z.size, z.size))
-        for j in range(z.size):
-            h = 1e-6 * (abs(z[j]) + scales[j])
-            zp = z.copy()
-            zp[j] += h
-            matrix[:, j] = (pack_z(period_map(unpack_z(zp, current))) - pack_z(mapped)) / h
-        return matrix
+        """dP/dz by forward differences: the z.size perturbed periods in one compiled call."""
+        nonlocal periods
+        steps = 1e-6 * (np.abs(z) + scales)
+        perturbed = np.repeat(z[None], z.size, axis=0)
+        perturbed[np.arange(z.size), np.arange(z.size)] += steps
+        x0, v0, slider, law_state = (np.repeat(a[None], z.size, axis=0) for a in current)
+        x0[:] = perturbed[:, :n]
+        v0[:] = perturbed[:, n : 2 * n]
+        slider[:, sliders] = perturbed[:, 2 * n : 2 * n + sliders.size]
+        law_state[:, memory[0], memory[1]] = perturbed[:, 2 * n + sliders.size :]
+        x0, v0, slider, law_state = one_period.final_states(x0, v0, slider, law_state)
+        periods += z.size
+        images = np.concatenate(
+            (x0, v0, slider[:, sliders], law_state[:, memory[0], memory[1]]), axis=1
+        )
+        return (images - pack_z(mapped)[None]).T / steps[None]
 
     # a neighbour's monodromy (continuation) starts Newton without finite differences;
     # Broyden updates keep it current, and a fresh finite-difference one replaces it when a
@@ -357,11 +367,9 @@ def steady_state(
         # singular; the minimum-norm step leaves it alone
         try:
             step = (
-                np.linalg.lstsq(
-                    matrix / scales[:, None] * scales[None, :],
-                    -residual_vector / scales,
-                    rcond=NEUTRAL,
-                )[0]
+                least_squares(
+                    matrix / scales[:, None] * scales[None, :], -residual_vector / scales, NEUTRAL
+                )
                 * scales
             )
         except np.linalg.LinAlgError:
@@ -513,9 +521,7 @@ def steady_state(
 def _largest_multiplier(jacobian) -> float:
     """Largest |eigenvalue| of a monodromy, leaving out eigenvalues 1 (to within NEUTRAL):
     memory the law never changes, or a family of orbits."""
-    values = np.linalg.eigvals(jacobian)
-    moving = np.abs(values - 1.0) > NEUTRAL
-    return float(np.max(np.abs(values[moving]))) if moving.any() else 0.0
+    return float(largest_moving_eigenvalue(np.ascontiguousarray(jacobian), NEUTRAL))
 
 
 def _secant(current, previous, omega_current, omega, pack_z, unpack_z):

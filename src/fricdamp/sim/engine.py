@@ -16,6 +16,16 @@ from ..laws.base import KIND_PYTHON, KIND_USER_COMPILED, Law, Observation
 from ..models import Chain, Coulomb, ForceSeries, Harmonic, Jenkins, Oscillator
 from . import kernel as compiled_kernel
 from ._jit import load_pure
+from .kernel import (
+    C_EVENTS,
+    C_MAX_EVENTS,
+    C_ZENO,
+    S_MAX_FORCE,
+    S_SLIDING_DISTANCE,
+    S_SLIP_EVENTS,
+    S_STICK_EVENTS,
+    S_STUCK_TIME,
+)
 from .packing import pack, retune
 from .result import SimulationResult, SimulationStatistics
 
@@ -261,9 +271,9 @@ def prepare(
         key = (id(user_functions[0]), compiled)
         if key not in _USER_RUNS:
             _USER_RUNS[key] = compiled_kernel.make_user_run(user_functions[0], pure=not compiled)
-        runner = _USER_RUNS[key]
+        kernel = _USER_RUNS[key]
     else:
-        runner = compiled_kernel.run if compiled else load_pure("kernel").run
+        kernel = compiled_kernel if compiled else load_pure("kernel")
     system = (
         n,
         packed.offset_w,
@@ -313,7 +323,7 @@ def prepare(
         every=every,
         law_parameters=law_parameters,
         initial_law_state=law_state,
-        runner=runner,
+        kernel=kernel,
         system=system,
     )
 
@@ -336,7 +346,7 @@ class PreparedSimulation:
     every: np.ndarray = dataclasses.field(repr=False)
     law_parameters: np.ndarray = dataclasses.field(repr=False)
     initial_law_state: np.ndarray = dataclasses.field(repr=False)
-    runner: object = dataclasses.field(repr=False)
+    kernel: object = dataclasses.field(repr=False)  # the kernel module: run, final_states
     system: tuple = dataclasses.field(repr=False)
 
     def run(
@@ -363,28 +373,88 @@ class PreparedSimulation:
         ``final_state`` (x0, v0 per dof, one slider position per contact); a run that fails
         raises SimulationError as :meth:`run` would.
         """
-        n = self.plant.n_dof
+        n, nc = self.plant.n_dof, len(self.contacts)
         law_state = np.array(law_state, dtype=float)
-        if law_state.shape != self.initial_law_state.shape or np.shape(x0) != (n,):
+        x0 = np.asarray(x0, dtype=float)
+        v0 = np.asarray(v0, dtype=float)
+        slider = np.asarray(slider_position, dtype=float)
+        if (
+            law_state.shape != self.initial_law_state.shape
+            or x0.shape != (n,)
+            or v0.shape != (n,)
+            or slider.shape != (nc,)
+        ):
             raise ParameterError(
-                f"final_state needs x0, v0 of shape ({n},) and law_state of shape "
-                f"{self.initial_law_state.shape}, got {np.shape(x0)} and {law_state.shape}"
+                f"final_state needs x0, v0 of shape ({n},), slider_position of shape ({nc},) "
+                f"and law_state of shape {self.initial_law_state.shape}, got {x0.shape}, "
+                f"{v0.shape}, {slider.shape} and {law_state.shape}"
             )
-        state, law_arrays = self._start(
-            np.asarray(x0, dtype=float),
-            np.asarray(v0, dtype=float),
-            None,
-            np.asarray(slider_position, dtype=float),
-            law_state,
-        )
-        outputs = _outputs(self.save_steps[-1:], n, len(self.contacts))
-        status = self._execute(state, law_arrays, outputs)
+        if not np.isfinite(slider).all():
+            raise ParameterError(f"slider_position must be finite, got {slider_position!r}")
+        state, law_arrays = self._start(x0, v0, None, slider, law_state, checked=True)
+        # nothing saved: the loop writes no output row when save_steps is empty
+        status = self._execute(state, law_arrays, self._layout["no_outputs"])
         if status != compiled_kernel.STATUS_OK:
             # run again with every sample saved: the error carries what was computed
             self.run(x0, v0, slider_position=slider_position, law_state=law_state)
         y = state[0]
         sliders = _sliders(self, y, _contact_forces(self, y, state[1]))
         return y[:n].copy(), y[n : 2 * n].copy(), sliders, law_arrays[3]
+
+    def final_states(self, x0, v0, slider_position, law_state) -> tuple:
+        """:meth:`final_state` of many initial states (rows) at once, in one compiled call.
+
+        Arrays shaped (m, n_dof), (m, n_dof), (m, n_contacts) and (m, *law_state shape);
+        returns new arrays of the same shapes with the final states. The rows of a Monte Carlo
+        over initial conditions, or the perturbed states of a finite-difference Jacobian. A
+        failed run raises SimulationError as :meth:`run` would for its row.
+        """
+        n, nc = self.plant.n_dof, len(self.contacts)
+        x0 = np.array(x0, dtype=float)
+        v0 = np.array(v0, dtype=float)
+        slider = np.array(slider_position, dtype=float)
+        law_state = np.array(law_state, dtype=float)
+        m = x0.shape[0] if x0.ndim == 2 else -1
+        if (
+            x0.shape != (m, n)
+            or v0.shape != (m, n)
+            or slider.shape != (m, nc)
+            or law_state.shape != (m, *self.initial_law_state.shape)
+        ):
+            raise ParameterError(
+                f"final_states needs rows of x0, v0 shaped (m, {n}), slider_position (m, {nc}) "
+                f"and law_state (m, {', '.join(map(str, self.initial_law_state.shape))}), got "
+                f"{x0.shape}, {v0.shape}, {slider.shape} and {law_state.shape}"
+            )
+        if not np.isfinite(slider).all():
+            raise ParameterError("slider_position must be finite")
+        if self._layout["python_laws"]:
+            # a plain-Python law is sampled by this process between compiled stretches
+            for r in range(m):
+                x0[r], v0[r], slider[r], law_state[r] = self.final_state(
+                    x0[r], v0[r], slider[r], law_state[r]
+                )
+            return x0, v0, slider, law_state
+        start = (x0.copy(), v0.copy(), slider.copy(), law_state.copy())
+        statuses = self.kernel.final_states(
+            METHODS[self.method],
+            self.n_steps,
+            self.dt,
+            self.system,
+            (self.kinds, self.every, self.law_parameters),
+            self._layout["y0"],
+            x0,
+            v0,
+            slider,
+            law_state,
+            self._layout["no_outputs"],
+        )
+        failed = np.flatnonzero(statuses != compiled_kernel.STATUS_OK)
+        if failed.size:
+            # run the first failed row again with every sample saved: the error carries it
+            r = failed[0]
+            self.run(start[0][r], start[1][r], slider_position=start[2][r], law_state=start[3][r])
+        return x0, v0, slider, law_state
 
     # -- internals -------------------------------------------------------------------------
     @functools.cached_property
@@ -413,6 +483,10 @@ class PreparedSimulation:
             # the Jenkins contacts' spring-force entries of the state vector and stiffnesses
             "jenkins_rows": packed.offset_g + np.flatnonzero(is_jenkins),
             "jenkins_stiffness": kt[is_jenkins],
+            # output arrays of a run that saves nothing (final_state): never written
+            "no_outputs": _outputs(
+                np.zeros(0, dtype=np.int64), self.plant.n_dof, len(self.contacts)
+            ),
         }
 
     def _law_state(self, given) -> np.ndarray:
@@ -427,15 +501,15 @@ class PreparedSimulation:
             law_state[:] = given
         return law_state
 
-    def _start(self, x0, v0, initial_state, slider, law_state) -> tuple:
-        """Kernel state and law arrays at t = 0."""
+    def _start(self, x0, v0, initial_state, slider, law_state, checked=False) -> tuple:
+        """Kernel state and law arrays at t = 0 (``checked``: slider already validated)."""
         packed, contacts = self.packed, self.contacts
         n, nc = self.plant.n_dof, len(contacts)
         y = self._layout["y0"].copy()  # exosystem at t = 0 (support position included)
         y[:n] = x0
         y[n : 2 * n] = v0
         stuck = np.zeros(nc, dtype=np.int64)
-        sigma = np.full(nc, 1.0)
+        sigma = np.ones(nc)
         normal = np.zeros(nc)
         if initial_state is not None:
             try:
@@ -449,7 +523,7 @@ class PreparedSimulation:
                     f"initial_state must be the final_state of a run of the same problem: {error}"
                 ) from None
         else:
-            if slider is not None:
+            if slider is not None and not checked:
                 slider = _initial_vector("slider_position", slider, nc)
             layout = self._layout
             jenkins, coulomb = layout["jenkins"], layout["coulomb"]
@@ -494,7 +568,7 @@ class PreparedSimulation:
         system = self.system
         method_code = METHODS[self.method]
         while True:
-            status = self.runner(
+            status = self.kernel.run(
                 method_code, self.n_steps, self.dt, system, state, law_arrays, outputs
             )
             if status != compiled_kernel.STATUS_NEEDS_LAW:
@@ -657,17 +731,6 @@ def _squeeze(array: np.ndarray) -> np.ndarray:
 
 
 def _unpack(prepared, save_steps, outputs, done, state, law_state, status) -> SimulationResult:
-    from ..sim.kernel import (
-        C_EVENTS,
-        C_MAX_EVENTS,
-        C_ZENO,
-        S_MAX_FORCE,
-        S_SLIDING_DISTANCE,
-        S_SLIP_EVENTS,
-        S_STICK_EVENTS,
-        S_STUCK_TIME,
-    )
-
     (_, time, x, v, force, normal, stuck, energy, stored, deformation) = outputs
     y, stuck_now, sigma, normal_now, _, contact_stats, dof_stats, counters = state
     packed, dt = prepared.packed, prepared.dt

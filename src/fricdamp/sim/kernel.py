@@ -1805,8 +1805,87 @@ def run(method, n_steps, dt, system, state, laws, outputs):
         counters[C_STEP] = k + 1
 
 
+@jit
+def final_states(method, n_steps, dt, system, law_static, y0, x0, v0, slider, law_state, outputs):
+    """Run each row r of initial states to step n_steps, in place; returns the statuses.
+
+    Row r starts as the engine's ``PreparedSimulation._start`` starts one run: x0[r], v0[r]
+    (per dof), Jenkins springs loaded to slider[r] (per contact; a Coulomb contact's entry is
+    ignored and its slip direction taken from its rate), law_state[r] (n_contacts, width), the
+    exosystem as in y0. On return x0[r], v0[r], slider[r] (s = u - f / kt; u for a Coulomb
+    contact) and law_state[r] hold the final state. law_static: the laws' (kind, every,
+    parameters); outputs: a run's output arrays with an empty save_steps (nothing saved).
+    Not for plain-Python laws (the loop would return STATUS_NEEDS_LAW).
+    """
+    n_dof = system[0]
+    g_offset = system[2]
+    is_jenkins = system[4]
+    tangential_stiffness = system[7]
+    deformation_rows = system[9]
+    rate_rows = system[10]
+    force_rows = system[13]
+    kinds, every, parameters = law_static
+    rows, nc = slider.shape
+    statuses = np.zeros(rows, dtype=np.int64)
+    for r in range(rows):
+        y = y0.copy()
+        for i in range(n_dof):
+            y[i] = x0[r, i]
+            y[n_dof + i] = v0[r, i]
+        stuck = np.zeros(nc, dtype=np.int64)
+        sigma = np.ones(nc)
+        for c in range(nc):
+            if is_jenkins[c]:
+                stuck[c] = 1
+                y[g_offset + c] = tangential_stiffness[c] * slider[r, c]
+        for c in range(nc):
+            if not is_jenkins[c]:
+                rate = dot_at(rate_rows, c, y)
+                sigma[c] = -1.0 if rate < 0.0 else 1.0
+                stuck[c] = 1 if rate == 0.0 else 0
+        state = (
+            y,
+            stuck,
+            sigma,
+            np.zeros(nc),
+            np.zeros(2 + nc),
+            np.zeros((nc, N_CONTACT_STATS)),
+            np.zeros((n_dof, 2)),
+            np.zeros(N_COUNTERS, dtype=np.int64),
+        )
+        row_law_state = law_state[r].copy()
+        laws = (
+            kinds,
+            every,
+            parameters,
+            row_law_state,
+            np.zeros(nc),
+            np.zeros(nc, dtype=np.int64),
+            np.zeros((nc, 8)),
+        )
+        statuses[r] = run(method, n_steps, dt, system, state, laws, outputs)
+        for i in range(n_dof):
+            x0[r, i] = y[i]
+            v0[r, i] = y[n_dof + i]
+        mode = 0
+        for c in range(nc):
+            if stuck[c]:
+                mode += 1 << c
+        for c in range(nc):
+            deformation = dot_at(deformation_rows, c, y)
+            if tangential_stiffness[c] > 0.0:
+                slider[r, c] = (
+                    deformation - dot_at2(force_rows, mode, c, y) / tangential_stiffness[c]
+                )
+            else:
+                slider[r, c] = deformation
+        law_state[r] = row_law_state
+    return statuses
+
+
 def make_user_run(user_function, pure: bool = False):
-    """The stepping loop whose law dispatch also calls ``user_function`` for kind -2.
+    """The kernel module (its ``run`` and ``final_states``) whose law dispatch also calls
+    ``user_function`` for kind -2.
 
     Compiled (once per call, without the disk cache) unless ``pure``.
     """
@@ -1819,4 +1898,4 @@ def make_user_run(user_function, pure: bool = False):
         return builtin(kind, parameters, state, observation)
 
     overrides = {"_FRICDAMP_LAW": law if pure else njit(law), "_FRICDAMP_PURE": pure}
-    return _jit_module.load_variant("kernel", overrides).run
+    return _jit_module.load_variant("kernel", overrides)

@@ -169,6 +169,24 @@ def spectral_radius(matrices):
 
 
 @jit
+def largest_moving_eigenvalue(matrix, neutral):
+    """Largest |eigenvalue| of a square matrix leaving out those within ``neutral`` of 1
+    (0.0 if none): a monodromy's largest Floquet multiplier without its neutral directions."""
+    largest = 0.0
+    for value in np.linalg.eigvals(matrix.astype(np.complex128)):
+        if abs(value - 1.0) > neutral:
+            largest = max(largest, abs(value))
+    return largest
+
+
+@jit
+def least_squares(a, b, rcond):
+    """Minimum-norm least-squares solution of a x = b; singular values below rcond times the
+    largest are treated as zero (LAPACK gelsd, as numpy.linalg.lstsq)."""
+    return np.linalg.lstsq(a, b, rcond)[0]
+
+
+@jit
 def step_matrices(a_modes, q_input, q_viscous, h, phi, w_input, w_viscous):
     """Per mode: phi = exp(a h) and the Van Loan integrals of q_input[mode] and q_viscous
     over one step h (one compiled call for all modes)."""

@@ -44,11 +44,90 @@ def test_final_state_and_run_repeat_simulate_bit_for_bit(plant, contact, law):
         np.testing.assert_array_equal(v, reference.final_state["y"][n : 2 * n])
         np.testing.assert_array_equal(slider, reference.final_state["slider_position"])
         np.testing.assert_array_equal(law_state, reference.final_state["law_state"])
+    # many initial states in one compiled call: each row as final_state gives it
+    rng = np.random.default_rng(7)
+    rows = 5
+    x0s = x0[None] * (1.0 + 1e-2 * rng.standard_normal((rows, n)))
+    v0s = v0[None] * (1.0 + 1e-2 * rng.standard_normal((rows, n)))
+    sliders = np.repeat(start["slider_position"][None], rows, axis=0)
+    laws = np.repeat(start["law_state"][None], rows, axis=0)
+    batch = prepared.final_states(x0s, v0s, sliders, laws)
+    for r in range(rows):
+        single = prepared.final_state(x0s[r], v0s[r], sliders[r], laws[r])
+        for got, expected in zip(batch, single, strict=True):
+            np.testing.assert_array_equal(got[r], expected)
+    assert np.ptp(batch[0], axis=0).max() > 0  # the rows are different runs
     # a result keeps its own arrays when the prepared problem runs again
     first = prepared.run(x0, v0, **start)
     kept = first.displacement.copy()
     prepared.run(x0 * 0.5, v0, **start)
     np.testing.assert_array_equal(first.displacement, kept)
+
+
+def peak_memory(parameters, state, observation):
+    if observation[2] * state[1] <= 0.0:
+        state[0] = observation[1]
+    state[1] = observation[2]
+    return parameters[0] * abs(state[0])
+
+
+class PeakMemoryLaw(fd.laws.Law):
+    """peak_memory as a plain-Python law."""
+
+    sample_period = 2e-3
+
+    def initial_state(self):
+        return np.array([0.0, 0.0])
+
+    def step(self, observation, state):
+        peak, previous = state
+        if observation.deformation_rate * previous <= 0.0:
+            peak = observation.deformation
+        return 2e4 * abs(peak), np.array([peak, observation.deformation_rate])
+
+
+@pytest.mark.parametrize(
+    "law",
+    [
+        fd.laws.CompiledLaw(peak_memory, [2e4], [0.0, 0.0], sample_period=2e-3),
+        PeakMemoryLaw(),
+    ],
+    ids=["compiled user law", "python law"],
+)
+def test_final_states_of_user_laws_equal_final_state_row_by_row(law):
+    prepared = prepare(
+        PLANT, fd.Jenkins(0.2, 5e4), law, fd.Harmonic(5.0, 150.0), dt=1e-3, duration=0.2
+    )
+    x0s = np.array([[0.0], [1e-4], [-3e-4]])
+    v0s = np.array([[0.0], [0.02], [0.01]])
+    sliders = np.zeros((3, 1))
+    laws = np.repeat(prepared.initial_law_state[None], 3, axis=0)
+    batch = prepared.final_states(x0s, v0s, sliders, laws)
+    for r in range(3):
+        single = prepared.final_state(x0s[r], v0s[r], sliders[r], laws[r])
+        for got, expected in zip(batch, single, strict=True):
+            np.testing.assert_array_equal(got[r], expected)
+    assert np.unique(batch[0]).size == 3  # three different runs
+
+
+def test_final_states_refuses_wrong_shapes_and_reports_failures():
+    prepared = prepare(
+        PLANT, fd.Jenkins(0.2, 5e4), fd.laws.Passive(1.0), None, dt=1e-3, duration=0.01
+    )
+    law_state = prepared.initial_law_state[None]
+    with pytest.raises(ParameterError, match=r"slider_position \(m, 1\)"):
+        prepared.final_states([[0.0]], [[0.0]], [[0.0, 0.0]], law_state)
+    with pytest.raises(ParameterError, match="must be finite"):
+        prepared.final_states([[0.0]], [[0.0]], [[np.nan]], law_state)
+    # the second row's state overflows: that row's run is reported, samples attached
+    with (
+        pytest.raises(SimulationError, match="non-finite") as info,
+        np.errstate(over="ignore", invalid="ignore"),
+    ):
+        prepared.final_states(
+            [[0.0], [1e308]], [[0.0], [1e308]], [[0.0], [0.0]], np.repeat(law_state, 2, axis=0)
+        )
+    assert info.value.result.displacement[0] == 1e308
 
 
 def test_final_state_refuses_wrong_shapes_and_reports_failures():
