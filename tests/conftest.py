@@ -42,3 +42,36 @@ def two_dof_chain():
         ground_damping=[0.2, 0.0],
     )
     return chain, [fd.Jenkins(0.2, 2e3, dof=0), fd.Coulomb(0.4, dof=1, other_dof=0)]
+
+
+def peak_memory(parameters, state, observation):
+    """A compiled user law with memory: N = gain |last extremum of the deformation|.
+
+    One function object for every test: the engine compiles a kernel variant per user
+    function (about half a minute), so tests share this one.
+    """
+    if observation[2] * state[1] <= 0.0:
+        state[0] = observation[1]
+    state[1] = observation[2]
+    return parameters[0] * abs(state[0])
+
+
+class PeakMemoryLaw(fd.laws.Law):
+    """peak_memory as a plain-Python law (gain, sample period s)."""
+
+    def __init__(self, gain: float, sample_period: float) -> None:
+        self.gain, self.sample_period = gain, sample_period
+
+    def initial_state(self):
+        return np.array([0.0, 0.0])  # last extremum, previous rate
+
+    def step(self, observation, state):
+        peak, previous = state
+        if observation.deformation_rate * previous <= 0.0:
+            peak = observation.deformation
+        return self.gain * abs(peak), np.array([peak, observation.deformation_rate])
+
+
+def peak_memory_compiled(gain: float, sample_period: float):
+    """peak_memory as a CompiledLaw."""
+    return fd.laws.CompiledLaw(peak_memory, [gain], [0.0, 0.0], sample_period=sample_period)

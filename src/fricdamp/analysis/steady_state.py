@@ -26,6 +26,7 @@ from .._validate import positive
 from ..errors import ParameterError, SimulationError
 from ..models import Jenkins
 from ..sim.engine import prepare
+from ..sim.kernel import MARCH_FAILED, MARCH_RETURNS, MARCH_SAMPLE
 from ..sim.linalg import largest_moving_eigenvalue, least_squares
 from ..sim.packing import split_excitation
 
@@ -454,6 +455,30 @@ def steady_state(
         best, best_at = residual, periods
         last = np.inf
         while residual > tolerance and periods < max_periods:
+            # the periods not to be saved run in one compiled loop (kernel.march), the same
+            # steps as this loop's; it hands back a period to save, and the end
+            loop = _compiled_march(
+                one_period,
+                current,
+                mapped,
+                z,
+                mapped_z,
+                recent,
+                memory,
+                sliders,
+                scales,
+                (tolerance, max_periods, stagnation_periods),
+                (residual, best, last, periods, best_at, filled),
+            )
+            if loop is not None:
+                code, current, mapped, z, mapped_z, (residual, best, last), counts = loop
+                periods, best_at, filled, returned, status = counts
+                if code == MARCH_FAILED:
+                    run(current, 1)  # raises the run's SimulationError, samples attached
+                if code == MARCH_RETURNS:
+                    order = returned
+                if code != MARCH_SAMPLE:
+                    break
             # no periodic attractor within reach (chaotic or very long orbit): stop early
             if residual < 0.5 * best:
                 best, best_at = residual, periods
@@ -516,6 +541,35 @@ def steady_state(
         },
         version=__version__,
     )
+
+
+def _compiled_march(
+    prepared, current, mapped, z, mapped_z, recent, memory, sliders, scales, limits, loop
+):
+    """Run steady_state's marching loop compiled from this point (PreparedSimulation.march):
+    (code, current, mapped, z, mapped_z, (residual, best, last), (periods, best_at, filled,
+    order, status)), or None where the loop must run in Python (plain-Python laws)."""
+    residual, best, last, periods, best_at, filled = loop
+    current = tuple(np.array(a, dtype=float) for a in current)
+    mapped = tuple(np.array(a, dtype=float) for a in mapped)
+    z, mapped_z = z.copy(), mapped_z.copy()
+    numbers = np.array([residual, best, last], dtype=float)
+    counts = np.array([periods, best_at, filled, 1, 0], dtype=np.int64)
+    code = prepared.march(
+        current,
+        mapped,
+        z,
+        mapped_z,
+        recent,
+        (sliders, *memory),
+        scales,
+        limits,
+        numbers,
+        counts,
+    )
+    if code is None:
+        return None
+    return code, current, mapped, z, mapped_z, tuple(numbers.tolist()), tuple(counts.tolist())
 
 
 def _largest_multiplier(jacobian) -> float:

@@ -89,11 +89,17 @@ class Law:
         return np.zeros(0)
 
     def initial_state(self) -> np.ndarray:
-        """Initial value of the law's state array."""
+        """Initial value of the law's state: a 1-D array of floats.
+
+        The engine keeps it in the law's row of ``law_state`` and carries it from run to run
+        (``final_state["law_state"]``, ``initial_state=``, shooting), for Python laws as for
+        compiled ones.
+        """
         return np.zeros(0)
 
     def step(self, observation: Observation, state: np.ndarray) -> tuple[float, np.ndarray]:
-        """Return (normal force in N, new state) for one sample."""
+        """Return (normal force in N, new state) for one sample; the new state has the size
+        of ``initial_state()``."""
         raise NotImplementedError(f"{type(self).__name__} must implement step(observation, state)")
 
 

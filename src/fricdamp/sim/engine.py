@@ -249,9 +249,14 @@ def prepare(
             np.asarray(item.parameters(contact=contacts[c], period=period), dtype=float)
         )
         initial = item.initial_state()
-        state_arrays.append(
-            np.zeros(0) if item.kind == KIND_PYTHON else np.asarray(initial, dtype=float)
-        )
+        try:
+            initial = np.asarray(initial, dtype=float).reshape(-1)
+        except (TypeError, ValueError):
+            raise ParameterError(
+                f"law[{c}] ({type(item).__name__}).initial_state() must give an array of "
+                f"floats (the law's state, carried from run to run), got {initial!r}"
+            ) from None
+        state_arrays.append(initial)
     if len({id(f) for f in user_functions}) > 1:
         raise ParameterError(
             "all CompiledLaw objects of one simulation must share one function; select "
@@ -456,6 +461,35 @@ class PreparedSimulation:
             self.run(start[0][r], start[1][r], slider_position=start[2][r], law_state=start[3][r])
         return x0, v0, slider, law_state
 
+    def march(self, current, mapped, z, mapped_z, recent, indices, scales, limits, numbers, counts):
+        """The time-marching loop of :func:`fricdamp.steady_state`, compiled (see
+        ``kernel.march``); arrays are updated in place and a ``kernel.MARCH_`` code returned.
+        None where a plain-Python law must be sampled by this process (march in Python)."""
+        if self._layout["python_laws"]:
+            return None
+        tolerance, max_periods, stagnation_periods = limits
+        return self.kernel.march(
+            METHODS[self.method],
+            self.n_steps,
+            self.dt,
+            self.system,
+            (self.kinds, self.every, self.law_parameters),
+            self._layout["y0"],
+            self._layout["no_outputs"],
+            current,
+            mapped,
+            z,
+            mapped_z,
+            recent,
+            indices,
+            scales,
+            float(tolerance),
+            int(max_periods),
+            int(stagnation_periods),
+            numbers,
+            counts,
+        )
+
     # -- internals -------------------------------------------------------------------------
     @functools.cached_property
     def _layout(self) -> dict:
@@ -476,6 +510,11 @@ class PreparedSimulation:
             "jenkins": np.flatnonzero(is_jenkins),
             "coulomb": np.flatnonzero(~is_jenkins),
             "python_laws": any(law.kind == KIND_PYTHON for law in self.laws),
+            # each plain-Python law's state size (entries of its law_state row)
+            "python_state_sizes": [
+                np.asarray(law.initial_state(), dtype=float).size if law.kind == KIND_PYTHON else 0
+                for law in self.laws
+            ],
             # the exact method's force rows are indexed by the stuck flags as bits
             "mode_bits": 1 << np.arange(len(self.contacts)),
             # slider s = u - f / kt (kt = inf: a Coulomb contact, s = u)
@@ -559,12 +598,7 @@ class PreparedSimulation:
     def _execute(self, state, law_arrays, outputs) -> int:
         """Run the compiled loop, sampling plain-Python laws where it asks; the status."""
         counters = state[7]
-        kinds, every, _, _, external_normal, external_ready, observation = law_arrays
-        python_states = (
-            [law.initial_state() if law.kind == KIND_PYTHON else None for law in self.laws]
-            if self._layout["python_laws"]
-            else None
-        )
+        kinds, every, _, law_state, external_normal, external_ready, observation = law_arrays
         system = self.system
         method_code = METHODS[self.method]
         while True:
@@ -577,7 +611,17 @@ class PreparedSimulation:
             for c in range(len(self.laws)):
                 if kinds[c] == KIND_PYTHON and k % every[c] == 0:
                     observed = Observation.from_array(observation[c])
-                    value, python_states[c] = self.laws[c].step(observed, python_states[c])
+                    # a Python law's state lives in its row of law_state, as a compiled
+                    # law's does: it is carried from run to run (final_state, shooting)
+                    size = self._layout["python_state_sizes"][c]
+                    value, new = self.laws[c].step(observed, law_state[c, :size].copy())
+                    new = np.asarray(new, dtype=float).reshape(-1)
+                    if new.size != size:
+                        raise ParameterError(
+                            f"law[{c}] ({type(self.laws[c]).__name__}).step returned a state "
+                            f"of {new.size} values; its initial_state() has {size}"
+                        )
+                    law_state[c, :size] = new
                     external_normal[c] = float(value)
                     external_ready[c] = 1
 

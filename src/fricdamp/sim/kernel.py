@@ -1806,17 +1806,12 @@ def run(method, n_steps, dt, system, state, laws, outputs):
 
 
 @jit
-def final_states(method, n_steps, dt, system, law_static, y0, x0, v0, slider, law_state, outputs):
-    """Run each row r of initial states to step n_steps, in place; returns the statuses.
-
-    Row r starts as the engine's ``PreparedSimulation._start`` starts one run: x0[r], v0[r]
-    (per dof), Jenkins springs loaded to slider[r] (per contact; a Coulomb contact's entry is
-    ignored and its slip direction taken from its rate), law_state[r] (n_contacts, width), the
-    exosystem as in y0. On return x0[r], v0[r], slider[r] (s = u - f / kt; u for a Coulomb
-    contact) and law_state[r] hold the final state. law_static: the laws' (kind, every,
-    parameters); outputs: a run's output arrays with an empty save_steps (nothing saved).
-    Not for plain-Python laws (the loop would return STATUS_NEEDS_LAW).
-    """
+def _final_state_row(method, n_steps, dt, system, law_static, y0, outputs, x, v, slider, law_state):
+    """One run to step n_steps from x, v (per dof), Jenkins springs loaded to slider (per
+    contact; a Coulomb contact's slip direction is taken from its rate) and law_state, the
+    exosystem as in y0: started as the engine's ``PreparedSimulation._start`` starts a run.
+    The final state is written back into x, v, slider (s = u - f / kt; u for a Coulomb
+    contact) and law_state; returns the run's status."""
     n_dof = system[0]
     g_offset = system[2]
     is_jenkins = system[4]
@@ -1825,62 +1820,180 @@ def final_states(method, n_steps, dt, system, law_static, y0, x0, v0, slider, la
     rate_rows = system[10]
     force_rows = system[13]
     kinds, every, parameters = law_static
-    rows, nc = slider.shape
-    statuses = np.zeros(rows, dtype=np.int64)
-    for r in range(rows):
-        y = y0.copy()
-        for i in range(n_dof):
-            y[i] = x0[r, i]
-            y[n_dof + i] = v0[r, i]
-        stuck = np.zeros(nc, dtype=np.int64)
-        sigma = np.ones(nc)
-        for c in range(nc):
-            if is_jenkins[c]:
-                stuck[c] = 1
-                y[g_offset + c] = tangential_stiffness[c] * slider[r, c]
-        for c in range(nc):
-            if not is_jenkins[c]:
-                rate = dot_at(rate_rows, c, y)
-                sigma[c] = -1.0 if rate < 0.0 else 1.0
-                stuck[c] = 1 if rate == 0.0 else 0
-        state = (
-            y,
-            stuck,
-            sigma,
-            np.zeros(nc),
-            np.zeros(2 + nc),
-            np.zeros((nc, N_CONTACT_STATS)),
-            np.zeros((n_dof, 2)),
-            np.zeros(N_COUNTERS, dtype=np.int64),
+    nc = slider.shape[0]
+    y = y0.copy()
+    for i in range(n_dof):
+        y[i] = x[i]
+        y[n_dof + i] = v[i]
+    stuck = np.zeros(nc, dtype=np.int64)
+    sigma = np.ones(nc)
+    for c in range(nc):
+        if is_jenkins[c]:
+            stuck[c] = 1
+            y[g_offset + c] = tangential_stiffness[c] * slider[c]
+    for c in range(nc):
+        if not is_jenkins[c]:
+            rate = dot_at(rate_rows, c, y)
+            sigma[c] = -1.0 if rate < 0.0 else 1.0
+            stuck[c] = 1 if rate == 0.0 else 0
+    state = (
+        y,
+        stuck,
+        sigma,
+        np.zeros(nc),
+        np.zeros(2 + nc),
+        np.zeros((nc, N_CONTACT_STATS)),
+        np.zeros((n_dof, 2)),
+        np.zeros(N_COUNTERS, dtype=np.int64),
+    )
+    laws = (
+        kinds,
+        every,
+        parameters,
+        law_state,
+        np.zeros(nc),
+        np.zeros(nc, dtype=np.int64),
+        np.zeros((nc, 8)),
+    )
+    status = run(method, n_steps, dt, system, state, laws, outputs)
+    for i in range(n_dof):
+        x[i] = y[i]
+        v[i] = y[n_dof + i]
+    mode = 0
+    for c in range(nc):
+        if stuck[c]:
+            mode += 1 << c
+    for c in range(nc):
+        deformation = dot_at(deformation_rows, c, y)
+        if tangential_stiffness[c] > 0.0:
+            slider[c] = deformation - dot_at2(force_rows, mode, c, y) / tangential_stiffness[c]
+        else:
+            slider[c] = deformation
+    return status
+
+
+@jit
+def final_states(method, n_steps, dt, system, law_static, y0, x0, v0, slider, law_state, outputs):
+    """_final_state_row for each row r of x0 (m, n_dof), v0, slider (m, n_contacts) and
+    law_state (m, n_contacts, width), in place; returns the statuses. law_static: the laws'
+    (kind, every, parameters); outputs: a run's output arrays with an empty save_steps
+    (nothing saved). Not for plain-Python laws (the loop would return STATUS_NEEDS_LAW)."""
+    statuses = np.zeros(x0.shape[0], dtype=np.int64)
+    for r in range(x0.shape[0]):
+        statuses[r] = _final_state_row(
+            method,
+            n_steps,
+            dt,
+            system,
+            law_static,
+            y0,
+            outputs,
+            x0[r],
+            v0[r],
+            slider[r],
+            law_state[r],
         )
-        row_law_state = law_state[r].copy()
-        laws = (
-            kinds,
-            every,
-            parameters,
-            row_law_state,
-            np.zeros(nc),
-            np.zeros(nc, dtype=np.int64),
-            np.zeros((nc, 8)),
-        )
-        statuses[r] = run(method, n_steps, dt, system, state, laws, outputs)
-        for i in range(n_dof):
-            x0[r, i] = y[i]
-            v0[r, i] = y[n_dof + i]
-        mode = 0
-        for c in range(nc):
-            if stuck[c]:
-                mode += 1 << c
-        for c in range(nc):
-            deformation = dot_at(deformation_rows, c, y)
-            if tangential_stiffness[c] > 0.0:
-                slider[r, c] = (
-                    deformation - dot_at2(force_rows, mode, c, y) / tangential_stiffness[c]
-                )
-            else:
-                slider[r, c] = deformation
-        law_state[r] = row_law_state
     return statuses
+
+
+# time marching of the steady state (analysis.steady_state): what ended a call of march
+MARCH_CONVERGED = 0  # the cycle-to-cycle change is below the tolerance
+MARCH_SAMPLE = 1  # the next period is expected to be the orbit: the caller saves it
+MARCH_MAX_PERIODS = 2
+MARCH_STAGNATED = 3  # the change has not halved in stagnation_periods
+MARCH_RETURNS = 4  # z came back after counts[3] periods (a subharmonic)
+MARCH_FAILED = 5  # the run from `current` failed (status in counts[4])
+
+
+@jit
+def _pack_z(x, v, slider, law_state, sliders, memory_contact, memory_index, z):
+    """z = (x, v, slider[sliders], law_state[memory_contact, memory_index])."""
+    n = x.shape[0]
+    for i in range(n):
+        z[i] = x[i]
+        z[n + i] = v[i]
+    for k in range(sliders.shape[0]):
+        z[2 * n + k] = slider[sliders[k]]
+    offset = 2 * n + sliders.shape[0]
+    for k in range(memory_contact.shape[0]):
+        z[offset + k] = law_state[memory_contact[k], memory_index[k]]
+
+
+@jit
+def march(
+    method,
+    n_steps,
+    dt,
+    system,
+    law_static,
+    y0,
+    outputs,
+    current,
+    mapped,
+    z,
+    mapped_z,
+    recent,
+    indices,
+    scales,
+    tolerance,
+    max_periods,
+    stagnation_periods,
+    numbers,
+    counts,
+):
+    """Iterate the period map (time marching) until the change is below the tolerance, or
+    the next period should be saved, or the change stagnates, or z returns (subharmonic).
+
+    The loop of analysis.steady_state's marching, step for step: current and mapped are
+    (x, v, slider, law_state) before and after the last period, z and mapped_z their packed
+    forms (indices: sliders, memory contacts, memory entries), recent the last z newest
+    first; numbers = (residual, best, last) and counts = (periods, best_at, filled, order,
+    status) carry the loop's state in and out. Returns one of the MARCH_ codes.
+    """
+    sliders, memory_contact, memory_index = indices
+    x, v, slider, law_state = current
+    mx, mv, mslider, mlaw = mapped
+    max_order = recent.shape[0]
+    while numbers[0] > tolerance and counts[0] < max_periods:
+        residual = numbers[0]
+        if residual < 0.5 * numbers[1]:
+            numbers[1] = residual
+            counts[1] = counts[0]
+        elif counts[0] - counts[1] > stagnation_periods:
+            return MARCH_STAGNATED
+        if residual * min(residual / numbers[2], 1.0) <= tolerance:
+            return MARCH_SAMPLE
+        numbers[2] = residual
+        x[:] = mx
+        v[:] = mv
+        slider[:] = mslider
+        law_state[:] = mlaw
+        z[:] = mapped_z
+        counts[0] += 1
+        status = _final_state_row(
+            method, n_steps, dt, system, law_static, y0, outputs, mx, mv, mslider, mlaw
+        )
+        if status != 0:
+            counts[4] = status
+            return MARCH_FAILED
+        _pack_z(mx, mv, mslider, mlaw, sliders, memory_contact, memory_index, mapped_z)
+        residual = 0.0
+        for k in range(z.shape[0]):
+            residual = max(residual, abs(mapped_z[k] - z[k]) / scales[k])
+        numbers[0] = residual
+        for row in range(max_order - 1, 0, -1):
+            recent[row] = recent[row - 1]
+        recent[0] = z
+        counts[2] = min(counts[2] + 1, max_order)
+        for back in range(2, counts[2]):
+            distance = 0.0
+            for k in range(z.shape[0]):
+                distance = max(distance, abs(recent[back, k] - z[k]) / scales[k])
+            if distance <= tolerance:
+                counts[3] = back
+                numbers[0] = distance
+                return MARCH_RETURNS
+    return MARCH_CONVERGED if numbers[0] <= tolerance else MARCH_MAX_PERIODS
 
 
 def make_user_run(user_function, pure: bool = False):

@@ -2,7 +2,7 @@
 
 import numpy as np
 import pytest
-from conftest import two_dof_chain
+from conftest import PeakMemoryLaw, peak_memory_compiled, two_dof_chain
 
 import fricdamp as fd
 from fricdamp.errors import ParameterError, SimulationError
@@ -64,33 +64,11 @@ def test_final_state_and_run_repeat_simulate_bit_for_bit(plant, contact, law):
     np.testing.assert_array_equal(first.displacement, kept)
 
 
-def peak_memory(parameters, state, observation):
-    if observation[2] * state[1] <= 0.0:
-        state[0] = observation[1]
-    state[1] = observation[2]
-    return parameters[0] * abs(state[0])
-
-
-class PeakMemoryLaw(fd.laws.Law):
-    """peak_memory as a plain-Python law."""
-
-    sample_period = 2e-3
-
-    def initial_state(self):
-        return np.array([0.0, 0.0])
-
-    def step(self, observation, state):
-        peak, previous = state
-        if observation.deformation_rate * previous <= 0.0:
-            peak = observation.deformation
-        return 2e4 * abs(peak), np.array([peak, observation.deformation_rate])
-
-
 @pytest.mark.parametrize(
     "law",
     [
-        fd.laws.CompiledLaw(peak_memory, [2e4], [0.0, 0.0], sample_period=2e-3),
-        PeakMemoryLaw(),
+        peak_memory_compiled(2e4, 2e-3),
+        PeakMemoryLaw(2e4, 2e-3),
     ],
     ids=["compiled user law", "python law"],
 )

@@ -1,0 +1,46 @@
+"""steady_state's time marching: the compiled loop takes the Python loop's steps exactly."""
+
+import numpy as np
+import pytest
+from conftest import PeakMemoryLaw, peak_memory_compiled
+
+import fricdamp as fd
+
+STIFFNESS = 2.5e4
+WN = np.sqrt(STIFFNESS)
+PLANT = fd.Oscillator(1.0, STIFFNESS, 2 * 0.01 * np.sqrt(STIFFNESS))
+CONTACT = fd.Jenkins(0.2, 5e4)
+GAIN = 5e4 / 0.4  # kt / (2 mu): case A's optimum
+
+
+@pytest.mark.parametrize(
+    "ratio, outcome",
+    [(1.0, "orbit"), (1.3, "subharmonic"), (0.6, "stagnation")],
+)
+def test_compiled_marching_takes_the_python_loops_steps(ratio, outcome):
+    omega = ratio * WN
+    sample_period = 2 * np.pi / omega / 100
+    results = [
+        fd.steady_state(
+            PLANT,
+            CONTACT,
+            law,
+            fd.Harmonic(1.0, omega),
+            solver="marching",
+            stagnation_periods=60,
+        )
+        for law in (
+            PeakMemoryLaw(GAIN, sample_period),
+            peak_memory_compiled(GAIN, sample_period),
+        )
+    ]
+    python, compiled = results
+    assert {
+        "orbit": python.converged and python.order == 1,
+        "subharmonic": python.converged and python.order > 1,
+        "stagnation": not python.converged and python.periods_integrated < 2000,
+    }[outcome]
+    assert compiled.periods_integrated == python.periods_integrated
+    assert compiled.order == python.order and compiled.residual == python.residual
+    np.testing.assert_array_equal(compiled.orbit.displacement, python.orbit.displacement)
+    np.testing.assert_array_equal(compiled.state["state"][3], python.state["state"][3])
