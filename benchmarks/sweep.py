@@ -38,7 +38,15 @@ def fig6_set(n_frequencies: int) -> None:
     totals = {"auto": 0.0, "marching": 0.0}
     both_totals = {"auto": 0.0, "marching": 0.0}
     print(f"1. Fig. 6 set, {n_frequencies} frequencies per law, jobs = 1")
-    fd.steady_state(rig.plant, rig.contact, fd.laws.PeakOptimal(), fd.Harmonic(1.0, omegas[0]))
+    # compile (or load from numba's cache) everything both solvers call before timing
+    for solver in ("auto", "marching"):
+        fd.steady_state(
+            rig.plant,
+            rig.contact,
+            fd.laws.PeakOptimal(),
+            fd.Harmonic(1.0, omegas[0]),
+            solver=solver,
+        )
     for name, law in laws(rig).items():
         line = [f"   {name:12s}"]
         runs = {}
@@ -106,7 +114,10 @@ def per_point(points: int) -> None:
         f"2. per point, Coulomb oscillator (m = 1, k = (2 pi)^2, c = 0.1, mu N = 0.3, "
         f"F0 = 1), {points} frequencies"
     )
-    fd.steady_state(plant, fd.Coulomb(1.0), fd.laws.Passive(slip), fd.Harmonic(force, 5.0))
+    for solver in ("auto", "marching"):  # compiled before timing
+        fd.steady_state(
+            plant, fd.Coulomb(1.0), fd.laws.Passive(slip), fd.Harmonic(force, 5.0), solver=solver
+        )
     t_fd = t_sp = 0.0
     for omega in omegas:
         period = 2 * np.pi / omega

@@ -396,6 +396,11 @@ class PreparedSimulation:
             )
         if not np.isfinite(slider).all():
             raise ParameterError(f"slider_position must be finite, got {slider_position!r}")
+        if not self._layout["python_laws"]:
+            # the compiled path of final_states, one row
+            rows = (x0[None].copy(), v0[None].copy(), slider[None].copy(), law_state[None])
+            self._final_rows(*rows)
+            return tuple(row[0] for row in rows)
         state, law_arrays = self._start(x0, v0, None, slider, law_state, checked=True)
         # nothing saved: the loop writes no output row when save_steps is empty
         status = self._execute(state, law_arrays, self._layout["no_outputs"])
@@ -440,25 +445,7 @@ class PreparedSimulation:
                     x0[r], v0[r], slider[r], law_state[r]
                 )
             return x0, v0, slider, law_state
-        start = (x0.copy(), v0.copy(), slider.copy(), law_state.copy())
-        statuses = self.kernel.final_states(
-            METHODS[self.method],
-            self.n_steps,
-            self.dt,
-            self.system,
-            (self.kinds, self.every, self.law_parameters),
-            self._layout["y0"],
-            x0,
-            v0,
-            slider,
-            law_state,
-            self._layout["no_outputs"],
-        )
-        failed = np.flatnonzero(statuses != compiled_kernel.STATUS_OK)
-        if failed.size:
-            # run the first failed row again with every sample saved: the error carries it
-            r = failed[0]
-            self.run(start[0][r], start[1][r], slider_position=start[2][r], law_state=start[3][r])
+        self._final_rows(x0, v0, slider, law_state)
         return x0, v0, slider, law_state
 
     def march(self, current, mapped, z, mapped_z, recent, indices, scales, limits, numbers, counts):
@@ -491,6 +478,29 @@ class PreparedSimulation:
         )
 
     # -- internals -------------------------------------------------------------------------
+    def _final_rows(self, x0, v0, slider, law_state) -> None:
+        """Run rows of validated initial states to the end in place (kernel.final_states);
+        a failed row is run again with every sample saved, to raise its SimulationError."""
+        start = (x0.copy(), v0.copy(), slider.copy(), law_state.copy())
+        statuses = self.kernel.final_states(
+            METHODS[self.method],
+            self.n_steps,
+            self.dt,
+            self.system,
+            (self.kinds, self.every, self.law_parameters),
+            self._layout["y0"],
+            x0,
+            v0,
+            slider,
+            law_state,
+            self._layout["no_outputs"],
+        )
+        failed = np.flatnonzero(statuses != compiled_kernel.STATUS_OK)
+        if failed.size:
+            # run the first failed row again with every sample saved: the error carries it
+            r = failed[0]
+            self.run(start[0][r], start[1][r], slider_position=start[2][r], law_state=start[3][r])
+
     @functools.cached_property
     def _layout(self) -> dict:
         """What every run starts from: the state vector at rest with the exosystem at t = 0,
