@@ -11,7 +11,8 @@ finite-difference monodromy when the updated one is near 1 or old: taken at the 
 orbit, where it also gives Newton its exact first step, and taken again at the orbit unless
 the map was linear on the way and z holds no law memory). If Newton does
 not converge, or finds an unstable orbit, the map is iterated (time marching) until the
-cycle-to-cycle change is below the tolerance.
+cycle-to-cycle change is below the tolerance: in one compiled loop (kernel.march), or period
+by period in Python for plain-Python laws, with the same steps.
 """
 
 from __future__ import annotations
