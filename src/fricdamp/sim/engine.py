@@ -456,13 +456,7 @@ class PreparedSimulation:
             return None
         tolerance, max_periods, stagnation_periods = limits
         return self.kernel.march(
-            METHODS[self.method],
-            self.n_steps,
-            self.dt,
-            self.system,
-            (self.kinds, self.every, self.law_parameters),
-            self._layout["y0"],
-            self._layout["no_outputs"],
+            self._layout["problem"],
             current,
             mapped,
             z,
@@ -482,19 +476,7 @@ class PreparedSimulation:
         """Run rows of validated initial states to the end in place (kernel.final_states);
         a failed row is run again with every sample saved, to raise its SimulationError."""
         start = (x0.copy(), v0.copy(), slider.copy(), law_state.copy())
-        statuses = self.kernel.final_states(
-            METHODS[self.method],
-            self.n_steps,
-            self.dt,
-            self.system,
-            (self.kinds, self.every, self.law_parameters),
-            self._layout["y0"],
-            x0,
-            v0,
-            slider,
-            law_state,
-            self._layout["no_outputs"],
-        )
+        statuses = self.kernel.final_states(self._layout["problem"], x0, v0, slider, law_state)
         failed = np.flatnonzero(statuses != compiled_kernel.STATUS_OK)
         if failed.size:
             # run the first failed row again with every sample saved: the error carries it
@@ -515,6 +497,7 @@ class PreparedSimulation:
             ]
         is_jenkins = np.array([isinstance(c, Jenkins) for c in self.contacts], dtype=bool)
         kt = packed.tangential_stiffness
+        no_outputs = _outputs(np.zeros(0, dtype=np.int64), self.plant.n_dof, len(self.contacts))
         return {
             "y0": y0,
             "jenkins": np.flatnonzero(is_jenkins),
@@ -533,8 +516,16 @@ class PreparedSimulation:
             "jenkins_rows": packed.offset_g + np.flatnonzero(is_jenkins),
             "jenkins_stiffness": kt[is_jenkins],
             # output arrays of a run that saves nothing (final_state): never written
-            "no_outputs": _outputs(
-                np.zeros(0, dtype=np.int64), self.plant.n_dof, len(self.contacts)
+            "no_outputs": no_outputs,
+            # what kernel.final_states and kernel.march run
+            "problem": (
+                METHODS[self.method],
+                self.n_steps,
+                self.dt,
+                self.system,
+                (self.kinds, self.every, self.law_parameters),
+                y0,
+                no_outputs,
             ),
         }
 

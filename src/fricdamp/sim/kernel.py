@@ -1806,12 +1806,15 @@ def run(method, n_steps, dt, system, state, laws, outputs):
 
 
 @jit
-def _final_state_row(method, n_steps, dt, system, law_static, y0, outputs, x, v, slider, law_state):
+def _final_state_row(problem, x, v, slider, law_state):
     """One run to step n_steps from x, v (per dof), Jenkins springs loaded to slider (per
     contact; a Coulomb contact's slip direction is taken from its rate) and law_state, the
     exosystem as in y0: started as the engine's ``PreparedSimulation._start`` starts a run.
     The final state is written back into x, v, slider (s = u - f / kt; u for a Coulomb
-    contact) and law_state; returns the run's status."""
+    contact) and law_state; returns the run's status. problem: (method, n_steps, dt, system,
+    (kind, every, parameters) of the laws, y0, a run's output arrays with an empty save_steps
+    (nothing is saved))."""
+    method, n_steps, dt, system, law_static, y0, outputs = problem
     n_dof = system[0]
     g_offset = system[2]
     is_jenkins = system[4]
@@ -1873,26 +1876,13 @@ def _final_state_row(method, n_steps, dt, system, law_static, y0, outputs, x, v,
 
 
 @jit
-def final_states(method, n_steps, dt, system, law_static, y0, x0, v0, slider, law_state, outputs):
+def final_states(problem, x0, v0, slider, law_state):
     """_final_state_row for each row r of x0 (m, n_dof), v0, slider (m, n_contacts) and
-    law_state (m, n_contacts, width), in place; returns the statuses. law_static: the laws'
-    (kind, every, parameters); outputs: a run's output arrays with an empty save_steps
-    (nothing saved). Not for plain-Python laws (the loop would return STATUS_NEEDS_LAW)."""
+    law_state (m, n_contacts, width), in place; returns the statuses. Not for plain-Python
+    laws (the loop would return STATUS_NEEDS_LAW)."""
     statuses = np.zeros(x0.shape[0], dtype=np.int64)
     for r in range(x0.shape[0]):
-        statuses[r] = _final_state_row(
-            method,
-            n_steps,
-            dt,
-            system,
-            law_static,
-            y0,
-            outputs,
-            x0[r],
-            v0[r],
-            slider[r],
-            law_state[r],
-        )
+        statuses[r] = _final_state_row(problem, x0[r], v0[r], slider[r], law_state[r])
     return statuses
 
 
@@ -1921,13 +1911,7 @@ def _pack_z(x, v, slider, law_state, sliders, memory_contact, memory_index, z):
 
 @jit
 def march(
-    method,
-    n_steps,
-    dt,
-    system,
-    law_static,
-    y0,
-    outputs,
+    problem,
     current,
     mapped,
     z,
@@ -1948,7 +1932,8 @@ def march(
     (x, v, slider, law_state) before and after the last period, z and mapped_z their packed
     forms (indices: sliders, memory contacts, memory entries), recent the last z newest
     first; numbers = (residual, best, last) and counts = (periods, best_at, filled, order,
-    status) carry the loop's state in and out. Returns one of the MARCH_ codes.
+    status) carry the loop's state in and out; problem as for _final_state_row. Returns one
+    of the MARCH_ codes.
     """
     sliders, memory_contact, memory_index = indices
     x, v, slider, law_state = current
@@ -1970,9 +1955,7 @@ def march(
         law_state[:] = mlaw
         z[:] = mapped_z
         counts[0] += 1
-        status = _final_state_row(
-            method, n_steps, dt, system, law_static, y0, outputs, mx, mv, mslider, mlaw
-        )
+        status = _final_state_row(problem, mx, mv, mslider, mlaw)
         if status != 0:
             counts[4] = status
             return MARCH_FAILED
