@@ -455,25 +455,28 @@ def steady_state(
         mapped_z = pack_z(mapped)
         best, best_at = residual, periods
         last = np.inf
+        compiled = True  # until the prepared problem says its laws need Python
         while residual > tolerance and periods < max_periods:
             # the periods not to be saved run in one compiled loop (kernel.march), the same
             # steps as this loop's; it hands back a period to save, and the end
-            loop = _compiled_march(
-                one_period,
-                current,
-                mapped,
-                z,
-                mapped_z,
-                recent,
-                memory,
-                sliders,
-                scales,
-                (tolerance, max_periods, stagnation_periods),
-                (residual, best, last, periods, best_at, filled),
-            )
-            if loop is not None:
+            if compiled:
+                loop = _compiled_march(
+                    one_period,
+                    current,
+                    mapped,
+                    z,
+                    mapped_z,
+                    recent,
+                    memory,
+                    sliders,
+                    scales,
+                    (tolerance, max_periods, stagnation_periods),
+                    (residual, best, last, periods, best_at, filled),
+                )
+                compiled = loop is not None
+            if compiled:
                 code, current, mapped, z, mapped_z, (residual, best, last), counts = loop
-                periods, best_at, filled, returned, status = counts
+                periods, best_at, filled, returned, _ = counts
                 if code == MARCH_FAILED:
                     run(current, 1)  # raises the run's SimulationError, samples attached
                 if code == MARCH_RETURNS:
