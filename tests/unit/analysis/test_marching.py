@@ -1,4 +1,7 @@
-"""steady_state's time marching: the compiled loop takes the Python loop's steps exactly."""
+"""steady_state of a plain-Python law and of the same law compiled: the same steps.
+
+The compiled law marches in one compiled loop (kernel.march) and differentiates in one
+compiled call (final_states); the Python law goes period by period through Python."""
 
 import numpy as np
 import pytest
@@ -44,3 +47,21 @@ def test_compiled_marching_takes_the_python_loops_steps(ratio, outcome):
     assert compiled.order == python.order and compiled.residual == python.residual
     np.testing.assert_array_equal(compiled.orbit.displacement, python.orbit.displacement)
     np.testing.assert_array_equal(compiled.state["state"][3], python.state["state"][3])
+
+
+def test_shooting_a_plain_python_law_gives_the_compiled_laws_orbit():
+    # its memory is part of z: Newton perturbs it, the monodromy differentiates it
+    omega = 1.0 * WN
+    sample_period = 2 * np.pi / omega / 100
+    python, compiled = (
+        fd.steady_state(PLANT, CONTACT, law, fd.Harmonic(1.0, omega))
+        for law in (
+            PeakMemoryLaw(GAIN, sample_period),
+            peak_memory_compiled(GAIN, sample_period),
+        )
+    )
+    assert python.converged and python.solver == "shooting"
+    assert python.floquet_multiplier < 1.0
+    assert compiled.periods_integrated == python.periods_integrated
+    assert compiled.floquet_multiplier == python.floquet_multiplier
+    np.testing.assert_array_equal(compiled.orbit.displacement, python.orbit.displacement)
