@@ -614,15 +614,17 @@ class PreparedSimulation:
                     observed = Observation.from_array(observation[c])
                     # a Python law's state lives in its row of law_state, as a compiled
                     # law's does: it is carried from run to run (final_state, shooting)
+                    # (a law without state may return any state, None say: it is not kept)
                     size = self._layout["python_state_sizes"][c]
                     value, new = self.laws[c].step(observed, law_state[c, :size].copy())
-                    new = np.asarray(new, dtype=float).reshape(-1)
-                    if new.size != size:
-                        raise ParameterError(
-                            f"law[{c}] ({type(self.laws[c]).__name__}).step returned a state "
-                            f"of {new.size} values; its initial_state() has {size}"
-                        )
-                    law_state[c, :size] = new
+                    if size:
+                        new = np.asarray(new, dtype=float).reshape(-1)
+                        if new.size != size:
+                            raise ParameterError(
+                                f"law[{c}] ({type(self.laws[c]).__name__}).step returned a "
+                                f"state of {new.size} values; its initial_state() has {size}"
+                            )
+                        law_state[c, :size] = new
                     external_normal[c] = float(value)
                     external_ready[c] = 1
 

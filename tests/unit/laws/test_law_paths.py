@@ -38,9 +38,14 @@ def test_passive_law_equals_a_python_constant_law():
         def step(self, observation, state):
             return 3.0, state
 
+    class StatelessNone(fd.laws.Law):
+        def step(self, observation, state):
+            return 3.0, None  # a law without state may hand back anything
+
     a = _run(fd.laws.Passive(3.0))
     b = _run(Constant())
     np.testing.assert_array_equal(a.displacement, b.displacement)
+    np.testing.assert_array_equal(a.displacement, _run(StatelessNone()).displacement)
 
 
 def test_normal_force_drop_releases_a_jenkins_spring_at_once():
