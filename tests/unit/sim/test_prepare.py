@@ -88,6 +88,23 @@ def test_final_states_of_user_laws_equal_final_state_row_by_row(law):
     assert np.unique(batch[0]).size == 3  # three different runs
 
 
+def test_final_states_compiled_equals_the_plain_python_reference():
+    arguments = (PLANT, fd.Jenkins(0.2, 5e4), fd.laws.PeakOptimal(), fd.Harmonic(5.0, 150.0))
+    rows = (
+        np.array([[1e-4], [-2e-4]]),
+        np.array([[0.0], [0.03]]),
+        np.array([[0.0], [-1e-4]]),
+    )
+    results = []
+    for compiled in (True, False):
+        prepared = prepare(*arguments, dt=1e-3, duration=0.05, compiled=compiled)
+        laws = np.repeat(prepared.initial_law_state[None], 2, axis=0)
+        results.append(prepared.final_states(*rows, laws))
+    for got, expected in zip(*results, strict=True):
+        np.testing.assert_allclose(got, expected, rtol=1e-12, atol=1e-18)
+    assert not np.array_equal(results[0][0], rows[0])  # the rows ran
+
+
 def test_final_states_refuses_wrong_shapes_and_reports_failures():
     prepared = prepare(
         PLANT, fd.Jenkins(0.2, 5e4), fd.laws.Passive(1.0), None, dt=1e-3, duration=0.01
