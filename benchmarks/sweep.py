@@ -5,8 +5,9 @@ Run:  python benchmarks/sweep.py [--frequencies 400] [--points 6]
 1. The set of Coelho et al. Fig. 6 (passive N = 0 and cases A-D, the placeholder rig of the
    study) swept over --frequencies frequencies from 0.5 to 2 omega_n, in this process (jobs=1):
    fricdamp.frequency_sweep with solver="auto" (shooting, marching only where shooting fails
-   or finds an unstable orbit) against solver="marching" (iterating the period map until the
-   cycle-to-cycle change is below the same tolerance, 1e-10), both continued from the
+   or finds an unstable orbit) against solver="marching" (iterating the period map, in one
+   compiled loop, until the cycle-to-cycle change is below the same tolerance, 1e-10; auto's
+   fallback marches the same way), both continued from the
    previous frequency's orbit with the same secant predictor. Printed: time, converged
    points, and the time (of the steady_state calls, timed one by one) on the points both
    solvers converge, where the ratio is the target's (>= 10); the totals include the points
