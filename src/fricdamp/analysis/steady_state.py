@@ -11,8 +11,9 @@ finite-difference monodromy when the updated one is near 1 or old: taken at the 
 orbit, where it also gives Newton its exact first step, and taken again at the orbit unless
 the map was linear on the way and z holds no law memory). If Newton does
 not converge, or finds an unstable orbit, the map is iterated (time marching) until the
-cycle-to-cycle change is below the tolerance: in one compiled loop (kernel.march), or period
-by period in Python for plain-Python laws, with the same steps.
+cycle-to-cycle change is below the tolerance. Newton's loop and marching's each run in one
+compiled call (kernel.newton, kernel.march); for plain-Python laws they run in Python, with
+the same steps.
 """
 
 from __future__ import annotations
@@ -27,7 +28,7 @@ from .._validate import positive
 from ..errors import ParameterError, SimulationError
 from ..models import Jenkins
 from ..sim.engine import prepare
-from ..sim.kernel import MARCH_FAILED, MARCH_RETURNS, MARCH_SAMPLE
+from ..sim.kernel import MARCH_FAILED, MARCH_RETURNS, MARCH_SAMPLE, NEWTON_MAP_FAILED
 from ..sim.linalg import largest_moving_eigenvalue, least_squares
 from ..sim.packing import split_excitation
 
@@ -39,8 +40,6 @@ MAX_STEP = 4.0
 #: never changes; a finite-difference monodromy gives them as 1 +- 1e-7): Newton leaves
 #: them alone (least squares with this relative cut-off) and stability ignores them
 NEUTRAL = 1e-5
-#: a Newton step at most this many tolerances long is expected to land on the orbit
-SAMPLED_STEP = 100.0
 #: a Broyden-updated monodromy classifies stability only if its largest multiplier is below
 #: STABILITY_MARGIN (its error was measured up to 0.17 on a smooth sweep) and below 1 by
 #: ESTIMATE_SAFETY times its error at the last check against a finite-difference one, and it
@@ -359,7 +358,38 @@ def steady_state(
             jacobian, fresh, age = finite_difference_jacobian(), True, 0
             differentiated = [jacobian.copy(), _largest_multiplier(jacobian)]
             estimate_error = abs(differentiated[1] - estimate)
-    while residual > tolerance and newton < max_newton and requested != "marching":
+    # Newton in one compiled call (kernel.newton), the Python loop's steps; in Python below
+    # for plain-Python laws
+    compiled = None
+    if residual > tolerance and newton < max_newton and requested != "marching":
+        compiled = _compiled_newton(
+            one_period,
+            z,
+            current,
+            mapped,
+            residual_vector,
+            scales,
+            jacobian,
+            (sliders, *memory),
+            (tolerance, max_newton, MAX_STEP, NEUTRAL),
+            (residual, departure),
+            (newton, periods, fresh, age, from_iterate),
+        )
+    if compiled is not None:
+        code, z, current, mapped, residual_vector, jacobian, numbers, counts, in_loop = compiled
+        residual, departure = numbers
+        newton, periods, fresh, age, from_iterate = counts
+        fresh, from_iterate = bool(fresh), bool(from_iterate)
+        if in_loop is not None:
+            differentiated = [in_loop, None]
+        if code == NEWTON_MAP_FAILED:
+            finite_difference_jacobian()  # raises the failed period's SimulationError
+    while (
+        compiled is None
+        and residual > tolerance
+        and newton < max_newton
+        and requested != "marching"
+    ):
         newton += 1
         if jacobian is None:
             jacobian, fresh, age = finite_difference_jacobian(), True, 0
@@ -387,8 +417,7 @@ def steady_state(
             trial_z = z + factor * step
             trial = unpack_z(trial_z, current)
             try:
-                # a step this small lands on the orbit: save its period in passing
-                trial_mapped = period_map(trial, sample=factor * length <= SAMPLED_STEP * tolerance)
+                trial_mapped = period_map(trial)
             except SimulationError:
                 factor *= 0.5  # a trial state the engine refuses is a failed trial
                 continue
@@ -544,6 +573,61 @@ def steady_state(
             "multiplier_error": estimate_error,
         },
         version=__version__,
+    )
+
+
+def _compiled_newton(
+    prepared,
+    z,
+    current,
+    mapped,
+    residual_vector,
+    scales,
+    jacobian,
+    indices,
+    limits,
+    numbers,
+    counts,
+):
+    """Run steady_state's Newton loop compiled (PreparedSimulation.newton): (code, z,
+    current, mapped, residual_vector, jacobian or None, (residual, departure), (newton,
+    periods, fresh, age, from_iterate), the finite-difference Jacobian taken in the loop or
+    None), or None where the loop must run in Python (plain-Python laws)."""
+    size = z.size
+    z = z.copy()
+    current = tuple(np.array(a, dtype=float) for a in current)
+    mapped = tuple(np.array(a, dtype=float) for a in mapped)
+    residual_vector = residual_vector.copy()
+    matrix = np.zeros((size, size)) if jacobian is None else np.array(jacobian, dtype=float)
+    numbers = np.array(numbers, dtype=float)
+    counts = np.array([*counts, jacobian is not None, 0], dtype=np.int64)
+    differentiated = np.empty((size, size))
+    code = prepared.newton(
+        z,
+        current,
+        mapped,
+        residual_vector,
+        scales,
+        matrix,
+        indices,
+        limits,
+        numbers,
+        counts,
+        differentiated,
+    )
+    if code is None:
+        return None
+    newton, periods, fresh, age, from_iterate, has_jacobian, in_loop = counts.tolist()
+    return (
+        code,
+        z,
+        current,
+        mapped,
+        residual_vector,
+        matrix if has_jacobian else None,
+        tuple(numbers.tolist()),
+        (newton, periods, fresh, age, from_iterate),
+        differentiated if in_loop else None,
     )
 
 

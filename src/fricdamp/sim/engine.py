@@ -471,6 +471,40 @@ class PreparedSimulation:
             counts,
         )
 
+    def newton(
+        self,
+        z,
+        current,
+        mapped,
+        residual_vector,
+        scales,
+        jacobian,
+        indices,
+        limits,
+        numbers,
+        counts,
+        differentiated,
+    ):
+        """Newton's loop of :func:`fricdamp.steady_state`, compiled (see ``kernel.newton``);
+        arrays are updated in place and a ``kernel.NEWTON_`` code returned. None where a
+        plain-Python law must be sampled by this process (Newton in Python)."""
+        if self._layout["python_laws"]:
+            return None
+        return self.kernel.newton(
+            self._layout["problem"],
+            z,
+            current,
+            mapped,
+            residual_vector,
+            scales,
+            jacobian,
+            indices,
+            tuple(float(value) for value in limits),
+            numbers,
+            counts,
+            differentiated,
+        )
+
     # -- internals -------------------------------------------------------------------------
     def _final_rows(self, x0, v0, slider, law_state) -> None:
         """Run rows of validated initial states to the end in place (kernel.final_states);

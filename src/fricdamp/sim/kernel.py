@@ -1886,6 +1886,171 @@ def final_states(problem, x0, v0, slider, law_state):
     return statuses
 
 
+@jit
+def _unpack_z(z, x, v, slider, law_state, sliders, memory_contact, memory_index):
+    """Write z = (x, v, slider[sliders], law_state[memory...]) into the state arrays."""
+    n = x.shape[0]
+    for i in range(n):
+        x[i] = z[i]
+        v[i] = z[n + i]
+    for k in range(sliders.shape[0]):
+        slider[sliders[k]] = z[2 * n + k]
+    offset = 2 * n + sliders.shape[0]
+    for k in range(memory_contact.shape[0]):
+        law_state[memory_contact[k], memory_index[k]] = z[offset + k]
+
+
+@jit
+def _map_z(problem, z, template, indices, image, out):
+    """image = P(z) packed, the state unpacked onto template (x, v, slider, law_state: the
+    discrete memory) and run one period in out (arrays shaped as template); the status."""
+    sliders, memory_contact, memory_index = indices
+    x, v, slider, law_state = out
+    x[:] = template[0]
+    v[:] = template[1]
+    slider[:] = template[2]
+    law_state[:] = template[3]
+    _unpack_z(z, x, v, slider, law_state, sliders, memory_contact, memory_index)
+    status = _final_state_row(problem, x, v, slider, law_state)
+    _pack_z(x, v, slider, law_state, sliders, memory_contact, memory_index, image)
+    return status
+
+
+# Newton's method on the period map (analysis.steady_state): what ended a call of newton
+NEWTON_CONVERGED = 0
+NEWTON_MAX_ITERATIONS = 1
+NEWTON_FAILED = 2  # no trial along a fresh finite-difference step lowered the residual
+NEWTON_SINGULAR = 3  # the step's linear system held non-finite entries
+NEWTON_MAP_FAILED = 4  # a finite-difference period failed: the caller raises its error
+
+
+@jit
+def newton(
+    problem,
+    z,
+    current,
+    mapped,
+    residual_vector,
+    scales,
+    jacobian,
+    indices,
+    limits,
+    numbers,
+    counts,
+    differentiated,
+):
+    """Newton's method with Broyden updates on P(z) = z (the loop of steady_state, there
+    in Python for plain-Python laws, step for step).
+
+    z, current, mapped, residual_vector: the iterate, its state (x, v, slider, law_state),
+    the state after one period and P(z) - z, updated in place; jacobian: dP/dz (scaled
+    units below), updated in place; limits = (tolerance, max_newton, max_step, neutral);
+    numbers = (residual, departure); counts = (newton, periods, fresh, age, from_iterate,
+    has_jacobian, has_differentiated): the loop's state in and out; differentiated: the
+    finite-difference Jacobian taken in this call, if any. Returns a NEWTON_ code.
+    """
+    tolerance, max_newton, max_step, neutral = limits
+    nz = z.shape[0]
+    x, v, slider, law_state = current
+    trial_z = np.empty(nz)
+    image = np.empty(nz)
+    mapped_z = np.empty(nz)
+    trial_mapped = (x.copy(), v.copy(), slider.copy(), law_state.copy())
+    sliders, memory_contact, memory_index = indices
+    while numbers[0] > tolerance and counts[0] < max_newton:
+        counts[0] += 1
+        _pack_z(
+            mapped[0],
+            mapped[1],
+            mapped[2],
+            mapped[3],
+            sliders,
+            memory_contact,
+            memory_index,
+            mapped_z,
+        )
+        if not counts[5]:
+            # forward differences at the iterate
+            for j in range(nz):
+                h = 1e-6 * (abs(z[j]) + scales[j])
+                for k in range(nz):
+                    trial_z[k] = z[k]
+                trial_z[j] += h
+                counts[1] += 1
+                status = _map_z(problem, trial_z, current, indices, image, trial_mapped)
+                if status != 0:
+                    return NEWTON_MAP_FAILED
+                for k in range(nz):
+                    jacobian[k, j] = (image[k] - mapped_z[k]) / h
+            counts[2], counts[3], counts[4], counts[5], counts[6] = 1, 0, 1, 1, 1
+            differentiated[:, :] = jacobian
+            numbers[1] = 0.0
+        matrix = np.empty((nz, nz))
+        rhs = np.empty(nz)
+        finite = True
+        for i in range(nz):
+            for j in range(nz):
+                entry = jacobian[i, j] - (1.0 if i == j else 0.0)
+                matrix[i, j] = entry / scales[i] * scales[j]
+                finite = finite and np.isfinite(matrix[i, j])
+            rhs[i] = -residual_vector[i] / scales[i]
+            finite = finite and np.isfinite(rhs[i])
+        if not finite:
+            return NEWTON_SINGULAR
+        step = np.linalg.lstsq(matrix, rhs, neutral)[0] * scales
+        length = 0.0
+        for k in range(nz):
+            length = max(length, abs(step[k]) / scales[k])
+        if length > max_step:
+            step *= max_step / length
+            length = max_step
+        accepted = False
+        factor = 1.0
+        for _ in range(6 if counts[2] else 2):
+            for k in range(nz):
+                trial_z[k] = z[k] + factor * step[k]
+            counts[1] += 1
+            status = _map_z(problem, trial_z, current, indices, image, trial_mapped)
+            if status != 0:
+                factor *= 0.5  # a trial state the engine refuses is a failed trial
+                continue
+            trial_residual = 0.0
+            for k in range(nz):
+                trial_residual = max(trial_residual, abs(image[k] - trial_z[k]) / scales[k])
+            if trial_residual < numbers[0]:
+                # Broyden's update in scaled coordinates
+                change = (trial_z - z) / scales
+                moved = (image - mapped_z) / scales
+                scaled = jacobian * scales.reshape(1, nz) / scales.reshape(nz, 1)
+                mismatch = moved - scaled @ change
+                largest_change = 0.0
+                largest_mismatch = 0.0
+                for k in range(nz):
+                    largest_change = max(largest_change, abs(change[k]))
+                    largest_mismatch = max(largest_mismatch, abs(mismatch[k]))
+                numbers[1] = max(numbers[1], largest_mismatch / largest_change)
+                scaled += np.outer(mismatch, change) / (change @ change)
+                jacobian[:, :] = scaled * scales.reshape(nz, 1) / scales.reshape(1, nz)
+                z[:] = trial_z
+                for k in range(nz):
+                    residual_vector[k] = image[k] - trial_z[k]
+                numbers[0] = trial_residual
+                _unpack_z(z, x, v, slider, law_state, sliders, memory_contact, memory_index)
+                mapped[0][:] = trial_mapped[0]
+                mapped[1][:] = trial_mapped[1]
+                mapped[2][:] = trial_mapped[2]
+                mapped[3][:] = trial_mapped[3]
+                accepted = True
+                counts[2] = 0
+                break
+            factor *= 0.5
+        if not accepted:
+            if counts[2]:
+                return NEWTON_FAILED
+            counts[5] = 0  # the reused or updated Jacobian misled: differentiate afresh
+    return NEWTON_CONVERGED if numbers[0] <= tolerance else NEWTON_MAX_ITERATIONS
+
+
 # time marching of the steady state (analysis.steady_state): what ended a call of march
 MARCH_CONVERGED = 0  # the cycle-to-cycle change is below the tolerance
 MARCH_SAMPLE = 1  # the next period is expected to be the orbit: the caller saves it

@@ -65,3 +65,18 @@ def test_shooting_a_plain_python_law_gives_the_compiled_laws_orbit():
     assert compiled.periods_integrated == python.periods_integrated
     assert compiled.floquet_multiplier == python.floquet_multiplier
     np.testing.assert_array_equal(compiled.orbit.displacement, python.orbit.displacement)
+
+
+def test_a_sweep_of_a_plain_python_law_takes_the_compiled_laws_steps():
+    # continuation: Newton starts from the neighbour's Broyden-updated monodromy, takes
+    # finite differences at the predicted orbit where the estimate needs a check, marches
+    # where Newton fails; every point the same in both (the laws sampled every step)
+    omegas = np.linspace(0.95, 1.4, 8) * WN
+    python, compiled = (
+        fd.frequency_sweep(PLANT, CONTACT, law, omegas, force_amplitude=1.0, jobs=1, progress=False)
+        for law in (PeakMemoryLaw(GAIN, None), peak_memory_compiled(GAIN, None))
+    )
+    assert python.converged.sum() >= 6
+    for name in ("periods_integrated", "order", "converged", "amplitude", "receptance"):
+        np.testing.assert_array_equal(getattr(compiled, name), getattr(python, name))
+    np.testing.assert_array_equal(compiled.floquet_multiplier, python.floquet_multiplier)

@@ -163,7 +163,8 @@ def test_a_monodromy_taken_at_the_predicted_orbit_serves_where_the_map_is_linear
     # neutral one left out) exp(-c T / 2 m) in closed form, above 0.8, so every point needs a
     # finite-difference monodromy. Taken at the predicted orbit, it also gives Newton its
     # exact step, and the map is linear on the way, so it is the orbit's: the initial map,
-    # three differentiated periods, one Newton step and the orbit run, no second monodromy
+    # three differentiated periods, one or two Newton steps and the orbit run, no second
+    # monodromy (three periods more)
     omegas = np.linspace(0.9, 1.1, 12) * WN
     sweep = fd.frequency_sweep(
         PLANT,
@@ -178,4 +179,4 @@ def test_a_monodromy_taken_at_the_predicted_orbit_serves_where_the_map_is_linear
     expected = np.exp(-DAMPING * period / (2 * MASS))
     assert np.all(expected > 0.8)
     np.testing.assert_allclose(sweep.floquet_multiplier, expected, rtol=1e-7)
-    assert np.all(sweep.periods_integrated[1:] <= 6)
+    assert np.all(sweep.periods_integrated[1:] <= 7)
