@@ -360,10 +360,16 @@ def steady_state(
             estimate_error = abs(differentiated[1] - estimate)
     # Newton in one compiled call (kernel.newton), the Python loop's steps; in Python below
     # for plain-Python laws
-    compiled = None
-    if residual > tolerance and newton < max_newton and requested != "marching":
-        compiled = _compiled_newton(
-            one_period,
+    loops = one_period.compiled_loops
+    outcome = None
+    if (
+        loops is not None
+        and residual > tolerance
+        and newton < max_newton
+        and requested != "marching"
+    ):
+        outcome = _compiled_newton(
+            loops,
             z,
             current,
             mapped,
@@ -375,8 +381,8 @@ def steady_state(
             (residual, departure),
             (newton, periods, fresh, age, from_iterate),
         )
-    if compiled is not None:
-        code, z, current, mapped, residual_vector, jacobian, numbers, counts, in_loop = compiled
+    if outcome is not None:
+        code, z, current, mapped, residual_vector, jacobian, numbers, counts, in_loop = outcome
         residual, departure = numbers
         newton, periods, fresh, age, from_iterate = counts
         fresh, from_iterate = bool(fresh), bool(from_iterate)
@@ -385,10 +391,7 @@ def steady_state(
         if code == NEWTON_MAP_FAILED:
             finite_difference_jacobian()  # raises the failed period's SimulationError
     while (
-        compiled is None
-        and residual > tolerance
-        and newton < max_newton
-        and requested != "marching"
+        outcome is None and residual > tolerance and newton < max_newton and requested != "marching"
     ):
         newton += 1
         if jacobian is None:
@@ -484,13 +487,12 @@ def steady_state(
         mapped_z = pack_z(mapped)
         best, best_at = residual, periods
         last = np.inf
-        compiled = True  # until the prepared problem says its laws need Python
         while residual > tolerance and periods < max_periods:
             # the periods not to be saved run in one compiled loop (kernel.march), the same
             # steps as this loop's; it hands back a period to save, and the end
-            if compiled:
+            if loops is not None:
                 loop = _compiled_march(
-                    one_period,
+                    loops,
                     current,
                     mapped,
                     z,
@@ -502,8 +504,6 @@ def steady_state(
                     (tolerance, max_periods, stagnation_periods),
                     (residual, best, last, periods, best_at, filled),
                 )
-                compiled = loop is not None
-            if compiled:
                 code, current, mapped, z, mapped_z, (residual, best, last), counts = loop
                 periods, best_at, filled, returned, _ = counts
                 if code == MARCH_FAILED:
@@ -577,22 +577,13 @@ def steady_state(
 
 
 def _compiled_newton(
-    prepared,
-    z,
-    current,
-    mapped,
-    residual_vector,
-    scales,
-    jacobian,
-    indices,
-    limits,
-    numbers,
-    counts,
+    loops, z, current, mapped, residual_vector, scales, jacobian, indices, limits, numbers, counts
 ):
-    """Run steady_state's Newton loop compiled (PreparedSimulation.newton): (code, z,
-    current, mapped, residual_vector, jacobian or None, (residual, departure), (newton,
-    periods, fresh, age, from_iterate), the finite-difference Jacobian taken in the loop or
-    None), or None where the loop must run in Python (plain-Python laws)."""
+    """steady_state's Newton loop in one compiled call (kernel.newton; loops: the prepared
+    problem's compiled_loops): (code, z, current, mapped, residual_vector, jacobian or None,
+    (residual, departure), (newton, periods, fresh, age, from_iterate), the finite-difference
+    Jacobian taken in the loop or None)."""
+    kernel, problem = loops
     size = z.size
     z = z.copy()
     current = tuple(np.array(a, dtype=float) for a in current)
@@ -602,7 +593,8 @@ def _compiled_newton(
     numbers = np.array(numbers, dtype=float)
     counts = np.array([*counts, jacobian is not None, 0], dtype=np.int64)
     differentiated = np.empty((size, size))
-    code = prepared.newton(
+    code = kernel.newton(
+        problem,
         z,
         current,
         mapped,
@@ -610,13 +602,11 @@ def _compiled_newton(
         scales,
         matrix,
         indices,
-        limits,
+        tuple(float(value) for value in limits),
         numbers,
         counts,
         differentiated,
     )
-    if code is None:
-        return None
     newton, periods, fresh, age, from_iterate, has_jacobian, in_loop = counts.tolist()
     return (
         code,
@@ -632,18 +622,21 @@ def _compiled_newton(
 
 
 def _compiled_march(
-    prepared, current, mapped, z, mapped_z, recent, memory, sliders, scales, limits, loop
+    loops, current, mapped, z, mapped_z, recent, memory, sliders, scales, limits, loop
 ):
-    """Run steady_state's marching loop compiled from this point (PreparedSimulation.march):
-    (code, current, mapped, z, mapped_z, (residual, best, last), (periods, best_at, filled,
-    order, status)), or None where the loop must run in Python (plain-Python laws)."""
+    """steady_state's marching loop from this point in one compiled call (kernel.march;
+    loops: the prepared problem's compiled_loops): (code, current, mapped, z, mapped_z,
+    (residual, best, last), (periods, best_at, filled, order, status))."""
+    kernel, problem = loops
     residual, best, last, periods, best_at, filled = loop
+    tolerance, max_periods, stagnation_periods = limits
     current = tuple(np.array(a, dtype=float) for a in current)
     mapped = tuple(np.array(a, dtype=float) for a in mapped)
     z, mapped_z = z.copy(), mapped_z.copy()
     numbers = np.array([residual, best, last], dtype=float)
     counts = np.array([periods, best_at, filled, 1, 0], dtype=np.int64)
-    code = prepared.march(
+    code = kernel.march(
+        problem,
         current,
         mapped,
         z,
@@ -651,12 +644,12 @@ def _compiled_march(
         recent,
         (sliders, *memory),
         scales,
-        limits,
+        float(tolerance),
+        int(max_periods),
+        int(stagnation_periods),
         numbers,
         counts,
     )
-    if code is None:
-        return None
     return code, current, mapped, z, mapped_z, tuple(numbers.tolist()), tuple(counts.tolist())
 
 

@@ -448,62 +448,14 @@ class PreparedSimulation:
         self._final_rows(x0, v0, slider, law_state)
         return x0, v0, slider, law_state
 
-    def march(self, current, mapped, z, mapped_z, recent, indices, scales, limits, numbers, counts):
-        """The time-marching loop of :func:`fricdamp.steady_state`, compiled (see
-        ``kernel.march``); arrays are updated in place and a ``kernel.MARCH_`` code returned.
-        None where a plain-Python law must be sampled by this process (march in Python)."""
+    @property
+    def compiled_loops(self):
+        """(kernel module, problem) for the kernel's loops that run whole periods of this
+        problem (``kernel.final_states``, ``kernel.march``, ``kernel.newton``: the steady
+        state's), or None where a plain-Python law must be sampled by this process."""
         if self._layout["python_laws"]:
             return None
-        tolerance, max_periods, stagnation_periods = limits
-        return self.kernel.march(
-            self._layout["problem"],
-            current,
-            mapped,
-            z,
-            mapped_z,
-            recent,
-            indices,
-            scales,
-            float(tolerance),
-            int(max_periods),
-            int(stagnation_periods),
-            numbers,
-            counts,
-        )
-
-    def newton(
-        self,
-        z,
-        current,
-        mapped,
-        residual_vector,
-        scales,
-        jacobian,
-        indices,
-        limits,
-        numbers,
-        counts,
-        differentiated,
-    ):
-        """Newton's loop of :func:`fricdamp.steady_state`, compiled (see ``kernel.newton``);
-        arrays are updated in place and a ``kernel.NEWTON_`` code returned. None where a
-        plain-Python law must be sampled by this process (Newton in Python)."""
-        if self._layout["python_laws"]:
-            return None
-        return self.kernel.newton(
-            self._layout["problem"],
-            z,
-            current,
-            mapped,
-            residual_vector,
-            scales,
-            jacobian,
-            indices,
-            tuple(float(value) for value in limits),
-            numbers,
-            counts,
-            differentiated,
-        )
+        return self.kernel, self._layout["problem"]
 
     # -- internals -------------------------------------------------------------------------
     def _final_rows(self, x0, v0, slider, law_state) -> None:
