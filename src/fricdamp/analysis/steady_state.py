@@ -6,12 +6,13 @@ exact method. The periodic orbit solves P(z) = z; Newton's method finds it in a 
 where a lightly damped transient would take hundreds. Its monodromy matrix (dP/dz) is a
 finite-difference one, or in a sweep the neighbour's updated by Broyden's formula along the
 Newton steps; a sweep starts each point from the secant extrapolation of the two previous
-orbits. The largest multiplier of the monodromy classifies the orbit's stability (from a
+orbits. Where the two previous orbits are subharmonics of n periods, the map is P^n. The
+largest multiplier of the monodromy classifies the orbit's stability (from a
 finite-difference monodromy when the updated one is near 1 or old: taken at the predicted
 orbit, where it also gives Newton its exact first step, and taken again at the orbit unless
-the map was linear on the way and z holds no law memory). If Newton does
-not converge, or finds an unstable orbit, the map is iterated (time marching) until the
-cycle-to-cycle change is below the tolerance. Newton's loop and marching's each run in one
+the map was linear on the way and z holds no law memory). If Newton does not converge,
+or finds an unstable orbit, the map is iterated (time marching) until the cycle-to-cycle
+change is below the tolerance. Newton's loop and marching's each run in one
 compiled call (kernel.newton, kernel.march); for plain-Python laws they run in Python, with
 the same steps.
 """
@@ -72,13 +73,15 @@ class SteadyState:
     order: int = _unit(
         "1",
         "periods of forcing in one period of the orbit (1, or n for a "
-        "subharmonic found by marching)",
+        "subharmonic: found by marching, or by shooting on the n-period map where the "
+        "start and its predecessor are both n-period orbits)",
     )
     periods_integrated: int = _unit("1", "periods simulated in all, warm-up included")
     floquet_multiplier: float = _unit(
         "1",
-        "largest |eigenvalue| of the monodromy matrix (see monodromy) at the orbit, neutral "
-        "directions (eigenvalue 1) left out (< 1: stable orbit); NaN after marching",
+        "largest |eigenvalue| of the monodromy matrix (see monodromy) at the orbit, over "
+        "its `order` periods, neutral directions (eigenvalue 1) left out (< 1: stable "
+        "orbit); NaN after marching",
     )
     monodromy: str = _unit(
         "",
@@ -164,7 +167,11 @@ def steady_state(
     start : dict, optional
         ``SteadyState.state`` of a nearby solution (continuation in frequency). With
         ``"previous"`` (the ``state`` of the solution before it) both solvers start from
-        the linear extrapolation of the two orbits to this frequency (a secant predictor).
+        the linear extrapolation of the two orbits to this frequency (a secant predictor;
+        one-period orbits only). Where both are orbits of ``n > 1`` periods (their
+        ``"order"``), shooting solves on the n-period map (a subharmonic branch
+        continued); an orbit it finds that returns in fewer periods is reported with
+        that order, its multiplier the matching root.
     solver : {"auto", "shooting", "marching"}
         "auto": shooting; if Newton fails, or finds an unstable orbit (largest Floquet
         multiplier > 1, one an experiment would not see), march from the warm-up state
@@ -190,6 +197,7 @@ def steady_state(
     """
     if solver not in SOLVERS:
         raise ParameterError(f"solver must be one of {SOLVERS}, got {solver!r}")
+    requested = solver
     omega, force_amplitude = _forcing(excitation)
     if not isinstance(steps_per_period, int) or steps_per_period < 4:
         raise ParameterError(f"steps_per_period must be an integer >= 4, got {steps_per_period!r}")
@@ -214,12 +222,37 @@ def steady_state(
     # one period, packed once: its final_state is the map (nothing saved but the end), its
     # run the orbit (every step saved)
     one_period = prepare(plant, contact, law, excitation, dt=dt, duration=period)
+    # shooting's map: shoot_order periods where the neighbour and the one before it are both
+    # orbits of that many periods (a subharmonic branch being continued; after one
+    # subharmonic neighbour alone, case B measured more periods than marching at once)
+    shoot_order = 1
+    if start is not None:
+        given = start.get("order", 1)
+        if (
+            isinstance(given, bool)
+            or not isinstance(given, (int, np.integer))
+            or not 1 <= given <= MAX_ORDER
+        ):
+            raise ParameterError(
+                f"start['order'] must be an integer from 1 to {MAX_ORDER} (a SteadyState's "
+                f"order), got {given!r}"
+            )
+        before = (start.get("previous") or {}).get("order", 1)
+        if requested != "marching" and given > 1 and before == given:
+            shoot_order = int(given)
+    shooting_problem = (
+        one_period
+        if shoot_order == 1
+        else prepare(plant, contact, law, excitation, dt=dt, duration=shoot_order * period)
+    )
 
     def run(z_state, periods):
         x0, v0, slider, law_state = z_state
         problem = (
             one_period
             if periods == 1
+            else shooting_problem
+            if periods == shoot_order
             else prepare(plant, contact, law, excitation, dt=dt, duration=periods * period)
         )
         return problem.run(
@@ -257,7 +290,14 @@ def steady_state(
     if start is not None:
         current = tuple(np.array(a, dtype=float).copy() for a in start["state"])
         previous = start.get("previous")
-        if previous is not None and "omega" in start and "omega" in previous:
+        # the secant predictor for one-period orbits (a subharmonic's neighbours measured no
+        # better with it: case B's orders change from point to point)
+        if (
+            previous is not None
+            and "omega" in start
+            and "omega" in previous
+            and start.get("order", 1) == 1
+        ):
             current = _secant(current, previous, start["omega"], omega, pack_z, unpack_z)
     else:
         zeros = np.zeros(n)
@@ -279,20 +319,19 @@ def steady_state(
             return one_period.final_state(*state)
         result = run(state, 1)
         orbit = (state, result)
-        final = result.final_state
-        return (
-            final["y"][:n].copy(),
-            final["y"][n : 2 * n].copy(),
-            final["slider_position"].copy(),
-            final["law_state"].copy(),
-        )
+        return _end(result, n)
+
+    def shooting_map(state):
+        """P^shoot_order(state): shooting's map, nothing saved."""
+        nonlocal periods
+        periods += shoot_order
+        return shooting_problem.final_state(*state)
 
     z = pack_z(current)
-    mapped = period_map(current)
+    mapped = shooting_map(current)
     residual_vector = pack_z(mapped) - z
     scales = _scales(z, pack_z(mapped), n, omega, contacts, laws, continuous, jenkins, plant)
     residual = np.max(np.abs(residual_vector) / scales)
-    requested = solver
     solver = "shooting"
     warm = (z, current, mapped, residual_vector, residual)
     newton = 0
@@ -309,8 +348,8 @@ def steady_state(
         v0[:] = perturbed[:, n : 2 * n]
         slider[:, sliders] = perturbed[:, 2 * n : 2 * n + sliders.size]
         law_state[:, memory[0], memory[1]] = perturbed[:, 2 * n + sliders.size :]
-        x0, v0, slider, law_state = one_period.final_states(x0, v0, slider, law_state)
-        periods += z.size
+        x0, v0, slider, law_state = shooting_problem.final_states(x0, v0, slider, law_state)
+        periods += shoot_order * z.size
         images = np.concatenate(
             (x0, v0, slider[:, sliders], law_state[:, memory[0], memory[1]]), axis=1
         )
@@ -360,7 +399,7 @@ def steady_state(
             estimate_error = abs(differentiated[1] - estimate)
     # Newton in one compiled call (kernel.newton), the Python loop's steps; in Python below
     # for plain-Python laws
-    loops = one_period.compiled_loops
+    loops = shooting_problem.compiled_loops
     outcome = None
     if (
         loops is not None
@@ -379,12 +418,13 @@ def steady_state(
             (sliders, *memory),
             (tolerance, max_newton, MAX_STEP, NEUTRAL),
             (residual, departure),
-            (newton, periods, fresh, age, from_iterate),
+            (newton, 0, fresh, age, from_iterate),
         )
     if outcome is not None:
         code, z, current, mapped, residual_vector, jacobian, numbers, counts, in_loop = outcome
         residual, departure = numbers
-        newton, periods, fresh, age, from_iterate = counts
+        newton, maps, fresh, age, from_iterate = counts
+        periods += shoot_order * maps  # the kernel counts maps
         fresh, from_iterate = bool(fresh), bool(from_iterate)
         if in_loop is not None:
             differentiated = [in_loop, None]
@@ -420,7 +460,7 @@ def steady_state(
             trial_z = z + factor * step
             trial = unpack_z(trial_z, current)
             try:
-                trial_mapped = period_map(trial)
+                trial_mapped = shooting_map(trial)
             except SimulationError:
                 factor *= 0.5  # a trial state the engine refuses is a failed trial
                 continue
@@ -474,10 +514,17 @@ def steady_state(
                 estimate_error = abs(multiplier - estimate)
             monodromy = "finite-difference"
     unstable = residual <= tolerance and multiplier > 1.0 + 1e-6
-    order = 1
+    order = shoot_order
     if requested != "shooting" and (residual > tolerance or unstable):
         if unstable:
             z, current, mapped, residual_vector, residual = warm
+        if shoot_order > 1:
+            # marching iterates the one-period map
+            mapped = period_map(current)
+            residual_vector = pack_z(mapped) - z
+            residual = np.max(np.abs(residual_vector) / scales)
+        order = 1
+        loops = one_period.compiled_loops
         solver = "marching"
         monodromy, multiplier = "none", np.nan
         # the z of the last MAX_ORDER periods, newest first
@@ -543,6 +590,16 @@ def steady_state(
     else:
         result = run(current, order)
         periods += order
+        if solver == "shooting" and order > 1 and residual <= tolerance:
+            # a fixed point of the order-period map may be an orbit of fewer periods
+            fewer = _returns_after(result, z, scales, order, steps_per_period, n, tolerance)
+            if fewer < order:
+                shorter = run(current, fewer)
+                periods += fewer
+                if np.max(np.abs(pack_z(_end(shorter, n)) - z) / scales) <= tolerance:
+                    # its monodromy is this one's (order / fewer)-th root
+                    multiplier = multiplier ** (fewer / order)
+                    order, jacobian, result = fewer, None, shorter
     x = result.displacement if result.displacement.ndim == 2 else result.displacement[:, None]
     t = result.time[:-1]
     first = 2.0 / t.size * (x[:-1] * np.exp(-1j * omega * t)[:, None]).sum(axis=0)
@@ -569,11 +626,39 @@ def steady_state(
             "state": current,
             "omega": omega,
             "jacobian": jacobian if solver == "shooting" else None,
+            "order": order,
             "monodromy_age": age,
             "multiplier_error": estimate_error,
         },
         version=__version__,
     )
+
+
+def _end(result, n) -> tuple:
+    """(x, v, slider positions, law state) at the end of a run's result."""
+    final = result.final_state
+    return (
+        final["y"][:n].copy(),
+        final["y"][n : 2 * n].copy(),
+        final["slider_position"].copy(),
+        final["law_state"].copy(),
+    )
+
+
+def _returns_after(result, z, scales, order, steps_per_period, n, tolerance) -> int:
+    """The fewest periods k (a divisor of order) after which the orbit run's x and v come
+    back to z's to within the tolerance (scaled as the residual); order if none does. A
+    necessary condition only: the caller confirms on the whole of z."""
+    x = result.displacement.reshape(result.time.size, -1)
+    v = result.velocity.reshape(result.time.size, -1)
+    for k in range(1, order):
+        if order % k:
+            continue
+        row = k * steps_per_period
+        change = np.concatenate((x[row] - z[:n], v[row] - z[n : 2 * n])) / scales[: 2 * n]
+        if np.max(np.abs(change)) <= tolerance:
+            return k
+    return order
 
 
 def _compiled_newton(

@@ -226,7 +226,7 @@ def _next_start(start, state, point):
     predictor when both are converged one-period orbits; rest (None) after a failure."""
     if state is None or not point["converged"]:
         return None
-    if start is None or point["order"] != 1 or start.get("order", 1) != 1:
+    if start is None or point["order"] != start.get("order", 1):
         return dict(state, order=point["order"])
     before = {key: value for key, value in start.items() if key != "previous"}
     return dict(state, order=point["order"], previous=before)

@@ -80,3 +80,31 @@ def test_a_sweep_of_a_plain_python_law_takes_the_compiled_laws_steps():
     for name in ("periods_integrated", "order", "converged", "amplitude", "receptance"):
         np.testing.assert_array_equal(getattr(compiled, name), getattr(python, name))
     np.testing.assert_array_equal(compiled.floquet_multiplier, python.floquet_multiplier)
+
+
+@pytest.mark.parametrize("ratio, order", [(1.301, 4), (1.306, 1)])
+def test_subharmonic_shooting_takes_the_same_steps_for_python_and_compiled_laws(ratio, order):
+    # marching finds a four-period orbit at 1.3 omega_n; shooting on the four-period map
+    # continues it to 1.301 omega_n, and at 1.306 omega_n lands on a one-period orbit
+    results = []
+    for make in (PeakMemoryLaw, peak_memory_compiled):
+        omega = 1.3 * WN
+        marched = fd.steady_state(
+            PLANT,
+            CONTACT,
+            make(GAIN, 2 * np.pi / omega / 100),
+            fd.Harmonic(1.0, omega),
+            solver="marching",
+            stagnation_periods=60,
+        )
+        assert marched.converged and marched.order == 4
+        start = dict(marched.state, order=4, previous=dict(marched.state))
+        omega = ratio * WN
+        law = make(GAIN, 2 * np.pi / omega / 100)
+        results.append(fd.steady_state(PLANT, CONTACT, law, fd.Harmonic(1.0, omega), start=start))
+    python, compiled = results
+    assert python.solver == "shooting" and python.converged and python.order == order
+    assert compiled.periods_integrated == python.periods_integrated
+    assert compiled.order == python.order and compiled.residual == python.residual
+    assert compiled.floquet_multiplier == pytest.approx(python.floquet_multiplier, rel=1e-12)
+    np.testing.assert_array_equal(compiled.orbit.displacement, python.orbit.displacement)
