@@ -19,7 +19,7 @@ the same steps.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 
@@ -57,6 +57,10 @@ TRUST_DEPARTURE = 0.1
 #: predicted the map along every Newton step since to within this (relative, scaled units):
 #: the map is that close to linear between there and the orbit
 LINEAR_ENOUGH = 1e-3
+#: an orbit shot on the n-period map whose x and v come back to within this (relative, as
+#: the residual) after a divisor k of n periods is checked, and if need be solved, as an
+#: orbit of k periods
+NEAR_RETURN = 1e-6
 
 
 @dataclass(frozen=True)
@@ -592,7 +596,7 @@ def steady_state(
         periods += order
         if solver == "shooting" and order > 1 and residual <= tolerance:
             # a fixed point of the order-period map may be an orbit of fewer periods
-            fewer = _returns_after(result, z, scales, order, steps_per_period, n, tolerance)
+            fewer = _returns_after(result, z, scales, order, steps_per_period, n, NEAR_RETURN)
             if fewer < order:
                 shorter = run(current, fewer)
                 periods += fewer
@@ -600,6 +604,29 @@ def steady_state(
                     # its monodromy is this one's (order / fewer)-th root
                     multiplier = multiplier ** (fewer / order)
                     order, jacobian, result = fewer, None, shorter
+                else:
+                    # near an orbit of fewer periods, not to the tolerance (a multiplier near
+                    # a root of unity leaves the longer map's fixed point loose): solve on
+                    # the shorter map from here
+                    polished = steady_state(
+                        plant,
+                        contact,
+                        law,
+                        excitation,
+                        steps_per_period=steps_per_period,
+                        tolerance=tolerance,
+                        max_newton=max_newton,
+                        max_periods=max_periods,
+                        stagnation_periods=stagnation_periods,
+                        warmup_periods=0,
+                        start={"state": current, "order": fewer, "previous": {"order": fewer}},
+                        solver="shooting",
+                        fresh_monodromy=fresh_monodromy,
+                    )
+                    if polished.converged and not polished.floquet_multiplier > 1.0 + 1e-6:
+                        return replace(
+                            polished, periods_integrated=periods + polished.periods_integrated
+                        )
     x = result.displacement if result.displacement.ndim == 2 else result.displacement[:, None]
     t = result.time[:-1]
     first = 2.0 / t.size * (x[:-1] * np.exp(-1j * omega * t)[:, None]).sum(axis=0)

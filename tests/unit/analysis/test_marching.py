@@ -82,10 +82,11 @@ def test_a_sweep_of_a_plain_python_law_takes_the_compiled_laws_steps():
     np.testing.assert_array_equal(compiled.floquet_multiplier, python.floquet_multiplier)
 
 
-@pytest.mark.parametrize("ratio, order", [(1.301, 4), (1.306, 1)])
-def test_subharmonic_shooting_takes_the_same_steps_for_python_and_compiled_laws(ratio, order):
-    # marching finds a four-period orbit at 1.3 omega_n; shooting on the four-period map
-    # continues it to 1.301 omega_n, and at 1.306 omega_n lands on a one-period orbit
+@pytest.mark.parametrize("ratio", [1.301, 1.306])
+def test_subharmonic_shooting_takes_the_same_steps_for_python_and_compiled_laws(ratio):
+    # marching finds a four-period orbit at 1.3 omega_n that lies within 1e-6 of a stable
+    # one-period orbit (the sampled peak memory's kinks); from it, shooting on the
+    # four-period map and then on the one-period map ends on that orbit, by the same steps
     results = []
     for make in (PeakMemoryLaw, peak_memory_compiled):
         omega = 1.3 * WN
@@ -103,7 +104,8 @@ def test_subharmonic_shooting_takes_the_same_steps_for_python_and_compiled_laws(
         law = make(GAIN, 2 * np.pi / omega / 100)
         results.append(fd.steady_state(PLANT, CONTACT, law, fd.Harmonic(1.0, omega), start=start))
     python, compiled = results
-    assert python.solver == "shooting" and python.converged and python.order == order
+    assert python.solver == "shooting" and python.converged and python.order == 1
+    assert python.floquet_multiplier < 1.0
     assert compiled.periods_integrated == python.periods_integrated
     assert compiled.order == python.order and compiled.residual == python.residual
     assert compiled.floquet_multiplier == pytest.approx(python.floquet_multiplier, rel=1e-12)

@@ -11,6 +11,7 @@ import numpy as np
 import pytest
 
 import fricdamp as fd
+from fricdamp.analysis.sweep import _next_start
 from fricdamp.errors import ParameterError
 from fricdamp.sim.engine import prepare
 from fricdamp.studies.coelho2014 import Rig, laws
@@ -142,3 +143,40 @@ def test_sweep_continues_the_branch_by_shooting():
     assert auto.periods_integrated[2:].sum() < marched.periods_integrated[2:].sum() / 2
     np.testing.assert_allclose(auto.amplitude, marched.amplitude, rtol=1e-8)
     np.testing.assert_allclose(auto.receptance, marched.receptance, rtol=1e-8)
+
+
+def test_a_loose_fixed_point_of_the_longer_map_is_solved_as_the_shorter_orbit():
+    # the study's case B sweep, 120 points over 0.5-2 omega_n: points 25 and 26 are orbits
+    # of three periods; at point 27 Newton on the three-period map stops within the
+    # tolerance of a one-period orbit that it does not meet on the one-period map (checked
+    # and solved on it); the answer is that orbit, labelled with one period
+    omegas = np.linspace(0.5, 2.0, 120)[:28] * WN
+    start, solutions = None, []
+    for omega in omegas:
+        solution = fd.steady_state(
+            RIG.plant,
+            RIG.contact,
+            LAW,
+            fd.Harmonic(RIG.force_amplitude, float(omega)),
+            start=start,
+            warmup_periods=0 if start else 3,
+        )
+        solutions.append(solution)
+        point = {"converged": solution.converged, "order": solution.order}
+        start = _next_start(start, solution.state, point)
+    assert [s.order for s in solutions[25:27]] == [3, 3]
+    assert all(s.converged for s in solutions[25:27])
+    assert solution.converged and solution.order == 1 and solution.solver == "shooting"
+    assert np.isfinite(solution.floquet_multiplier)
+    period = 2 * np.pi / omegas[-1]
+    one_period = prepare(
+        RIG.plant,
+        RIG.contact,
+        LAW,
+        fd.Harmonic(RIG.force_amplitude, float(omegas[-1])),
+        dt=period / 100,
+        duration=period,
+    )
+    z = _packed(solution.state["state"])
+    after = _packed(one_period.final_state(*solution.state["state"]))
+    assert np.max(np.abs(after - z)[:3]) / solution.amplitude[0] < 1e-9

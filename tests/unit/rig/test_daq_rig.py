@@ -53,7 +53,9 @@ def test_same_controller_on_the_daq_rig_gives_the_simulated_result():
         np.testing.assert_array_equal(paced[name], direct[name])
     timing = paced.timing
     assert timing.realtime
-    assert timing.achieved_period == pytest.approx(1e-3, rel=0.05)  # paced by the wall clock
+    # paced by the wall clock: never faster than the period (unpaced, a sample takes tens of
+    # microseconds); no upper bound, which a loaded machine would break
+    assert timing.achieved_period >= 0.95e-3
 
 
 def test_driver_without_the_methods_is_refused():
