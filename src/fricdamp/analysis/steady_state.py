@@ -174,8 +174,10 @@ def steady_state(
         the linear extrapolation of the two orbits to this frequency (a secant predictor;
         one-period orbits only). Where both are orbits of ``n > 1`` periods (their
         ``"order"``), shooting solves on the n-period map (a subharmonic branch
-        continued); an orbit it finds that returns in fewer periods is reported with
-        that order, its multiplier the matching root.
+        continued); an orbit it finds whose x and v come back to within 1e-6 after fewer
+        periods k is checked on the k-period map, solved on it if not yet periodic to the
+        tolerance (kept as found if that orbit is unstable), and reported with order k,
+        the multiplier then that map's.
     solver : {"auto", "shooting", "marching"}
         "auto": shooting; if Newton fails, or finds an unstable orbit (largest Floquet
         multiplier > 1, one an experiment would not see), march from the warm-up state
