@@ -64,7 +64,11 @@ def plot_time_response(result, *, dof: int = 0, contact: int = 0, title: str | N
 
 
 def plot_sweep(sweep, *, title: str | None = None):
-    """Receptance magnitude (log) and phase against frequency; the down branch dashed."""
+    """Receptance magnitude (log) and phase against frequency; the down branch dashed.
+
+    Points without a periodic orbit are crossed; subharmonic orbits (of n > 1 forcing
+    periods, receptance of their first harmonic at the forcing frequency) are ringed.
+    """
     import numpy as np
 
     plt = _pyplot()
@@ -79,6 +83,16 @@ def plot_sweep(sweep, *, title: str | None = None):
         bad = ~branch.converged
         if bad.any():
             axes[0].semilogy(f[bad], np.abs(branch.receptance[bad]), "rx", label="not converged")
+        subharmonic = branch.converged & (branch.order > 1)
+        if subharmonic.any():
+            axes[0].semilogy(
+                f[subharmonic],
+                np.abs(branch.receptance[subharmonic]),
+                "o",
+                markerfacecolor="none",
+                color="tab:orange",
+                label="subharmonic (orbit of n > 1 periods)",
+            )
     axes[0].set_ylabel("|receptance| (m/N)")
     axes[1].set_ylabel("phase (deg)")
     axes[1].set_xlabel("frequency (Hz)")

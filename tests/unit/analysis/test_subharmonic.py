@@ -180,3 +180,25 @@ def test_a_loose_fixed_point_of_the_longer_map_is_solved_as_the_shorter_orbit():
     z = _packed(solution.state["state"])
     after = _packed(one_period.final_state(*solution.state["state"]))
     assert np.max(np.abs(after - z)[:3]) / solution.amplitude[0] < 1e-9
+
+
+def test_sweep_figure_rings_the_subharmonic_points():
+    import matplotlib
+
+    matplotlib.use("Agg")
+    ratios = np.array([0.700, 0.806, 0.808])
+    sweep = fd.frequency_sweep(
+        RIG.plant,
+        RIG.contact,
+        LAW,
+        ratios * WN,
+        force_amplitude=RIG.force_amplitude,
+        jobs=1,
+        progress=False,
+    )
+    figure = sweep.plot()
+    rings = [line for line in figure.axes[0].lines if line.get_label().startswith("subharmonic")]
+    assert len(rings) == 1
+    marked = sweep.converged & (sweep.order > 1)
+    assert marked.any()
+    np.testing.assert_array_equal(rings[0].get_xdata(), sweep.omega[marked] / (2 * np.pi))
