@@ -222,8 +222,9 @@ def _continuation(
 
 
 def _next_start(start, state, point):
-    """Where the next frequency starts: this orbit, with the one before it for the secant
-    predictor when both are converged one-period orbits; rest (None) after a failure."""
+    """Where the next frequency starts: this orbit, with the one before it when both are
+    converged orbits of the same order (for one period: the secant predictor; for n > 1:
+    shooting on the n-period map); rest (None) after a failure."""
     if state is None or not point["converged"]:
         return None
     if start is None or point["order"] != start.get("order", 1):

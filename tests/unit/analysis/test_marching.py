@@ -86,7 +86,8 @@ def test_a_sweep_of_a_plain_python_law_takes_the_compiled_laws_steps():
 def test_subharmonic_shooting_takes_the_same_steps_for_python_and_compiled_laws(ratio):
     # marching finds a four-period orbit at 1.3 omega_n that lies within 1e-6 of a stable
     # one-period orbit (the sampled peak memory's kinks); from it, shooting on the
-    # four-period map and then on the one-period map ends on that orbit, by the same steps
+    # four-period map, then checked (and if need be solved) on the one-period map, ends on
+    # that orbit, by the same steps
     results = []
     for make in (PeakMemoryLaw, peak_memory_compiled):
         omega = 1.3 * WN
