@@ -265,6 +265,7 @@ def _sweep(args) -> int:
             solver=sweep_settings.solver,
             max_periods=sweep_settings.max_periods,
             stagnation_periods=sweep_settings.stagnation_periods,
+            window_periods=sweep_settings.window_periods,
             fresh_monodromy=sweep_settings.fresh_monodromy,
             dof=sweep_settings.dof,
             excitation_dof=sweep_settings.excitation_dof,

@@ -223,6 +223,7 @@ class SweepConfig(_Section):
     solver: Literal["auto", "shooting", "marching"] = "auto"
     max_periods: Annotated[int, Field(ge=1)] = 2000
     stagnation_periods: Annotated[int, Field(ge=1)] = 300
+    window_periods: Annotated[int, Field(ge=0)] = 20
     fresh_monodromy: bool = False
     dof: Dof = 0
     excitation_dof: Dof = 0

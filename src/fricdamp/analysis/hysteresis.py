@@ -59,14 +59,16 @@ def hysteresis_loop(source, *, contact: int = 0, period: float | None = None) ->
     """The last full cycle of contact ``contact`` in a SteadyState or SimulationResult.
 
     For a SimulationResult give ``period`` (s, a multiple of its sample spacing); a
-    SteadyState uses its orbit (all of it for an orbit of several periods).
+    SteadyState uses its orbit (all of it for an orbit of several periods; the last
+    period of an irregular response's window).
     """
     orbit = getattr(source, "orbit", source)
     time = orbit.time
     if period is None:
         if orbit is source:
             raise ParameterError("hysteresis_loop of a SimulationResult needs period= (s)")
-        count = time.size - 1
+        # the orbit's `order` periods (of an irregular response's window: the last one)
+        count = (time.size - 1) * source.order // source.orbit_periods
     else:
         period = positive("period", period)
         spacing = time[1] - time[0]

@@ -61,6 +61,9 @@ LINEAR_ENOUGH = 1e-3
 #: the residual) after a divisor k of n periods is checked, and if need be solved, as an
 #: orbit of k periods
 NEAR_RETURN = 1e-6
+#: periods of an irregular response (no periodic orbit found by marching) that its record
+#: describes, by default
+WINDOW_PERIODS = 20
 
 
 @dataclass(frozen=True)
@@ -80,7 +83,14 @@ class SteadyState:
         "subharmonic: found by marching, or by shooting on the n-period map where the "
         "start and its predecessor are both n-period orbits)",
     )
-    periods_integrated: int = _unit("1", "periods simulated in all, warm-up included")
+    periods_integrated: int = _unit(
+        "1", "periods simulated in all, warm-up and the window of an irregular response included"
+    )
+    orbit_periods: int = _unit(
+        "1",
+        "forcing periods the orbit record spans: `order` for a periodic orbit; where not "
+        "converged after marching, the window_periods of the irregular response (or 1)",
+    )
     floquet_multiplier: float = _unit(
         "1",
         "largest |eigenvalue| of the monodromy matrix (see monodromy) at the orbit, over "
@@ -100,13 +110,25 @@ class SteadyState:
         "'none'",
     )
     residual: float = _unit("1", "max |P(z) - z| / scale at the returned orbit")
-    amplitude: np.ndarray = _unit("m", "max |x| over the period, per dof")
-    first_harmonic: np.ndarray = _unit("m", "complex amplitude X1 of x = Re(X1 e^{i w t})")
+    amplitude: np.ndarray = _unit("m", "max |x| over the orbit record, per dof")
+    first_harmonic: np.ndarray = _unit(
+        "m",
+        "complex amplitude X1 of x = Re(X1 e^{i w t}) over the orbit record (an irregular "
+        "response's: the mean over its window, as a stepped-sine measurement averages)",
+    )
     receptance: np.ndarray = _unit("m/N", "X1 / F0 of the first harmonic force (per dof)")
-    stick_fraction: np.ndarray = _unit("1", "fraction of the period stuck, per contact")
-    stops_per_cycle: np.ndarray = _unit("1", "slip-to-stick changes per period, per contact")
-    energy_per_cycle: np.ndarray = _unit("J", "friction dissipation per period, per contact")
-    orbit: object = _unit("", "SimulationResult of one period on the orbit")
+    stick_fraction: np.ndarray = _unit("1", "fraction of the orbit record stuck, per contact")
+    stops_per_cycle: np.ndarray = _unit(
+        "1", "slip-to-stick changes per forcing period (mean over the record), per contact"
+    )
+    energy_per_cycle: np.ndarray = _unit(
+        "J", "friction dissipation per forcing period (mean over the record), per contact"
+    )
+    orbit: object = _unit(
+        "",
+        "SimulationResult of the orbit (its `order` periods, every step), or of the "
+        "window of an irregular response (orbit_periods periods)",
+    )
     state: dict = _unit("", "z and the discrete memory, to start a neighbour frequency")
     version: str = _unit("", "fricdamp version")
 
@@ -144,6 +166,7 @@ def steady_state(
     max_periods: int = 2000,
     stagnation_periods: int = 300,
     warmup_periods: int = 3,
+    window_periods: int = WINDOW_PERIODS,
     start: dict | None = None,
     solver: str = "auto",
     fresh_monodromy: bool = False,
@@ -168,6 +191,14 @@ def steady_state(
         ln 2 / (2 pi zeta omega_n / omega) periods, which must stay well below this.
     warmup_periods : int
         Periods simulated from ``start`` (or rest) before shooting.
+    window_periods : int
+        Where marching ends without a periodic orbit (an irregular response: chaotic,
+        quasi-periodic or very slow), this many further periods are simulated and the
+        record describes them: amplitude is the largest |x| over the window, the first
+        harmonic (and receptance) its mean over the window, energy, stops and stick
+        fraction their means per period; ``orbit`` is the window and
+        ``orbit_periods`` its length. 0: the last period alone. The continuation state
+        (``state``) stays where marching ended.
     start : dict, optional
         ``SteadyState.state`` of a nearby solution (continuation in frequency). With
         ``"previous"`` (the ``state`` of the solution before it) both solvers start from
@@ -213,6 +244,7 @@ def steady_state(
         ("max_periods", max_periods),
         ("stagnation_periods", stagnation_periods),
         ("warmup_periods", warmup_periods),
+        ("window_periods", window_periods),
     ):
         if isinstance(value, bool) or not isinstance(value, (int, np.integer)) or value < 0:
             raise ParameterError(f"{name} must be an integer >= 0, got {value!r}")
@@ -591,7 +623,13 @@ def steady_state(
                     first = int(returns.argmax())
                     order, residual = first + 2, float(back[first])
                     break
-    if order == 1 and orbit is not None and orbit[0] is current:
+    record = order  # forcing periods the record below spans
+    if residual > tolerance and solver == "marching" and window_periods > 0:
+        # no periodic orbit within reach: describe the irregular response over a window
+        record = int(window_periods)
+        result = run(current, record)
+        periods += record
+    elif order == 1 and orbit is not None and orbit[0] is current:
         result = orbit[1]  # the period already saved from this state
     else:
         result = run(current, order)
@@ -606,6 +644,7 @@ def steady_state(
                     # its monodromy is this one's (order / fewer)-th root
                     multiplier = multiplier ** (fewer / order)
                     order, jacobian, result = fewer, None, shorter
+                    record = order
                 else:
                     # near an orbit of fewer periods, not to the tolerance (a multiplier near
                     # a root of unity leaves the longer map's fixed point loose): solve on
@@ -621,6 +660,7 @@ def steady_state(
                         max_periods=max_periods,
                         stagnation_periods=stagnation_periods,
                         warmup_periods=0,
+                        window_periods=window_periods,
                         start={"state": current, "order": fewer, "previous": {"order": fewer}},
                         solver="shooting",
                         fresh_monodromy=fresh_monodromy,
@@ -634,7 +674,7 @@ def steady_state(
     first = 2.0 / t.size * (x[:-1] * np.exp(-1j * omega * t)[:, None]).sum(axis=0)
     stats = result.statistics
     energy = result.friction_dissipation
-    energy = energy[-1] - energy[0] if energy.ndim == 1 else energy[-1] - energy[0]
+    energy = (energy[-1] - energy[0]) / record
     return SteadyState(
         omega=omega,
         converged=bool(residual <= tolerance),
@@ -643,12 +683,13 @@ def steady_state(
         floquet_multiplier=multiplier,
         monodromy=monodromy,
         periods_integrated=periods,
+        orbit_periods=record,
         residual=float(residual),
         amplitude=np.max(np.abs(x), axis=0),
         first_harmonic=first,
         receptance=first / force_amplitude if force_amplitude else first * np.nan,
         stick_fraction=stats.stuck_fraction.copy(),
-        stops_per_cycle=stats.stick_events.copy(),
+        stops_per_cycle=stats.stick_events / record,
         energy_per_cycle=np.atleast_1d(energy),
         orbit=result,
         state={

@@ -91,21 +91,32 @@ def _point(ss, dof) -> dict:
         "friction_force_rms": float(np.sqrt(np.mean(friction**2))) if friction.size else 0.0,
         "normal_force_max": float(np.max(normal)) if normal.size else 0.0,
         "normal_force_rms": float(np.sqrt(np.mean(normal**2))) if normal.size else 0.0,
-        "energy_per_cycle": float(np.sum(ss.energy_per_cycle)) / ss.order,
+        "energy_per_cycle": float(np.sum(ss.energy_per_cycle)),
         "stick_fraction": float(np.mean(ss.stick_fraction)) if ss.stick_fraction.size else 0.0,
         "floquet_multiplier": float(ss.floquet_multiplier),
         "converged": bool(ss.converged),
         "order": int(ss.order),
         "periods_integrated": int(ss.periods_integrated),
-        "error": ""
-        if ss.converged
-        else (
-            f"not converged: cycle-to-cycle change {ss.residual:.2g} of the orbit's scale "
-            f"after {ss.periods_integrated} periods ({ss.solver}); no periodic orbit of up to "
-            "12 periods within reach (a chaotic or very long response; see max_periods and "
-            "stagnation_periods)"
-        ),
+        "error": "" if ss.converged else _not_converged(ss),
     }
+
+
+def _not_converged(ss) -> str:
+    """Why a point has no periodic orbit, and what its values describe."""
+    window = ss.orbit_periods > ss.order  # an irregular response's window was simulated
+    searched = ss.periods_integrated - (ss.orbit_periods if window else 0)
+    described = (
+        f"its values are those of the {ss.orbit_periods} periods after (means per period; "
+        "amplitude and force maxima the largest)"
+        if window
+        else "its values are those of the last period"
+    )
+    return (
+        f"not converged: cycle-to-cycle change {ss.residual:.2g} of the orbit's scale after "
+        f"{searched} periods ({ss.solver}); no periodic orbit of up to 12 periods within "
+        "reach (a chaotic or very long response; see max_periods and stagnation_periods); "
+        f"{described}"
+    )
 
 
 def _failed(message: str) -> dict:
@@ -312,6 +323,7 @@ def frequency_sweep(
         "max_newton",
         "max_periods",
         "stagnation_periods",
+        "window_periods",
         "solver",
         "fresh_monodromy",
     }

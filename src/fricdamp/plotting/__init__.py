@@ -66,7 +66,8 @@ def plot_time_response(result, *, dof: int = 0, contact: int = 0, title: str | N
 def plot_sweep(sweep, *, title: str | None = None):
     """Receptance magnitude (log) and phase against frequency; the down branch dashed.
 
-    Points without a periodic orbit are crossed; subharmonic orbits (of n > 1 forcing
+    Points without a periodic orbit are crossed (their values: a window of the irregular
+    response, see steady_state's window_periods); subharmonic orbits (of n > 1 forcing
     periods, receptance of their first harmonic at the forcing frequency) are ringed.
     """
     import numpy as np
@@ -82,7 +83,9 @@ def plot_sweep(sweep, *, title: str | None = None):
         axes[1].plot(f, np.degrees(branch.phase), style)
         bad = ~branch.converged
         if bad.any():
-            axes[0].semilogy(f[bad], np.abs(branch.receptance[bad]), "rx", label="not converged")
+            axes[0].semilogy(
+                f[bad], np.abs(branch.receptance[bad]), "rx", label="no periodic orbit"
+            )
         subharmonic = branch.converged & (branch.order > 1)
         if subharmonic.any():
             axes[0].semilogy(

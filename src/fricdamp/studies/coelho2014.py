@@ -22,6 +22,7 @@ import numpy as np
 
 from .. import __version__
 from ..analysis import frequency_sweep, hysteresis_loop, steady_state
+from ..analysis.steady_state import WINDOW_PERIODS
 from ..laws import BoundaryLayer, Passive, PeakOptimal, PredictiveBoundaryLayer, SmartSpring
 from ..models import Harmonic, Jenkins, Oscillator
 from ..runs import write_json, write_table
@@ -146,7 +147,7 @@ def run(
     for name, law in cases.items():
         ss = steady_state(plant, contact, law, Harmonic(f0, wn), steps_per_period=steps_per_period)
         orbit = ss.orbit
-        periods = ss.order
+        periods = ss.orbit_periods
         normal = orbit.normal_force
         h_wn = abs(ss.receptance[0])
         if name == "passive N=0":
@@ -160,7 +161,7 @@ def run(
             "reduction_at_wn_vs_passive": (passive_at_wn / h_wn) if passive_at_wn else 1.0,
             "friction_force_max_N": float(np.max(np.abs(orbit.friction_force))),
             "friction_force_rms_N": float(np.sqrt(np.mean(orbit.friction_force**2))),
-            "friction_work_per_cycle_J": float(np.sum(ss.energy_per_cycle)) / periods,
+            "friction_work_per_cycle_J": float(np.sum(ss.energy_per_cycle)),
             "sliding_distance_per_cycle_m": float(orbit.statistics.sliding_distance[0]) / periods,
             "normal_force_max_N": float(np.max(normal)),
             "normal_force_rms_N": float(np.sqrt(np.mean(normal**2))),
@@ -235,14 +236,16 @@ def _figures(out, rig, omegas, sweeps, stuck, constant, loops, figure8_ratio, ir
         style = "k--" if name.startswith("passive") else "-"
         (line,) = axis.semilogy(omegas / wn, k * np.abs(sweep.receptance), style, label=name)
         loose = ~sweep.converged
-        if loose.any():  # no periodic orbit within reach: the last orbit is shown, marked
+        if loose.any():  # no periodic orbit within reach: a window's mean is shown, marked
             axis.semilogy(
                 omegas[loose] / wn,
                 k * np.abs(sweep.receptance[loose]),
                 "x",
                 color=line.get_color(),
                 markersize=4,
-                label=None if marked else "x: not converged (irregular response)",
+                label=None
+                if marked
+                else f"x: no periodic orbit (mean over {WINDOW_PERIODS} periods)",
             )
             marked = True
     axis.semilogy(omegas / wn, k * np.abs(stuck.receptance), ":", color="0.5", label="stuck damper")

@@ -67,6 +67,8 @@ def test_marching_gives_up_after_the_stagnation_budget():
         for budget in (50, 200)
     }
     assert not any(ss.converged for ss in runs.values())
-    # warm-up (3), first map (1), the budget and the period that exceeds it, the orbit (1)
+    # warm-up (3), first map (1), the budget and the period that exceeds it, then the
+    # window of the irregular response (20 periods by default)
     for budget, ss in runs.items():
-        assert budget < ss.periods_integrated <= budget + 10
+        assert ss.orbit_periods == 20
+        assert budget < ss.periods_integrated - ss.orbit_periods <= budget + 10
