@@ -21,6 +21,7 @@ from .._records import unit as _unit
 from .._validate import array_1d, finite
 from ..errors import ParameterError
 from ..models import Harmonic
+from .metrics import cycle_metrics
 from .steady_state import steady_state
 
 DIRECTIONS = ("up", "down", "both")
@@ -79,19 +80,15 @@ _FIELDS = (
 
 
 def _point(ss, dof) -> dict:
-    orbit = ss.orbit
-    friction = orbit.friction_force
-    friction = friction if friction.ndim == 1 else friction.sum(axis=1)
-    normal = orbit.normal_force
-    normal = normal if normal.ndim == 1 else normal.max(axis=1)
+    level = cycle_metrics(ss)
     return {
         "amplitude": float(ss.amplitude[dof]),
         "receptance": complex(ss.receptance[dof]),
-        "friction_force_max": float(np.max(np.abs(friction))) if friction.size else 0.0,
-        "friction_force_rms": float(np.sqrt(np.mean(friction**2))) if friction.size else 0.0,
-        "normal_force_max": float(np.max(normal)) if normal.size else 0.0,
-        "normal_force_rms": float(np.sqrt(np.mean(normal**2))) if normal.size else 0.0,
-        "energy_per_cycle": float(np.sum(ss.energy_per_cycle)),
+        "friction_force_max": level.friction_force_max,
+        "friction_force_rms": level.friction_force_rms,
+        "normal_force_max": level.normal_force_max,
+        "normal_force_rms": level.normal_force_rms,
+        "energy_per_cycle": level.friction_work,
         "stick_fraction": float(np.mean(ss.stick_fraction)) if ss.stick_fraction.size else 0.0,
         "floquet_multiplier": float(ss.floquet_multiplier),
         "converged": bool(ss.converged),

@@ -21,7 +21,7 @@ from pathlib import Path
 import numpy as np
 
 from .. import __version__
-from ..analysis import frequency_sweep, hysteresis_loop, steady_state
+from ..analysis import cycle_metrics, frequency_sweep, hysteresis_loop, peak_reduction, steady_state
 from ..analysis.steady_state import WINDOW_PERIODS
 from ..laws import BoundaryLayer, Passive, PeakOptimal, PredictiveBoundaryLayer, SmartSpring
 from ..models import Harmonic, Jenkins, Oscillator
@@ -141,33 +141,28 @@ def run(
 
     # Fig. 2 and metrics: steady state at the natural frequency
     loops, metrics = {}, {}
-    passive_peak = float(np.nanmax(np.abs(sweeps["passive N=0"].receptance)))
-    stuck_peak = float(np.nanmax(np.abs(stuck.receptance)))
     passive_at_wn = None
     for name, law in cases.items():
         ss = steady_state(plant, contact, law, Harmonic(f0, wn), steps_per_period=steps_per_period)
-        orbit = ss.orbit
-        periods = ss.orbit_periods
-        normal = orbit.normal_force
+        level = cycle_metrics(ss)
         h_wn = abs(ss.receptance[0])
         if name == "passive N=0":
             passive_at_wn = h_wn
-        peak = float(np.nanmax(np.abs(sweeps[name].receptance)))
         metrics[name] = {
-            "peak_receptance_m_per_N": peak,
-            "peak_reduction_vs_passive_dB": 20 * math.log10(passive_peak / peak),
-            "peak_reduction_vs_stuck_dB": 20 * math.log10(stuck_peak / peak),
+            "peak_receptance_m_per_N": float(np.nanmax(np.abs(sweeps[name].receptance))),
+            "peak_reduction_vs_passive_dB": peak_reduction(sweeps[name], sweeps["passive N=0"]),
+            "peak_reduction_vs_stuck_dB": peak_reduction(sweeps[name], stuck),
             "receptance_at_wn_m_per_N": h_wn,
             "reduction_at_wn_vs_passive": (passive_at_wn / h_wn) if passive_at_wn else 1.0,
-            "friction_force_max_N": float(np.max(np.abs(orbit.friction_force))),
-            "friction_force_rms_N": float(np.sqrt(np.mean(orbit.friction_force**2))),
-            "friction_work_per_cycle_J": float(np.sum(ss.energy_per_cycle)),
-            "sliding_distance_per_cycle_m": float(orbit.statistics.sliding_distance[0]) / periods,
-            "normal_force_max_N": float(np.max(normal)),
-            "normal_force_rms_N": float(np.sqrt(np.mean(normal**2))),
-            "actuator_travel_per_cycle_N": float(np.sum(np.abs(np.diff(normal)))) / periods,
-            "steady_state_converged": bool(ss.converged),
-            "orbit_periods": int(periods),
+            "friction_force_max_N": level.friction_force_max,
+            "friction_force_rms_N": level.friction_force_rms,
+            "friction_work_per_cycle_J": level.friction_work,
+            "sliding_distance_per_cycle_m": level.sliding_distance,
+            "normal_force_max_N": level.normal_force_max,
+            "normal_force_rms_N": level.normal_force_rms,
+            "actuator_travel_per_cycle_N": level.actuator_travel,
+            "steady_state_converged": level.converged,
+            "orbit_periods": level.orbit_periods,
         }
         if name != "passive N=0":
             loops[name] = hysteresis_loop(ss)

@@ -1,0 +1,138 @@
+"""Law metrics against closed forms the code does not use.
+
+A Jenkins element whose deformation goes monotonically from -U to U and back each period
+traces a parallelogram: slip force mu N, friction work 4 mu N (U - mu N / kt) and sliding
+distance 4 (U - mu N / kt) per period. A sweep of a linear oscillator peaks where the
+receptance 1 / |k - m w^2 + i c w| does on the same grid.
+"""
+
+import numpy as np
+import pytest
+
+import fricdamp as fd
+from fricdamp.analysis import cycle_metrics, peak_reduction
+from fricdamp.errors import ParameterError
+from fricdamp.studies.coelho2014 import Rig
+
+RIG = Rig()
+WN = RIG.natural_frequency
+MU = RIG.contact.friction_coefficient
+KT = RIG.contact.tangential_stiffness
+
+
+def _extremes(u):
+    """Largest and smallest value of a sampled smooth signal, each refined by the parabola
+    through its three samples (100 samples a period alone read 5e-5 low, refined 1e-6)."""
+    values = []
+    for signal in (u, -u):
+        i = int(np.argmax(signal[:-1]))
+        a, b, c = signal[i - 1], signal[i], signal[i + 1]
+        values.append(b - 0.125 * (c - a) ** 2 / (a - 2 * b + c))
+    return values[0], -values[1]
+
+
+@pytest.mark.parametrize("ratio, normal", [(0.7, 0.5), (1.3, 2.0), (1.6, 5.0)])
+def test_a_passive_jenkins_loop_has_the_parallelogram_work_and_slip(ratio, normal):
+    # a fine record (the exact method does not need it; the peak reading does)
+    ss = fd.steady_state(
+        RIG.plant,
+        RIG.contact,
+        fd.laws.Passive(normal),
+        fd.Harmonic(1.0, ratio * WN),
+        steps_per_period=1000,
+    )
+    assert ss.converged
+    deformation = ss.orbit.deformation
+    # the regime of the closed form: one rise and one fall per period, slipping on both
+    rises = np.diff(deformation) > 0
+    assert np.count_nonzero(rises[1:] != rises[:-1]) <= 2 + int(rises[0] != rises[-1])
+    top, bottom = _extremes(deformation)
+    slip = MU * normal
+    travel = top - bottom - 2 * slip / KT  # the slider's travel each way
+    assert travel > 0.0
+    level = cycle_metrics(ss)
+    assert level.friction_force_max == pytest.approx(slip, rel=1e-9)
+    assert level.friction_work == pytest.approx(2 * slip * travel, rel=1e-8)
+    assert level.sliding_distance == pytest.approx(2 * travel, rel=1e-8)
+    assert level.orbit_periods == 1 and ss.orbit.time.size == 1001
+    assert level.normal_force_max == normal and level.normal_force_rms == pytest.approx(normal)
+    assert level.actuator_travel == 0.0
+    assert 0.0 < level.friction_force_rms < slip
+    assert level.converged and level.orbit_periods == 1
+
+
+def test_case_a_dissipates_kt_u_squared_with_little_actuator_travel():
+    # N = kt |P[u]| / (2 mu) with P the last sampled peak: mu N = kt U / 2, the optimum,
+    # so W = kt U^2 and the slider travels U each way; N moves only between the sampled
+    # values of the peak and the valley (the law samples u every step)
+    ss = fd.steady_state(RIG.plant, RIG.contact, fd.laws.PeakOptimal(), fd.Harmonic(1.0, WN))
+    assert ss.converged and ss.order == 1
+    u = ss.orbit.deformation
+    top, bottom = _extremes(u)
+    level = cycle_metrics(ss)
+    gain = KT / (2 * MU)
+    sampled = abs(np.max(u) - abs(np.min(u)))
+    assert level.actuator_travel == pytest.approx(2 * gain * sampled, rel=1e-6)
+    assert level.friction_work == pytest.approx(KT * (0.5 * (top - bottom)) ** 2, rel=1e-3)
+    assert level.sliding_distance == pytest.approx(top - bottom, rel=1e-3)
+
+
+def _linear_sweep(normal, omegas):
+    return fd.frequency_sweep(
+        RIG.plant,
+        RIG.contact,
+        fd.laws.Passive(normal),
+        omegas,
+        force_amplitude=1.0,
+        jobs=1,
+        progress=False,
+    )
+
+
+def test_peak_reduction_between_two_linear_sweeps_is_the_closed_forms():
+    # N = 0: the bare oscillator (k, c); N huge: stuck, stiffness k + kt
+    omegas = np.linspace(0.5, 2.0, 61) * WN
+    free, stuck = _linear_sweep(0.0, omegas), _linear_sweep(1e6, omegas)
+    m, k, c = RIG.plant.mass, RIG.plant.stiffness, RIG.plant.damping
+    free_peak = np.max(1.0 / np.abs(k - m * omegas**2 + 1j * c * omegas))
+    stuck_peak = np.max(1.0 / np.abs(k + KT - m * omegas**2 + 1j * c * omegas))
+    expected = 20 * np.log10(free_peak / stuck_peak)
+    assert expected > 1.0  # the grid sees the sharper free peak
+    assert peak_reduction(stuck, free) == pytest.approx(expected, abs=1e-6)
+    assert peak_reduction(free, stuck) == pytest.approx(-expected, abs=1e-6)
+    assert peak_reduction(free, free) == 0.0
+
+
+def test_peak_reduction_can_leave_out_irregular_points():
+    omegas = np.array([1.0, 1.02, 1.5, 1.6]) * WN
+    smart = fd.frequency_sweep(
+        RIG.plant,
+        RIG.contact,
+        fd.laws.SmartSpring(),
+        omegas,
+        force_amplitude=1.0,
+        jobs=1,
+        progress=False,
+        stagnation_periods=60,
+    )
+    free = _linear_sweep(0.0, omegas)
+    assert not smart.converged.all() and smart.converged.any()
+    everything = peak_reduction(smart, free)
+    periodic = peak_reduction(smart, free, converged_only=True)
+    peak = np.max(np.abs(free.receptance))
+    assert everything == pytest.approx(20 * np.log10(peak / np.max(np.abs(smart.receptance))))
+    assert periodic == pytest.approx(
+        20 * np.log10(peak / np.max(np.abs(smart.receptance[smart.converged])))
+    )
+
+
+def test_bad_inputs_are_refused():
+    omegas = np.linspace(0.9, 1.1, 5) * WN
+    free = _linear_sweep(0.0, omegas)
+    other = _linear_sweep(0.0, omegas * 1.01)
+    with pytest.raises(ParameterError, match="same frequencies"):
+        peak_reduction(free, other)
+    with pytest.raises(ParameterError, match="FrequencySweep"):
+        peak_reduction(np.ones(5), free)
+    with pytest.raises(ParameterError, match="SteadyState"):
+        cycle_metrics(free)
