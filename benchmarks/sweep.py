@@ -11,7 +11,10 @@ Run:  python benchmarks/sweep.py [--frequencies 400] [--points 6]
    previous frequency's orbit with the same secant predictor. Printed: time, converged
    points, and the time (of the steady_state calls, timed one by one) on the points both
    solvers converge, where the ratio is the target's (>= 10); the totals include the points
-   where neither finds a periodic orbit (both march until the change stagnates).
+   where neither finds a periodic orbit (both march until the change stagnates). Last, the
+   periods each solver integrated on the points both converge, priced at each law's
+   compiled cost per period (kernel.final_states, measured here): the ratio those periods
+   would allow with no per-point work at all.
 2. Per frequency point against a stepped-sine sweep built on the scipy events reference of
    benchmarks/scipy_reference.py (Coulomb contact, which that reference supports): at each of
    --points frequencies scipy integrates from rest for 10, 20, 40, ... periods until the
@@ -30,6 +33,7 @@ from scipy_reference import simulate_reference
 
 import fricdamp as fd
 from fricdamp.analysis import sweep as _sweep_module
+from fricdamp.sim import prepare
 from fricdamp.studies.coelho2014 import Rig, laws
 
 
@@ -48,7 +52,9 @@ def fig6_set(n_frequencies: int) -> None:
             fd.Harmonic(1.0, omegas[0]),
             solver=solver,
         )
+    priced = {"auto": 0.0, "marching": 0.0}  # periods on the points both converge, priced
     for name, law in laws(rig).items():
+        cost = _period_cost(rig, law)
         line = [f"   {name:12s}"]
         runs = {}
         for solver in ("auto", "marching"):
@@ -75,6 +81,7 @@ def fig6_set(n_frequencies: int) -> None:
         spent = {solver: float(runs[solver][1][both].sum()) for solver in runs}
         for solver in runs:
             both_totals[solver] += spent[solver]
+            priced[solver] += cost * int(runs[solver][0].periods_integrated[both].sum())
         line.append(
             f"| both converged ({int(both.sum())}): auto {spent['auto']:5.2f} s, marching "
             f"{spent['marching']:5.2f} s, {spent['marching'] / spent['auto']:4.1f}x"
@@ -90,6 +97,30 @@ def fig6_set(n_frequencies: int) -> None:
         f"{both_totals['marching']:.1f} s, ratio "
         f"{both_totals['marching'] / both_totals['auto']:.1f}x (target >= 10)"
     )
+    print(
+        f"   the same points' periods priced at each law's compiled cost per period (no "
+        f"per-point work at all): auto {priced['auto']:.2f} s, marching "
+        f"{priced['marching']:.2f} s, ratio {priced['marching'] / priced['auto']:.1f}x (the "
+        "ratio these periods allow)"
+    )
+
+
+def _period_cost(rig, law) -> float:
+    """Seconds per period of the compiled loop for this law (kernel.final_states over 200
+    copies of the orbit at omega_n, best of 5): what one period of either solver costs."""
+    omega = rig.natural_frequency
+    excitation = fd.Harmonic(rig.force_amplitude, omega)
+    orbit = fd.steady_state(rig.plant, rig.contact, law, excitation, solver="marching")
+    period = 2 * np.pi / omega
+    problem = prepare(rig.plant, rig.contact, law, excitation, dt=period / 100, duration=period)
+    rows = [np.repeat(np.atleast_1d(a)[None], 200, axis=0) for a in orbit.state["state"]]
+    best = np.inf
+    for _ in range(5):
+        copies = [a.copy() for a in rows]
+        start = time.perf_counter()
+        problem.final_states(*copies)
+        best = min(best, time.perf_counter() - start)
+    return best / 200
 
 
 def _timed_points() -> list:
