@@ -322,7 +322,18 @@ def _sweep(args) -> int:
             "peak_amplitude_m": float(branch.amplitude[peak]),
             "peak_omega_rad_s": float(branch.omega[peak]),
             "converged": int(np.sum(branch.converged)),
-            "failed": [float(w) for w, e in zip(branch.omega, branch.errors, strict=True) if e],
+            # no periodic orbit within reach (values: a window of the irregular response)
+            "not_converged_rad_s": [
+                float(w)
+                for w, e, ok in zip(branch.omega, branch.errors, branch.converged, strict=True)
+                if not ok and e.startswith("not converged")
+            ],
+            # the solve raised (the point's values are NaN; errors in sweep.csv)
+            "failed_rad_s": [
+                float(w)
+                for w, e, ok in zip(branch.omega, branch.errors, branch.converged, strict=True)
+                if not ok and not e.startswith("not converged")
+            ],
         }
     write_json(out / "summary.json", summary)
     save_figure(sweep.plot(title=settings.title or None), out, "receptance")

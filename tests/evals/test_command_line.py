@@ -232,6 +232,7 @@ def test_sweep_config_period_budgets_reach_the_solver(tmp_path):
         text.replace('solver = "auto"', 'solver = "marching"')
         .replace("max_periods = 2000", "max_periods = 6")
         .replace("stagnation_periods = 300", "stagnation_periods = 2")
+        .replace("window_periods = 20", "window_periods = 4")
     )
     out = tmp_path / "out"
     assert main(["sweep", str(path), "--out", str(out), "--jobs", "1", "--quiet"]) == 0
@@ -241,5 +242,9 @@ def test_sweep_config_period_budgets_reach_the_solver(tmp_path):
         assert row["converged"] == "False" and "(marching)" in row["error"]
         periods = int(row["error"].split(" periods")[0].rsplit(" ", 1)[1])
         assert periods <= 6 + 2
+        assert "the 4 periods after" in row["error"]  # the window reached the solver too
+    summary = json.loads((out / "summary.json").read_text())["up"]
+    assert summary["not_converged_rad_s"] == [float(row["omega [rad/s]"]) for row in rows]
+    assert summary["failed_rad_s"] == [] and summary["converged"] == 0
     path.write_text(text.replace("stagnation_periods = 300", "stagnation_periods = 0"))
     assert main(["sweep", str(path), "--out", str(tmp_path / "refused"), "--quiet"]) == 2
