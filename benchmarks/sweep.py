@@ -37,12 +37,15 @@ from fricdamp.sim import prepare
 from fricdamp.studies.coelho2014 import Rig, laws
 
 
-def fig6_set(n_frequencies: int) -> None:
+def fig6_set(n_frequencies: int, steps_per_period: int = 100) -> None:
     rig = Rig()
     omegas = np.linspace(0.5, 2.0, n_frequencies) * rig.natural_frequency
     totals = {"auto": 0.0, "marching": 0.0}
     both_totals = {"auto": 0.0, "marching": 0.0}
-    print(f"1. Fig. 6 set, {n_frequencies} frequencies per law, jobs = 1")
+    print(
+        f"1. Fig. 6 set, {n_frequencies} frequencies per law, {steps_per_period} steps (law "
+        "samples) per period, jobs = 1"
+    )
     # compile (or load from numba's cache) everything both solvers call before timing
     for solver in ("auto", "marching"):
         fd.steady_state(
@@ -54,7 +57,7 @@ def fig6_set(n_frequencies: int) -> None:
         )
     priced = {"auto": 0.0, "marching": 0.0}  # periods on the points both converge, priced
     for name, law in laws(rig).items():
-        cost = _period_cost(rig, law)
+        cost = _period_cost(rig, law, steps_per_period)
         line = [f"   {name:12s}"]
         runs = {}
         for solver in ("auto", "marching"):
@@ -69,6 +72,7 @@ def fig6_set(n_frequencies: int) -> None:
                 jobs=1,
                 progress=False,
                 solver=solver,
+                steps_per_period=steps_per_period,
             )
             elapsed = time.perf_counter() - start
             _sweep_module.steady_state = fd.steady_state
@@ -105,14 +109,23 @@ def fig6_set(n_frequencies: int) -> None:
     )
 
 
-def _period_cost(rig, law) -> float:
+def _period_cost(rig, law, steps_per_period) -> float:
     """Seconds per period of the compiled loop for this law (kernel.final_states over 200
     copies of the orbit at omega_n, best of 5): what one period of either solver costs."""
     omega = rig.natural_frequency
     excitation = fd.Harmonic(rig.force_amplitude, omega)
-    orbit = fd.steady_state(rig.plant, rig.contact, law, excitation, solver="marching")
+    orbit = fd.steady_state(
+        rig.plant,
+        rig.contact,
+        law,
+        excitation,
+        solver="marching",
+        steps_per_period=steps_per_period,
+    )
     period = 2 * np.pi / omega
-    problem = prepare(rig.plant, rig.contact, law, excitation, dt=period / 100, duration=period)
+    problem = prepare(
+        rig.plant, rig.contact, law, excitation, dt=period / steps_per_period, duration=period
+    )
     rows = [np.repeat(np.atleast_1d(a)[None], 200, axis=0) for a in orbit.state["state"]]
     best = np.inf
     for _ in range(5):
@@ -193,11 +206,17 @@ def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--frequencies", type=int, default=400)
     parser.add_argument("--points", type=int, default=6)
+    parser.add_argument(
+        "--steps-per-period",
+        type=int,
+        default=100,
+        help="steps (and law samples) per period in the Fig. 6 set (the study's default: 100)",
+    )
     args = parser.parse_args()
     print(f"fricdamp {fd.__version__}\n")
     per_point(args.points)
     print()
-    fig6_set(args.frequencies)
+    fig6_set(args.frequencies, args.steps_per_period)
 
 
 if __name__ == "__main__":

@@ -74,7 +74,7 @@ def run(
     out_dir,
     *,
     n_frequencies: int = 120,
-    steps_per_period: int = 100,
+    steps_per_period: int = 800,
     jobs: int | None = None,
     progress: bool = True,
     rig: Rig | None = None,
@@ -83,6 +83,14 @@ def run(
     figure8_ratio: str = "F0/N",
 ) -> dict:
     """Re-create Figs. 2, 6, 8 and the metrics table; returns the summary dictionary.
+
+    ``steps_per_period`` is also how often the laws sample and update (every step): the
+    paper's controller rate is not recoverable (spec 7, item 4) and its laws are described
+    in continuous time (case C "updates the normal force continuously"). At 800 samples a
+    period the receptances are within a median 0.1-0.2 % of those at 1600 (the
+    continuous-time limit, approached); at 100 the whole number of samples a law spends
+    slipping each cycle puts a sawtooth of up to 10 % on cases C and D above resonance, and
+    more of their points have no periodic orbit.
 
     ``figure8_ratio`` is how Fig. 8's ratios 0.1, 0.5 and 2.0 are read (the paper's text
     lost the definition): "F0/N" (excitation over normal force, N = F0 / ratio) or "muN/F0"
