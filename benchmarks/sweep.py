@@ -1,9 +1,10 @@
 """Sweep speed: shooting against time marching, and per point against a scipy stepped sine.
 
-Run:  python benchmarks/sweep.py [--frequencies 400] [--points 6]
+Run:  python benchmarks/sweep.py [--frequencies 400] [--points 6] [--steps-per-period 800]
 
 1. The set of Coelho et al. Fig. 6 (passive N = 0 and cases A-D, the placeholder rig of the
-   study) swept over --frequencies frequencies from 0.5 to 2 omega_n, in this process (jobs=1):
+   study, its laws sampled --steps-per-period times a period, by default as the study does)
+   swept over --frequencies frequencies from 0.5 to 2 omega_n, in this process (jobs=1):
    fricdamp.frequency_sweep with solver="auto" (shooting, marching only where shooting fails
    or finds an unstable orbit) against solver="marching" (iterating the period map, in one
    compiled loop, until the cycle-to-cycle change is below the same tolerance, 1e-10; auto's
@@ -26,6 +27,7 @@ Run:  python benchmarks/sweep.py [--frequencies 400] [--points 6]
 from __future__ import annotations
 
 import argparse
+import inspect
 import time
 
 import numpy as np
@@ -34,10 +36,14 @@ from scipy_reference import simulate_reference
 import fricdamp as fd
 from fricdamp.analysis import sweep as _sweep_module
 from fricdamp.sim import prepare
+from fricdamp.studies import coelho2014
 from fricdamp.studies.coelho2014 import Rig, laws
 
+#: the study's own steps (and law samples) per period, the Fig. 6 set's default here
+STUDY_STEPS = inspect.signature(coelho2014.run).parameters["steps_per_period"].default
 
-def fig6_set(n_frequencies: int, steps_per_period: int = 100) -> None:
+
+def fig6_set(n_frequencies: int, steps_per_period: int = STUDY_STEPS) -> None:
     rig = Rig()
     omegas = np.linspace(0.5, 2.0, n_frequencies) * rig.natural_frequency
     totals = {"auto": 0.0, "marching": 0.0}
@@ -209,8 +215,8 @@ def main():
     parser.add_argument(
         "--steps-per-period",
         type=int,
-        default=100,
-        help="steps (and law samples) per period in the Fig. 6 set (the study's default: 100)",
+        default=STUDY_STEPS,
+        help=f"steps (and law samples) per period in the Fig. 6 set (the study's: {STUDY_STEPS})",
     )
     args = parser.parse_args()
     print(f"fricdamp {fd.__version__}\n")
