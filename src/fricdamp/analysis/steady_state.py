@@ -179,7 +179,11 @@ def steady_state(
         As for :func:`fricdamp.simulate`; the excitation must be harmonic at one frequency.
     steps_per_period : int
         Simulation steps (and output samples) per period; law sample periods must divide
-        the period. The exact method's accuracy does not depend on it.
+        the period. The exact method's accuracy does not depend on it, but a law without a
+        ``sample_period`` of its own samples and updates every step, so its behaviour does:
+        that is the controller's rate. For the peak-based laws of cases A-D, 100 a period
+        is coarse (the Coelho study uses 800: at 100 the whole number of samples a law
+        spends slipping puts a sawtooth of up to 10 % on its receptance).
     tolerance : float
         Convergence on max |P(z) - z| relative to the orbit's scale.
     max_newton, max_periods : int
