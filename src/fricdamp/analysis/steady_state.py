@@ -71,7 +71,9 @@ class SteadyState:
     """Periodic response at one forcing frequency (one orbit period, sampled every step).
 
     Where several periodic solutions coexist, the one reached from ``start`` (the previous
-    frequency's orbit in a sweep, or rest) is returned.
+    frequency's orbit in a sweep, or rest) is returned. Where marching finds none (not
+    ``converged``), the record describes a window of the irregular response instead (see
+    ``window_periods``).
     """
 
     omega: float = _unit("rad/s")
@@ -88,8 +90,9 @@ class SteadyState:
     )
     orbit_periods: int = _unit(
         "1",
-        "forcing periods the orbit record spans: `order` for a periodic orbit; where not "
-        "converged after marching, the window_periods of the irregular response (or 1)",
+        "forcing periods the orbit record spans: `order` for a periodic orbit; where "
+        "marching ended without one, the window_periods of the irregular response (`order` "
+        "if that is 0, or after a shooting-only solve)",
     )
     floquet_multiplier: float = _unit(
         "1",
