@@ -172,3 +172,39 @@ def test_contacts_started_on_their_limit_never_chatter(problem):
     rounding = 1e-12 * kt * (abs(offset) + 1.0)
     assert np.all(np.abs(result.friction_force) <= slip * (1 + 1e-9) + rounding)
     assert result.statistics.max_mode_changes_per_step <= 8
+
+
+@st.composite
+def controlled_points(draw):
+    """A Jenkins damper on the study's placeholder rig under one of the Coelho laws, at a
+    frequency of 0.5-2 omega_n."""
+    from fricdamp.studies.coelho2014 import Rig, laws
+
+    rig = Rig()
+    name = draw(st.sampled_from(["case A", "case B", "case C", "case D"]))
+    ratio = draw(st.floats(0.5, 2.0))
+    return rig, laws(rig)[name], ratio * rig.natural_frequency
+
+
+@settings(max_examples=12, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(controlled_points())
+def test_cycle_metrics_obey_the_friction_limit_and_energy_bounds(point):
+    # whatever the law and whether or not an orbit is found: |f| <= mu N, the work per
+    # period is not negative and is at most the largest slip force times the slip
+    from fricdamp.analysis import cycle_metrics
+
+    rig, law, omega = point
+    ss = fd.steady_state(
+        rig.plant, rig.contact, law, fd.Harmonic(1.0, omega), stagnation_periods=40
+    )
+    level = cycle_metrics(ss)
+    mu = rig.contact.friction_coefficient
+    assert level.friction_force_max <= mu * level.normal_force_max * (1 + 1e-12) + 1e-300
+    assert level.friction_work >= 0.0 and level.sliding_distance >= 0.0
+    assert (
+        level.friction_work
+        <= mu * level.normal_force_max * level.sliding_distance * (1 + 1e-9) + 1e-18
+    )
+    assert level.friction_force_rms <= level.friction_force_max * (1 + 1e-12)
+    assert level.normal_force_rms <= level.normal_force_max * (1 + 1e-12)
+    assert level.actuator_travel >= 0.0

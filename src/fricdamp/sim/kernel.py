@@ -449,12 +449,17 @@ def _release(
     energy,
     contact_stats,
 ):
-    """Stuck contact c starts slipping in `direction`; Jenkins releases spring energy."""
+    """Stuck contact c starts slipping in `direction`; Jenkins releases spring energy.
+
+    A Jenkins slider whose holding force exceeds the new slip force jumps at once by the
+    difference over kt (the spring relaxes to the slip force): that is sliding too.
+    """
     force_new = direction * mu_kinetic[c] * normal[c]
     if is_jenkins[c]:
         energy[2 + c] += (force_old * force_old - force_new * force_new) / (
             2.0 * tangential_stiffness[c]
         )
+        contact_stats[c, S_SLIDING_DISTANCE] += abs(force_old - force_new) / tangential_stiffness[c]
     y[g_offset + c] = force_new
     stuck[c] = 0
     sigma[c] = direction
@@ -565,6 +570,8 @@ def _set_normal(
             energy[2 + c] += (force * force - force_new * force_new) / (
                 2.0 * tangential_stiffness[c]
             )
+            # the slider jumps to the lower slip force: sliding, as in _release
+            contact_stats[c, S_SLIDING_DISTANCE] += abs(force - force_new) / tangential_stiffness[c]
             y[g_offset + c] = force_new
             sigma[c] = direction
     else:

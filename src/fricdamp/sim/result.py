@@ -23,7 +23,11 @@ class SimulationStatistics:
     stick_events: np.ndarray = _unit("1", "slip-to-stick changes, per contact")
     slip_events: np.ndarray = _unit("1", "stick-to-slip changes, per contact")
     max_abs_friction_force: np.ndarray = _unit("N", "largest |friction force|, per contact")
-    sliding_distance: np.ndarray = _unit("m", "total slip of each contact")
+    sliding_distance: np.ndarray = _unit(
+        "m",
+        "total slip of each contact (a Jenkins slider's jump when its normal force drops "
+        "below the holding force included)",
+    )
     mode_changes: int = _unit("1", "mode changes located inside steps (exact method)")
     max_mode_changes_per_step: int = _unit("1", "most mode changes inside one step")
     zeno_resolutions: int = _unit("1", "accumulations of ever-shorter slips resolved to stick")

@@ -54,6 +54,39 @@ def test_case_b_energy_converges_to_the_reconstruction(on_factor, expected):
     assert errors[0] > errors[2]
 
 
+def _cycle_sliding(law, steps_per_period, phase=0.1):
+    """Sliding distance of the fifth cycle of prescribed u = -X cos(t + phase), over X:
+    the fifth cycle's run minus the fourth's (the runs agree up to the end of the fourth)."""
+    totals = []
+    for cycles in (4, 5):
+        result = fd.simulate(
+            RIGID,
+            fd.Jenkins(MU, KT),
+            law,
+            fd.BaseMotion(AMPLITUDE, 2 * np.pi, phase=phase),
+            dt=1.0 / steps_per_period,
+            duration=float(cycles),
+        )
+        totals.append(result.statistics.sliding_distance[0])
+    return (totals[1] - totals[0]) / AMPLITUDE
+
+
+@pytest.mark.parametrize("on_factor", [0.5, 1.0])
+def test_case_b_slides_four_amplitudes_per_cycle(on_factor):
+    # each half cycle: stuck from u = 0 (gripped with no force) until the slip force, sliding
+    # to the peak, then switched off at the peak: the slider jumps back by its force over kt
+    # (the stored energy lost), and slides freely back to u = 0: U in all on the way out
+    # (U/2 + U/2 for on_factor 1/2; 0 + U for 1) and U on the way back, 4 U per cycle
+    assert _cycle_sliding(fd.laws.SmartSpring(on_factor=on_factor), 3200) == pytest.approx(
+        4.0, rel=5e-3
+    )
+
+
+def test_case_a_slides_two_amplitudes_per_cycle():
+    # the optimal parallelogram, slip force kt X / 2: the slider travels X / 2 each way twice
+    assert _cycle_sliding(fd.laws.PeakOptimal(), 200, phase=0.0) == pytest.approx(2.0, rel=1e-9)
+
+
 def test_case_a_is_homogeneous_of_degree_one():
     plant = fd.Oscillator(1.0, (2 * np.pi) ** 2, 0.05)
     contact = fd.Jenkins(MU, 3 * (2 * np.pi) ** 2)
