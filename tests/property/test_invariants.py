@@ -208,3 +208,57 @@ def test_cycle_metrics_obey_the_friction_limit_and_energy_bounds(point):
     assert level.friction_force_rms <= level.friction_force_max * (1 + 1e-12)
     assert level.normal_force_rms <= level.normal_force_max * (1 + 1e-12)
     assert level.actuator_travel >= 0.0
+
+
+@st.composite
+def controlled_problems(draw):
+    """A random oscillator and contact under one of the Coelho laws with random conditioning
+    (force bounds, actuator lag and rate limit, peak band), from a random initial state."""
+    mass = draw(st.floats(0.2, 5.0))
+    stiffness = draw(st.floats(1.0, 400.0))
+    damping = draw(st.floats(0.0, 2.0))
+    mu = draw(st.floats(0.05, 1.0))
+    kt = draw(st.floats(10.0, 2000.0))
+    contact = fd.Jenkins(mu, kt) if draw(st.booleans()) else fd.Coulomb(mu)
+    common = dict(
+        minimum_force=draw(st.floats(0.0, 1.0)),
+        maximum_force=draw(st.sampled_from([np.inf, 5.0, 50.0])),
+        rate_limit=draw(st.sampled_from([np.inf, 100.0])),
+        time_constant=draw(st.sampled_from([0.0, 0.05])),
+        peak_band=draw(st.sampled_from([0.0, 1e-3])),
+    )
+    gain = draw(st.floats(1.0, 1e3))
+    law = draw(
+        st.sampled_from(
+            [
+                fd.laws.PeakOptimal(gain=gain, **common),
+                fd.laws.SmartSpring(**common) if isinstance(contact, fd.Jenkins) else None,
+                fd.laws.BoundaryLayer(gain=gain, eta=draw(st.floats(1e-3, 1.0)), **common),
+                fd.laws.PredictiveBoundaryLayer(
+                    gain=gain, eta=draw(st.floats(1e-3, 1.0)), **common
+                ),
+            ]
+        ).filter(lambda item: item is not None)
+    )
+    excitation = fd.Harmonic(draw(st.floats(0.1, 20.0)), draw(st.floats(0.5, 30.0)))
+    x0, v0 = draw(st.floats(-0.5, 0.5)), draw(st.floats(-2.0, 2.0))
+    return fd.Oscillator(mass, stiffness, damping), contact, law, excitation, x0, v0
+
+
+@settings(max_examples=30, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(controlled_problems())
+def test_controlled_contacts_keep_limits_energy_and_dissipate(problem):
+    # the slip limit holds at the commanded normal force, the energy balance closes with
+    # the released spring energy booked, and friction never supplies energy
+    plant, contact, law, excitation, x0, v0 = problem
+    result = fd.simulate(plant, contact, law, excitation, dt=0.01, duration=3.0, x0=x0, v0=v0)
+    limit = contact.static_friction_coefficient * result.normal_force
+    assert np.all(np.abs(result.friction_force) <= limit * (1 + 1e-9) + 1e-12)
+    assert np.all(result.normal_force >= 0.0)
+    scale = np.abs(result.input_work).max() + result.stored_energy.max() + 1e-30
+    assert np.max(np.abs(result.energy_balance_residual)) <= 1e-8 * scale + 1e-14
+    assert np.all(np.diff(result.friction_dissipation) >= -1e-12 * scale)
+    # and the work is at most the largest slip force times the slip
+    work = result.friction_dissipation[-1]
+    largest = contact.friction_coefficient * result.normal_force.max()
+    assert work <= largest * result.statistics.sliding_distance[0] * (1 + 1e-9) + 1e-12
