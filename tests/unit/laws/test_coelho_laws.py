@@ -12,9 +12,9 @@ AMPLITUDE, KT, MU = 1e-3, 1e4, 0.5
 RIGID = fd.Oscillator(1e15, 0.0, 0.0)  # does not move: the support prescribes u
 
 
-def _cycle_energy(law, steps_per_period=200, phase=0.0, cycles=5):
-    """Friction energy over one cycle of prescribed deformation u = -X cos(t + phase)."""
-    result = fd.simulate(
+def _prescribed(law, steps_per_period, phase, cycles):
+    """The Jenkins element under prescribed deformation u = -X cos(t + phase) (period 1 s)."""
+    return fd.simulate(
         RIGID,
         fd.Jenkins(MU, KT),
         law,
@@ -22,6 +22,11 @@ def _cycle_energy(law, steps_per_period=200, phase=0.0, cycles=5):
         dt=1.0 / steps_per_period,
         duration=float(cycles),
     )
+
+
+def _cycle_energy(law, steps_per_period=200, phase=0.0, cycles=5):
+    """Friction energy over one cycle of prescribed deformation u = -X cos(t + phase)."""
+    result = _prescribed(law, steps_per_period, phase, cycles)
     end = result.time.size - 1 - steps_per_period // 4
     return (
         result.friction_dissipation[end] - result.friction_dissipation[end - steps_per_period]
@@ -57,17 +62,10 @@ def test_case_b_energy_converges_to_the_reconstruction(on_factor, expected):
 def _cycle_sliding(law, steps_per_period, phase=0.1):
     """Sliding distance of the fifth cycle of prescribed u = -X cos(t + phase), over X:
     the fifth cycle's run minus the fourth's (the runs agree up to the end of the fourth)."""
-    totals = []
-    for cycles in (4, 5):
-        result = fd.simulate(
-            RIGID,
-            fd.Jenkins(MU, KT),
-            law,
-            fd.BaseMotion(AMPLITUDE, 2 * np.pi, phase=phase),
-            dt=1.0 / steps_per_period,
-            duration=float(cycles),
-        )
-        totals.append(result.statistics.sliding_distance[0])
+    totals = [
+        _prescribed(law, steps_per_period, phase, cycles).statistics.sliding_distance[0]
+        for cycles in (4, 5)
+    ]
     return (totals[1] - totals[0]) / AMPLITUDE
 
 
