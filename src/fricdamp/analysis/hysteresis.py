@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 
@@ -14,13 +14,18 @@ from ..models import Jenkins
 
 @dataclass(frozen=True)
 class HysteresisLoop:
-    """One cycle of a contact's friction force against its deformation."""
+    """One cycle of a contact's friction force against its deformation (for a subharmonic
+    steady state, the orbit's cycle of ``periods`` forcing periods)."""
 
     deformation: np.ndarray = _unit("m", "u over the cycle (first sample repeated at the end)")
     force: np.ndarray = _unit("N", "friction force f over the cycle")
     amplitude: float = _unit("m", "U = max |u| over the cycle")
     energy: float = _unit("J", "friction energy dissipated over the cycle (exact)")
     tangential_stiffness: float | None = _unit("N/m", "kt of a Jenkins contact, else None")
+    periods: int = field(
+        default=1,
+        metadata={"unit": "1", "doc": "forcing periods the loop spans (n for an n-period orbit)"},
+    )
 
     @property
     def normalised_deformation(self) -> np.ndarray:
@@ -36,17 +41,19 @@ class HysteresisLoop:
 
     @property
     def energy_ratio(self) -> float:
-        """W / (kt U^2): 1 for the optimal Jenkins loop (case A), 0 for a stuck element."""
+        """W / (kt U^2) per forcing period: 1 for the optimal Jenkins loop (case A), 0 for a
+        stuck element."""
         if self.tangential_stiffness is None:
             raise ParameterError("energy_ratio needs a Jenkins contact (kt)")
-        return self.energy / (self.tangential_stiffness * self.amplitude**2)
+        return self.energy / self.periods / (self.tangential_stiffness * self.amplitude**2)
 
     def equivalent_damping_ratio(self, stiffness: float, amplitude: float | None = None) -> float:
         """zeta_eq = W / (4 pi E_s), E_s = k X^2 / 2: the viscous damping ratio dissipating the
-        same energy per cycle at amplitude X (default the contact's U) on stiffness k (N/m)."""
+        same energy per forcing period (W: the loop's energy over its periods) at amplitude X
+        (default the contact's U) on stiffness k (N/m)."""
         stiffness = positive("stiffness", stiffness)
         x = self.amplitude if amplitude is None else positive("amplitude", amplitude)
-        return self.energy / (4 * np.pi * 0.5 * stiffness * x * x)
+        return self.energy / self.periods / (4 * np.pi * 0.5 * stiffness * x * x)
 
     def plot(self, *, normalised: bool = True, axis=None, label: str | None = None):
         """The loop (normalised as in Coelho et al. Fig. 2 when kt is known)."""
@@ -64,11 +71,13 @@ def hysteresis_loop(source, *, contact: int = 0, period: float | None = None) ->
     """
     orbit = getattr(source, "orbit", source)
     time = orbit.time
+    periods = 1
     if period is None:
         if orbit is source:
             raise ParameterError("hysteresis_loop of a SimulationResult needs period= (s)")
         # the orbit's `order` periods (of an irregular response's window: the last one)
         count = (time.size - 1) * source.order // source.orbit_periods
+        periods = source.order
     else:
         period = positive("period", period)
         spacing = time[1] - time[0]
@@ -100,4 +109,5 @@ def hysteresis_loop(source, *, contact: int = 0, period: float | None = None) ->
         amplitude=amplitude,
         energy=energy,
         tangential_stiffness=kt,
+        periods=periods,
     )

@@ -121,3 +121,15 @@ def test_a_sweep_reports_the_window_and_says_so():
 def test_window_periods_must_be_a_whole_number(bad):
     with pytest.raises(ParameterError, match="window_periods"):
         fd.steady_state(RIG.plant, RIG.contact, LAW, _excitation(1.0), window_periods=bad)
+
+
+def test_a_subharmonic_loop_reports_per_period_ratios():
+    # the three-period orbit's loop spans three forcing periods: its energy is theirs, the
+    # energy ratio and the equivalent damping ratio are per forcing period
+    ss = fd.steady_state(RIG.plant, RIG.contact, LAW, _excitation(0.808), solver="marching")
+    loop = hysteresis_loop(ss)
+    assert ss.order == 3 and loop.periods == 3
+    kt = RIG.contact.tangential_stiffness
+    assert loop.energy_ratio == pytest.approx(ss.energy_per_cycle[0] / (kt * loop.amplitude**2))
+    zeta = ss.energy_per_cycle[0] / (4 * np.pi * 0.5 * RIG.stiffness * loop.amplitude**2)
+    assert loop.equivalent_damping_ratio(RIG.stiffness) == pytest.approx(zeta)
