@@ -25,6 +25,10 @@ from .metrics import cycle_metrics
 from .steady_state import steady_state
 
 DIRECTIONS = ("up", "down", "both")
+#: what a checkpoint's saved points mean; raised when their meaning changes, so an older
+#: checkpoint is refused rather than mixed in (2: points without a periodic orbit describe
+#: a window of the response, energies are per forcing period, sliding includes slider jumps)
+POINT_FORMAT = 2
 
 
 @dataclass(frozen=True)
@@ -349,6 +353,7 @@ def frequency_sweep(
             "dof": dof,
             "options": {k: repr(v) for k, v in sorted(options.items())},
             "version": __version__,
+            "point_format": POINT_FORMAT,
         }
         tasks = _manifest(checkpoint, description, tasks)
     args = (plant, contact, law)

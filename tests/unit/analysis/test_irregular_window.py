@@ -133,3 +133,20 @@ def test_a_subharmonic_loop_reports_per_period_ratios():
     assert loop.energy_ratio == pytest.approx(ss.energy_per_cycle[0] / (kt * loop.amplitude**2))
     zeta = ss.energy_per_cycle[0] / (4 * np.pi * 0.5 * RIG.stiffness * loop.amplitude**2)
     assert loop.equivalent_damping_ratio(RIG.stiffness) == pytest.approx(zeta)
+
+
+def test_a_checkpoint_written_before_the_window_is_refused(tmp_path):
+    # its points without a periodic orbit describe one cycle, not a window: not mixed in
+    import json
+
+    omegas = np.array([1.3, 1.4]) * WN
+    options = dict(force_amplitude=1.0, jobs=1, progress=False, checkpoint=tmp_path)
+    first = fd.frequency_sweep(RIG.plant, RIG.contact, LAW, omegas, **options)
+    again = fd.frequency_sweep(RIG.plant, RIG.contact, LAW, omegas, **options)
+    np.testing.assert_array_equal(first.amplitude, again.amplitude)  # resumed as written
+    manifest = tmp_path / "sweep.json"
+    older = json.loads(manifest.read_text())
+    del older["point_format"]
+    manifest.write_text(json.dumps(older))
+    with pytest.raises(ParameterError, match="point_format"):
+        fd.frequency_sweep(RIG.plant, RIG.contact, LAW, omegas, **options)
