@@ -144,7 +144,13 @@ class SimulatedRig:
     def truth(self) -> dict[str, np.ndarray]:
         """True signals at every sample so far: time (s), angle (rad), velocity (rad/s),
         piezo_force (N), friction_torque (N m; the torque resisting positive rotation: the link
-        feels minus it), external_torque (N m)."""
+        feels minus it), external_torque (N m).
+
+        piezo_force is the actuator's force from the sample instant on (after its update
+        there); friction_torque is the torque at the end of the sample under the force that
+        acted over its last sub-step. Where the force is falling, |friction_torque| can so
+        exceed mu (piezo_force + bearing normal force) by that sub-step's change (measured up
+        to 3 % of the limit in a zeta = 0.5 run); the next sub-step applies the new limit."""
         names = (
             "time",
             "angle",
