@@ -52,7 +52,8 @@ def cycle_metrics(steady) -> CycleMetrics:
     friction = friction if friction.ndim == 1 else friction.sum(axis=1)
     normal = orbit.normal_force
     normal_each = normal if normal.ndim == 2 else normal[:, None]
-    normal = normal_each.max(axis=1)
+    # no contact at all (a bare structure): no normal force
+    normal = normal_each.max(axis=1) if normal_each.shape[1] else np.zeros(len(normal_each))
     # the record's samples are uniform and its last one starts the next period: RMS over
     # the others (a periodic signal's mean square over whole periods)
     return CycleMetrics(

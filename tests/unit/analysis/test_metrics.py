@@ -136,3 +136,13 @@ def test_bad_inputs_are_refused():
         peak_reduction(np.ones(5), free)
     with pytest.raises(ParameterError, match="SteadyState"):
         cycle_metrics(free)
+
+
+def test_a_structure_without_contacts_has_zero_metrics_and_its_linear_receptance():
+    plant = fd.Oscillator(1.0, 100.0, 0.5)
+    omegas = np.array([8.0, 10.0, 12.0])
+    sweep = fd.frequency_sweep(plant, None, [], omegas, force_amplitude=1.0, jobs=1, progress=False)
+    assert sweep.converged.all()
+    expected = 1.0 / (100.0 - omegas**2 + 0.5j * omegas)
+    np.testing.assert_allclose(sweep.receptance, expected, rtol=1e-9)
+    assert np.all(sweep.friction_force_max == 0.0) and np.all(sweep.normal_force_max == 0.0)
