@@ -16,8 +16,8 @@ Run:  python benchmarks/sweep.py [--frequencies 400] [--points 6] [--steps-per-p
    periods each solver integrated on the points both converge, priced at each law's
    compiled cost per period (kernel.final_states, measured here): the ratio those periods
    would allow with no per-point work at all; and the ceiling of any solver that marches
-   where Newton fails: the points auto solved by shooting free, those where it marched at
-   marching's own priced periods.
+   where Newton fails: the points auto solved by shooting free (then at one period each, the
+   orbit itself), those where it marched at marching's own priced periods.
 2. Per frequency point against a stepped-sine sweep built on the scipy events reference of
    benchmarks/scipy_reference.py (Coulomb contact, which that reference supports): at each of
    --points frequencies scipy integrates from rest for 10, 20, 40, ... periods until the
@@ -68,6 +68,7 @@ def fig6_set(n_frequencies: int, steps_per_period: int = STUDY_STEPS) -> None:
     # Newton failed or found an unstable orbit; NaN multiplier): what those points cost any
     # solver that marches where Newton fails, if its shooting points cost nothing at all
     fallback_priced = 0.0
+    shot_points = 0.0  # one period, priced, per point auto solved by shooting
     for name, law in laws(rig).items():
         cost = _period_cost(rig, law, steps_per_period)
         line = [f"   {name:12s}"]
@@ -100,6 +101,7 @@ def fig6_set(n_frequencies: int, steps_per_period: int = STUDY_STEPS) -> None:
             priced[solver] += cost * int(runs[solver][0].periods_integrated[both].sum())
         marched = both & np.isnan(runs["auto"][0].floquet_multiplier)
         fallback_priced += cost * int(runs["marching"][0].periods_integrated[marched].sum())
+        shot_points += cost * int((both & ~marched).sum())
         line.append(
             f"| both converged ({int(both.sum())}): auto {spent['auto']:5.2f} s, marching "
             f"{spent['marching']:5.2f} s, {spent['marching'] / spent['auto']:4.1f}x"
@@ -124,7 +126,9 @@ def fig6_set(n_frequencies: int, steps_per_period: int = STUDY_STEPS) -> None:
     print(
         f"   ceiling for shooting that marches where Newton fails: the points auto shot free, "
         f"those it marched at marching's own priced periods ({fallback_priced:.2f} s): "
-        f"ratio {priced['marching'] / fallback_priced:.1f}x"
+        f"ratio {priced['marching'] / fallback_priced:.1f}x; with one period for each shot "
+        f"point (the orbit itself, {shot_points:.2f} s): "
+        f"{priced['marching'] / (fallback_priced + shot_points):.1f}x"
     )
 
 
