@@ -33,6 +33,39 @@ def test_stuck_damper_moves_the_resonance_to_k_plus_kt(ratio):
     assert abs(ss.receptance[0] - expected) <= 1e-9 * abs(expected)
 
 
+@pytest.mark.parametrize("solver", ["auto", "marching"])
+def test_a_coulomb_contact_that_holds_the_mass_is_a_steady_state_at_rest(solver):
+    # F0 <= mu N: friction holds the mass at rest for ever (the needed force is the forcing
+    # itself), so the steady state is x = 0. Its rounding noise (about 1e-21 m here) was
+    # once measured against the orbit's own size: residual 0.27, 'not converged' at every
+    # frequency after 300 periods
+    plant = fd.Oscillator(3.7255, 284.746, 1.5179)
+    contact, law = fd.Coulomb(0.159186), fd.laws.Passive(2.95357)  # mu N = 0.470 N
+    force = 0.245592
+    omegas = np.array([0.5, 1.0, 1.95189]) * np.sqrt(plant.stiffness / plant.mass)
+    for omega in omegas:
+        ss = fd.steady_state(
+            plant, contact, law, fd.Harmonic(force, omega), steps_per_period=200, solver=solver
+        )
+        assert ss.converged and ss.solver == ("marching" if solver == "marching" else "shooting")
+        assert ss.periods_integrated <= 10
+        assert ss.stick_fraction[0] == pytest.approx(1.0, abs=1e-12)
+        assert ss.amplitude[0] <= 1e-15 * force / plant.stiffness
+    sweep = fd.frequency_sweep(
+        plant,
+        contact,
+        law,
+        omegas,
+        force_amplitude=force,
+        jobs=1,
+        progress=False,
+        steps_per_period=200,
+        solver=solver,
+    )
+    assert sweep.converged.all()
+    assert np.all(np.abs(sweep.receptance) <= 1e-15 / plant.stiffness)
+
+
 @pytest.mark.parametrize("normal_force", [0.5, 2.0])
 def test_shooting_agrees_with_long_time_marching(normal_force):
     # the contact slips twice a cycle, so the orbit is isolated (a contact that never slips

@@ -57,6 +57,11 @@ TRUST_DEPARTURE = 0.1
 #: predicted the map along every Newton step since to within this (relative, scaled units):
 #: the map is that close to linear between there and the orbit
 LINEAR_ENOUGH = 1e-3
+#: the residual's displacement scale is at least this fraction of the forcing's own
+#: displacement scale (_rest_scale): an orbit at rest (a Coulomb contact that holds the
+#: structure) is measured against it, not against its own rounding noise (1e-21 m on a
+#: response of 0 measured a residual of 0.27 before)
+REST_SCALE = 1e-6
 #: an orbit shot on the n-period map whose x and v come back to within this (relative, as
 #: the residual) after a divisor k of n periods is checked, and if need be solved, as an
 #: orbit of k periods
@@ -98,7 +103,8 @@ class SteadyState:
         "1",
         "largest |eigenvalue| of the monodromy matrix (see monodromy) at the orbit, over "
         "its `order` periods, neutral directions (eigenvalue 1) left out (< 1: stable "
-        "orbit); NaN after marching",
+        "orbit); NaN after marching, and where the first period already closed the orbit "
+        "and no monodromy was at hand (monodromy 'none')",
     )
     monodromy: str = _unit(
         "",
@@ -375,9 +381,12 @@ def steady_state(
     z = pack_z(current)
     mapped = shooting_map(current)
     residual_vector = pack_z(mapped) - z
-    scales = _scales(z, pack_z(mapped), n, omega, contacts, laws, continuous, jenkins, plant)
+    rest = _rest_scale(plant, contacts, excitation, omega)
+    scales = _scales(z, pack_z(mapped), n, omega, contacts, laws, continuous, jenkins, plant, rest)
     residual = np.max(np.abs(residual_vector) / scales)
-    solver = "shooting"
+    # what the record says found the orbit: marching when asked for, even where the first
+    # period already closed it
+    solver = "marching" if requested == "marching" else "shooting"
     warm = (z, current, mapped, residual_vector, residual)
     newton = 0
     multiplier = np.nan
@@ -837,11 +846,29 @@ def _secant(current, previous, omega_current, omega, pack_z, unpack_z):
     return unpack_z(z1 + ratio * (z1 - z0), current)
 
 
-def _scales(z, mapped, n, omega, contacts, laws, continuous, jenkins, plant) -> np.ndarray:
+def _rest_scale(plant, contacts, excitation, omega) -> float:
+    """REST_SCALE times the forcing's own displacement scale (m): the harmonic forces over
+    the stiffest the structure can be at omega (largest spring, every Jenkins spring stuck,
+    largest mass times omega^2, largest dashpot times omega), plus the support's amplitude.
+    Below every response the forcing can drive, it measures an orbit at rest."""
+    harmonics, _, base = split_excitation(excitation)
+    force = sum(h.amplitude for h in harmonics)
+    elements = plant.elements
+    stiffest = (
+        max([e.stiffness for e in elements] + [0.0])
+        + sum(getattr(c, "tangential_stiffness", 0.0) for c in contacts)
+        + float(np.max(plant.masses)) * omega**2
+        + max([e.damping for e in elements] + [0.0]) * omega
+    )
+    return REST_SCALE * (force / stiffest + (base.amplitude if base else 0.0))
+
+
+def _scales(z, mapped, n, omega, contacts, laws, continuous, jenkins, plant, rest) -> np.ndarray:
     """Scale of each entry of z for the residual: displacements and sliders by the largest
-    displacement, velocities and rates by omega times it, normal forces (actuator output) by
-    the force that slips a contact at that displacement."""
-    scale_x = max(np.max(np.abs(np.concatenate([z[:n], mapped[:n]]))), 1e-300)
+    displacement (at least rest, see _rest_scale), velocities and rates by omega times it,
+    normal forces (actuator output) by the force that slips a contact at that
+    displacement."""
+    scale_x = max(np.max(np.abs(np.concatenate([z[:n], mapped[:n]]))), rest, 1e-300)
     scale_v = max(np.max(np.abs(z[n : 2 * n])), omega * scale_x, 1e-300)
     scales = np.full(z.size, scale_x)
     scales[n : 2 * n] = scale_v
