@@ -49,7 +49,8 @@ def test_a_coulomb_contact_that_holds_the_mass_is_a_steady_state_at_rest(solver)
         )
         assert ss.converged and ss.solver == ("marching" if solver == "marching" else "shooting")
         assert ss.periods_integrated <= 10
-        assert ss.stick_fraction[0] == pytest.approx(1.0, abs=1e-12)
+        # never above 1 (the summed stuck pieces gave 1 + 3e-15 at 0.5 omega_n once)
+        assert 1.0 - 1e-12 <= ss.stick_fraction[0] <= 1.0
         assert ss.amplitude[0] <= 1e-15 * force / plant.stiffness
     sweep = fd.frequency_sweep(
         plant,

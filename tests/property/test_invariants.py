@@ -47,6 +47,7 @@ def test_friction_never_exceeds_the_slip_limit(problem):
     result = _run(problem)
     limit = contact.static_friction_coefficient * normal
     assert np.all(np.abs(result.friction_force) <= limit * (1 + 1e-12) + 1e-300)
+    assert 0.0 <= result.statistics.stuck_fraction[0] <= 1.0
 
 
 @SETTINGS

@@ -772,7 +772,9 @@ def _unpack(prepared, save_steps, outputs, done, state, law_state, status) -> Si
     statistics = SimulationStatistics(
         max_abs_displacement=dof_stats[:, 0].copy(),
         max_abs_velocity=dof_stats[:, 1].copy(),
-        stuck_fraction=contact_stats[:, S_STUCK_TIME] / simulated,
+        # at most 1: the stuck time sums the pieces of the steps, a few ulps over the
+        # duration where a contact never slips
+        stuck_fraction=np.minimum(contact_stats[:, S_STUCK_TIME] / simulated, 1.0),
         stick_events=contact_stats[:, S_STICK_EVENTS].astype(np.int64),
         slip_events=contact_stats[:, S_SLIP_EVENTS].astype(np.int64),
         max_abs_friction_force=contact_stats[:, S_MAX_FORCE].copy(),
