@@ -67,6 +67,41 @@ def test_a_coulomb_contact_that_holds_the_mass_is_a_steady_state_at_rest(solver)
     assert np.all(np.abs(sweep.receptance) <= 1e-15 / plant.stiffness)
 
 
+def test_a_shot_orbit_is_periodic_in_the_whole_law_state():
+    # shooting perturbs the law's continuous memory; the peak detector's direction rides
+    # along from the first iterate. From rest it was stale here: a fixed point of z that the
+    # second period left by 1.4e-4 of the amplitude (every perturbation too), beside the
+    # real attractor. Checked by running the returned state on for several periods
+    plant = fd.Oscillator(0.5, 335.137, 0.629)
+    contact = fd.Jenkins(0.84586, 82.768)
+    omega = 1.38376 * np.sqrt(plant.stiffness / plant.mass)
+    excitation = fd.Harmonic(8.89119, omega)
+    ss = fd.steady_state(plant, contact, fd.laws.SmartSpring(), excitation)
+    assert ss.converged and ss.solver == "shooting"
+    x0, v0, slider, law_state = ss.state["state"]
+    period = 2 * np.pi / omega
+    run = fd.simulate(
+        plant,
+        contact,
+        fd.laws.SmartSpring(),
+        excitation,
+        dt=period / 100,
+        duration=5 * period,
+        x0=x0,
+        v0=v0,
+        slider_position=slider,
+        law_state=law_state,
+        save_every=100,
+    )
+    scale = ss.amplitude[0]
+    assert np.max(np.abs(run.displacement - x0[0])) <= 1e-8 * scale
+    assert np.array_equal(run.final_state["law_state"][:, 2:4], law_state[:, 2:4])
+    # and it is the orbit time marching finds
+    marched = fd.steady_state(plant, contact, fd.laws.SmartSpring(), excitation, solver="marching")
+    assert marched.converged
+    assert abs(ss.receptance[0] - marched.receptance[0]) <= 1e-8 * abs(marched.receptance[0])
+
+
 @pytest.mark.parametrize("normal_force", [0.5, 2.0])
 def test_shooting_agrees_with_long_time_marching(normal_force):
     # the contact slips twice a cycle, so the orbit is isolated (a contact that never slips

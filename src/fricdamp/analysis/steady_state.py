@@ -62,6 +62,9 @@ LINEAR_ENOUGH = 1e-3
 #: structure) is measured against it, not against its own rounding noise (1e-21 m on a
 #: response of 0 measured a residual of 0.27 before)
 REST_SCALE = 1e-6
+#: times the law state outside z is taken from the orbit's image and the orbit solved again
+#: before auto marches (see steady_state's discrete-state check)
+MAX_DISCRETE_FIXES = 2
 #: an orbit shot on the n-period map whose x and v come back to within this (relative, as
 #: the residual) after a divisor k of n periods is checked, and if need be solved, as an
 #: orbit of k periods
@@ -103,8 +106,7 @@ class SteadyState:
         "1",
         "largest |eigenvalue| of the monodromy matrix (see monodromy) at the orbit, over "
         "its `order` periods, neutral directions (eigenvalue 1) left out (< 1: stable "
-        "orbit); NaN after marching, and where the first period already closed the orbit "
-        "and no monodromy was at hand (monodromy 'none')",
+        "orbit); NaN after marching",
     )
     monodromy: str = _unit(
         "",
@@ -324,6 +326,18 @@ def steady_state(
         np.array([c for c, _ in continuous], dtype=np.int64),
         np.array([i for _, i in continuous], dtype=np.int64),
     )
+    # the law state entries outside z that the laws read (discrete memory)
+    read = []
+    for c, item in enumerate(laws):
+        size = len(item.initial_state())
+        indices = item.discrete_state
+        for i in range(size) if indices is None else indices:
+            if i < size and (c, i) not in continuous:
+                read.append((c, i))
+    discrete = (
+        np.array([c for c, _ in read], dtype=np.int64),
+        np.array([i for _, i in read], dtype=np.int64),
+    )
     sliders = np.array(jenkins, dtype=np.int64)
 
     def pack_z(state):
@@ -349,7 +363,7 @@ def steady_state(
             and "omega" in previous
             and start.get("order", 1) == 1
         ):
-            current = _secant(current, previous, start["omega"], omega, pack_z, unpack_z)
+            current = _secant(current, previous, start["omega"], omega, pack_z, unpack_z, discrete)
     else:
         zeros = np.zeros(n)
         law_state = one_period.initial_law_state.copy()
@@ -539,7 +553,47 @@ def steady_state(
             if fresh:
                 break
             jacobian = None  # the reused or updated Jacobian misled: differentiate afresh
+    # z holds the law memory shooting perturbs; the discrete memory (the peak detector's
+    # direction, start flags) rides along from the first iterate. An orbit needs
+    # it periodic too: where the image's differs, start from the image's and map again (a
+    # stale direction once gave a fixed point of z that the next period left by 1e-4)
+    if residual <= tolerance and requested != "marching":
+        for _ in range(MAX_DISCRETE_FIXES):
+            closed = _with_image_discrete(current, mapped, discrete)
+            if closed is None:
+                break
+            current, mapped = closed, shooting_map(closed)
+            residual_vector = pack_z(mapped) - z
+            residual = np.max(np.abs(residual_vector) / scales)
+            if residual > tolerance:
+                # the discrete state mattered: solve again from the corrected one
+                if (start or {}).get("discrete_fixes", 0) >= MAX_DISCRETE_FIXES:
+                    break
+                again = steady_state(
+                    plant,
+                    contact,
+                    law,
+                    excitation,
+                    steps_per_period=steps_per_period,
+                    tolerance=tolerance,
+                    max_newton=max_newton,
+                    max_periods=max_periods,
+                    stagnation_periods=stagnation_periods,
+                    warmup_periods=0,
+                    window_periods=window_periods,
+                    start={
+                        "state": current,
+                        "discrete_fixes": (start or {}).get("discrete_fixes", 0) + 1,
+                    },
+                    solver=requested,
+                    fresh_monodromy=fresh_monodromy,
+                )
+                return replace(again, periods_integrated=periods + again.periods_integrated)
     monodromy = "none"
+    if jacobian is None and residual <= tolerance and requested != "marching":
+        # the first period closed the orbit and no neighbour's monodromy came with it (from
+        # rest at rest, or a start on the orbit): differentiate at the orbit
+        jacobian, fresh, age = finite_difference_jacobian(), True, 0
     if jacobian is not None:
         multiplier = _largest_multiplier(jacobian)
         monodromy = "finite-difference" if fresh else "broyden"
@@ -720,6 +774,16 @@ def steady_state(
     )
 
 
+def _with_image_discrete(current, mapped, discrete):
+    """current with its discrete law memory (the entries `discrete`) taken from mapped, its
+    image; None where they already agree."""
+    if np.array_equal(current[3][discrete], mapped[3][discrete]):
+        return None
+    law_state = np.array(current[3], dtype=float, copy=True)
+    law_state[discrete] = mapped[3][discrete]
+    return (current[0], current[1], current[2], law_state)
+
+
 def _end(result, n) -> tuple:
     """(x, v, slider positions, law state) at the end of a run's result."""
     final = result.final_state
@@ -830,9 +894,10 @@ def _largest_multiplier(jacobian) -> float:
     return float(largest_moving_eigenvalue(np.ascontiguousarray(jacobian), NEUTRAL))
 
 
-def _secant(current, previous, omega_current, omega, pack_z, unpack_z):
+def _secant(current, previous, omega_current, omega, pack_z, unpack_z, discrete):
     """The orbit extrapolated linearly from two neighbours (omega_previous, omega_current)
-    to omega; the neighbour itself where their discrete memory differs."""
+    to omega; the neighbour itself where their discrete memory (the law state entries
+    `discrete`) differs."""
     before = tuple(np.asarray(a, dtype=float) for a in previous["state"])
     omega_before = float(previous["omega"])
     if omega_before == omega_current or any(
@@ -840,7 +905,7 @@ def _secant(current, previous, omega_current, omega, pack_z, unpack_z):
     ):
         return current
     z1, z0 = pack_z(current), pack_z(before)
-    if not np.array_equal(unpack_z(z1, before)[3], current[3]):
+    if not np.array_equal(before[3][discrete], current[3][discrete]):
         return current  # the laws' discrete memory (peak direction, start flags) differs
     ratio = (omega - omega_current) / (omega_current - omega_before)
     return unpack_z(z1 + ratio * (z1 - z0), current)

@@ -79,6 +79,10 @@ class Law:
     #: indices of the state entries that vary continuously (shooting perturbs only these);
     #: None means all
     continuous_state: tuple[int, ...] | None = None
+    #: indices of the other entries the law reads (discrete memory such as a peak detector's
+    #: direction: a periodic orbit needs them periodic too); None means all the others.
+    #: Entries in neither are overwritten before they are read.
+    discrete_state: tuple[int, ...] | None = None
 
     def parameters(self, contact=None, period: float | None = None) -> np.ndarray:
         """Parameter array handed to the compiled law function.

@@ -125,6 +125,11 @@ class SemiActiveLaw(Law):
         remembers_output = self.time_constant > 0.0 or math.isfinite(self.rate_limit)
         return (0, 1, 4) if remembers_output else (0, 1)
 
+    @property
+    def discrete_state(self) -> tuple[int, ...]:
+        """The peak detector's direction and the start flag."""
+        return (2, 3)
+
     def _common(self, period: float) -> list[float]:
         return [
             self.minimum_force,
