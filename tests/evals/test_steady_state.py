@@ -102,6 +102,58 @@ def test_a_shot_orbit_is_periodic_in_the_whole_law_state():
     assert abs(ss.receptance[0] - marched.receptance[0]) <= 1e-8 * abs(marched.receptance[0])
 
 
+def test_fresh_monodromy_sees_both_sides_of_a_kink():
+    # a case A orbit where the slider jumps to its new slip limit as N drops: the period
+    # map has a kink at the orbit; forward differences read 0.89, backward 1.61, and
+    # perturbations on the backward side grow (checked here by running them on)
+    plant = fd.Oscillator(2.64609, 8.63853, 0.223893)
+    contact, law = fd.Jenkins(0.987759, 42.8837), fd.laws.PeakOptimal(gain=30.3862)
+    omega = 1.25038 * np.sqrt(plant.stiffness / plant.mass)
+    excitation = fd.Harmonic(7.18439, omega)
+    ss = fd.steady_state(
+        plant,
+        contact,
+        law,
+        excitation,
+        steps_per_period=50,
+        solver="shooting",
+        fresh_monodromy=True,
+    )
+    assert ss.converged and ss.monodromy == "finite-difference"
+    assert ss.floquet_multiplier > 1.2
+    x0, v0, slider, law_state = ss.state["state"]
+    period = 2 * np.pi / omega
+    scale = ss.amplitude[0]
+    distance = {}
+    for sign in (1.0, -1.0):
+        run = fd.simulate(
+            plant,
+            contact,
+            law,
+            excitation,
+            dt=period / 50,
+            duration=60 * period,
+            x0=x0 + sign * 1e-9 * scale,
+            v0=v0,
+            slider_position=slider,
+            law_state=law_state,
+            save_every=50,
+        )
+        distance[sign] = np.abs(run.displacement[-1] - x0[0]) / scale
+    assert distance[-1.0] > 1e-7  # grew more than a hundredfold
+    # and auto, finding it unstable, marches
+    auto = fd.steady_state(
+        plant,
+        contact,
+        law,
+        excitation,
+        steps_per_period=50,
+        fresh_monodromy=True,
+        start={"state": ss.state["state"]},
+    )
+    assert auto.solver == "marching"
+
+
 @pytest.mark.parametrize("normal_force", [0.5, 2.0])
 def test_shooting_agrees_with_long_time_marching(normal_force):
     # the contact slips twice a cycle, so the orbit is isolated (a contact that never slips

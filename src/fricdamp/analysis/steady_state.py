@@ -244,8 +244,13 @@ def steady_state(
         linear to 1e-3 (relative) along the Newton steps to the orbit; otherwise it is
         taken again at the orbit.
         Where the orbit sits on a kink of the period map (the peak-based laws of cases A-D
-        often do: a law decision or mode change pinned to a sample instant), derivatives
-        are one-sided and any monodromy describes one side only.
+        often do: a law decision or mode change pinned to a sample instant, a slider that
+        jumps to its new slip limit when the normal force drops), derivatives are one-sided
+        and a monodromy describes one side only: with True, both one-sided monodromies are
+        taken at the orbit and the larger multiplier reported (one period more per entry
+        of z again), so an orbit that perturbations on one side leave counts as unstable
+        (and auto marches); without, the forward one alone (on random Coelho laws about
+        one orbit in a hundred was such, reported stable).
     """
     if solver not in SOLVERS:
         raise ParameterError(f"solver must be one of {SOLVERS}, got {solver!r}")
@@ -405,10 +410,11 @@ def steady_state(
     newton = 0
     multiplier = np.nan
 
-    def finite_difference_jacobian():
-        """dP/dz by forward differences: the z.size perturbed periods in one compiled call."""
+    def finite_difference_jacobian(side=1.0):
+        """dP/dz by forward differences (side -1: backward): the z.size perturbed periods in
+        one compiled call."""
         nonlocal periods
-        steps = 1e-6 * (np.abs(z) + scales)
+        steps = side * 1e-6 * (np.abs(z) + scales)
         perturbed = np.repeat(z[None], z.size, axis=0)
         perturbed[np.arange(z.size), np.arange(z.size)] += steps
         x0, v0, slider, law_state = (np.repeat(a[None], z.size, axis=0) for a in current)
@@ -621,6 +627,11 @@ def steady_state(
                 multiplier = _largest_multiplier(jacobian)
                 estimate_error = abs(multiplier - estimate)
             monodromy = "finite-difference"
+    if fresh_monodromy and monodromy == "finite-difference" and residual <= tolerance:
+        # the other side of a kink (see fresh_monodromy): the larger of the two one-sided
+        # multipliers (a case A orbit read 0.89 forward where perturbations below it grow
+        # by 1.13 a period)
+        multiplier = max(multiplier, _largest_multiplier(finite_difference_jacobian(-1.0)))
     unstable = residual <= tolerance and multiplier > 1.0 + 1e-6
     order = shoot_order
     if requested != "shooting" and (residual > tolerance or unstable):

@@ -152,7 +152,9 @@ def test_sweep_reports_floquet_multipliers_and_classifies_stability_like_fresh_o
     trusted = estimate < 0.8
     assert trusted.any() and (~trusted).any()  # both kinds of point occur in this sweep
     assert np.all(exact[trusted] < 1.0)
-    np.testing.assert_allclose(estimate[~trusted], exact[~trusted], rtol=1e-6)
+    # (fresh ones are the larger of the forward and backward differences: on this smooth
+    # map 2e-6 apart, the differences' own truncation)
+    np.testing.assert_allclose(estimate[~trusted], exact[~trusted], rtol=1e-5)
     np.testing.assert_allclose(estimate, exact, rtol=0.25)
     np.testing.assert_allclose(runs[False].receptance, runs[True].receptance, rtol=1e-8)
     assert runs[False].periods_integrated.sum() < runs[True].periods_integrated.sum()
