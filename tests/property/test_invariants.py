@@ -1,7 +1,7 @@
 """Invariants stated with hypothesis over random oscillators, contacts and excitations."""
 
 import numpy as np
-from hypothesis import HealthCheck, given, settings
+from hypothesis import HealthCheck, example, given, settings
 from hypothesis import strategies as st
 
 import fricdamp as fd
@@ -263,3 +263,71 @@ def test_controlled_contacts_keep_limits_energy_and_dissipate(problem):
     work = result.friction_dissipation[-1]
     largest = contact.friction_coefficient * result.normal_force.max()
     assert work <= largest * result.statistics.sliding_distance[0] * (1 + 1e-9) + 1e-12
+
+
+@st.composite
+def steady_problems(draw):
+    """A random oscillator, contact and Coelho or passive law at a random frequency."""
+    mass = draw(st.floats(0.2, 5.0))
+    stiffness = draw(st.floats(1.0, 400.0))
+    damping = draw(st.floats(0.0, 0.05)) * np.sqrt(stiffness * mass)
+    mu = draw(st.floats(0.05, 1.0))
+    kt = draw(st.floats(0.2, 5.0)) * stiffness
+    jenkins = draw(st.booleans())
+    contact = fd.Jenkins(mu, kt) if jenkins else fd.Coulomb(mu)
+    force = draw(st.floats(0.1, 10.0))
+    gain = draw(st.floats(0.2, 3.0)) * (kt / (2 * mu) if jenkins else stiffness / mu)
+    eta = draw(st.floats(1e-3, 1.0)) * force / np.sqrt(stiffness * mass)
+    laws = [
+        fd.laws.Passive(draw(st.floats(0.0, 2.0)) * force / mu),
+        fd.laws.PeakOptimal(gain=gain),
+        fd.laws.BoundaryLayer(gain=gain, eta=eta),
+        fd.laws.PredictiveBoundaryLayer(gain=gain, eta=eta),
+    ]
+    if jenkins:
+        laws.append(fd.laws.SmartSpring())
+    law = draw(st.sampled_from(laws))
+    omega = draw(st.floats(0.5, 2.0)) * np.sqrt(stiffness / mass)
+    steps = draw(st.sampled_from([50, 100, 200]))
+    return fd.Oscillator(mass, stiffness, damping), contact, law, fd.Harmonic(force, omega), steps
+
+
+@settings(max_examples=40, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(steady_problems())
+@example(  # a stale peak direction made this one's state leave after one period
+    (
+        fd.Oscillator(0.5, 335.137, 0.629),
+        fd.Jenkins(0.84586, 82.768),
+        fd.laws.SmartSpring(),
+        fd.Harmonic(8.89119, 1.38376 * np.sqrt(335.137 / 0.5)),
+        100,
+    )
+)
+def test_a_steady_state_is_an_orbit_of_an_independent_run(problem):
+    # whatever solved it: simulate from the returned state (x, v, sliders and the whole law
+    # state) comes back to it after each of three orbits and retraces the orbit record
+    plant, contact, law, excitation, steps = problem
+    ss = fd.steady_state(
+        plant, contact, law, excitation, steps_per_period=steps, stagnation_periods=40
+    )
+    if not ss.converged:
+        return
+    x0, v0, slider, law_state = ss.state["state"]
+    period = 2 * np.pi / excitation.omega
+    run = fd.simulate(
+        plant,
+        contact,
+        law,
+        excitation,
+        dt=period / steps,
+        duration=3 * ss.order * period,
+        x0=x0,
+        v0=v0,
+        slider_position=slider,
+        law_state=law_state,
+    )
+    scale = float(ss.amplitude[0]) + 1e-6 * excitation.amplitude / plant.stiffness
+    ends = run.displacement[:: steps * ss.order]
+    assert np.max(np.abs(ends - x0[0])) <= 1e-8 * scale
+    first = run.displacement[: steps * ss.order + 1]
+    assert np.max(np.abs(first - ss.orbit.displacement)) <= 1e-12 * scale
