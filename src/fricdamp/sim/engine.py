@@ -589,9 +589,13 @@ class PreparedSimulation:
         system = self.system
         method_code = METHODS[self.method]
         while True:
-            status = self.kernel.run(
-                method_code, self.n_steps, self.dt, system, state, law_arrays, outputs
-            )
+            # the plain-Python path keeps the compiled path's IEEE arithmetic (numba's
+            # error_model="numpy": inf and NaN, no warnings; an overflowing ratio to a tiny
+            # slip limit is a decision, not an error)
+            with np.errstate(over="ignore", divide="ignore", invalid="ignore"):
+                status = self.kernel.run(
+                    method_code, self.n_steps, self.dt, system, state, law_arrays, outputs
+                )
             if status != compiled_kernel.STATUS_NEEDS_LAW:
                 return status
             k = int(counters[compiled_kernel.C_STEP])
