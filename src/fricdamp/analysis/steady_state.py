@@ -304,6 +304,25 @@ def steady_state(
         else prepare(plant, contact, law, excitation, dt=dt, duration=shoot_order * period)
     )
 
+    def solve_from(new_start, new_solver):
+        """This steady state solved again from new_start (no warm-up), with new_solver."""
+        return steady_state(
+            plant,
+            contact,
+            law,
+            excitation,
+            steps_per_period=steps_per_period,
+            tolerance=tolerance,
+            max_newton=max_newton,
+            max_periods=max_periods,
+            stagnation_periods=stagnation_periods,
+            warmup_periods=0,
+            window_periods=window_periods,
+            start=new_start,
+            solver=new_solver,
+            fresh_monodromy=fresh_monodromy,
+        )
+
     def run(z_state, periods):
         x0, v0, slider, law_state = z_state
         problem = (
@@ -575,25 +594,8 @@ def steady_state(
                 # the discrete state mattered: solve again from the corrected one
                 if (start or {}).get("discrete_fixes", 0) >= MAX_DISCRETE_FIXES:
                     break
-                again = steady_state(
-                    plant,
-                    contact,
-                    law,
-                    excitation,
-                    steps_per_period=steps_per_period,
-                    tolerance=tolerance,
-                    max_newton=max_newton,
-                    max_periods=max_periods,
-                    stagnation_periods=stagnation_periods,
-                    warmup_periods=0,
-                    window_periods=window_periods,
-                    start={
-                        "state": current,
-                        "discrete_fixes": (start or {}).get("discrete_fixes", 0) + 1,
-                    },
-                    solver=requested,
-                    fresh_monodromy=fresh_monodromy,
-                )
+                fixes = (start or {}).get("discrete_fixes", 0) + 1
+                again = solve_from({"state": current, "discrete_fixes": fixes}, requested)
                 return replace(again, periods_integrated=periods + again.periods_integrated)
     monodromy = "none"
     if jacobian is None and residual <= tolerance and requested != "marching":
@@ -730,21 +732,9 @@ def steady_state(
                     # near an orbit of fewer periods, not to the tolerance (a multiplier near
                     # a root of unity leaves the longer map's fixed point loose): solve on
                     # the shorter map from here
-                    polished = steady_state(
-                        plant,
-                        contact,
-                        law,
-                        excitation,
-                        steps_per_period=steps_per_period,
-                        tolerance=tolerance,
-                        max_newton=max_newton,
-                        max_periods=max_periods,
-                        stagnation_periods=stagnation_periods,
-                        warmup_periods=0,
-                        window_periods=window_periods,
-                        start={"state": current, "order": fewer, "previous": {"order": fewer}},
-                        solver="shooting",
-                        fresh_monodromy=fresh_monodromy,
+                    polished = solve_from(
+                        {"state": current, "order": fewer, "previous": {"order": fewer}},
+                        "shooting",
                     )
                     if polished.converged and not polished.floquet_multiplier > 1.0 + 1e-6:
                         return replace(
