@@ -103,6 +103,8 @@ class SimulatedRig:
         self._state: dict | None = None
         self._angle, self._velocity = angle, velocity
         self._friction_torque = self._holding_friction(angle)
+        # the normal force the friction torque was last under (N)
+        self._applied_normal = self.piezo_force + self._bearing_normal
         self._wall_next: float | None = None
         self._truth: list[tuple[float, ...]] = []
 
@@ -144,12 +146,14 @@ class SimulatedRig:
     def truth(self) -> dict[str, np.ndarray]:
         """True signals at every sample so far: time (s), angle (rad), velocity (rad/s),
         piezo_force (N), friction_torque (N m; the torque resisting positive rotation: the link
-        feels minus it), external_torque (N m).
+        feels minus it), external_torque (N m), normal_force (N).
 
         piezo_force is the actuator's force from the sample instant on (after its update
         there); friction_torque is the torque at the end of the sample under the force that
-        acted over its last sub-step. Where the force is falling, |friction_torque| can so
-        exceed mu (piezo_force + bearing normal force) by that sub-step's change (measured up
+        acted over its last sub-step, and normal_force is that force (piezo and the bearing's
+        equivalent), so |friction_torque| <= friction_coefficient * normal_force holds at
+        every row. Where the force is falling, |friction_torque| can exceed
+        friction_coefficient (piezo_force + bearing) by that sub-step's change (measured up
         to 3 % of the limit in a zeta = 0.5 run); the next sub-step applies the new limit."""
         names = (
             "time",
@@ -158,6 +162,7 @@ class SimulatedRig:
             "piezo_force",
             "friction_torque",
             "external_torque",
+            "normal_force",
         )
         rows = np.array(self._truth, dtype=float).reshape(-1, len(names))
         return {name: rows[:, i].copy() for i, name in enumerate(names)}
@@ -174,6 +179,7 @@ class SimulatedRig:
             self.piezo_force,
             self._friction_torque,
             torque,
+            self._applied_normal,
         )
 
     def _holding_friction(self, angle: float) -> float:
@@ -232,3 +238,4 @@ class SimulatedRig:
         self._state = state
         self._angle, self._velocity = angle, velocity
         self._friction_torque = float(state["force"][0])
+        self._applied_normal = float(state["normal"][0])

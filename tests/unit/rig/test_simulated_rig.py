@@ -101,3 +101,31 @@ def test_interrupted_controller_leaves_only_a_partial_file(tmp_path):
         read_log(path)
     with pytest.raises(ParameterError, match="duration"):
         run_loop(SimulatedRig(vpda2010()), ConstantCommand(), 0.0)
+
+
+def test_truth_friction_keeps_the_limit_of_the_force_it_acted_under():
+    # the command ramps down while the joint slips under an external torque: the piezo force
+    # falls over each sample's sub-steps, and the friction torque at a sample's end is under
+    # the last sub-step's force (truth's normal_force), not the one after the update
+    class Falling(ConstantCommand):
+        def step(self, reading, state):
+            return 40.0 * min(max((0.05 - reading.time) / 0.03, 0.0), 1.0), state
+
+    device = vpda2010(stop_angle=None, **QUIET)
+    rig = SimulatedRig(device, external_torque=lambda t: np.full(np.shape(t), 1.5))
+    run_loop(rig, Falling(), 0.06)
+    truth = rig.truth()
+    mu = device.friction_coefficient
+    assert np.all(np.abs(truth["friction_torque"]) <= mu * truth["normal_force"] * (1 + 1e-12))
+    # against the force after each sample's update it does not (measured 1.09 here)
+    bearing = device.bearing_friction_torque / mu
+    after = mu * (truth["piezo_force"] + bearing)
+    held = after > 0
+    assert np.max(np.abs(truth["friction_torque"][held]) / after[held]) > 1.05
+    # the force it acted under: at the start the initial one, later between the forces
+    # after the updates at the sample's start and end (falling)
+    assert truth["normal_force"][0] == pytest.approx(truth["piezo_force"][0] + bearing)
+    falling = np.flatnonzero(np.diff(truth["piezo_force"]) < -1e-9) + 1
+    assert falling.size > 5
+    assert np.all(truth["normal_force"][falling] >= truth["piezo_force"][falling] + bearing)
+    assert np.all(truth["normal_force"][falling] <= truth["piezo_force"][falling - 1] + bearing)
