@@ -289,8 +289,10 @@ def _sweep(args) -> int:
         "energy_per_cycle [J]",
         "stick_fraction",
         "floquet_multiplier",
+        "monodromy",
         "converged",
         "order",
+        "solver",
         "error",
     ]
     summary = {"direction": sweep_settings.direction, "frequencies": int(omegas.size)}
@@ -309,8 +311,10 @@ def _sweep(args) -> int:
                 branch.energy_per_cycle[i],
                 branch.stick_fraction[i],
                 branch.floquet_multiplier[i],
+                branch.monodromy[i],
                 bool(branch.converged[i]),
                 int(branch.order[i]),
+                branch.solver[i],
                 branch.errors[i],
             ]
             for i in range(branch.omega.size)

@@ -27,8 +27,9 @@ from .steady_state import steady_state
 DIRECTIONS = ("up", "down", "both")
 #: what a checkpoint's saved points mean; raised when their meaning changes, so an older
 #: checkpoint is refused rather than mixed in (2: points without a periodic orbit describe
-#: a window of the response, energies are per forcing period, sliding includes slider jumps)
-POINT_FORMAT = 2
+#: a window of the response, energies are per forcing period, sliding includes slider jumps;
+#: 3: each point records its solver and monodromy)
+POINT_FORMAT = 3
 
 
 @dataclass(frozen=True)
@@ -54,6 +55,16 @@ class FrequencySweep:
     order: np.ndarray = _unit("1", "orbit period in forcing periods")
     periods_integrated: np.ndarray = _unit("1")
     errors: tuple = _unit("", "why a frequency failed or did not converge ('' where it did)")
+    solver: tuple = _unit(
+        "",
+        "what found each point: 'shooting', 'marching' (auto's fallback, or asked for) or "
+        "'failed' (the solve raised), see SteadyState.solver",
+    )
+    monodromy: tuple = _unit(
+        "",
+        "where each floquet_multiplier comes from: 'finite-difference', 'broyden' (an "
+        "estimate) or 'none', see SteadyState.monodromy",
+    )
     direction: str = _unit("", "'up' or 'down'")
     force_amplitude: float = _unit("N")
     parameters: dict = _unit("")
@@ -99,6 +110,8 @@ def _point(ss, dof) -> dict:
         "order": int(ss.order),
         "periods_integrated": int(ss.periods_integrated),
         "error": "" if ss.converged else _not_converged(ss),
+        "solver": ss.solver,
+        "monodromy": ss.monodromy,
     }
 
 
@@ -135,6 +148,8 @@ def _failed(message: str) -> dict:
         "order": 0,
         "periods_integrated": 0,
         "error": message,
+        "solver": "failed",
+        "monodromy": "none",
     }
 
 
@@ -409,6 +424,8 @@ def frequency_sweep(
             omega=omegas.copy(),
             phase=np.angle(values["receptance"]),
             errors=tuple(p["error"] for p in points),
+            solver=tuple(p["solver"] for p in points),
+            monodromy=tuple(p["monodromy"] for p in points),
             direction=branch,
             force_amplitude=force_amplitude,
             parameters=parameters,

@@ -57,6 +57,7 @@ def test_a_failure_at_one_frequency_is_recorded_not_fatal():
     )
     assert not sweep.converged[1] and "negative or non-finite" in sweep.errors[1]
     assert np.isnan(sweep.amplitude[1])
+    assert sweep.solver[1] == "failed" and sweep.monodromy[1] == "none"
 
 
 def test_sweep_rejects_bad_arguments():
@@ -120,6 +121,12 @@ def test_a_point_without_periodic_attractor_says_why():
     )
     assert sweep.converged[1] and sweep.errors[1] == ""
     assert not sweep.converged[0]
+    # each point says what found it and where its multiplier comes from: the one-period
+    # orbit was shot (a finite-difference or Broyden multiplier), the wandering one marched
+    assert sweep.solver == ("marching", "shooting")
+    assert sweep.monodromy[0] == "none" and np.isnan(sweep.floquet_multiplier[0])
+    assert sweep.monodromy[1] in ("finite-difference", "broyden")
+    assert np.isfinite(sweep.floquet_multiplier[1])
     assert "no periodic orbit" in sweep.errors[0]
     # the change is a real wandering of the orbit, not an artefact of a vanishing scale
     assert 1e-3 < float(sweep.errors[0].split("change ")[1].split(" ")[0]) < 1.0
@@ -158,6 +165,9 @@ def test_sweep_reports_floquet_multipliers_and_classifies_stability_like_fresh_o
     np.testing.assert_allclose(estimate, exact, rtol=0.25)
     np.testing.assert_allclose(runs[False].receptance, runs[True].receptance, rtol=1e-8)
     assert runs[False].periods_integrated.sum() < runs[True].periods_integrated.sum()
+    # and the sweep says which multipliers are estimates
+    assert set(runs[True].monodromy) == {"finite-difference"}
+    assert "broyden" in runs[False].monodromy
 
 
 def test_a_monodromy_taken_at_the_predicted_orbit_serves_where_the_map_is_linear():
