@@ -331,3 +331,56 @@ def test_a_steady_state_is_an_orbit_of_an_independent_run(problem):
     assert np.max(np.abs(ends - x0[0])) <= 1e-8 * scale
     first = run.displacement[: steps * ss.order + 1]
     assert np.max(np.abs(first - ss.orbit.displacement)) <= 1e-12 * scale
+
+
+@settings(max_examples=6, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(steady_problems(), st.sampled_from(["up", "down"]))
+def test_sweep_points_are_orbits_of_independent_runs(problem, direction):
+    # along a sweep (continuation states, secant predictor, Broyden monodromies): every
+    # converged point's state comes back after three orbits under simulate
+    import fricdamp.analysis.sweep as sweep_module
+
+    plant, contact, law, excitation, steps = problem
+    natural = np.sqrt(plant.stiffness / plant.mass)
+    solved = []
+
+    def recorded(*args, **kwargs):
+        result = fd.steady_state(*args, **kwargs)
+        solved.append(result)
+        return result
+
+    original = sweep_module.steady_state
+    sweep_module.steady_state = recorded
+    try:
+        fd.frequency_sweep(
+            plant,
+            contact,
+            law,
+            np.linspace(0.6, 1.8, 8) * natural,
+            force_amplitude=excitation.amplitude,
+            jobs=1,
+            progress=False,
+            steps_per_period=steps,
+            stagnation_periods=40,
+            direction=direction,
+        )
+    finally:
+        sweep_module.steady_state = original
+    for ss in (s for s in solved if s.converged):
+        x0, v0, slider, law_state = ss.state["state"]
+        period = 2 * np.pi / ss.omega
+        run = fd.simulate(
+            plant,
+            contact,
+            law,
+            fd.Harmonic(excitation.amplitude, ss.omega),
+            dt=period / steps,
+            duration=3 * ss.order * period,
+            x0=x0,
+            v0=v0,
+            slider_position=slider,
+            law_state=law_state,
+            save_every=steps * ss.order,
+        )
+        scale = float(ss.amplitude[0]) + 1e-6 * excitation.amplitude / plant.stiffness
+        assert np.max(np.abs(run.displacement - x0[0])) <= 1e-8 * scale
