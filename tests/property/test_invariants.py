@@ -312,23 +312,10 @@ def test_a_steady_state_is_an_orbit_of_an_independent_run(problem):
     )
     if not ss.converged:
         return
-    x0, v0, slider, law_state = ss.state["state"]
-    period = 2 * np.pi / excitation.omega
-    run = fd.simulate(
-        plant,
-        contact,
-        law,
-        excitation,
-        dt=period / steps,
-        duration=3 * ss.order * period,
-        x0=x0,
-        v0=v0,
-        slider_position=slider,
-        law_state=law_state,
-    )
+    run = _three_orbits_on(plant, contact, law, ss, excitation.amplitude, steps)
     scale = float(ss.amplitude[0]) + 1e-6 * excitation.amplitude / plant.stiffness
     ends = run.displacement[:: steps * ss.order]
-    assert np.max(np.abs(ends - x0[0])) <= 1e-8 * scale
+    assert np.max(np.abs(ends - ss.state["state"][0][0])) <= 1e-8 * scale
     first = run.displacement[: steps * ss.order + 1]
     assert np.max(np.abs(first - ss.orbit.displacement)) <= 1e-12 * scale
 
@@ -367,20 +354,25 @@ def test_sweep_points_are_orbits_of_independent_runs(problem, direction):
     finally:
         sweep_module.steady_state = original
     for ss in (s for s in solved if s.converged):
-        x0, v0, slider, law_state = ss.state["state"]
-        period = 2 * np.pi / ss.omega
-        run = fd.simulate(
-            plant,
-            contact,
-            law,
-            fd.Harmonic(excitation.amplitude, ss.omega),
-            dt=period / steps,
-            duration=3 * ss.order * period,
-            x0=x0,
-            v0=v0,
-            slider_position=slider,
-            law_state=law_state,
-            save_every=steps * ss.order,
-        )
+        run = _three_orbits_on(plant, contact, law, ss, excitation.amplitude, steps)
+        ends = run.displacement[:: steps * ss.order]
         scale = float(ss.amplitude[0]) + 1e-6 * excitation.amplitude / plant.stiffness
-        assert np.max(np.abs(run.displacement - x0[0])) <= 1e-8 * scale
+        assert np.max(np.abs(ends - ss.state["state"][0][0])) <= 1e-8 * scale
+
+
+def _three_orbits_on(plant, contact, law, ss, force, steps):
+    """simulate from a steady state's returned state over three of its orbits."""
+    x0, v0, slider, law_state = ss.state["state"]
+    period = 2 * np.pi / ss.omega
+    return fd.simulate(
+        plant,
+        contact,
+        law,
+        fd.Harmonic(force, ss.omega),
+        dt=period / steps,
+        duration=3 * ss.order * period,
+        x0=x0,
+        v0=v0,
+        slider_position=slider,
+        law_state=law_state,
+    )
