@@ -75,3 +75,26 @@ class PeakMemoryLaw(fd.laws.Law):
 def peak_memory_compiled(gain: float, sample_period: float):
     """peak_memory as a CompiledLaw."""
     return fd.laws.CompiledLaw(peak_memory, [gain], [0.0, 0.0], sample_period=sample_period)
+
+
+def run_from_steady_state(
+    ss, plant, contact, law, excitation, *, steps, periods, shift=0.0, every_step=False
+):
+    """simulate from a steady state's returned state (x, v, sliders, whole law state), x0
+    moved by ``shift`` times its amplitude, for ``periods`` forcing periods at ``steps``
+    steps a period, saving the period ends (every step with every_step)."""
+    x0, v0, slider, law_state = ss.state["state"]
+    period = 2 * np.pi / ss.omega
+    return fd.simulate(
+        plant,
+        contact,
+        law,
+        excitation,
+        dt=period / steps,
+        duration=periods * period,
+        save_every=1 if every_step else steps,
+        x0=x0 + shift * ss.amplitude[0],
+        v0=v0,
+        slider_position=slider,
+        law_state=law_state,
+    )

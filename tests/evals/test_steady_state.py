@@ -2,7 +2,7 @@
 
 import numpy as np
 import pytest
-from conftest import den_hartog_amplitude, linear_receptance
+from conftest import den_hartog_amplitude, linear_receptance, run_from_steady_state
 
 import fricdamp as fd
 
@@ -78,20 +78,9 @@ def test_a_shot_orbit_is_periodic_in_the_whole_law_state():
     excitation = fd.Harmonic(8.89119, omega)
     ss = fd.steady_state(plant, contact, fd.laws.SmartSpring(), excitation)
     assert ss.converged and ss.solver == "shooting"
-    x0, v0, slider, law_state = ss.state["state"]
-    period = 2 * np.pi / omega
-    run = fd.simulate(
-        plant,
-        contact,
-        fd.laws.SmartSpring(),
-        excitation,
-        dt=period / 100,
-        duration=5 * period,
-        x0=x0,
-        v0=v0,
-        slider_position=slider,
-        law_state=law_state,
-        save_every=100,
+    x0, _, _, law_state = ss.state["state"]
+    run = run_from_steady_state(
+        ss, plant, contact, fd.laws.SmartSpring(), excitation, steps=100, periods=5
     )
     scale = ss.amplitude[0]
     assert np.max(np.abs(run.displacement - x0[0])) <= 1e-8 * scale
@@ -121,25 +110,13 @@ def test_fresh_monodromy_sees_both_sides_of_a_kink():
     )
     assert ss.converged and ss.monodromy == "finite-difference"
     assert ss.floquet_multiplier > 1.2
-    x0, v0, slider, law_state = ss.state["state"]
-    period = 2 * np.pi / omega
-    scale = ss.amplitude[0]
+    x0 = ss.state["state"][0]
     distance = {}
     for sign in (1.0, -1.0):
-        run = fd.simulate(
-            plant,
-            contact,
-            law,
-            excitation,
-            dt=period / 50,
-            duration=60 * period,
-            x0=x0 + sign * 1e-9 * scale,
-            v0=v0,
-            slider_position=slider,
-            law_state=law_state,
-            save_every=50,
+        run = run_from_steady_state(
+            ss, plant, contact, law, excitation, steps=50, periods=60, shift=sign * 1e-9
         )
-        distance[sign] = np.abs(run.displacement[-1] - x0[0]) / scale
+        distance[sign] = np.abs(run.displacement[-1] - x0[0]) / ss.amplitude[0]
     assert distance[-1.0] > 1e-7  # grew more than a hundredfold
     # and auto, finding it unstable, marches
     auto = fd.steady_state(
@@ -219,26 +196,6 @@ def test_increasing_passive_normal_force_lowers_the_peak_then_a_new_one_appears(
     assert peaks[1e6][0] > 10 * peaks[5.0][0]  # and it is a sharp peak again
 
 
-def _march_perturbed(ss, plant, contact, law, force, periods, relative):
-    """Period ends of a run from the steady state's orbit with x0 moved by ``relative`` times
-    its amplitude."""
-    x0, v0, slider, law_state = ss.state["state"]
-    period = 2 * np.pi / ss.omega
-    return fd.simulate(
-        plant,
-        contact,
-        law,
-        force,
-        dt=period / 100,
-        duration=periods * period,
-        save_every=100,
-        x0=x0 + relative * ss.amplitude[0],
-        v0=v0,
-        slider_position=slider,
-        law_state=law_state,
-    )
-
-
 def _rig_case_a(ratio):
     from fricdamp.studies.coelho2014 import Rig
 
@@ -259,7 +216,9 @@ def test_floquet_multiplier_is_the_contraction_of_a_perturbation(ratio, fresh):
     # above 0.8 a Broyden estimate is not trusted: a finite-difference monodromy is made
     assert ss.monodromy == "finite-difference"
     scale = ss.amplitude[0]
-    marched = _march_perturbed(ss, PLANT, contact, law, force, 31, 1e-5)
+    marched = run_from_steady_state(
+        ss, PLANT, contact, law, force, steps=100, periods=31, shift=1e-5
+    )
     # the cycle-to-cycle change decays as the largest multiplier to the power of periods
     change = np.hypot(
         np.diff(marched.displacement) / scale, np.diff(marched.velocity) / (omega * scale)
@@ -360,7 +319,9 @@ def test_an_orbit_reported_stable_does_not_repel_perturbations():
     def growth(ss):
         # deviation of the period-end displacement from the orbit's, 150 periods after a
         # perturbation of 1e-6 of the amplitude, over the deviation after one period
-        marched = _march_perturbed(ss, rig.plant, rig.contact, law, force, 150, 1e-6)
+        marched = run_from_steady_state(
+            ss, rig.plant, rig.contact, law, force, steps=100, periods=150, shift=1e-6
+        )
         deviation = np.abs(marched.displacement - ss.orbit.displacement[0]) / ss.amplitude[0]
         return deviation[150] / deviation[1]
 

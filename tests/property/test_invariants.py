@@ -1,6 +1,7 @@
 """Invariants stated with hypothesis over random oscillators, contacts and excitations."""
 
 import numpy as np
+from conftest import run_from_steady_state
 from hypothesis import HealthCheck, example, given, settings
 from hypothesis import strategies as st
 
@@ -312,7 +313,9 @@ def test_a_steady_state_is_an_orbit_of_an_independent_run(problem):
     )
     if not ss.converged:
         return
-    run = _three_orbits_on(plant, contact, law, ss, excitation.amplitude, steps)
+    run = run_from_steady_state(
+        ss, plant, contact, law, excitation, steps=steps, periods=3 * ss.order, every_step=True
+    )
     scale = float(ss.amplitude[0]) + 1e-6 * excitation.amplitude / plant.stiffness
     ends = run.displacement[:: steps * ss.order]
     assert np.max(np.abs(ends - ss.state["state"][0][0])) <= 1e-8 * scale
@@ -354,25 +357,15 @@ def test_sweep_points_are_orbits_of_independent_runs(problem, direction):
     finally:
         sweep_module.steady_state = original
     for ss in (s for s in solved if s.converged):
-        run = _three_orbits_on(plant, contact, law, ss, excitation.amplitude, steps)
-        ends = run.displacement[:: steps * ss.order]
+        run = run_from_steady_state(
+            ss,
+            plant,
+            contact,
+            law,
+            fd.Harmonic(excitation.amplitude, ss.omega),
+            steps=steps,
+            periods=3 * ss.order,
+        )
+        ends = run.displacement[:: ss.order]
         scale = float(ss.amplitude[0]) + 1e-6 * excitation.amplitude / plant.stiffness
         assert np.max(np.abs(ends - ss.state["state"][0][0])) <= 1e-8 * scale
-
-
-def _three_orbits_on(plant, contact, law, ss, force, steps):
-    """simulate from a steady state's returned state over three of its orbits."""
-    x0, v0, slider, law_state = ss.state["state"]
-    period = 2 * np.pi / ss.omega
-    return fd.simulate(
-        plant,
-        contact,
-        law,
-        fd.Harmonic(force, ss.omega),
-        dt=period / steps,
-        duration=3 * ss.order * period,
-        x0=x0,
-        v0=v0,
-        slider_position=slider,
-        law_state=law_state,
-    )
