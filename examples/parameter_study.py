@@ -33,11 +33,9 @@ ETAS = (1e-4, 1e-3, 1e-2, 1e-1)  # m/s
 STEPS_PER_PERIOD = 400
 
 
-def sweep_case_c(gain_factor: float, eta: float, omegas, steps_per_period: int):
-    """Case C's sweep on the placeholder rig at one (gain factor, eta)."""
+def sweep_rig(law, omegas, steps_per_period: int):
+    """One serial receptance sweep of ``law`` on the placeholder rig."""
     rig = Rig()
-    gain = gain_factor * rig.contact.tangential_stiffness / (2 * rig.friction_coefficient)
-    law = fd.laws.BoundaryLayer(gain=gain, eta=eta)
     return fd.frequency_sweep(
         rig.plant,
         rig.contact,
@@ -48,6 +46,13 @@ def sweep_case_c(gain_factor: float, eta: float, omegas, steps_per_period: int):
         progress=False,
         steps_per_period=steps_per_period,
     )
+
+
+def sweep_case_c(gain_factor: float, eta: float, omegas, steps_per_period: int):
+    """Case C's sweep at one (gain factor, eta)."""
+    rig = Rig()
+    gain = gain_factor * rig.contact.tangential_stiffness / (2 * rig.friction_coefficient)
+    return sweep_rig(fd.laws.BoundaryLayer(gain=gain, eta=eta), omegas, steps_per_period)
 
 
 def study(
@@ -61,16 +66,7 @@ def study(
     """One row of metrics per (gain factor, eta), in grid order (gain factors outer)."""
     rig = Rig()
     omegas = np.linspace(0.5, 2.0, frequencies) * rig.natural_frequency
-    free = fd.frequency_sweep(
-        rig.plant,
-        rig.contact,
-        fd.laws.Passive(0.0),
-        omegas,
-        force_amplitude=rig.force_amplitude,
-        jobs=1,
-        progress=False,
-        steps_per_period=steps_per_period,
-    )
+    free = sweep_rig(fd.laws.Passive(0.0), omegas, steps_per_period)
     grid = [(g, e) for g in gain_factors for e in etas]
     workers = jobs or os.cpu_count() or 1
     arguments = ([g for g, _ in grid], [e for _, e in grid])
