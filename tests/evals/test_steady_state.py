@@ -333,3 +333,28 @@ def test_an_orbit_reported_stable_does_not_repel_perturbations():
     assert auto.solver == "marching"
     if auto.converged:  # an attractor reached by marching is one perturbations return to
         assert growth(auto) < 2
+
+
+@pytest.mark.parametrize("slider", [0.0, 3e-6])
+def test_a_stuck_slider_stays_where_the_start_put_it(slider):
+    # a contact that never slips holds its slider where it was: the orbits form a family
+    # (one per slider position s, an eigenvalue 1 of the monodromy), and the dynamics keeps
+    # s. The orbit from a start with slider s: x oscillates about the spring equilibrium
+    # kt s / (k + kt) with the stuck receptance. Newton once stepped along the family
+    # (minimum-norm steps) and from rest moved the slider to 7e-6 m, a quarter of the
+    # amplitude, so max |x| was 16-48 % off F0 |H| over a sweep.
+    omega = 0.5 * WN
+    contact, law = fd.Jenkins(0.2, KT), fd.laws.Passive(1e6)
+    rest = fd.steady_state(PLANT, contact, law, fd.Harmonic(2.0, 1.3 * omega))
+    x0, v0, sliders, law_state = rest.state["state"]
+    start = {"state": (x0 * 0.3, v0 * 0.5, np.full_like(sliders, slider), law_state)}
+    ss = fd.steady_state(PLANT, contact, law, fd.Harmonic(2.0, omega), start=start)
+    assert ss.converged and ss.solver == "shooting" and ss.stick_fraction[0] == 1.0
+    expected = linear_receptance(MASS, STIFFNESS + KT, DAMPING, omega)
+    np.testing.assert_allclose(ss.state["state"][2], slider, atol=1e-9 * abs(2.0 * expected))
+    assert abs(ss.receptance[0] - expected) <= 1e-9 * abs(expected)
+    x = ss.orbit.displacement[:-1]
+    offset = KT * slider / (STIFFNESS + KT)
+    assert abs(x.mean() - offset) <= 1e-9 * abs(2.0 * expected)
+    # the largest of 100 samples a period: within 1 - cos(pi / 100) of the peak
+    assert ss.amplitude[0] == pytest.approx(abs(offset) + 2.0 * abs(expected), rel=5e-4)

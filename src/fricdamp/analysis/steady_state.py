@@ -30,7 +30,7 @@ from ..errors import ParameterError, SimulationError
 from ..models import Jenkins
 from ..sim.engine import prepare
 from ..sim.kernel import MARCH_FAILED, MARCH_RETURNS, MARCH_SAMPLE, NEWTON_MAP_FAILED
-from ..sim.linalg import largest_moving_eigenvalue, least_squares
+from ..sim.linalg import largest_moving_eigenvalue, newton_step
 from ..sim.packing import split_excitation
 
 MAX_ORDER = 12
@@ -39,7 +39,8 @@ SOLVERS = ("auto", "shooting", "marching")
 MAX_STEP = 4.0
 #: multipliers within this of 1 are neutral directions (a family of orbits, memory a law
 #: never changes; a finite-difference monodromy gives them as 1 +- 1e-7): Newton leaves
-#: them alone (least squares with this relative cut-off) and stability ignores them
+#: the quantities they conserve alone (linalg.newton_step, with this relative cut-off) and
+#: stability ignores them
 NEUTRAL = 1e-5
 #: a Broyden-updated monodromy classifies stability only if its largest multiplier is below
 #: STABILITY_MARGIN (its error was measured up to 0.17 on a smooth sweep) and below 1 by
@@ -532,10 +533,10 @@ def steady_state(
             differentiated, departure, from_iterate = [jacobian.copy(), None], 0.0, True
         matrix = jacobian - np.eye(z.size)
         # least squares: a neutral direction (eigenvalue 1 of the monodromy) makes the matrix
-        # singular; the minimum-norm step leaves it alone
+        # singular; the step leaves the quantity the map conserves alone (newton_step)
         try:
             step = (
-                least_squares(
+                newton_step(
                     matrix / scales[:, None] * scales[None, :], -residual_vector / scales, NEUTRAL
                 )
                 * scales

@@ -59,6 +59,7 @@ copy_into, dot_at, dot_at2, matvec_at, quadratic_at = (
     _linalg.quadratic_at,
 )
 rounding_scale_at, rounding_scale_at2 = _linalg.rounding_scale_at, _linalg.rounding_scale_at2
+newton_step = _linalg.newton_step
 build_series, series_state, series_energy_pairs = (
     _linalg.build_series,
     _linalg.series_state,
@@ -2004,7 +2005,7 @@ def newton(
             finite = finite and np.isfinite(rhs[i])
         if not finite:
             return NEWTON_SINGULAR
-        step = np.linalg.lstsq(matrix, rhs, neutral)[0] * scales
+        step = newton_step(matrix, rhs, neutral) * scales
         length = 0.0
         for k in range(nz):
             length = max(length, abs(step[k]) / scales[k])

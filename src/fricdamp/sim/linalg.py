@@ -180,10 +180,35 @@ def largest_moving_eigenvalue(matrix, neutral):
 
 
 @jit
-def least_squares(a, b, rcond):
-    """Minimum-norm least-squares solution of a x = b; singular values below rcond times the
-    largest are treated as zero (LAPACK gelsd, as numpy.linalg.lstsq)."""
-    return np.linalg.lstsq(a, b, rcond)[0]
+def newton_step(a, b, rcond):
+    """Least-squares solution x of a x = b, a a monodromy minus the identity, that leaves
+    the period map's conserved quantities alone.
+
+    Singular values below rcond times the largest are treated as zero (LAPACK gelsd, as
+    numpy.linalg.lstsq). Where a is singular (eigenvalues 1 of the monodromy: a stuck
+    slider's position, memory a law never changes), x has no component along a's left
+    null vectors w: the linear functionals w'z the map conserves (w' a = 0). A Newton step
+    then stays on the level set of the start, as the dynamics does, and lands on the orbit
+    of the family that marching from the start reaches (to first order); the minimum-norm
+    solution would slide along the family instead (a stuck Jenkins slider moved by a
+    quarter of the amplitude). Minimum-norm where a is regular.
+    """
+    n = a.shape[0]
+    u, s, _ = np.linalg.svd(a)
+    if s[0] == 0.0:
+        return np.zeros(n)
+    cut = rcond * s[0]
+    projector = np.eye(n)
+    singular = False
+    for i in range(n):
+        if s[i] <= cut:
+            singular = True
+            for p in range(n):
+                for q in range(n):
+                    projector[p, q] -= u[p, i] * u[q, i]
+    if not singular:
+        return np.linalg.lstsq(a, b, rcond)[0]
+    return projector @ np.linalg.lstsq(a @ projector, b, rcond)[0]
 
 
 @jit
