@@ -3,94 +3,31 @@
     python examples/parameter_study.py [OUT_DIR] [--frequencies 60] [--jobs N]
 
 On the placeholder rig of the Coelho et al. study (spec/equations.md 3.2, normalised axes),
-case C (N = g |P[u]| |tanh(u' / eta)|) is swept over a grid of gains g (as multiples of the
-case-A gain kt / (2 mu)) and boundary layers eta (m/s). Each combination is a receptance
-sweep over 0.5-2 omega_n; the metrics are the resonance peak reduction against the free
-damper (N = 0) in dB, the largest friction force and the largest normal force over the
-sweep, and how many frequencies have a periodic orbit. Writes parameter_study.csv and
-parameter_study.png (the reduction as a map over the grid) to OUT_DIR (default
-runs/parameter_study).
-
-The grid runs one sweep per combination on a process pool (``--jobs``, default all cores);
-each sweep runs serially so its continuation from frequency to frequency is intact.
+case C (N = g |P[u]| |tanh(u' / eta)|) is swept over a grid of gains g (0.5-8 times the
+case-A gain kt / (2 mu)) and boundary layers eta (m/s) with ``fricdamp.parameter_study``:
+a receptance sweep over 0.5-2 omega_n per combination, on a process pool (``--jobs``,
+default all cores). Writes parameter_study.csv (per combination: the resonance peak and its
+reduction against the free damper N = 0 in dB, the largest friction and normal forces and
+energy per cycle, the frequencies with a periodic orbit), parameter_study.png (the
+reduction as a map over the grid) and parameter_study_receptances.png to OUT_DIR (default
+runs/parameter_study). The command-line form of the same study is
+``fricdamp sweep examples/study_case_c.toml``.
 """
 
 from __future__ import annotations
 
 import argparse
-import os
-from concurrent.futures import ProcessPoolExecutor
 from pathlib import Path
 
 import numpy as np
 
 import fricdamp as fd
-from fricdamp.analysis import peak_reduction
+from fricdamp.runs import save_figure, write_table
 from fricdamp.studies.coelho2014 import Rig
 
-GAIN_FACTORS = (0.5, 1.0, 2.0, 4.0, 8.0)
+GAIN_FACTORS = (0.5, 1.0, 2.0, 4.0, 8.0)  # times kt / (2 mu)
 ETAS = (1e-4, 1e-3, 1e-2, 1e-1)  # m/s
 STEPS_PER_PERIOD = 400
-
-
-def sweep_rig(law, omegas, steps_per_period: int):
-    """One serial receptance sweep of ``law`` on the placeholder rig."""
-    rig = Rig()
-    return fd.frequency_sweep(
-        rig.plant,
-        rig.contact,
-        law,
-        omegas,
-        force_amplitude=rig.force_amplitude,
-        jobs=1,
-        progress=False,
-        steps_per_period=steps_per_period,
-    )
-
-
-def sweep_case_c(gain_factor: float, eta: float, omegas, steps_per_period: int):
-    """Case C's sweep at one (gain factor, eta)."""
-    rig = Rig()
-    gain = gain_factor * rig.contact.tangential_stiffness / (2 * rig.friction_coefficient)
-    return sweep_rig(fd.laws.BoundaryLayer(gain=gain, eta=eta), omegas, steps_per_period)
-
-
-def study(
-    gain_factors=GAIN_FACTORS,
-    etas=ETAS,
-    *,
-    frequencies: int = 60,
-    steps_per_period: int = STEPS_PER_PERIOD,
-    jobs: int | None = None,
-) -> list[dict]:
-    """One row of metrics per (gain factor, eta), in grid order (gain factors outer)."""
-    rig = Rig()
-    omegas = np.linspace(0.5, 2.0, frequencies) * rig.natural_frequency
-    free = sweep_rig(fd.laws.Passive(0.0), omegas, steps_per_period)
-    grid = [(g, e) for g in gain_factors for e in etas]
-    workers = jobs or os.cpu_count() or 1
-    arguments = ([g for g, _ in grid], [e for _, e in grid])
-    extra = ([omegas] * len(grid), [steps_per_period] * len(grid))
-    if workers > 1 and len(grid) > 1:
-        with ProcessPoolExecutor(max_workers=workers) as pool:
-            sweeps = list(pool.map(sweep_case_c, *arguments, *extra))
-    else:
-        sweeps = [sweep_case_c(*item) for item in zip(*arguments, *extra, strict=True)]
-    rows = []
-    for (gain_factor, eta), sweep in zip(grid, sweeps, strict=True):
-        rows.append(
-            {
-                "gain_factor": gain_factor,
-                "eta_m_per_s": eta,
-                "peak_reduction_dB": peak_reduction(sweep, free),
-                "peak_receptance_m_per_N": float(np.nanmax(np.abs(sweep.receptance))),
-                "friction_force_max_N": float(np.nanmax(sweep.friction_force_max)),
-                "normal_force_max_N": float(np.nanmax(sweep.normal_force_max)),
-                "converged": int(sweep.converged.sum()),
-                "frequencies": int(omegas.size),
-            }
-        )
-    return rows
 
 
 def main(
@@ -100,59 +37,40 @@ def main(
     jobs: int | None = None,
     gain_factors=GAIN_FACTORS,
     etas=ETAS,
-) -> list[dict]:
-    """Run the study, write its CSV and figure to out, print a line per combination."""
-    out.mkdir(parents=True, exist_ok=True)
-    rows = study(gain_factors, etas, frequencies=frequencies, jobs=jobs)
-    header = list(rows[0])
-    lines = [",".join(header)] + [",".join(repr(row[k]) for k in header) for row in rows]
-    (out / "parameter_study.csv").write_text("\n".join(lines) + "\n")
-    _figure(rows, out / "parameter_study.png")
-    for row in rows:
-        print(
-            f"gain {row['gain_factor']:4.1f} x kt/(2 mu), eta {row['eta_m_per_s']:7.1e} m/s: "
-            f"peak -{row['peak_reduction_dB']:5.1f} dB, friction max "
-            f"{row['friction_force_max_N']:5.2f} N, N max {row['normal_force_max_N']:6.1f} N, "
-            f"{row['converged']}/{row['frequencies']} periodic"
-        )
-    return rows
-
-
-def _figure(rows, path: Path) -> None:
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    gains = sorted({row["gain_factor"] for row in rows})
-    etas = sorted({row["eta_m_per_s"] for row in rows})
-    values = np.full((len(gains), len(etas)), np.nan)
-    labels = np.full((len(gains), len(etas)), "", dtype=object)
-    for row in rows:
-        i, j = gains.index(row["gain_factor"]), etas.index(row["eta_m_per_s"])
-        values[i, j] = row["peak_reduction_dB"]
-        labels[i, j] = (
-            f"{row['peak_reduction_dB']:.1f} dB\n{row['converged']}/{row['frequencies']} periodic"
-        )
-    figure, axis = plt.subplots(figsize=(7.0, 4.6), constrained_layout=True)
-    image = axis.imshow(values, origin="lower", cmap="viridis", aspect="auto")
-    middle = np.nanmean([np.nanmin(values), np.nanmax(values)])
-    for i in range(len(gains)):
-        for j in range(len(etas)):
-            colour = "k" if values[i, j] > middle else "w"
-            axis.text(j, i, labels[i, j], ha="center", va="center", color=colour, fontsize=8)
-    axis.set_xticks(range(len(etas)), [f"{e:g}" for e in etas])
-    axis.set_yticks(range(len(gains)), [f"{g:g}" for g in gains])
-    axis.set_xlabel("boundary layer eta (m/s)")
-    axis.set_ylabel("gain / (kt / 2 mu)")
-    axis.set_title(
-        "Case C: resonance peak reduction against N = 0, and frequencies with a periodic\n"
-        "orbit (placeholder rig (spec 3.2), not the paper's numbers)",
-        fontsize=10,
+) -> fd.ParameterStudy:
+    """Run the study, write its CSV and figures to out, print a line per combination."""
+    rig = Rig()
+    case_a_gain = rig.contact.tangential_stiffness / (2 * rig.friction_coefficient)
+    study = fd.parameter_study(
+        rig.plant,
+        rig.contact,
+        fd.laws.BoundaryLayer(gain=case_a_gain, eta=1e-3),
+        np.linspace(0.5, 2.0, frequencies) * rig.natural_frequency,
+        force_amplitude=rig.force_amplitude,
+        grid={"law.gain": [f * case_a_gain for f in gain_factors], "law.eta": list(etas)},
+        jobs=jobs,
+        progress=False,
+        steps_per_period=STEPS_PER_PERIOD,
     )
-    figure.colorbar(image, ax=axis, label="dB")
-    figure.savefig(path, dpi=110)
-    plt.close(figure)
+    out.mkdir(parents=True, exist_ok=True)
+    write_table(out / "parameter_study.csv", *study.table())
+    note = "placeholder rig (spec 3.2), not the paper's numbers"
+    save_figure(
+        study.plot(title=f"Case C: resonance peak reduction against N = 0\n({note})"),
+        out,
+        "parameter_study",
+    )
+    save_figure(
+        study.plot_receptances(title=f"Case C ({note})"), out, "parameter_study_receptances"
+    )
+    for k, (gain, eta) in enumerate(study.values):
+        print(
+            f"gain {gain / case_a_gain:4.1f} x kt/(2 mu), eta {eta:7.1e} m/s: peak "
+            f"-{study.peak_reduction[k]:5.1f} dB, friction max "
+            f"{study.friction_force_max[k]:5.2f} N, N max {study.normal_force_max[k]:6.1f} N, "
+            f"{study.converged[k]}/{frequencies} periodic"
+        )
+    return study
 
 
 if __name__ == "__main__":

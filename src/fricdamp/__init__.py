@@ -12,7 +12,14 @@ Quick start::
 __version__ = "0.1.0"
 
 from . import analysis, identify, laws, presets  # noqa: E402
-from .analysis import FrequencySweep, SteadyState, frequency_sweep, steady_state  # noqa: E402
+from .analysis import (  # noqa: E402
+    FrequencySweep,
+    ParameterStudy,
+    SteadyState,
+    frequency_sweep,
+    parameter_study,
+    steady_state,
+)
 from .errors import FricdampError, ParameterError, SimulationError  # noqa: E402
 from .identify import read_measurements  # noqa: E402
 from .models import (  # noqa: E402
@@ -39,6 +46,7 @@ __all__ = [
     "Jenkins",
     "Oscillator",
     "ParameterError",
+    "ParameterStudy",
     "SimulationError",
     "SimulationResult",
     "SimulationStatistics",
@@ -50,6 +58,7 @@ __all__ = [
     "presets",
     "read_measurements",
     "frequency_sweep",
+    "parameter_study",
     "simulate",
     "steady_state",
 ]

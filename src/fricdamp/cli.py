@@ -227,6 +227,70 @@ def _simulate(args) -> int:
     return 0
 
 
+#: sweep.csv's columns (one row per frequency)
+_SWEEP_HEADER = [
+    "omega [rad/s]",
+    "amplitude [m]",
+    "receptance_real [m/N]",
+    "receptance_imag [m/N]",
+    "phase [rad]",
+    "friction_force_max [N]",
+    "friction_force_rms [N]",
+    "normal_force_max [N]",
+    "normal_force_rms [N]",
+    "energy_per_cycle [J]",
+    "stick_fraction",
+    "floquet_multiplier",
+    "monodromy",
+    "converged",
+    "order",
+    "solver",
+    "error",
+]
+
+
+def _sweep_rows(branch) -> list[list]:
+    """sweep.csv's rows for one branch of a FrequencySweep."""
+    return [
+        [
+            branch.omega[i],
+            branch.amplitude[i],
+            branch.receptance[i].real,
+            branch.receptance[i].imag,
+            branch.phase[i],
+            branch.friction_force_max[i],
+            branch.friction_force_rms[i],
+            branch.normal_force_max[i],
+            branch.normal_force_rms[i],
+            branch.energy_per_cycle[i],
+            branch.stick_fraction[i],
+            branch.floquet_multiplier[i],
+            branch.monodromy[i],
+            bool(branch.converged[i]),
+            int(branch.order[i]),
+            branch.solver[i],
+            branch.errors[i],
+        ]
+        for i in range(branch.omega.size)
+    ]
+
+
+def _sweep_options(sweep_settings) -> dict:
+    """frequency_sweep's keyword arguments from a [sweep] table (force and jobs aside)."""
+    return {
+        "direction": sweep_settings.direction,
+        "steps_per_period": sweep_settings.steps_per_period,
+        "tolerance": sweep_settings.tolerance,
+        "solver": sweep_settings.solver,
+        "max_periods": sweep_settings.max_periods,
+        "stagnation_periods": sweep_settings.stagnation_periods,
+        "window_periods": sweep_settings.window_periods,
+        "fresh_monodromy": sweep_settings.fresh_monodromy,
+        "dof": sweep_settings.dof,
+        "excitation_dof": sweep_settings.excitation_dof,
+    }
+
+
 def _sweep(args) -> int:
     import fricdamp as fd
 
@@ -237,12 +301,14 @@ def _sweep(args) -> int:
     plant, contact, law = configs.build(settings, args.config)
     out = _run_folder(args, args.config)
     points = out / "points"
-    finished = sorted(points.glob("*.npz")) if points.exists() else []
+    finished = sorted(points.rglob("*.npz")) if points.exists() else []
     if finished and not args.resume:
         raise ParameterError(
             f"{out} already holds {len(finished)} finished sweep points; pass --resume to "
             "continue that sweep, or choose another --out"
         )
+    if settings.grid is not None:
+        return _grid_study(args, settings, (plant, contact, law), out, finished)
     record = RunRecord(out, "sweep", settings.seed, settings.title)
     write_config(out / "config.toml", configs.resolved(settings))
     sweep_settings = settings.sweep
@@ -256,19 +322,10 @@ def _sweep(args) -> int:
             law,
             omegas,
             force_amplitude=sweep_settings.force_amplitude,
-            direction=sweep_settings.direction,
             jobs=args.jobs,
             progress=not args.quiet,
             checkpoint=points,
-            steps_per_period=sweep_settings.steps_per_period,
-            tolerance=sweep_settings.tolerance,
-            solver=sweep_settings.solver,
-            max_periods=sweep_settings.max_periods,
-            stagnation_periods=sweep_settings.stagnation_periods,
-            window_periods=sweep_settings.window_periods,
-            fresh_monodromy=sweep_settings.fresh_monodromy,
-            dof=sweep_settings.dof,
-            excitation_dof=sweep_settings.excitation_dof,
+            **_sweep_options(sweep_settings),
         )
     except ParameterError as error:
         raise configs.ConfigError(f"{args.config}: {error}") from None
@@ -276,51 +333,10 @@ def _sweep(args) -> int:
     branches = [("up" if sweep.direction == "up" else sweep.direction, sweep)]
     if sweep.down is not None:
         branches.append(("down", sweep.down))
-    header = [
-        "omega [rad/s]",
-        "amplitude [m]",
-        "receptance_real [m/N]",
-        "receptance_imag [m/N]",
-        "phase [rad]",
-        "friction_force_max [N]",
-        "friction_force_rms [N]",
-        "normal_force_max [N]",
-        "normal_force_rms [N]",
-        "energy_per_cycle [J]",
-        "stick_fraction",
-        "floquet_multiplier",
-        "monodromy",
-        "converged",
-        "order",
-        "solver",
-        "error",
-    ]
     summary = {"direction": sweep_settings.direction, "frequencies": int(omegas.size)}
     for name, branch in branches:
-        rows = [
-            [
-                branch.omega[i],
-                branch.amplitude[i],
-                branch.receptance[i].real,
-                branch.receptance[i].imag,
-                branch.phase[i],
-                branch.friction_force_max[i],
-                branch.friction_force_rms[i],
-                branch.normal_force_max[i],
-                branch.normal_force_rms[i],
-                branch.energy_per_cycle[i],
-                branch.stick_fraction[i],
-                branch.floquet_multiplier[i],
-                branch.monodromy[i],
-                bool(branch.converged[i]),
-                int(branch.order[i]),
-                branch.solver[i],
-                branch.errors[i],
-            ]
-            for i in range(branch.omega.size)
-        ]
         file = "sweep.csv" if name != "down" else "sweep_down.csv"
-        tables[f"{name} sweep"] = write_table(out / file, header, rows)
+        tables[f"{name} sweep"] = write_table(out / file, _SWEEP_HEADER, _sweep_rows(branch))
         peak = int(np.nanargmax(branch.amplitude)) if np.any(np.isfinite(branch.amplitude)) else 0
         summary[name] = {
             "peak_amplitude_m": float(branch.amplitude[peak]),
@@ -344,6 +360,78 @@ def _sweep(args) -> int:
     report = record.finish(summary, tables)
     converged = summary[branches[0][0]]["converged"]
     _say(args, f"swept {omegas.size} frequencies ({converged} converged): {out}/  report: {report}")
+    return 0
+
+
+def _grid_study(args, settings, model, out: Path, finished) -> int:
+    """fricdamp sweep with a [grid] table: a parameter study (a sweep per combination)."""
+    import dataclasses
+
+    import fricdamp as fd
+    from fricdamp.analysis.study import METRICS
+
+    from . import config as configs
+    from .runs import RunRecord, save_figure, write_config, write_json, write_table
+
+    grid = settings.study_grid()
+    sweep_settings = settings.sweep
+    omegas = sweep_settings.frequencies()
+    try:  # every combination built (and validated) before anything is written
+        fd.analysis.grid_combinations(*model, grid, force_amplitude=sweep_settings.force_amplitude)
+    except ParameterError as error:
+        raise configs.ConfigError(f"{args.config}: [grid]: {error}") from None
+    record = RunRecord(out, "sweep", settings.seed, settings.title)
+    write_config(out / "config.toml", configs.resolved(settings))
+    if finished:
+        _say(args, f"resuming: {len(finished)} finished points read from {out / 'points'}/")
+    try:
+        study = fd.parameter_study(
+            *model,
+            omegas,
+            force_amplitude=sweep_settings.force_amplitude,
+            grid=grid,
+            jobs=args.jobs,
+            progress=not args.quiet,
+            checkpoint=out / "points",
+            **_sweep_options(sweep_settings),
+        )
+    except ParameterError as error:
+        raise configs.ConfigError(f"{args.config}: {error}") from None
+    header, rows = study.table()
+    tables = {"parameter study": write_table(out / "study.csv", header, rows)}
+    (out / "sweeps").mkdir(exist_ok=True)
+    for k, sweep in enumerate(study.sweeps):
+        write_table(out / "sweeps" / f"combination-{k:04d}.csv", _SWEEP_HEADER, _sweep_rows(sweep))
+    units = {f.name: f.metadata["unit"] for f in dataclasses.fields(study)}
+    combinations = [
+        {
+            "values": dict(zip(study.names, row[: len(study.names)], strict=True)),
+            **{name: row[len(study.names) + i] for i, name in enumerate(METRICS)},
+        }
+        for row in rows
+    ]
+    usable = [k for k in range(len(rows)) if np.isfinite(study.peak_reduction[k])]
+    best = max(usable, key=lambda k: study.peak_reduction[k]) if usable else None
+    summary = {
+        "grid": {k: list(v) for k, v in grid.items()},
+        "frequencies": int(omegas.size),
+        "sweeps": len(rows),
+        "units": {name: units[name] for name in METRICS},
+        "largest_peak_reduction": None if best is None else combinations[best],
+        "combinations": combinations,
+    }
+    write_json(out / "summary.json", summary)
+    title = settings.title or None
+    save_figure(study.plot(title=title), out, "study")
+    save_figure(study.plot_receptances(title=title), out, "receptances")
+    report = record.finish(summary, tables)
+    text = (
+        ""
+        if best is None
+        else f"; largest peak reduction {study.peak_reduction[best]:.1f} dB at "
+        + ", ".join(f"{n} = {v}" for n, v in zip(study.names, study.values[best], strict=True))
+    )
+    _say(args, f"{len(rows)} sweeps of {omegas.size} frequencies{text}: {out}/  report: {report}")
     return 0
 
 
@@ -494,7 +582,10 @@ def main(argv: list[str] | None = None) -> int:
     demo.add_argument("--out", type=Path, default=Path("runs/demo"), help="run folder")
     for name, text in (
         ("simulate", "time response of the model in CONFIG"),
-        ("sweep", "receptance sweep of the model in CONFIG (resumable)"),
+        (
+            "sweep",
+            "receptance sweep of the model in CONFIG, or with [grid] a parameter study (resumable)",
+        ),
         ("identify", "fit the model of CONFIG to a measurement file"),
     ):
         sub = command(name, text)

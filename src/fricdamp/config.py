@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import inspect
 import math
+import re
 import tomllib
 from pathlib import Path
 from typing import Annotated, Any, Literal
@@ -281,10 +282,81 @@ class SimulateFile(_Model):
     simulation: SimulationConfig
 
 
+#: [grid] keys of a sweep config (config paths) and the model fields they set
+_GRID_KEY = re.compile(r"^(law|contact)(\[\d+\])?\.(.+)$")
+_PLANT_GRID_FIELDS = ("mass", "stiffness", "damping")
+
+
+def _flatten(table: dict, prefix: str = "") -> dict:
+    """Nested TOML tables as dotted keys ({"law": {"parameters": {"gain": v}}} ->
+    {"law.parameters.gain": v})."""
+    flat = {}
+    for key, value in table.items():
+        path = f"{prefix}.{key}" if prefix else str(key)
+        if isinstance(value, dict):
+            flat.update(_flatten(value, path))
+        else:
+            flat[path] = value
+    return flat
+
+
+def _grid_key(key: str) -> str:
+    """The model field (a key of fricdamp.parameter_study's grid) a [grid] key sets."""
+    if key == "sweep.force_amplitude":
+        return "force_amplitude"
+    if key.startswith("plant."):
+        field = key[len("plant.") :]
+        if field in _PLANT_GRID_FIELDS:
+            return key
+        raise ValueError(
+            f"{key}: the plant keys a grid can vary are {', '.join(_PLANT_GRID_FIELDS)} (the "
+            "model's own: damping in N s/m, for an oscillator)"
+        )
+    match = _GRID_KEY.match(key)
+    if match:
+        which, index, rest = match.groups()
+        index = index or ""
+        if which == "law" and rest.startswith("parameters.") and "." not in rest[11:]:
+            return f"law{index}.{rest[11:]}"
+        if which == "contact" and "." not in rest and rest != "type":
+            return f"contact{index}.{rest}"
+    raise ValueError(
+        f"{key}: not a key a grid can vary; use law.parameters.<name>, contact.<field>, "
+        f"plant.{{{','.join(_PLANT_GRID_FIELDS)}}} or sweep.force_amplitude (law[k]. and "
+        "contact[k]. for one of several)"
+    )
+
+
 class SweepFile(_Model):
-    """A ``fricdamp sweep`` config."""
+    """A ``fricdamp sweep`` config; with a [grid] table, a parameter study (a sweep per
+    combination of the grid's values)."""
 
     sweep: SweepConfig
+    #: key -> list of values, keys as config paths in nested tables ([grid.law.parameters]
+    #: gain = [...]) or quoted ("law.parameters.gain" = [...])
+    grid: dict[str, Any] | None = None
+
+    @field_validator("grid")
+    @classmethod
+    def _grid_lists(cls, value):
+        if value is None:
+            return None
+        flat = _flatten(value)
+        if not flat:
+            raise ValueError("give at least one key with a list of values")
+        for key, values in flat.items():
+            _grid_key(key)
+            if not isinstance(values, list) or not values:
+                raise ValueError(f"{key}: expected a non-empty list of values, got {values!r}")
+            if not all(isinstance(v, (int, float, str, bool)) for v in values):
+                raise ValueError(f"{key}: values must be numbers, strings or booleans")
+            if len(set(map(repr, values))) != len(values):
+                raise ValueError(f"{key}: a value is repeated")
+        return value
+
+    def study_grid(self) -> dict:
+        """The grid as fricdamp.parameter_study takes it (model fields -> values)."""
+        return {_grid_key(k): v for k, v in _flatten(self.grid or {}).items()}
 
 
 class IdentifyConfig(_Section):

@@ -248,3 +248,64 @@ def test_sweep_config_period_budgets_reach_the_solver(tmp_path):
     assert summary["failed_rad_s"] == [] and summary["converged"] == 0
     path.write_text(text.replace("stagnation_periods = 300", "stagnation_periods = 0"))
     assert main(["sweep", str(path), "--out", str(tmp_path / "refused"), "--quiet"]) == 2
+
+
+def test_sweep_with_a_grid_is_a_parameter_study_and_resumes(tmp_path, capsys):
+    import csv
+    import tomllib
+
+    text = (EXAMPLES / "study_case_c.toml").read_text().replace("count = 30", "count = 5")
+    path = tmp_path / "study.toml"
+    path.write_text(text)
+    out = tmp_path / "out"
+    assert main(["sweep", str(path), "--out", str(out), "--jobs", "2", "--quiet"]) == 0
+    rows = list(csv.DictReader((out / "study.csv").read_text().splitlines()))
+    assert len(rows) == 9  # 3 gains x 3 boundary layers, the last key fastest
+    assert [float(r["law.eta"]) for r in rows[:3]] == [1e-4, 1e-3, 1e-2]
+    assert [float(r["law.gain"]) for r in rows[::3]] == [1.25e5, 5e5, 2e6]
+    summary = json.loads((out / "summary.json").read_text())
+    reductions = [c["peak_reduction"] for c in summary["combinations"]]
+    assert summary["largest_peak_reduction"]["peak_reduction"] == max(reductions)
+    assert summary["units"]["peak_reduction"] == "dB"
+    for name in ("study.png", "receptances.png", "report.html"):
+        assert (out / name).stat().st_size > 1000
+    resolved = tomllib.loads((out / "config.toml").read_text())
+    assert resolved["grid"] == {
+        "law": {"parameters": {"gain": [1.25e5, 5e5, 2e6], "eta": [1e-4, 1e-3, 1e-2]}}
+    }
+    sweeps = sorted((out / "sweeps").glob("*.csv"))
+    assert len(sweeps) == 9
+    sweep_rows = list(csv.DictReader(sweeps[4].read_text().splitlines()))
+    peak = max(float(r["amplitude [m]"]) for r in sweep_rows)
+    assert peak == pytest.approx(float(rows[4]["peak_amplitude [m]"]), rel=1e-12)
+    # resumed: every point read back, none recomputed, the same table
+    points = sorted((out / "points").rglob("*.npz"))
+    assert len(points) == 50  # 9 sweeps and the free damper's, 5 frequencies each
+    stamps = {p: p.stat().st_mtime_ns for p in points}
+    study_table = (out / "study.csv").read_text()
+    assert main(["sweep", str(path), "--out", str(out), "--quiet"]) == 2
+    assert "--resume" in capsys.readouterr().err
+    assert main(["sweep", str(path), "--out", str(out), "--resume", "--quiet"]) == 0
+    assert all(p.stat().st_mtime_ns == stamp for p, stamp in stamps.items())
+    assert (out / "study.csv").read_text() == study_table
+
+
+@pytest.mark.parametrize(
+    ("grid", "message"),
+    [
+        ("[grid.plant]\ndamping_ratio = [0.01, 0.02]\n", "plant keys a grid can vary"),
+        ("[grid.sweep]\ntolerance = [1e-8]\n", "sweep.tolerance: not a key a grid can vary"),
+        ("[grid.law.parameters]\ngian = [1.0, 2.0]\n", "has no field 'gian'"),
+        ("[grid.law.parameters]\neta = [1e-3, -1e-3]\n", "law.eta: eta must be > 0"),
+        ("[grid.contact]\nfriction_coefficient = 0.3\n", "expected a non-empty list"),
+        ("[grid.contact]\nfriction_coefficient = [0.3, 0.3]\n", "a value is repeated"),
+    ],
+)
+def test_bad_grids_are_refused_before_anything_is_written(tmp_path, capsys, grid, message):
+    text = (EXAMPLES / "sweep_case_c.toml").read_text() + "\n" + grid
+    path = tmp_path / "study.toml"
+    path.write_text(text)
+    assert main(["sweep", str(path), "--out", str(tmp_path / "out"), "--quiet"]) == 2
+    error = capsys.readouterr().err
+    assert str(path) in error and message in error
+    assert not (tmp_path / "out").exists()

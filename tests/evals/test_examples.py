@@ -50,12 +50,12 @@ def test_parameter_study_example(tmp_path):
     # peak reduction against N = 0 is 0 dB and its normal force never rises; with the
     # study's gain and boundary layer the peak falls far below the free damper's
     module = load("parameter_study")
-    rows = module.main(tmp_path, frequencies=12, jobs=1, gain_factors=(0.0, 4.0), etas=(1e-3,))
-    free, controlled = rows
-    assert free["peak_reduction_dB"] == pytest.approx(0.0, abs=1e-6)
-    assert free["normal_force_max_N"] == 0.0
-    assert controlled["peak_reduction_dB"] > 25.0
-    assert controlled["normal_force_max_N"] > 1.0
+    study = module.main(tmp_path, frequencies=12, jobs=1, gain_factors=(0.0, 4.0), etas=(1e-3,))
+    assert study.peak_reduction[0] == pytest.approx(0.0, abs=1e-6)
+    assert study.normal_force_max[0] == 0.0
+    assert study.peak_reduction[1] > 25.0
+    assert study.normal_force_max[1] > 1.0
     lines = (tmp_path / "parameter_study.csv").read_text().splitlines()
-    assert lines[0].startswith("gain_factor,eta_m_per_s,peak_reduction_dB") and len(lines) == 3
-    assert (tmp_path / "parameter_study.png").stat().st_size > 1000
+    assert lines[0].startswith("law.gain,law.eta,peak_receptance [m/N]") and len(lines) == 3
+    for name in ("parameter_study", "parameter_study_receptances"):
+        assert (tmp_path / f"{name}.png").stat().st_size > 1000

@@ -453,9 +453,10 @@ class _NoBar:
         pass
 
 
-def _progress(total: int, enabled: bool):
+def _progress(total: int, enabled: bool, description: str = "sweep", unit: str = "freq"):
+    """A tqdm bar on stderr (or one that shows nothing)."""
     if not enabled:
         return _NoBar()
     from tqdm import tqdm
 
-    return tqdm(total=total, desc="sweep", unit="freq", leave=False)
+    return tqdm(total=total, desc=description, unit=unit, leave=False)

@@ -9,6 +9,7 @@ The normal force N is set by a control law; the slip force is friction_coefficie
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import ClassVar
 
 from .._validate import dof_index, non_negative, positive
 from ..errors import ParameterError
@@ -62,6 +63,9 @@ class Coulomb:
     dof: int = 0
     other_dof: int | None = None
     static_friction_coefficient: float | None = None
+    #: fields that default to another field's value (a parameter study that replaces the
+    #: source lets a defaulted one follow it)
+    DERIVED_DEFAULTS: ClassVar[dict] = {"static_friction_coefficient": "friction_coefficient"}
 
     def __post_init__(self) -> None:
         _check_common(self)
@@ -90,6 +94,7 @@ class Jenkins:
     dof: int = 0
     other_dof: int | None = None
     static_friction_coefficient: float | None = None
+    DERIVED_DEFAULTS: ClassVar[dict] = Coulomb.DERIVED_DEFAULTS
 
     def __post_init__(self) -> None:
         _check_common(self)

@@ -250,3 +250,143 @@ def plot_frf_estimate(estimate):
     for axis in axes:
         axis.grid(True, which="both", alpha=0.3)
     return figure
+
+
+def _metric_label(study, metric: str) -> str:
+    import dataclasses
+
+    units = {f.name: f.metadata["unit"] for f in dataclasses.fields(study)}
+    if metric not in units or metric in ("names", "values", "omega", "sweeps", "references"):
+        from ..analysis.study import METRICS
+        from ..errors import ParameterError
+
+        raise ParameterError(f"metric must be one of {METRICS}, got {metric!r}")
+    name = metric.replace("_", " ")
+    return f"{name} ({units[metric]})" if units[metric] not in ("", "1") else name
+
+
+def _numeric(values) -> bool:
+    return all(isinstance(v, (int, float)) and not isinstance(v, bool) for v in values)
+
+
+def _grid_axis(axis, values, which: str) -> list:
+    """Positions for a key's values on a categorical axis (ticks labelled); the values in
+    their grid order."""
+    unique = list(dict.fromkeys(values.tolist()))
+    ticks = range(len(unique))
+    labels = [f"{v:g}" if _numeric([v]) else str(v) for v in unique]
+    (axis.set_xticks if which == "x" else axis.set_yticks)(ticks, labels)
+    return unique
+
+
+def plot_study(study, metric: str = "peak_reduction", *, title: str | None = None):
+    """A ParameterStudy's metric over its grid: against the key for one key (log axis where
+    the values are positive and span a factor 20), a map over two (each cell labelled with
+    the value and the frequencies with a periodic orbit), curves against the first key, one
+    per combination of the others, for more."""
+    import numpy as np
+
+    plt = _pyplot()
+    label = _metric_label(study, metric)
+    metric_values = np.asarray(getattr(study, metric), dtype=float)
+    names, values = study.names, study.values
+    total = study.omega.size
+    if len(names) == 2:
+        figure, axis = plt.subplots(figsize=(7.5, 4.8), layout="constrained")
+        columns = _grid_axis(axis, values[:, 1], "x")
+        rows = _grid_axis(axis, values[:, 0], "y")
+        table = np.full((len(rows), len(columns)), np.nan)
+        for k in range(len(metric_values)):
+            i, j = rows.index(values[k, 0]), columns.index(values[k, 1])
+            table[i, j] = metric_values[k]
+        image = axis.imshow(table, origin="lower", cmap="viridis", aspect="auto")
+        finite = table[np.isfinite(table)]
+        middle = 0.5 * (finite.min() + finite.max()) if finite.size else 0.0
+        for k in range(len(metric_values)):
+            i, j = rows.index(values[k, 0]), columns.index(values[k, 1])
+            colour = "k" if np.isfinite(table[i, j]) and table[i, j] > middle else "w"
+            axis.text(
+                j,
+                i,
+                f"{metric_values[k]:.3g}\n{int(study.converged[k])}/{total} periodic",
+                ha="center",
+                va="center",
+                color=colour,
+                fontsize=8,
+            )
+        axis.set_xlabel(names[1])
+        axis.set_ylabel(names[0])
+        figure.colorbar(image, ax=axis, label=label)
+    else:
+        figure, axis = plt.subplots(figsize=(7.5, 4.5), layout="constrained")
+        first = values[:, 0]
+        numeric = _numeric(first.tolist())
+        if numeric:
+            x = first.astype(float)
+            if np.all(x > 0) and x.max() >= 20 * x.min():
+                axis.set_xscale("log")
+        else:
+            unique = _grid_axis(axis, first, "x")
+            x = np.array([unique.index(v) for v in first], dtype=float)
+        groups: dict = {}
+        for k in range(len(metric_values)):
+            key = tuple(values[k, 1:].tolist())
+            groups.setdefault(key, []).append(k)
+        for key, members in groups.items():
+            text = ", ".join(
+                f"{n} = {v:g}" if _numeric([v]) else f"{n} = {v}"
+                for n, v in zip(names[1:], key, strict=True)
+            )
+            axis.plot(x[members], metric_values[members], "o-", label=text or None)
+        if len(groups) > 1:
+            axis.legend(fontsize=8)
+        axis.set_xlabel(names[0])
+        axis.set_ylabel(label)
+        axis.grid(True, alpha=0.3)
+    axis.set_title(
+        title or f"fricdamp {study.version}: parameter study, {len(metric_values)} sweeps"
+    )
+    return figure
+
+
+def plot_study_receptances(study, *, title: str | None = None):
+    """|receptance| against frequency for every combination of a ParameterStudy, with the
+    free damper's (N = 0) dashed; the legend names each combination's values (up to 12;
+    colours only beyond)."""
+    import numpy as np
+
+    plt = _pyplot()
+    figure, axis = plt.subplots(figsize=(8, 5), layout="constrained")
+    f = study.omega / (2 * np.pi)
+    shown = set()
+    for reference in study.references:
+        if id(reference) in shown:
+            continue
+        shown.add(id(reference))
+        axis.semilogy(
+            f,
+            np.abs(reference.receptance),
+            "--",
+            color="0.5",
+            label="free damper (N = 0)" if len(shown) == 1 else None,
+        )
+    colours = plt.get_cmap("viridis")(np.linspace(0.0, 0.9, len(study.sweeps)))
+    for k, sweep in enumerate(study.sweeps):
+        text = ", ".join(
+            f"{n} = {v:g}" if _numeric([v]) else f"{n} = {v}"
+            for n, v in zip(study.names, study.values[k], strict=True)
+        )
+        axis.semilogy(
+            f,
+            np.abs(sweep.receptance),
+            color=colours[k],
+            label=text if len(study.sweeps) <= 12 else None,
+        )
+    axis.set_xlabel("frequency (Hz)")
+    axis.set_ylabel("|receptance| (m/N)")
+    axis.legend(fontsize=7)
+    axis.grid(True, which="both", alpha=0.3)
+    axis.set_title(
+        title or f"fricdamp {study.version}: {len(study.sweeps)} sweeps of a parameter study"
+    )
+    return figure

@@ -1,0 +1,353 @@
+"""Parameter studies: a receptance sweep per combination of a grid of model parameters.
+
+Each combination of the grid's values (every value of the first parameter with every value
+of the second, ...) is the model with those fields replaced: plant, contact and law fields by
+their dataclass names, and the force amplitude. Each gets a frequency sweep (serial, so its
+continuation from frequency to frequency is intact; the combinations run on a process pool)
+and the metrics a comparison of laws needs (Coelho et al. 2014 section 5): the resonance
+peak and how far it lies below the free damper's (every normal force 0, same structure and
+force), the friction and normal force levels, the energy per cycle, and how many
+frequencies have a periodic orbit.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import itertools
+import os
+import re
+from concurrent.futures import ProcessPoolExecutor
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from .. import __version__
+from .._records import unit as _unit
+from .._validate import array_1d, finite
+from ..errors import ParameterError
+from .metrics import peak_reduction
+from .sweep import FrequencySweep, _progress, frequency_sweep
+
+#: a grid key: force_amplitude, or plant / contact / law (optionally [k] of a list), a field
+_PATH = re.compile(r"^(?:(plant|contact|law)(?:\[(\d+)\])?\.([A-Za-z_]\w*)|force_amplitude)$")
+#: the metrics per combination, in the order of ParameterStudy.table's columns
+METRICS = (
+    "peak_receptance",
+    "peak_omega",
+    "peak_amplitude",
+    "peak_reduction",
+    "friction_force_max",
+    "normal_force_max",
+    "energy_per_cycle_max",
+    "converged",
+)
+
+
+@dataclass(frozen=True)
+class Combination:
+    """One point of a parameter grid: its values and the model they make."""
+
+    values: dict = _unit("", "grid key -> value")
+    plant: object = _unit("")
+    contact: object = _unit("")
+    law: object = _unit("")
+    force_amplitude: float = _unit("N")
+
+
+@dataclass(frozen=True)
+class ParameterStudy:
+    """A receptance sweep per grid combination and its metrics (one entry per combination,
+    in grid order: the last key varies fastest)."""
+
+    names: tuple = _unit("", "the grid keys, in grid order")
+    values: np.ndarray = _unit("", "(combinations, keys): each combination's values")
+    omega: np.ndarray = _unit("rad/s", "the sweeps' frequencies")
+    peak_receptance: np.ndarray = _unit("m/N", "largest |receptance| of the sweep")
+    peak_omega: np.ndarray = _unit("rad/s", "where it lies")
+    peak_amplitude: np.ndarray = _unit("m", "largest steady-state amplitude of the sweep")
+    peak_reduction: np.ndarray = _unit(
+        "dB",
+        "20 log10 of the free damper's peak |receptance| (every normal force 0, same "
+        "structure and force) over this one's; NaN if either sweep has no usable point",
+    )
+    friction_force_max: np.ndarray = _unit("N", "largest friction force over the sweep")
+    normal_force_max: np.ndarray = _unit("N", "largest normal force over the sweep")
+    energy_per_cycle_max: np.ndarray = _unit("J", "largest friction work per forcing period")
+    converged: np.ndarray = _unit("1", "frequencies with a periodic orbit")
+    sweeps: tuple = _unit("", "each combination's FrequencySweep")
+    references: tuple = _unit("", "each combination's free-damper FrequencySweep")
+    parameters: dict = _unit("", "sweep options and the base model")
+    version: str = _unit("", "fricdamp version")
+
+    def table(self) -> tuple[list[str], list[list]]:
+        """(header, rows): one row per combination, its values then the metrics, units in
+        the header."""
+        units = {f.name: f.metadata["unit"] for f in dataclasses.fields(self)}
+        header = list(self.names) + [f"{name} [{units[name]}]" for name in METRICS]
+        header[-1] = f"converged [of {self.omega.size}]"
+        rows = []
+        for i in range(len(self.sweeps)):
+            row = [_plain(v) for v in self.values[i]]
+            row += [float(getattr(self, name)[i]) for name in METRICS[:-1]]
+            rows.append(row + [int(self.converged[i])])
+        return header, rows
+
+    def plot(self, metric: str = "peak_reduction", **kwargs):
+        """A metric over the grid (matplotlib Figure): a curve for one key, a map for two,
+        curves against the first key for more."""
+        from ..plotting import plot_study
+
+        return plot_study(self, metric, **kwargs)
+
+    def plot_receptances(self, **kwargs):
+        """Every combination's |receptance| and the free damper's (matplotlib Figure)."""
+        from ..plotting import plot_study_receptances
+
+        return plot_study_receptances(self, **kwargs)
+
+
+def _plain(value):
+    """A grid value as a CSV cell."""
+    return value if isinstance(value, (str, bool, int)) else float(value)
+
+
+def grid_combinations(plant, contact, law, grid: dict, *, force_amplitude: float):
+    """The model at every combination of ``grid`` (key -> list of values), in grid order.
+
+    Keys: ``force_amplitude``, or ``plant.<field>``, ``contact.<field>``, ``law.<field>``
+    (a dataclass field of that object, e.g. ``law.gain``, ``contact.friction_coefficient``,
+    ``plant.damping``); where contact or law is a list, ``contact[k].<field>`` names one
+    entry and ``contact.<field>`` all of them. Every combination is built (and so validated
+    by the objects themselves) before anything runs; a bad key or value raises
+    ParameterError naming the key and the combination.
+    """
+    if not isinstance(grid, dict) or not grid:
+        raise ParameterError("grid must be a non-empty dict of key -> list of values")
+    names = list(grid)
+    columns = []
+    for name in names:
+        if not isinstance(name, str) or not _PATH.match(name):
+            raise ParameterError(
+                f"grid key {name!r}: expected force_amplitude or plant.<field>, "
+                "contact.<field>, law.<field> (contact[k]. / law[k]. for one entry of a list)"
+            )
+        values = grid[name]
+        if isinstance(values, (str, bytes)) or not hasattr(values, "__len__") or not len(values):
+            raise ParameterError(f"grid key {name!r}: expected a non-empty list of values")
+        columns.append(list(values))
+    combinations = []
+    for chosen in itertools.product(*columns):
+        values = dict(zip(names, chosen, strict=True))
+        model = {"plant": plant, "contact": contact, "law": law}
+        amplitude = force_amplitude
+        for name, value in values.items():
+            if name == "force_amplitude":
+                amplitude = value
+                continue
+            which, index, field = _PATH.match(name).groups()
+            model[which] = _replaced(model[which], which, index, field, value, values)
+        amplitude = finite("force_amplitude", amplitude)
+        combinations.append(Combination(values, **model, force_amplitude=amplitude))
+    return names, combinations
+
+
+def _replaced(item, which, index, field, value, values):
+    """item (one object or a list of them) with field set to value (in entry index, or in
+    every entry)."""
+    if isinstance(item, (list, tuple)):
+        entries = list(item)
+        if index is not None and int(index) >= len(entries):
+            raise ParameterError(
+                f"grid key {which}[{index}].{field}: the model has {len(entries)} {which}s"
+            )
+        chosen = range(len(entries)) if index is None else [int(index)]
+        for k in chosen:
+            entries[k] = _replaced(entries[k], which, None, field, value, values)
+        return type(item)(entries)
+    if index is not None and int(index) > 0:
+        raise ParameterError(f"grid key {which}[{index}].{field}: the model has one {which}")
+    if not dataclasses.is_dataclass(item):
+        raise ParameterError(f"grid key {which}.{field}: {type(item).__name__} has no fields")
+    fields = [f.name for f in dataclasses.fields(item) if f.init]
+    if field not in fields:
+        raise ParameterError(
+            f"grid key {which}.{field}: {type(item).__name__} has no field {field!r}; its "
+            f"fields are {fields}"
+        )
+    changes = {field: value}
+    # a field that took its default from this one (a contact's static coefficient, equal to
+    # the kinetic one unless given) follows it
+    for derived, source in getattr(item, "DERIVED_DEFAULTS", {}).items():
+        if source == field and getattr(item, derived) == getattr(item, source):
+            changes[derived] = None
+    try:
+        return dataclasses.replace(item, **changes)
+    except (ParameterError, TypeError, ValueError) as error:
+        raise ParameterError(f"grid combination {values}: {which}.{field}: {error}") from None
+
+
+def parameter_study(
+    plant,
+    contact,
+    law,
+    omegas,
+    *,
+    force_amplitude: float,
+    grid: dict,
+    jobs: int | None = None,
+    progress: bool = True,
+    checkpoint: str | os.PathLike | None = None,
+    **sweep_options,
+) -> ParameterStudy:
+    """A receptance sweep and its metrics at every combination of a parameter grid.
+
+    Parameters
+    ----------
+    plant, contact, law, force_amplitude
+        The base model, as for :func:`fricdamp.frequency_sweep`.
+    omegas : array of float
+        Forcing frequencies, rad/s, the same for every combination.
+    grid : dict
+        Key -> list of values; see :func:`grid_combinations` for the keys. For example
+        ``{"law.gain": [1e5, 5e5], "law.eta": [1e-4, 1e-3, 1e-2]}`` is six sweeps.
+    jobs : int or None
+        Processes running combinations side by side (None: all cores); each sweep runs
+        serially in its process.
+    progress : bool
+        A progress bar (tqdm, on stderr) over the sweeps.
+    checkpoint : path, optional
+        A folder holding each sweep's checkpoint (``combination-NNNN``, ``reference-NNNN``):
+        run again with the same folder and grid to resume; finished points are read back.
+    **sweep_options
+        Passed to :func:`fricdamp.frequency_sweep` (direction, dof, excitation_dof,
+        steps_per_period, tolerance, solver, ...). With direction="both" the metrics are
+        the up branch's.
+
+    The free damper (every law replaced by a passive one at N = 0) is swept once per
+    distinct structure and force, i.e. per combination of the keys outside ``law``.
+    """
+    omegas = np.sort(array_1d("omegas", omegas, strictly_positive=True))
+    for reserved in ("jobs", "progress", "checkpoint", "force_amplitude"):
+        sweep_options.pop(reserved, None)
+    names, combinations = grid_combinations(
+        plant, contact, law, grid, force_amplitude=force_amplitude
+    )
+    from ..laws import Passive
+
+    def free(item):
+        return [Passive(0.0)] * len(item) if isinstance(item, (list, tuple)) else Passive(0.0)
+
+    # the free damper per distinct structure and force (keys outside law)
+    structure_keys = [k for k in names if not k.startswith("law")]
+    reference_of, references = [], {}
+    for combination in combinations:
+        key = tuple(repr(combination.values[k]) for k in structure_keys)
+        if key not in references:
+            references[key] = (len(references), combination)
+        reference_of.append(references[key][0])
+    folder = None if checkpoint is None else Path(checkpoint)
+    tasks = [
+        (
+            c.plant,
+            c.contact,
+            free(c.law),
+            c.force_amplitude,
+            None if folder is None else folder / f"reference-{index:04d}",
+        )
+        for index, c in references.values()
+    ] + [
+        (
+            c.plant,
+            c.contact,
+            c.law,
+            c.force_amplitude,
+            None if folder is None else folder / f"combination-{i:04d}",
+        )
+        for i, c in enumerate(combinations)
+    ]
+    workers = (os.cpu_count() or 1) if jobs is None else int(jobs)
+    if workers < 1:
+        raise ParameterError(f"jobs must be >= 1 or None, got {jobs!r}")
+    # the first task alone in this process: a bad sweep option fails here, not in a worker
+    arguments = [(*task, omegas, sweep_options) for task in tasks]
+    bar = _progress(len(tasks), progress, "study", "sweep")
+    done = [_sweep_task(arguments[0])]
+    bar.update(1)
+    if workers > 1 and len(tasks) > 2:
+        with ProcessPoolExecutor(max_workers=min(workers, len(tasks) - 1)) as pool:
+            for result in pool.map(_sweep_task, arguments[1:]):
+                done.append(result)
+                bar.update(1)
+    else:
+        for item in arguments[1:]:
+            done.append(_sweep_task(item))
+            bar.update(1)
+    bar.close()
+    free_sweeps, sweeps = done[: len(references)], done[len(references) :]
+    reference_sweeps = tuple(free_sweeps[k] for k in reference_of)
+    metrics = {name: [] for name in METRICS}
+    for sweep, reference in zip(sweeps, reference_sweeps, strict=True):
+        for name, value in _metrics(sweep, reference).items():
+            metrics[name].append(value)
+    values = np.empty((len(combinations), len(names)), dtype=object)
+    for i, combination in enumerate(combinations):
+        values[i] = [combination.values[k] for k in names]
+    return ParameterStudy(
+        names=tuple(names),
+        values=values,
+        omega=omegas,
+        sweeps=tuple(sweeps),
+        references=reference_sweeps,
+        parameters={
+            "plant": plant,
+            "contact": contact,
+            "law": law,
+            "force_amplitude": force_amplitude,
+            "grid": {k: list(v) for k, v in grid.items()},
+            **sweep_options,
+        },
+        version=__version__,
+        **{name: np.array(v) for name, v in metrics.items()},
+    )
+
+
+def _sweep_task(arguments) -> FrequencySweep:
+    """One sweep of a study (a process pool's task)."""
+    plant, contact, law, amplitude, checkpoint, omegas, options = arguments
+    return frequency_sweep(
+        plant,
+        contact,
+        law,
+        omegas,
+        force_amplitude=amplitude,
+        jobs=1,
+        progress=False,
+        checkpoint=checkpoint,
+        **options,
+    )
+
+
+def _metrics(sweep: FrequencySweep, reference: FrequencySweep) -> dict:
+    magnitude = np.abs(sweep.receptance)
+    usable = np.isfinite(magnitude)
+    peak = int(np.argmax(np.where(usable, magnitude, -np.inf))) if usable.any() else None
+    try:
+        reduction = peak_reduction(sweep, reference)
+    except ParameterError:  # a sweep without a usable point
+        reduction = np.nan
+
+    def largest(values):
+        finite_values = values[np.isfinite(values)]
+        return float(finite_values.max()) if finite_values.size else np.nan
+
+    return {
+        "peak_receptance": np.nan if peak is None else float(magnitude[peak]),
+        "peak_omega": np.nan if peak is None else float(sweep.omega[peak]),
+        "peak_amplitude": largest(sweep.amplitude),
+        "peak_reduction": reduction,
+        "friction_force_max": largest(sweep.friction_force_max),
+        "normal_force_max": largest(sweep.normal_force_max),
+        "energy_per_cycle_max": largest(sweep.energy_per_cycle),
+        "converged": int(np.sum(sweep.converged)),
+    }

@@ -1,0 +1,227 @@
+"""Parameter studies: grid combinations, metrics against closed forms and homogeneity,
+parallel and resumed runs, tables and figures."""
+
+import numpy as np
+import pytest
+from conftest import linear_receptance
+
+import fricdamp as fd
+from fricdamp.analysis import grid_combinations
+from fricdamp.errors import ParameterError
+
+MASS, STIFFNESS = 1.0, 2.5e4
+DAMPING = 2 * 0.01 * np.sqrt(STIFFNESS * MASS)
+TANGENTIAL = 5e4
+WN = np.sqrt(STIFFNESS / MASS)
+PLANT = fd.Oscillator(MASS, STIFFNESS, DAMPING)
+CONTACT = fd.Jenkins(0.2, TANGENTIAL)
+
+
+def test_grid_combinations_in_grid_order_with_the_named_fields_replaced():
+    names, combinations = grid_combinations(
+        PLANT,
+        CONTACT,
+        fd.laws.BoundaryLayer(gain=1e5, eta=1e-3),
+        {"law.gain": [1e5, 2e5], "contact.friction_coefficient": [0.1, 0.2, 0.3]},
+        force_amplitude=1.0,
+    )
+    assert names == ["law.gain", "contact.friction_coefficient"]
+    assert len(combinations) == 6
+    # the last key varies fastest
+    assert [c.values["contact.friction_coefficient"] for c in combinations[:3]] == [0.1, 0.2, 0.3]
+    assert [c.law.gain for c in combinations] == [1e5] * 3 + [2e5] * 3
+    assert [c.contact.friction_coefficient for c in combinations] == [0.1, 0.2, 0.3] * 2
+    for c in combinations:  # nothing else changes
+        assert c.law.eta == 1e-3 and c.contact.tangential_stiffness == TANGENTIAL
+        assert c.plant is PLANT and c.force_amplitude == 1.0
+
+
+def test_grid_keys_for_lists_plant_and_force():
+    contacts = [fd.Jenkins(0.2, TANGENTIAL), fd.Jenkins(0.3, TANGENTIAL)]
+    laws = [fd.laws.Passive(1.0), fd.laws.Passive(2.0)]
+    _, combinations = grid_combinations(
+        PLANT,
+        contacts,
+        laws,
+        {
+            "contact[1].friction_coefficient": [0.5],
+            "law.normal_force": [7.0],
+            "plant.damping": [3.0],
+            "force_amplitude": [4.0],
+        },
+        force_amplitude=1.0,
+    )
+    (only,) = combinations
+    assert [c.friction_coefficient for c in only.contact] == [0.2, 0.5]
+    assert [law.normal_force for law in only.law] == [7.0, 7.0]  # law. sets every entry
+    assert only.plant.damping == 3.0 and only.plant.stiffness == STIFFNESS
+    assert only.force_amplitude == 4.0
+
+
+@pytest.mark.parametrize(
+    ("grid", "message"),
+    [
+        ({}, "non-empty dict"),
+        ({"sweep.tolerance": [1e-8]}, "expected force_amplitude or plant"),
+        ({"law.gain": 3.0}, "non-empty list"),
+        ({"law.gain": []}, "non-empty list"),
+        ({"law.gian": [1.0]}, "has no field 'gian'; its fields are"),
+        ({"contact[2].friction_coefficient": [0.1]}, "the model has one contact"),
+        ({"law.eta": [1e-3, -1.0]}, r"combination \{'law.eta': -1.0\}: law.eta: eta must be > 0"),
+    ],
+)
+def test_bad_grids_are_refused_naming_the_key(grid, message):
+    with pytest.raises(ParameterError, match=message):
+        grid_combinations(
+            PLANT, CONTACT, fd.laws.BoundaryLayer(gain=1e5, eta=1e-3), grid, force_amplitude=1.0
+        )
+
+
+def test_free_and_stuck_dampers_against_their_closed_forms():
+    # N = 0: the bare oscillator; N = 1e6 N: the Jenkins spring never slips (kt |x| stays far
+    # below mu N), a linear oscillator of stiffness k + kt. Both receptances, their peaks and
+    # the stuck spring's force are closed forms the sweeps did not produce.
+    omegas = np.linspace(0.5, 2.0, 31) * WN
+    study = fd.parameter_study(
+        PLANT,
+        CONTACT,
+        fd.laws.Passive(0.0),
+        omegas,
+        force_amplitude=2.0,
+        grid={"law.normal_force": [0.0, 1e6]},
+        jobs=1,
+        progress=False,
+    )
+    free = linear_receptance(MASS, STIFFNESS, DAMPING, omegas)
+    stuck = linear_receptance(MASS, STIFFNESS + TANGENTIAL, DAMPING, omegas)
+    np.testing.assert_allclose(study.sweeps[0].receptance, free, rtol=1e-8)
+    np.testing.assert_allclose(study.sweeps[1].receptance, stuck, rtol=1e-8)
+    np.testing.assert_allclose(study.references[1].receptance, free, rtol=1e-8)
+    assert study.references[0] is study.references[1]  # one free damper: only law keys vary
+    np.testing.assert_allclose(study.peak_receptance, [np.abs(free).max(), np.abs(stuck).max()])
+    assert study.peak_omega[1] == omegas[np.argmax(np.abs(stuck))]
+    expected = 20 * np.log10(np.abs(free).max() / np.abs(stuck).max())
+    np.testing.assert_allclose(study.peak_reduction, [0.0, expected], atol=1e-7)
+    # amplitude and force: the largest of 100 samples a period (within 1 - cos(pi / 100))
+    np.testing.assert_allclose(study.peak_amplitude, 2.0 * study.peak_receptance, rtol=5e-4)
+    np.testing.assert_allclose(
+        study.friction_force_max[1], TANGENTIAL * 2.0 * np.abs(stuck).max(), rtol=5e-4
+    )
+    np.testing.assert_allclose(study.normal_force_max, [0.0, 1e6])
+    assert np.all(study.energy_per_cycle_max < 1e-12)  # neither slips
+    assert list(study.converged) == [31, 31]
+
+
+def test_case_a_receptance_does_not_depend_on_the_force():
+    # case A is homogeneous of degree one: 3 F0 gives 3 times the response, so the same
+    # receptance; a force key gives each force its own free damper
+    from fricdamp.studies.coelho2014 import Rig
+
+    rig = Rig()
+    omegas = np.linspace(0.9, 1.5, 6) * rig.natural_frequency
+    study = fd.parameter_study(
+        rig.plant,
+        rig.contact,
+        fd.laws.PeakOptimal(),
+        omegas,
+        force_amplitude=1.0,
+        grid={"force_amplitude": [1.0, 3.0]},
+        jobs=1,
+        progress=False,
+    )
+    one, three = study.sweeps
+    assert one.converged.all() and three.converged.all()
+    np.testing.assert_allclose(three.receptance, one.receptance, rtol=1e-9)
+    # max |x| to 1e-6: case A's orbits form a family along a mean offset, neutral (multiplier
+    # 1), that the first harmonic does not see; continuation places each sweep's orbits on
+    # it to within what the periodicity tolerance fixes (2e-7 of the amplitude here)
+    np.testing.assert_allclose(three.amplitude, 3.0 * one.amplitude, rtol=1e-6)
+    assert study.references[0] is not study.references[1]
+    np.testing.assert_allclose(study.peak_reduction[1], study.peak_reduction[0], rtol=1e-9)
+    assert study.peak_reduction[0] > 10.0  # case A lowers the free damper's peak
+
+
+def test_parallel_and_resumed_studies_equal_the_serial_one(tmp_path):
+    omegas = np.linspace(0.7, 1.5, 7) * WN
+    args = (PLANT, CONTACT, fd.laws.Passive(1.0), omegas)
+    grid = {"law.normal_force": [0.5, 2.0, 8.0]}
+    serial = fd.parameter_study(*args, force_amplitude=1.0, grid=grid, jobs=1, progress=False)
+    parallel = fd.parameter_study(
+        *args, force_amplitude=1.0, grid=grid, jobs=2, progress=False, checkpoint=tmp_path
+    )
+    resumed = fd.parameter_study(
+        *args, force_amplitude=1.0, grid=grid, jobs=2, progress=False, checkpoint=tmp_path
+    )
+    for study in (parallel, resumed):
+        for a, b in zip(serial.sweeps, study.sweeps, strict=True):
+            np.testing.assert_array_equal(a.receptance, b.receptance)
+        np.testing.assert_array_equal(serial.peak_reduction, study.peak_reduction)
+    assert sorted(p.name for p in tmp_path.iterdir()) == [
+        "combination-0000",
+        "combination-0001",
+        "combination-0002",
+        "reference-0000",
+    ]
+    with pytest.raises(ParameterError, match="different sweep"):
+        fd.parameter_study(
+            *args,
+            force_amplitude=1.0,
+            grid={"law.normal_force": [0.7, 2.0, 8.0]},
+            jobs=1,
+            progress=False,
+            checkpoint=tmp_path,
+        )
+
+
+def test_table_and_figures():
+    omegas = np.linspace(0.8, 1.4, 4) * WN
+    study = fd.parameter_study(
+        PLANT,
+        CONTACT,
+        fd.laws.Passive(1.0),
+        omegas,
+        force_amplitude=1.0,
+        grid={"law.normal_force": [1.0, 2.0], "contact.friction_coefficient": [0.2, 0.4]},
+        jobs=1,
+        progress=False,
+        steps_per_period=50,
+    )
+    header, rows = study.table()
+    assert header[:3] == [
+        "law.normal_force",
+        "contact.friction_coefficient",
+        "peak_receptance [m/N]",
+    ]
+    assert header[-1] == "converged [of 4]" and len(rows) == 4
+    assert rows[1][:2] == [1.0, 0.4] and rows[1][-1] == 4
+    # mu N is what the contact sees: (1 N, 0.4) and (2 N, 0.2) are the same damper (all
+    # but the normal force alike)
+    same = [
+        i for i, name in enumerate(header) if not name.startswith(("law.", "contact.", "normal"))
+    ]
+    assert [rows[1][i] for i in same] == pytest.approx([rows[2][i] for i in same], rel=1e-9)
+    figure = study.plot()  # two keys: a map with a colour bar
+    assert figure.axes[0].get_xlabel() == "contact.friction_coefficient"
+    assert figure.axes[1].get_ylabel() == "peak reduction (dB)"
+    one_key = fd.parameter_study(
+        PLANT,
+        CONTACT,
+        fd.laws.Passive(1.0),
+        omegas,
+        force_amplitude=1.0,
+        grid={"law.normal_force": [0.5, 1.0, 2.0]},
+        jobs=1,
+        progress=False,
+        steps_per_period=50,
+    )
+    (curve,) = one_key.plot("friction_force_max").axes[0].get_lines()
+    np.testing.assert_array_equal(curve.get_xdata(), [0.5, 1.0, 2.0])
+    np.testing.assert_array_equal(curve.get_ydata(), one_key.friction_force_max)
+    # 4 sweeps and a free damper per friction coefficient (the keys outside law), one legend
+    # entry for those
+    receptances = study.plot_receptances().axes[0]
+    assert len(receptances.get_lines()) == 6
+    labels = [text.get_text() for text in receptances.get_legend().get_texts()]
+    assert labels.count("free damper (N = 0)") == 1 and len(labels) == 5
+    with pytest.raises(ParameterError, match="metric must be one of"):
+        study.plot("sweeps")
