@@ -227,54 +227,6 @@ def _simulate(args) -> int:
     return 0
 
 
-#: sweep.csv's columns (one row per frequency)
-_SWEEP_HEADER = [
-    "omega [rad/s]",
-    "amplitude [m]",
-    "receptance_real [m/N]",
-    "receptance_imag [m/N]",
-    "phase [rad]",
-    "friction_force_max [N]",
-    "friction_force_rms [N]",
-    "normal_force_max [N]",
-    "normal_force_rms [N]",
-    "energy_per_cycle [J]",
-    "stick_fraction",
-    "floquet_multiplier",
-    "monodromy",
-    "converged",
-    "order",
-    "solver",
-    "error",
-]
-
-
-def _sweep_rows(branch) -> list[list]:
-    """sweep.csv's rows for one branch of a FrequencySweep."""
-    return [
-        [
-            branch.omega[i],
-            branch.amplitude[i],
-            branch.receptance[i].real,
-            branch.receptance[i].imag,
-            branch.phase[i],
-            branch.friction_force_max[i],
-            branch.friction_force_rms[i],
-            branch.normal_force_max[i],
-            branch.normal_force_rms[i],
-            branch.energy_per_cycle[i],
-            branch.stick_fraction[i],
-            branch.floquet_multiplier[i],
-            branch.monodromy[i],
-            bool(branch.converged[i]),
-            int(branch.order[i]),
-            branch.solver[i],
-            branch.errors[i],
-        ]
-        for i in range(branch.omega.size)
-    ]
-
-
 def _sweep_options(sweep_settings) -> dict:
     """frequency_sweep's keyword arguments from a [sweep] table (force and jobs aside)."""
     return {
@@ -295,7 +247,7 @@ def _sweep(args) -> int:
     import fricdamp as fd
 
     from . import config as configs
-    from .runs import RunRecord, save_figure, write_config, write_json, write_table
+    from .runs import RunRecord, save_figure, write_config, write_json
 
     settings = configs.load(args.config, "sweep")
     plant, contact, law = configs.build(settings, args.config)
@@ -334,9 +286,8 @@ def _sweep(args) -> int:
     if sweep.down is not None:
         branches.append(("down", sweep.down))
     summary = {"direction": sweep_settings.direction, "frequencies": int(omegas.size)}
-    for name, branch in branches:
-        file = "sweep.csv" if name != "down" else "sweep_down.csv"
-        tables[f"{name} sweep"] = write_table(out / file, _SWEEP_HEADER, _sweep_rows(branch))
+    for (name, branch), path in zip(branches, sweep.save(out / "sweep.csv"), strict=True):
+        tables[f"{name} sweep"] = path
         peak = int(np.nanargmax(branch.amplitude)) if np.any(np.isfinite(branch.amplitude)) else 0
         summary[name] = {
             "peak_amplitude_m": float(branch.amplitude[peak]),
@@ -371,7 +322,7 @@ def _grid_study(args, settings, model, out: Path, finished) -> int:
     from fricdamp.analysis.study import METRICS
 
     from . import config as configs
-    from .runs import RunRecord, save_figure, write_config, write_json, write_table
+    from .runs import RunRecord, save_figure, write_config, write_json
 
     grid = settings.study_grid()
     sweep_settings = settings.sweep
@@ -398,10 +349,7 @@ def _grid_study(args, settings, model, out: Path, finished) -> int:
     except ParameterError as error:
         raise configs.ConfigError(f"{args.config}: {error}") from None
     header, rows = study.table()
-    tables = {"parameter study": write_table(out / "study.csv", header, rows)}
-    (out / "sweeps").mkdir(exist_ok=True)
-    for k, sweep in enumerate(study.sweeps):
-        write_table(out / "sweeps" / f"combination-{k:04d}.csv", _SWEEP_HEADER, _sweep_rows(sweep))
+    tables = {"parameter study": study.save(out)[0]}
     units = {f.name: f.metadata["unit"] for f in dataclasses.fields(study)}
     combinations = [
         {

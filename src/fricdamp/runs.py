@@ -16,7 +16,6 @@ import html
 import io
 import json
 import math
-import os
 import platform
 import sys
 from pathlib import Path
@@ -24,19 +23,7 @@ from pathlib import Path
 import numpy as np
 
 from . import __version__
-
-
-def atomic_write(path: Path, data: bytes | str) -> Path:
-    """Write ``data`` to ``path`` through a temporary file and a rename."""
-    path = Path(path)
-    partial = path.with_name(path.name + ".partial")
-    mode = "wb" if isinstance(data, bytes) else "w"
-    with open(partial, mode) as handle:
-        handle.write(data)
-        handle.flush()
-        os.fsync(handle.fileno())
-    os.replace(partial, path)
-    return path
+from ._files import atomic_write, write_table  # noqa: F401 (re-exported: run folders write tables)
 
 
 def jsonable(value):
@@ -61,16 +48,6 @@ def jsonable(value):
 def write_json(path: Path, value) -> Path:
     """Write ``value`` as indented JSON, atomically."""
     return atomic_write(path, json.dumps(jsonable(value), indent=2) + "\n")
-
-
-def write_table(path: Path, header: list[str], rows) -> Path:
-    """Write a CSV table atomically (floats with full precision)."""
-    buffer = io.StringIO()
-    writer = csv.writer(buffer)
-    writer.writerow(header)
-    for row in rows:
-        writer.writerow([repr(float(v)) if isinstance(v, (float, np.floating)) else v for v in row])
-    return atomic_write(path, buffer.getvalue())
 
 
 def write_npz(path: Path, **arrays) -> Path:

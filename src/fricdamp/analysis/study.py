@@ -93,6 +93,19 @@ class ParameterStudy:
             rows.append(row + [int(self.converged[i])])
         return header, rows
 
+    def save(self, folder: str | os.PathLike) -> list[Path]:
+        """Write ``study.csv`` (the table) and each combination's sweep as
+        ``sweeps/combination-NNNN.csv`` into folder (atomically); returns the paths, the
+        table's first."""
+        from .._files import write_table
+
+        folder = Path(folder)
+        (folder / "sweeps").mkdir(parents=True, exist_ok=True)
+        paths = [write_table(folder / "study.csv", *self.table())]
+        for k, sweep in enumerate(self.sweeps):
+            paths += sweep.save(folder / "sweeps" / f"combination-{k:04d}.csv")
+        return paths
+
     def plot(self, metric: str = "peak_reduction", **kwargs):
         """A metric over the grid (matplotlib Figure): a curve for one key, a map for two,
         curves against the first key for more."""

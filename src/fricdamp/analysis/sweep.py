@@ -77,6 +77,68 @@ class FrequencySweep:
 
         return plot_sweep(self, **kwargs)
 
+    def save(self, path: str | os.PathLike) -> list[Path]:
+        """Write the sweep as CSV (a row per frequency, units in the header; atomically);
+        with a down branch, that one to ``<name>_down.csv`` beside it. Returns the paths."""
+        from .._files import write_table
+
+        path = Path(path)
+        if path.suffix != ".csv":
+            path = path.with_name(path.name + ".csv")
+        paths = [write_table(path, list(CSV_COLUMNS), _rows(self))]
+        if self.down is not None:
+            down = path.with_name(path.stem + "_down.csv")
+            paths.append(write_table(down, list(CSV_COLUMNS), _rows(self.down)))
+        return paths
+
+
+#: FrequencySweep.save's columns
+CSV_COLUMNS = (
+    "omega [rad/s]",
+    "amplitude [m]",
+    "receptance_real [m/N]",
+    "receptance_imag [m/N]",
+    "phase [rad]",
+    "friction_force_max [N]",
+    "friction_force_rms [N]",
+    "normal_force_max [N]",
+    "normal_force_rms [N]",
+    "energy_per_cycle [J]",
+    "stick_fraction",
+    "floquet_multiplier",
+    "monodromy",
+    "converged",
+    "order",
+    "solver",
+    "error",
+)
+
+
+def _rows(branch) -> list[list]:
+    """CSV rows of one branch, in CSV_COLUMNS order."""
+    return [
+        [
+            branch.omega[i],
+            branch.amplitude[i],
+            branch.receptance[i].real,
+            branch.receptance[i].imag,
+            branch.phase[i],
+            branch.friction_force_max[i],
+            branch.friction_force_rms[i],
+            branch.normal_force_max[i],
+            branch.normal_force_rms[i],
+            branch.energy_per_cycle[i],
+            branch.stick_fraction[i],
+            branch.floquet_multiplier[i],
+            branch.monodromy[i],
+            bool(branch.converged[i]),
+            int(branch.order[i]),
+            branch.solver[i],
+            branch.errors[i],
+        ]
+        for i in range(branch.omega.size)
+    ]
+
 
 _FIELDS = (
     "amplitude",

@@ -173,7 +173,7 @@ def test_parallel_and_resumed_studies_equal_the_serial_one(tmp_path):
         )
 
 
-def test_table_and_figures():
+def test_table_save_and_figures(tmp_path):
     omegas = np.linspace(0.8, 1.4, 4) * WN
     study = fd.parameter_study(
         PLANT,
@@ -187,6 +187,10 @@ def test_table_and_figures():
         steps_per_period=50,
     )
     header, rows = study.table()
+    paths = study.save(tmp_path / "study")
+    assert [p.name for p in paths] == ["study.csv"] + [f"combination-{k:04d}.csv" for k in range(4)]
+    assert paths[0].read_text().splitlines()[0] == ",".join(header)
+    assert len(paths[0].read_text().splitlines()) == 5
     assert header[:3] == [
         "law.normal_force",
         "contact.friction_coefficient",

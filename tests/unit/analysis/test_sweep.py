@@ -192,3 +192,31 @@ def test_a_monodromy_taken_at_the_predicted_orbit_serves_where_the_map_is_linear
     assert np.all(expected > 0.8)
     np.testing.assert_allclose(sweep.floquet_multiplier, expected, rtol=1e-7)
     assert np.all(sweep.periods_integrated[1:] <= 7)
+
+
+def test_save_writes_every_point_back_exactly(tmp_path):
+    import csv
+
+    sweep = fd.frequency_sweep(
+        PLANT,
+        fd.Jenkins(0.2, 2 * STIFFNESS),
+        fd.laws.Passive(2.0),
+        OMEGAS[:4],
+        force_amplitude=1.0,
+        jobs=1,
+        progress=False,
+        direction="both",
+    )
+    up, down = sweep.save(tmp_path / "curve")  # .csv added
+    assert up.name == "curve.csv" and down.name == "curve_down.csv"
+    for path, branch in ((up, sweep), (down, sweep.down)):
+        rows = list(csv.DictReader(path.read_text().splitlines()))
+        assert len(rows) == 4
+        np.testing.assert_array_equal([float(r["omega [rad/s]"]) for r in rows], branch.omega)
+        received = [
+            complex(float(r["receptance_real [m/N]"]), float(r["receptance_imag [m/N]"]))
+            for r in rows
+        ]
+        np.testing.assert_array_equal(received, branch.receptance)
+        assert [r["converged"] for r in rows] == ["True"] * 4
+        assert {r["solver"] for r in rows} <= {"shooting", "marching"}
