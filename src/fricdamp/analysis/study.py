@@ -14,6 +14,7 @@ from __future__ import annotations
 
 import dataclasses
 import itertools
+import math
 import os
 import re
 from concurrent.futures import ProcessPoolExecutor
@@ -31,6 +32,8 @@ from .sweep import FrequencySweep, _progress, frequency_sweep
 
 #: a grid key: force_amplitude, or plant / contact / law (optionally [k] of a list), a field
 _PATH = re.compile(r"^(?:(plant|contact|law)(?:\[(\d+)\])?\.([A-Za-z_]\w*)|force_amplitude)$")
+#: the most combinations a grid may have (each is a sweep, built before anything runs)
+MAX_COMBINATIONS = 100_000
 #: the metrics per combination, in the order of ParameterStudy.table's columns
 METRICS = (
     "peak_receptance",
@@ -149,6 +152,13 @@ def grid_combinations(plant, contact, law, grid: dict, *, force_amplitude: float
         if isinstance(values, (str, bytes)) or not hasattr(values, "__len__") or not len(values):
             raise ParameterError(f"grid key {name!r}: expected a non-empty list of values")
         columns.append(list(values))
+    count = math.prod(len(column) for column in columns)
+    if count > MAX_COMBINATIONS:
+        sizes = " x ".join(str(len(column)) for column in columns)
+        raise ParameterError(
+            f"the grid has {sizes} = {count} combinations, more than {MAX_COMBINATIONS} "
+            "(a sweep each); split it into several studies"
+        )
     combinations = []
     for chosen in itertools.product(*columns):
         values = dict(zip(names, chosen, strict=True))

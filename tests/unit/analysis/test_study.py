@@ -68,6 +68,10 @@ def test_grid_keys_for_lists_plant_and_force():
         ({"law.gian": [1.0]}, "has no field 'gian'; its fields are"),
         ({"contact[2].friction_coefficient": [0.1]}, "the model has one contact"),
         ({"law.eta": [1e-3, -1.0]}, r"combination \{'law.eta': -1.0\}: law.eta: eta must be > 0"),
+        (
+            {"law.gain": list(range(1, 101)), "law.eta": list(range(1, 1002))},
+            "100 x 1001 = 100100 combinations, more than 100000",
+        ),
     ],
 )
 def test_bad_grids_are_refused_naming_the_key(grid, message):
