@@ -156,6 +156,17 @@ def test_parallel_and_resumed_studies_equal_the_serial_one(tmp_path):
     resumed = fd.parameter_study(
         *args, force_amplitude=1.0, grid=grid, jobs=2, progress=False, checkpoint=tmp_path
     )
+    for value, sweep in zip(grid["law.normal_force"], serial.sweeps, strict=True):
+        alone = fd.frequency_sweep(
+            PLANT,
+            CONTACT,
+            fd.laws.Passive(value),
+            omegas,
+            force_amplitude=1.0,
+            jobs=1,
+            progress=False,
+        )
+        np.testing.assert_array_equal(sweep.receptance, alone.receptance)
     for study in (parallel, resumed):
         for a, b in zip(serial.sweeps, study.sweeps, strict=True):
             np.testing.assert_array_equal(a.receptance, b.receptance)
