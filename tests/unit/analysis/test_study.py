@@ -4,6 +4,8 @@ parallel and resumed runs, tables and figures."""
 import numpy as np
 import pytest
 from conftest import linear_receptance
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 import fricdamp as fd
 from fricdamp.analysis import grid_combinations
@@ -244,3 +246,65 @@ def test_table_save_and_figures(tmp_path):
     assert labels.count("free damper (N = 0)") == 1 and len(labels) == 5
     with pytest.raises(ParameterError, match="metric must be one of"):
         study.plot("sweeps")
+
+
+@given(
+    sizes=st.lists(st.integers(1, 4), min_size=1, max_size=4),
+    keys=st.permutations(["law.gain", "law.eta", "contact.friction_coefficient", "plant.damping"]),
+)
+@settings(max_examples=60, deadline=None)
+def test_every_combination_once_in_grid_order(sizes, keys):
+    # the combinations are the cartesian product, the last key fastest, each model holding
+    # exactly its combination's values
+    import itertools
+
+    keys = keys[: len(sizes)]
+    grid = {
+        key: [0.1 * (k + 1) * (i + 1) for i in range(n)]
+        for k, (key, n) in enumerate(zip(keys, sizes, strict=True))
+    }
+    names, combinations = grid_combinations(
+        PLANT, CONTACT, fd.laws.BoundaryLayer(gain=1e5, eta=1e-3), grid, force_amplitude=1.0
+    )
+    assert names == keys
+    expected = list(itertools.product(*grid.values()))
+    assert [tuple(c.values[k] for k in keys) for c in combinations] == expected
+    for c in combinations:
+        read = {
+            "law.gain": c.law.gain,
+            "law.eta": c.law.eta,
+            "contact.friction_coefficient": c.contact.friction_coefficient,
+            "plant.damping": c.plant.damping,
+        }
+        for key in keys:
+            assert read[key] == c.values[key]
+        for key in set(read) - set(keys):  # the others as in the base model
+            base = {"law.gain": 1e5, "law.eta": 1e-3, "contact.friction_coefficient": 0.2}
+            assert read[key] == base.get(key, DAMPING)
+
+
+def test_three_keys_plot_a_curve_per_combination_of_the_others():
+    omegas = np.linspace(0.8, 1.4, 3) * WN
+    study = fd.parameter_study(
+        PLANT,
+        CONTACT,
+        fd.laws.Passive(1.0),
+        omegas,
+        force_amplitude=1.0,
+        grid={
+            "law.normal_force": [0.5, 1.0, 2.0],
+            "contact.friction_coefficient": [0.2, 0.4],
+            "force_amplitude": [1.0, 2.0],
+        },
+        jobs=1,
+        progress=False,
+        steps_per_period=50,
+    )
+    axis = study.plot("peak_receptance").axes[0]
+    curves = axis.get_lines()
+    assert len(curves) == 4  # (mu, F0) pairs, each against N
+    for curve in curves:
+        np.testing.assert_array_equal(curve.get_xdata(), [0.5, 1.0, 2.0])
+    labels = [t.get_text() for t in axis.get_legend().get_texts()]
+    assert labels[1] == "contact.friction_coefficient = 0.2, force_amplitude = 2"
+    assert len(study.references) == 12 and len({id(r) for r in study.references}) == 4
