@@ -24,6 +24,7 @@ from pathlib import Path
 import numpy as np
 
 from .. import __version__
+from .._files import write_table
 from .._records import unit as _unit
 from .._validate import array_1d, finite
 from ..errors import ParameterError
@@ -100,8 +101,6 @@ class ParameterStudy:
         """Write ``study.csv`` (the table) and each combination's sweep as
         ``sweeps/combination-NNNN.csv`` into folder (atomically); returns the paths, the
         table's first."""
-        from .._files import write_table
-
         folder = Path(folder)
         (folder / "sweeps").mkdir(parents=True, exist_ok=True)
         paths = [write_table(folder / "study.csv", *self.table())]
@@ -251,8 +250,6 @@ def parameter_study(
     distinct structure and force, i.e. per combination of the keys outside ``law``.
     """
     omegas = np.sort(array_1d("omegas", omegas, strictly_positive=True))
-    for reserved in ("jobs", "progress", "checkpoint", "force_amplitude"):
-        sweep_options.pop(reserved, None)
     names, combinations = grid_combinations(
         plant, contact, law, grid, force_amplitude=force_amplitude
     )

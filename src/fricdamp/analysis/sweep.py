@@ -17,6 +17,7 @@ from pathlib import Path
 import numpy as np
 
 from .. import __version__
+from .._files import write_table
 from .._records import unit as _unit
 from .._validate import array_1d, finite
 from ..errors import ParameterError
@@ -80,8 +81,6 @@ class FrequencySweep:
     def save(self, path: str | os.PathLike) -> list[Path]:
         """Write the sweep as CSV (a row per frequency, units in the header; atomically);
         with a down branch, that one to ``<name>_down.csv`` beside it. Returns the paths."""
-        from .._files import write_table
-
         path = Path(path)
         if path.suffix != ".csv":
             path = path.with_name(path.name + ".csv")
