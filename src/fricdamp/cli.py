@@ -348,7 +348,7 @@ def _grid_study(args, settings, model, out: Path, finished) -> int:
         )
     except ParameterError as error:
         raise configs.ConfigError(f"{args.config}: {error}") from None
-    header, rows = study.table()
+    _, rows = study.table()
     tables = {"parameter study": study.save(out)[0]}
     units = {f.name: f.metadata["unit"] for f in dataclasses.fields(study)}
     combinations = [
