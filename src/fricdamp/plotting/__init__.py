@@ -337,7 +337,9 @@ def plot_study(study, metric: str = "peak_reduction", *, title: str | None = Non
                 f"{n} = {v:g}" if _numeric([v]) else f"{n} = {v}"
                 for n, v in zip(names[1:], key, strict=True)
             )
-            axis.plot(x[members], metric_values[members], "o-", label=text or None)
+            # categories (strings) as points, numbers as curves
+            style = "o-" if numeric else "o"
+            axis.plot(x[members], metric_values[members], style, label=text or None)
         if len(groups) > 1:
             axis.legend(fontsize=8)
         axis.set_xlabel(names[0])
