@@ -123,8 +123,11 @@ class ParameterStudy:
 
 
 def _plain(value):
-    """A grid value as a CSV cell."""
-    return value if isinstance(value, (str, bool, int)) else float(value)
+    """A grid value as a CSV cell: a number, a string or a flag as it is, anything else (a
+    chain's list of masses) as its text."""
+    if isinstance(value, (str, bool, int, float, np.integer, np.floating)):
+        return value.item() if isinstance(value, np.generic) else value
+    return str(value)
 
 
 def grid_combinations(plant, contact, law, grid: dict, *, force_amplitude: float):
@@ -312,7 +315,8 @@ def parameter_study(
             metrics[name].append(value)
     values = np.empty((len(combinations), len(names)), dtype=object)
     for i, combination in enumerate(combinations):
-        values[i] = [combination.values[k] for k in names]
+        for j, name in enumerate(names):
+            values[i, j] = combination.values[name]
     return ParameterStudy(
         names=tuple(names),
         values=values,

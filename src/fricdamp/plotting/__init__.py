@@ -269,6 +269,17 @@ def _numeric(values) -> bool:
     return all(isinstance(v, (int, float)) and not isinstance(v, bool) for v in values)
 
 
+def _hashable(values):
+    """A study's values (an object array) with lists and arrays as their text, so they can
+    label and index an axis."""
+    import numpy as np
+
+    out = np.empty(values.shape, dtype=object)
+    for index, value in np.ndenumerate(values):
+        out[index] = value if isinstance(value, (str, bool, int, float)) else str(value)
+    return out
+
+
 def _grid_axis(axis, values, which: str) -> list:
     """Positions for a key's values on a categorical axis (ticks labelled); the values in
     their grid order."""
@@ -289,7 +300,7 @@ def plot_study(study, metric: str = "peak_reduction", *, title: str | None = Non
     plt = _pyplot()
     label = _metric_label(study, metric)
     metric_values = np.asarray(getattr(study, metric), dtype=float)
-    names, values = study.names, study.values
+    names, values = study.names, _hashable(study.values)
     total = study.omega.size
     if len(names) == 2:
         figure, axis = plt.subplots(figsize=(7.5, 4.8), layout="constrained")
@@ -376,7 +387,7 @@ def plot_study_receptances(study, *, title: str | None = None):
     for k, sweep in enumerate(study.sweeps):
         text = ", ".join(
             f"{n} = {v:g}" if _numeric([v]) else f"{n} = {v}"
-            for n, v in zip(study.names, study.values[k], strict=True)
+            for n, v in zip(study.names, _hashable(study.values)[k], strict=True)
         )
         axis.semilogy(
             f,

@@ -308,3 +308,33 @@ def test_three_keys_plot_a_curve_per_combination_of_the_others():
     labels = [t.get_text() for t in axis.get_legend().get_texts()]
     assert labels[1] == "contact.friction_coefficient = 0.2, force_amplitude = 2"
     assert len(study.references) == 12 and len({id(r) for r in study.references}) == 4
+
+
+def test_a_chain_grid_over_its_masses(tmp_path):
+    # list-valued keys (a chain's masses) become text in the table and categories in the
+    # figures
+    plant = fd.Chain(
+        masses=[1.0, 0.5],
+        coupling_stiffness=[1e4],
+        ground_stiffness=[2.5e4, 0.0],
+        ground_damping=[3.0, 0.0],
+    )
+    study = fd.parameter_study(
+        plant,
+        fd.Jenkins(0.2, 5e4, dof=1),
+        fd.laws.Passive(0.0),
+        np.linspace(50.0, 300.0, 6),
+        force_amplitude=1.0,
+        grid={"plant.masses": [[1.0, 0.5], [1.0, 2.0]]},
+        jobs=1,
+        progress=False,
+        steps_per_period=50,
+    )
+    masses = [list(sweep.parameters["plant"].masses) for sweep in study.sweeps]
+    assert masses == [[1.0, 0.5], [1.0, 2.0]]
+    _, rows = study.table()
+    assert [row[0] for row in rows] == ["[1.0, 0.5]", "[1.0, 2.0]"]
+    assert study.save(tmp_path)[0].read_text().splitlines()[1].startswith('"[1.0, 0.5]"')
+    (points,) = study.plot("peak_receptance").axes[0].get_lines()
+    np.testing.assert_array_equal(points.get_ydata(), study.peak_receptance)
+    assert len(study.plot_receptances().axes[0].get_lines()) == 4
