@@ -361,7 +361,7 @@ def _grid_study(args, settings, model, out: Path, finished) -> int:
     usable = [k for k in range(len(rows)) if np.isfinite(study.peak_reduction[k])]
     best = max(usable, key=lambda k: study.peak_reduction[k]) if usable else None
     summary = {
-        "grid": {k: list(v) for k, v in grid.items()},
+        "grid": grid,
         "frequencies": int(omegas.size),
         "sweeps": len(rows),
         "units": {name: units[name] for name in METRICS},

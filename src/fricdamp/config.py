@@ -332,15 +332,38 @@ class SweepFile(_Model):
     combination of the grid's values)."""
 
     sweep: SweepConfig
-    #: key -> list of values, keys as config paths in nested tables ([grid.law.parameters]
-    #: gain = [...]) or quoted ("law.parameters.gain" = [...])
-    grid: dict[str, Any] | None = None
+    #: [grid]: key -> list of values (every combination), keys as config paths in nested
+    #: tables ([grid.law.parameters] gain = [...]) or quoted ("law.parameters.gain" =
+    #: [...]); or [[grid]] tables, one combination each (key = value, the same keys in each)
+    grid: dict[str, Any] | list[dict[str, Any]] | None = None
 
     @field_validator("grid")
     @classmethod
     def _grid_lists(cls, value):
         if value is None:
             return None
+        scalar = (int, float, str, bool)
+        if isinstance(value, list):
+            if not value:
+                raise ValueError("give at least one [[grid]] table")
+            keys = list(_flatten(value[0]))
+            if not keys:
+                raise ValueError("[[grid]] 1: give at least one key = value")
+            for k, table in enumerate(value, start=1):
+                flat = _flatten(table)
+                if sorted(flat) != sorted(keys):
+                    raise ValueError(
+                        f"[[grid]] {k}: keys {sorted(flat)}, the first table's are "
+                        f"{sorted(keys)} (every combination names the same keys)"
+                    )
+                for key, item in flat.items():
+                    _grid_key(key)
+                    if not isinstance(item, scalar):
+                        raise ValueError(
+                            f"[[grid]] {k}: {key}: expected one number, string or boolean "
+                            f"(a [[grid]] table is one combination), got {item!r}"
+                        )
+            return value
         flat = _flatten(value)
         if not flat:
             raise ValueError("give at least one key with a list of values")
@@ -348,14 +371,18 @@ class SweepFile(_Model):
             _grid_key(key)
             if not isinstance(values, list) or not values:
                 raise ValueError(f"{key}: expected a non-empty list of values, got {values!r}")
-            if not all(isinstance(v, (int, float, str, bool)) for v in values):
+            if not all(isinstance(v, scalar) for v in values):
                 raise ValueError(f"{key}: values must be numbers, strings or booleans")
             if len(set(map(repr, values))) != len(values):
                 raise ValueError(f"{key}: a value is repeated")
         return value
 
-    def study_grid(self) -> dict:
-        """The grid as fricdamp.parameter_study takes it (model fields -> values)."""
+    def study_grid(self) -> dict | list:
+        """The grid as fricdamp.parameter_study takes it (model fields -> values; a list of
+        combinations for [[grid]] tables, their keys in the first table's order)."""
+        if isinstance(self.grid, list):
+            keys = list(_flatten(self.grid[0]))
+            return [{_grid_key(k): _flatten(table)[k] for k in keys} for table in self.grid]
         return {_grid_key(k): v for k, v in _flatten(self.grid or {}).items()}
 
 

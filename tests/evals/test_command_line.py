@@ -309,3 +309,32 @@ def test_bad_grids_are_refused_before_anything_is_written(tmp_path, capsys, grid
     error = capsys.readouterr().err
     assert str(path) in error and message in error
     assert not (tmp_path / "out").exists()
+
+
+def test_grid_tables_are_a_list_of_combinations(tmp_path, capsys):
+    import csv
+
+    base = (EXAMPLES / "sweep_case_c.toml").read_text().replace("count = 24", "count = 4")
+    tables = "".join(
+        f"\n[[grid]]\nlaw.parameters.gain = {gain}\ncontact.friction_coefficient = {mu}\n"
+        for gain, mu in ((5e5, 0.2), (1.25e5, 0.3), (2e6, 0.1))
+    )
+    path = tmp_path / "sample.toml"
+    path.write_text(base + tables)
+    out = tmp_path / "out"
+    assert main(["sweep", str(path), "--out", str(out), "--jobs", "1", "--quiet"]) == 0
+    rows = list(csv.DictReader((out / "study.csv").read_text().splitlines()))
+    assert [(float(r["law.gain"]), float(r["contact.friction_coefficient"])) for r in rows] == [
+        (5e5, 0.2),
+        (1.25e5, 0.3),
+        (2e6, 0.1),
+    ]
+    assert (out / "study.png").stat().st_size > 1000
+    bad = tmp_path / "bad.toml"
+    bad.write_text(base + tables + "\n[[grid]]\nlaw.parameters.gain = 1e5\n")
+    assert main(["sweep", str(bad), "--out", str(tmp_path / "bad"), "--quiet"]) == 2
+    assert "[[grid]] 4: keys" in capsys.readouterr().err
+    bad.write_text(base + "\n[[grid]]\nlaw.parameters.gain = [1e5, 2e5]\n")
+    assert main(["sweep", str(bad), "--out", str(tmp_path / "bad"), "--quiet"]) == 2
+    assert "a [[grid]] table is one combination" in capsys.readouterr().err
+    assert not (tmp_path / "bad").exists()

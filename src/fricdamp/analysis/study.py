@@ -62,7 +62,8 @@ class Combination:
 @dataclass(frozen=True)
 class ParameterStudy:
     """A receptance sweep per grid combination and its metrics (one entry per combination,
-    in grid order: the last key varies fastest)."""
+    in grid order: for a dict grid the last key varies fastest, a list of combinations
+    keeps its order)."""
 
     names: tuple = _unit("", "the grid keys, in grid order")
     values: np.ndarray = _unit("", "(combinations, keys): each combination's values")
@@ -130,40 +131,65 @@ def _plain(value):
     return str(value)
 
 
-def grid_combinations(plant, contact, law, grid: dict, *, force_amplitude: float):
-    """The model at every combination of ``grid`` (key -> list of values), in grid order.
+def grid_combinations(plant, contact, law, grid, *, force_amplitude: float):
+    """(keys, the model at every combination of ``grid``), in grid order.
 
-    Keys: ``force_amplitude``, or ``plant.<field>``, ``contact.<field>``, ``law.<field>``
-    (a dataclass field of that object, e.g. ``law.gain``, ``contact.friction_coefficient``,
+    ``grid`` is a dict of key -> list of values (every combination of them: the last key
+    varies fastest) or a list of dicts of key -> value, the same keys in each (these
+    combinations, in this order: a random or space-filling sample, say). Keys:
+    ``force_amplitude``, or ``plant.<field>``, ``contact.<field>``, ``law.<field>`` (a
+    dataclass field of that object, e.g. ``law.gain``, ``contact.friction_coefficient``,
     ``plant.damping``); where contact or law is a list, ``contact[k].<field>`` names one
     entry and ``contact.<field>`` all of them. Every combination is built (and so validated
     by the objects themselves) before anything runs; a bad key or value raises
     ParameterError naming the key and the combination.
     """
-    if not isinstance(grid, dict) or not grid:
-        raise ParameterError("grid must be a non-empty dict of key -> list of values")
-    names = list(grid)
-    columns = []
-    for name in names:
-        if not isinstance(name, str) or not _PATH.match(name):
+    if isinstance(grid, dict) and grid:
+        names = list(grid)
+        columns = []
+        for name in names:
+            _check_key(name)
+            values = grid[name]
+            if (
+                isinstance(values, (str, bytes))
+                or not hasattr(values, "__len__")
+                or not len(values)
+            ):
+                raise ParameterError(f"grid key {name!r}: expected a non-empty list of values")
+            columns.append(list(values))
+        count = math.prod(len(column) for column in columns)
+        if count > MAX_COMBINATIONS:
+            sizes = " x ".join(str(len(column)) for column in columns)
             raise ParameterError(
-                f"grid key {name!r}: expected force_amplitude or plant.<field>, "
-                "contact.<field>, law.<field> (contact[k]. / law[k]. for one entry of a list)"
+                f"the grid has {sizes} = {count} combinations, more than {MAX_COMBINATIONS} "
+                "(a sweep each); split it into several studies"
             )
-        values = grid[name]
-        if isinstance(values, (str, bytes)) or not hasattr(values, "__len__") or not len(values):
-            raise ParameterError(f"grid key {name!r}: expected a non-empty list of values")
-        columns.append(list(values))
-    count = math.prod(len(column) for column in columns)
-    if count > MAX_COMBINATIONS:
-        sizes = " x ".join(str(len(column)) for column in columns)
+        chosen = [dict(zip(names, item, strict=True)) for item in itertools.product(*columns)]
+    elif isinstance(grid, (list, tuple)) and grid and all(isinstance(c, dict) for c in grid):
+        names = list(grid[0])
+        if not names:
+            raise ParameterError("grid: the combinations name no key")
+        for name in names:
+            _check_key(name)
+        for k, combination in enumerate(grid):
+            if list(combination) != names:
+                raise ParameterError(
+                    f"grid combination {k}: keys {list(combination)}, the first's are {names} "
+                    "(every combination names the same keys, in the same order)"
+                )
+        if len(grid) > MAX_COMBINATIONS:
+            raise ParameterError(
+                f"the grid has {len(grid)} combinations, more than {MAX_COMBINATIONS} (a "
+                "sweep each); split it into several studies"
+            )
+        chosen = [dict(combination) for combination in grid]
+    else:
         raise ParameterError(
-            f"the grid has {sizes} = {count} combinations, more than {MAX_COMBINATIONS} "
-            "(a sweep each); split it into several studies"
+            "grid must be a non-empty dict of key -> list of values, or a non-empty list of "
+            f"dicts of key -> value, got {grid!r}"
         )
     combinations = []
-    for chosen in itertools.product(*columns):
-        values = dict(zip(names, chosen, strict=True))
+    for values in chosen:
         model = {"plant": plant, "contact": contact, "law": law}
         amplitude = force_amplitude
         for name, value in values.items():
@@ -175,6 +201,14 @@ def grid_combinations(plant, contact, law, grid: dict, *, force_amplitude: float
         amplitude = finite("force_amplitude", amplitude)
         combinations.append(Combination(values, **model, force_amplitude=amplitude))
     return names, combinations
+
+
+def _check_key(name) -> None:
+    if not isinstance(name, str) or not _PATH.match(name):
+        raise ParameterError(
+            f"grid key {name!r}: expected force_amplitude or plant.<field>, "
+            "contact.<field>, law.<field> (contact[k]. / law[k]. for one entry of a list)"
+        )
 
 
 def _replaced(item, which, index, field, value, values):
@@ -219,13 +253,14 @@ def parameter_study(
     omegas,
     *,
     force_amplitude: float,
-    grid: dict,
+    grid: dict | list,
     jobs: int | None = None,
     progress: bool = True,
     checkpoint: str | os.PathLike | None = None,
     **sweep_options,
 ) -> ParameterStudy:
-    """A receptance sweep and its metrics at every combination of a parameter grid.
+    """A receptance sweep and its metrics at every combination of a parameter grid (or at
+    each of a list of combinations).
 
     Parameters
     ----------
@@ -233,9 +268,11 @@ def parameter_study(
         The base model, as for :func:`fricdamp.frequency_sweep`.
     omegas : array of float
         Forcing frequencies, rad/s, the same for every combination.
-    grid : dict
-        Key -> list of values; see :func:`grid_combinations` for the keys. For example
-        ``{"law.gain": [1e5, 5e5], "law.eta": [1e-4, 1e-3, 1e-2]}`` is six sweeps.
+    grid : dict or list of dict
+        Key -> list of values, every combination of them: ``{"law.gain": [1e5, 5e5],
+        "law.eta": [1e-4, 1e-3, 1e-2]}`` is six sweeps. Or a list of combinations, key ->
+        value each (a random sample: ``[{"contact.friction_coefficient": mu} for mu in
+        rng.normal(0.2, 0.02, 500)]``). See :func:`grid_combinations` for the keys.
     jobs : int or None
         Processes running combinations side by side (None: all cores); each sweep runs
         serially in its process.
@@ -328,7 +365,11 @@ def parameter_study(
             "contact": contact,
             "law": law,
             "force_amplitude": force_amplitude,
-            "grid": {k: list(v) for k, v in grid.items()},
+            "grid": (
+                {k: list(v) for k, v in grid.items()}
+                if isinstance(grid, dict)
+                else [dict(c) for c in grid]
+            ),
             **sweep_options,
         },
         version=__version__,

@@ -294,7 +294,9 @@ def plot_study(study, metric: str = "peak_reduction", *, title: str | None = Non
     """A ParameterStudy's metric over its grid: against the key for one key (log axis where
     the values are positive and span a factor 20), a map over two (each cell labelled with
     the value and the frequencies with a periodic orbit), curves against the first key, one
-    per combination of the others, for more."""
+    per combination of the others, for more. A sample (combinations that are not a full
+    grid): the first two keys as a scatter coloured by the metric, or the metric against
+    the first key as points."""
     import numpy as np
 
     plt = _pyplot()
@@ -302,7 +304,23 @@ def plot_study(study, metric: str = "peak_reduction", *, title: str | None = Non
     metric_values = np.asarray(getattr(study, metric), dtype=float)
     names, values = study.names, _hashable(study.values)
     total = study.omega.size
-    if len(names) == 2:
+    rows_of_values = [tuple(row) for row in values.tolist()]
+    distinct = [len(set(column)) for column in zip(*rows_of_values, strict=True)]
+    # a full grid: every combination of the keys' values, each once
+    grid = len(set(rows_of_values)) == len(rows_of_values) == int(np.prod(distinct))
+    if not grid and len(names) >= 2 and all(_numeric(values[:, j].tolist()) for j in (0, 1)):
+        # a sample (a list of combinations): the first two keys as a scatter, coloured
+        figure, axis = plt.subplots(figsize=(7.5, 4.8), layout="constrained")
+        x, y = values[:, 0].astype(float), values[:, 1].astype(float)
+        points = axis.scatter(x, y, c=metric_values, cmap="viridis", s=24)
+        for which, data in (("x", x), ("y", y)):
+            if np.all(data > 0) and data.max() >= 20 * data.min():
+                (axis.set_xscale if which == "x" else axis.set_yscale)("log")
+        axis.set_xlabel(names[0])
+        axis.set_ylabel(names[1])
+        figure.colorbar(points, ax=axis, label=label)
+        axis.grid(True, alpha=0.3)
+    elif len(names) == 2 and grid:
         figure, axis = plt.subplots(figsize=(7.5, 4.8), layout="constrained")
         columns = _grid_axis(axis, values[:, 1], "x")
         rows = _grid_axis(axis, values[:, 0], "y")
@@ -340,16 +358,16 @@ def plot_study(study, metric: str = "peak_reduction", *, title: str | None = Non
             unique = _grid_axis(axis, first, "x")
             x = np.array([unique.index(v) for v in first], dtype=float)
         groups: dict = {}
-        for k in range(len(metric_values)):
-            key = tuple(values[k, 1:].tolist())
-            groups.setdefault(key, []).append(k)
+        for k in np.argsort(x, kind="stable"):
+            key = tuple(values[k, 1:].tolist()) if grid else ()
+            groups.setdefault(key, []).append(int(k))
         for key, members in groups.items():
             text = ", ".join(
                 f"{n} = {v:g}" if _numeric([v]) else f"{n} = {v}"
                 for n, v in zip(names[1:], key, strict=True)
             )
-            # categories (strings) as points, numbers as curves
-            style = "o-" if numeric else "o"
+            # categories (strings) and samples as points, a grid's numbers as curves
+            style = "o-" if numeric and grid else "o"
             axis.plot(x[members], metric_values[members], style, label=text or None)
         if len(groups) > 1:
             axis.legend(fontsize=8)

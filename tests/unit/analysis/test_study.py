@@ -338,3 +338,50 @@ def test_a_chain_grid_over_its_masses(tmp_path):
     (points,) = study.plot("peak_receptance").axes[0].get_lines()
     np.testing.assert_array_equal(points.get_ydata(), study.peak_receptance)
     assert len(study.plot_receptances().axes[0].get_lines()) == 4
+
+
+def test_a_list_of_combinations_runs_those_in_their_order():
+    # a sample rather than a grid: (mu, N) pairs with the same slip force mu N = 0.4 N give
+    # the same damper, whatever the pair; the fourth doubles it
+    pairs = [(0.4, 1.0), (0.1, 4.0), (0.2, 2.0), (0.2, 4.0)]
+    sample = [{"contact.friction_coefficient": mu, "law.normal_force": n} for mu, n in pairs]
+    omegas = np.linspace(0.7, 1.5, 6) * WN
+    study = fd.parameter_study(
+        PLANT,
+        CONTACT,
+        fd.laws.Passive(1.0),
+        omegas,
+        force_amplitude=1.0,
+        grid=sample,
+        jobs=1,
+        progress=False,
+        steps_per_period=50,
+    )
+    assert [tuple(row) for row in study.values.tolist()] == pairs
+    for sweep in study.sweeps[1:3]:
+        np.testing.assert_allclose(sweep.receptance, study.sweeps[0].receptance, rtol=1e-12)
+    assert not np.allclose(study.sweeps[3].receptance, study.sweeps[0].receptance, rtol=1e-3)
+    figure = study.plot()  # not a full grid: a scatter of the two keys, coloured
+    (points,) = figure.axes[0].collections
+    np.testing.assert_array_equal(points.get_offsets(), np.array(pairs))
+    np.testing.assert_array_equal(points.get_array(), study.peak_reduction)
+    assert figure.axes[1].get_ylabel() == "peak reduction (dB)"
+    assert study.parameters["grid"] == sample
+
+
+@pytest.mark.parametrize(
+    ("grid", "message"),
+    [
+        ([], "non-empty list of dicts"),
+        ([{}], "name no key"),
+        ([{"law.gain": 1e5}, {"law.eta": 1e-3}], "combination 1: keys"),
+        ([{"law.gain": 1e5}, 3.0], "non-empty list of dicts"),
+        ([{"law.gian": 1e5}], "has no field 'gian'"),
+        ([{"law.gain": 1e5}, {"law.gain": -1.0}], "gain"),
+    ],
+)
+def test_bad_lists_of_combinations_are_refused(grid, message):
+    with pytest.raises(ParameterError, match=message):
+        grid_combinations(
+            PLANT, CONTACT, fd.laws.BoundaryLayer(gain=1e5, eta=1e-3), grid, force_amplitude=1.0
+        )
