@@ -19,6 +19,15 @@ PLANT = fd.Oscillator(MASS, STIFFNESS, DAMPING)
 CONTACT = fd.Jenkins(0.2, TANGENTIAL)
 
 
+@pytest.fixture(autouse=True)
+def _close_figures():
+    """The figures these tests draw are closed after each (pyplot keeps them open)."""
+    yield
+    import matplotlib.pyplot as plt
+
+    plt.close("all")
+
+
 def test_grid_combinations_in_grid_order_with_the_named_fields_replaced():
     names, combinations = grid_combinations(
         PLANT,
