@@ -28,6 +28,12 @@ def _close_figures():
     plt.close("all")
 
 
+def study_of(law, omegas, grid, **options):
+    """parameter_study of the oscillator and Jenkins contact above, serial and quiet."""
+    options = {"force_amplitude": 1.0, "jobs": 1, "progress": False, **options}
+    return fd.parameter_study(PLANT, CONTACT, law, omegas, grid=grid, **options)
+
+
 def test_grid_combinations_in_grid_order_with_the_named_fields_replaced():
     names, combinations = grid_combinations(
         PLANT,
@@ -97,15 +103,8 @@ def test_free_and_stuck_dampers_against_their_closed_forms():
     # below mu N), a linear oscillator of stiffness k + kt. Both receptances, their peaks and
     # the stuck spring's force are closed forms the sweeps did not produce.
     omegas = np.linspace(0.5, 2.0, 31) * WN
-    study = fd.parameter_study(
-        PLANT,
-        CONTACT,
-        fd.laws.Passive(0.0),
-        omegas,
-        force_amplitude=2.0,
-        grid={"law.normal_force": [0.0, 1e6]},
-        jobs=1,
-        progress=False,
+    study = study_of(
+        fd.laws.Passive(0.0), omegas, {"law.normal_force": [0.0, 1e6]}, force_amplitude=2.0
     )
     free = linear_receptance(MASS, STIFFNESS, DAMPING, omegas)
     stuck = linear_receptance(MASS, STIFFNESS + TANGENTIAL, DAMPING, omegas)
@@ -158,15 +157,11 @@ def test_case_a_receptance_does_not_depend_on_the_force():
 
 def test_parallel_and_resumed_studies_equal_the_serial_one(tmp_path):
     omegas = np.linspace(0.7, 1.5, 7) * WN
-    args = (PLANT, CONTACT, fd.laws.Passive(1.0), omegas)
+    law = fd.laws.Passive(1.0)
     grid = {"law.normal_force": [0.5, 2.0, 8.0]}
-    serial = fd.parameter_study(*args, force_amplitude=1.0, grid=grid, jobs=1, progress=False)
-    parallel = fd.parameter_study(
-        *args, force_amplitude=1.0, grid=grid, jobs=2, progress=False, checkpoint=tmp_path
-    )
-    resumed = fd.parameter_study(
-        *args, force_amplitude=1.0, grid=grid, jobs=2, progress=False, checkpoint=tmp_path
-    )
+    serial = study_of(law, omegas, grid)
+    parallel = study_of(law, omegas, grid, jobs=2, checkpoint=tmp_path)
+    resumed = study_of(law, omegas, grid, jobs=2, checkpoint=tmp_path)
     for value, sweep in zip(grid["law.normal_force"], serial.sweeps, strict=True):
         alone = fd.frequency_sweep(
             PLANT,
@@ -189,27 +184,15 @@ def test_parallel_and_resumed_studies_equal_the_serial_one(tmp_path):
         "reference-0000",
     ]
     with pytest.raises(ParameterError, match="different sweep"):
-        fd.parameter_study(
-            *args,
-            force_amplitude=1.0,
-            grid={"law.normal_force": [0.7, 2.0, 8.0]},
-            jobs=1,
-            progress=False,
-            checkpoint=tmp_path,
-        )
+        study_of(law, omegas, {"law.normal_force": [0.7, 2.0, 8.0]}, checkpoint=tmp_path)
 
 
 def test_table_save_and_figures(tmp_path):
     omegas = np.linspace(0.8, 1.4, 4) * WN
-    study = fd.parameter_study(
-        PLANT,
-        CONTACT,
+    study = study_of(
         fd.laws.Passive(1.0),
         omegas,
-        force_amplitude=1.0,
-        grid={"law.normal_force": [1.0, 2.0], "contact.friction_coefficient": [0.2, 0.4]},
-        jobs=1,
-        progress=False,
+        {"law.normal_force": [1.0, 2.0], "contact.friction_coefficient": [0.2, 0.4]},
         steps_per_period=50,
     )
     header, rows = study.table()
@@ -233,16 +216,8 @@ def test_table_save_and_figures(tmp_path):
     figure = study.plot()  # two keys: a map with a colour bar
     assert figure.axes[0].get_xlabel() == "contact.friction_coefficient"
     assert figure.axes[1].get_ylabel() == "peak reduction (dB)"
-    one_key = fd.parameter_study(
-        PLANT,
-        CONTACT,
-        fd.laws.Passive(1.0),
-        omegas,
-        force_amplitude=1.0,
-        grid={"law.normal_force": [0.5, 1.0, 2.0]},
-        jobs=1,
-        progress=False,
-        steps_per_period=50,
+    one_key = study_of(
+        fd.laws.Passive(1.0), omegas, {"law.normal_force": [0.5, 1.0, 2.0]}, steps_per_period=50
     )
     (curve,) = one_key.plot("friction_force_max").axes[0].get_lines()
     np.testing.assert_array_equal(curve.get_xdata(), [0.5, 1.0, 2.0])
@@ -294,19 +269,14 @@ def test_every_combination_once_in_grid_order(sizes, keys):
 
 def test_three_keys_plot_a_curve_per_combination_of_the_others():
     omegas = np.linspace(0.8, 1.4, 3) * WN
-    study = fd.parameter_study(
-        PLANT,
-        CONTACT,
+    study = study_of(
         fd.laws.Passive(1.0),
         omegas,
-        force_amplitude=1.0,
-        grid={
+        {
             "law.normal_force": [0.5, 1.0, 2.0],
             "contact.friction_coefficient": [0.2, 0.4],
             "force_amplitude": [1.0, 2.0],
         },
-        jobs=1,
-        progress=False,
         steps_per_period=50,
     )
     axis = study.plot("peak_receptance").axes[0]
@@ -355,17 +325,7 @@ def test_a_list_of_combinations_runs_those_in_their_order():
     pairs = [(0.4, 1.0), (0.1, 4.0), (0.2, 2.0), (0.2, 4.0)]
     sample = [{"contact.friction_coefficient": mu, "law.normal_force": n} for mu, n in pairs]
     omegas = np.linspace(0.7, 1.5, 6) * WN
-    study = fd.parameter_study(
-        PLANT,
-        CONTACT,
-        fd.laws.Passive(1.0),
-        omegas,
-        force_amplitude=1.0,
-        grid=sample,
-        jobs=1,
-        progress=False,
-        steps_per_period=50,
-    )
+    study = study_of(fd.laws.Passive(1.0), omegas, sample, steps_per_period=50)
     assert [tuple(row) for row in study.values.tolist()] == pairs
     for sweep in study.sweeps[1:3]:
         np.testing.assert_allclose(sweep.receptance, study.sweeps[0].receptance, rtol=1e-12)
