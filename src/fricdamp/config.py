@@ -316,8 +316,9 @@ def _grid_key(key: str) -> str:
     if match:
         which, index, rest = match.groups()
         index = index or ""
-        if which == "law" and rest.startswith("parameters.") and "." not in rest[11:]:
-            return f"law{index}.{rest[11:]}"
+        name = rest.removeprefix("parameters.")
+        if which == "law" and name != rest and "." not in name:
+            return f"law{index}.{name}"
         if which == "contact" and "." not in rest and rest != "type":
             return f"contact{index}.{rest}"
     raise ValueError(
