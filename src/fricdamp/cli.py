@@ -273,7 +273,7 @@ def _sweep(args) -> int:
             contact,
             law,
             omegas,
-            force_amplitude=sweep_settings.force_amplitude,
+            **sweep_settings.amplitude(),
             jobs=args.jobs,
             progress=not args.quiet,
             checkpoint=points,
@@ -307,7 +307,7 @@ def _sweep(args) -> int:
             ],
         }
     write_json(out / "summary.json", summary)
-    save_figure(sweep.plot(title=settings.title or None), out, "receptance")
+    save_figure(sweep.plot(title=settings.title or None), out, sweep.frequency_response_name)
     report = record.finish(summary, tables)
     converged = summary[branches[0][0]]["converged"]
     _say(args, f"swept {omegas.size} frequencies ({converged} converged): {out}/  report: {report}")
@@ -319,7 +319,6 @@ def _grid_study(args, settings, model, out: Path, finished) -> int:
     import dataclasses
 
     import fricdamp as fd
-    from fricdamp.analysis.study import METRICS
 
     from . import config as configs
     from .runs import RunRecord, save_figure, write_config, write_json
@@ -328,7 +327,7 @@ def _grid_study(args, settings, model, out: Path, finished) -> int:
     sweep_settings = settings.sweep
     omegas = sweep_settings.frequencies()
     try:  # every combination built (and validated) before anything is written
-        fd.analysis.grid_combinations(*model, grid, force_amplitude=sweep_settings.force_amplitude)
+        fd.analysis.grid_combinations(*model, grid, **sweep_settings.amplitude())
     except ParameterError as error:
         raise configs.ConfigError(f"{args.config}: [grid]: {error}") from None
     record = RunRecord(out, "sweep", settings.seed, settings.title)
@@ -339,7 +338,7 @@ def _grid_study(args, settings, model, out: Path, finished) -> int:
         study = fd.parameter_study(
             *model,
             omegas,
-            force_amplitude=sweep_settings.force_amplitude,
+            **sweep_settings.amplitude(),
             grid=grid,
             jobs=args.jobs,
             progress=not args.quiet,
@@ -354,7 +353,7 @@ def _grid_study(args, settings, model, out: Path, finished) -> int:
     combinations = [
         {
             "values": dict(zip(study.names, row[: len(study.names)], strict=True)),
-            **{name: row[len(study.names) + i] for i, name in enumerate(METRICS)},
+            **{name: row[len(study.names) + i] for i, name in enumerate(study.metrics)},
         }
         for row in rows
     ]
@@ -364,7 +363,7 @@ def _grid_study(args, settings, model, out: Path, finished) -> int:
         "grid": grid,
         "frequencies": int(omegas.size),
         "sweeps": len(rows),
-        "units": {name: units[name] for name in METRICS},
+        "units": {name: units[name] for name in study.metrics},
         "largest_peak_reduction": None if best is None else combinations[best],
         "combinations": combinations,
     }

@@ -210,9 +210,12 @@ class SimulationConfig(_Section):
 
 
 class SweepConfig(_Section):
-    """[sweep]: frequencies (rad/s) by start/stop/count or an explicit list, and the solver."""
+    """[sweep]: the excitation (force_amplitude in N, or base_amplitude in m for harmonic
+    support motion), frequencies (rad/s) by start/stop/count or an explicit list, and the
+    solver."""
 
-    force_amplitude: Positive
+    force_amplitude: Positive | None = None
+    base_amplitude: Positive | None = None
     omega_start: Positive | None = None
     omega_stop: Positive | None = None
     count: Annotated[int, Field(ge=1, le=100_000)] | None = None
@@ -231,6 +234,13 @@ class SweepConfig(_Section):
 
     @model_validator(mode="after")
     def _frequencies(self):
+        if (self.force_amplitude is None) == (self.base_amplitude is None):
+            raise ValueError(
+                "give exactly one of force_amplitude (N, a harmonic force: receptance) and "
+                "base_amplitude (m, harmonic support motion: transmissibility)"
+            )
+        if self.base_amplitude is not None and self.excitation_dof != 0:
+            raise ValueError("excitation_dof is for force sweeps; base_amplitude moves the support")
         by_range = (self.omega_start, self.omega_stop, self.count)
         if self.omegas is not None:
             if any(v is not None for v in by_range):
@@ -240,6 +250,12 @@ class SweepConfig(_Section):
         elif not self.omega_start < self.omega_stop:
             raise ValueError("omega_start must be below omega_stop")
         return self
+
+    def amplitude(self) -> dict:
+        """The excitation keyword of frequency_sweep / parameter_study."""
+        if self.base_amplitude is not None:
+            return {"base_amplitude": self.base_amplitude}
+        return {"force_amplitude": self.force_amplitude}
 
     def frequencies(self) -> np.ndarray:
         """The sweep's frequencies, rad/s."""
@@ -302,8 +318,8 @@ def _flatten(table: dict, prefix: str = "") -> dict:
 
 def _grid_key(key: str) -> str:
     """The model field (a key of fricdamp.parameter_study's grid) a [grid] key sets."""
-    if key == "sweep.force_amplitude":
-        return "force_amplitude"
+    if key in ("sweep.force_amplitude", "sweep.base_amplitude"):
+        return key.removeprefix("sweep.")
     if key.startswith("plant."):
         field = key[len("plant.") :]
         if field in _PLANT_GRID_FIELDS:
@@ -323,7 +339,8 @@ def _grid_key(key: str) -> str:
             return f"contact{index}.{rest}"
     raise ValueError(
         f"{key}: not a key a grid can vary; use law.parameters.<name>, contact.<field>, "
-        f"plant.{{{','.join(_PLANT_GRID_FIELDS)}}} or sweep.force_amplitude (law[k]. and "
+        f"plant.{{{','.join(_PLANT_GRID_FIELDS)}}}, sweep.force_amplitude or "
+        "sweep.base_amplitude (law[k]. and "
         "contact[k]. for one of several)"
     )
 

@@ -338,3 +338,28 @@ def test_grid_tables_are_a_list_of_combinations(tmp_path, capsys):
     assert main(["sweep", str(bad), "--out", str(tmp_path / "bad"), "--quiet"]) == 2
     assert "a [[grid]] table is one combination" in capsys.readouterr().err
     assert not (tmp_path / "bad").exists()
+
+
+def test_a_base_motion_sweep_writes_transmissibility(tmp_path, capsys):
+    import csv
+
+    text = (EXAMPLES / "sweep_base_motion.toml").read_text().replace("count = 40", "count = 4")
+    path = tmp_path / "base.toml"
+    path.write_text(text)
+    out = tmp_path / "out"
+    assert main(["sweep", str(path), "--out", str(out), "--jobs", "1", "--quiet"]) == 0
+    rows = list(csv.DictReader((out / "sweep.csv").read_text().splitlines()))
+    assert len(rows) == 4 and "transmissibility_real [1]" in rows[0]
+    assert not any("receptance" in name for name in rows[0])
+    # far below resonance the frame moves with the ground: |X / Y| near 1
+    first = complex(
+        float(rows[0]["transmissibility_real [1]"]), float(rows[0]["transmissibility_imag [1]"])
+    )
+    assert 0.9 < abs(first) < 1.5
+    assert (out / "transmissibility.png").stat().st_size > 1000
+    both = tmp_path / "both.toml"
+    both.write_text(text.replace("[sweep]\n", "[sweep]\nforce_amplitude = 1.0\n"))
+    assert main(["sweep", str(both), "--out", str(tmp_path / "bad"), "--quiet"]) == 2
+    error = capsys.readouterr().err
+    assert str(both) in error and "exactly one of force_amplitude" in error
+    assert not (tmp_path / "bad").exists()

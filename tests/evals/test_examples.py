@@ -9,7 +9,10 @@ import importlib.util
 import json
 from pathlib import Path
 
+import numpy as np
 import pytest
+
+import fricdamp as fd
 
 EXAMPLES = Path(__file__).resolve().parents[2] / "examples"
 
@@ -59,3 +62,22 @@ def test_parameter_study_example(tmp_path):
     assert lines[0].startswith("law.gain,law.eta,peak_receptance [m/N]") and len(lines) == 3
     for name in ("parameter_study", "parameter_study_receptances"):
         assert (tmp_path / f"{name}.png").stat().st_size > 1000
+
+
+def test_transmissibility_example(tmp_path):
+    # the free brace is the linear frame: its sweep is the closed form; the laws lower the
+    # resonance far below it
+    module = load("transmissibility")
+    sweeps = module.main(tmp_path, frequencies=12, jobs=1)
+    plant, _, _ = module.model()
+    free = sweeps["free brace (N = 0)"]
+    expected = module.closed_form(plant, module.STIFFNESS, free.omega)
+    np.testing.assert_allclose(free.transmissibility, expected, rtol=1e-8)
+    case_c = next(s for name, s in sweeps.items() if name.startswith("case C"))
+    assert case_c.converged.all()
+    # (on 12 frequencies the grid misses the free frame's sharp peak: 10 dB here, 25 dB on
+    # the script's 80)
+    assert fd.analysis.peak_reduction(case_c, free) > 8.0
+    lines = (tmp_path / "transmissibility.csv").read_text().splitlines()
+    assert len(lines) == 1 + 4 * 12
+    assert (tmp_path / "transmissibility.png").stat().st_size > 1000

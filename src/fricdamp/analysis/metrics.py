@@ -71,24 +71,32 @@ def cycle_metrics(steady) -> CycleMetrics:
 
 def peak_reduction(sweep, reference, *, converged_only: bool = False) -> float:
     """How far ``sweep``'s resonance peak lies below ``reference``'s, in dB:
-    20 log10(max |H_reference| / max |H_sweep|) over the same frequencies.
+    20 log10(max |H_reference| / max |H_sweep|) over the same frequencies, H the
+    receptance of force sweeps or the transmissibility of base-motion sweeps.
 
-    Both are :class:`FrequencySweep` results at identical frequencies (the branch each
+    Both are :class:`FrequencySweep` results of the same excitation at identical
+    frequencies (the branch each
     holds: for direction="both" the up branch; pass ``.down`` for the other).
     Frequencies where a point failed (NaN) are left out; with ``converged_only`` so are
     the points without a periodic orbit (by default those count with the values of their
     window, see ``steady_state(window_periods=...)``).
     """
     for name, item in (("sweep", sweep), ("reference", reference)):
-        if not hasattr(item, "receptance") or not hasattr(item, "omega"):
+        if not hasattr(item, "frequency_response") or not hasattr(item, "omega"):
             raise ParameterError(f"{name} must be a FrequencySweep, got {type(item).__name__}")
+    if sweep.excitation != reference.excitation:
+        raise ParameterError(
+            f"peak_reduction compares sweeps of one excitation; sweep is a {sweep.excitation} "
+            f"sweep ({sweep.frequency_response_name}), reference a {reference.excitation} "
+            f"sweep ({reference.frequency_response_name})"
+        )
     if sweep.omega.shape != reference.omega.shape or not np.array_equal(
         sweep.omega, reference.omega
     ):
         raise ParameterError("peak_reduction needs two sweeps over the same frequencies")
     peaks = []
     for name, item in (("sweep", sweep), ("reference", reference)):
-        magnitude = np.abs(item.receptance)
+        magnitude = np.abs(item.frequency_response)
         usable = np.isfinite(magnitude) & (item.converged if converged_only else True)
         if not usable.any() or not np.max(magnitude[usable]) > 0.0:
             raise ParameterError(f"{name} has no usable point (all failed or not converged)")

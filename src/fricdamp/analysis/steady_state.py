@@ -128,7 +128,17 @@ class SteadyState:
         "complex amplitude X1 of x = Re(X1 e^{i w t}) over the orbit record (an irregular "
         "response's: the mean over its window, as a stepped-sine measurement averages)",
     )
-    receptance: np.ndarray = _unit("m/N", "X1 / F0 of the first harmonic force (per dof)")
+    receptance: np.ndarray = _unit(
+        "m/N",
+        "X1 / F1, F1 = F0 e^{i phase} the first harmonic force's complex amplitude (per dof; "
+        "NaN without a harmonic force)",
+    )
+    transmissibility: np.ndarray = _unit(
+        "1",
+        "X1 / Y1 of the absolute displacement, Y1 = Y0 e^{i phase} the base motion's complex "
+        "amplitude (per dof; NaN without a BaseMotion); also the ratio of absolute "
+        "accelerations",
+    )
     stick_fraction: np.ndarray = _unit("1", "fraction of the orbit record stuck, per contact")
     stops_per_cycle: np.ndarray = _unit(
         "1", "slip-to-stick changes per forcing period (mean over the record), per contact"
@@ -149,8 +159,10 @@ class SteadyState:
         return self.orbit.plot(**kwargs)
 
 
-def _forcing(excitation) -> tuple[float, float]:
-    """(omega, reference force amplitude) of a periodic excitation."""
+def _forcing(excitation) -> tuple[float, complex, complex]:
+    """(omega, F1, Y1) of a periodic excitation: the complex amplitudes F0 e^{i phase} of
+    its first harmonic force and Y0 e^{i phase} of its base motion (NaN where absent or
+    zero: no ratio to it)."""
     harmonics, series, base = split_excitation(excitation)
     if series:
         raise ParameterError(
@@ -162,8 +174,9 @@ def _forcing(excitation) -> tuple[float, float]:
             f"steady_state needs one forcing frequency, got {sorted(omegas) or 'none'}"
         )
     omega = omegas.pop()
-    amplitude = harmonics[0].amplitude if harmonics else base.amplitude
-    return omega, amplitude
+    force = harmonics[0].amplitude * np.exp(1j * harmonics[0].phase) if harmonics else 0.0
+    motion = base.amplitude * np.exp(1j * base.phase) if base else 0.0
+    return omega, complex(force or np.nan), complex(motion or np.nan)
 
 
 def steady_state(
@@ -256,7 +269,7 @@ def steady_state(
     if solver not in SOLVERS:
         raise ParameterError(f"solver must be one of {SOLVERS}, got {solver!r}")
     requested = solver
-    omega, force_amplitude = _forcing(excitation)
+    omega, force_phasor, base_phasor = _forcing(excitation)
     if not isinstance(steps_per_period, int) or steps_per_period < 4:
         raise ParameterError(f"steps_per_period must be an integer >= 4, got {steps_per_period!r}")
     tolerance = positive("tolerance", tolerance)
@@ -759,7 +772,8 @@ def steady_state(
         residual=float(residual),
         amplitude=np.max(np.abs(x), axis=0),
         first_harmonic=first,
-        receptance=first / force_amplitude if force_amplitude else first * np.nan,
+        receptance=_ratio(first, force_phasor),
+        transmissibility=_ratio(first, base_phasor),
         stick_fraction=stats.stuck_fraction.copy(),
         stops_per_cycle=stats.stick_events / record,
         energy_per_cycle=np.atleast_1d(energy),
@@ -774,6 +788,13 @@ def steady_state(
         },
         version=__version__,
     )
+
+
+def _ratio(first: np.ndarray, phasor: complex) -> np.ndarray:
+    """first / phasor, NaN where the excitation has no such input (phasor NaN)."""
+    if np.isnan(phasor):
+        return np.full(first.shape, complex(np.nan, np.nan))
+    return first / phasor
 
 
 def _with_image_discrete(current, mapped, discrete):

@@ -1,13 +1,14 @@
-"""Parameter studies: a receptance sweep per combination of a grid of model parameters.
+"""Parameter studies: a receptance (or transmissibility) sweep per combination of a grid of
+model parameters.
 
 Each combination of the grid's values (every value of the first parameter with every value
 of the second, ...) is the model with those fields replaced: plant, contact and law fields by
-their dataclass names, and the force amplitude. Each gets a frequency sweep (serial, so its
-continuation from frequency to frequency is intact; the combinations run on a process pool)
-and the metrics a comparison of laws needs (Coelho et al. 2014 section 5): the resonance
-peak and how far it lies below the free damper's (every normal force 0, same structure and
-force), the friction and normal force levels, the energy per cycle, and how many
-frequencies have a periodic orbit.
+their dataclass names, and the force (or base-motion) amplitude. Each gets a frequency
+sweep (serial, so its continuation from frequency to frequency is intact; the combinations
+run on a process pool) and the metrics a comparison of laws needs (Coelho et al. 2014
+section 5): the resonance peak and how far it lies below the free damper's (every normal
+force 0, same structure and excitation), the friction and normal force levels, the energy
+per cycle, and how many frequencies have a periodic orbit.
 """
 
 from __future__ import annotations
@@ -26,16 +27,21 @@ import numpy as np
 from .. import __version__
 from .._files import write_table
 from .._records import unit as _unit
-from .._validate import array_1d, finite
+from .._validate import array_1d
 from ..errors import ParameterError
 from .metrics import peak_reduction
-from .sweep import FrequencySweep, _progress, frequency_sweep
+from .sweep import FrequencySweep, _progress, excitation_of, frequency_sweep
 
-#: a grid key: force_amplitude, or plant / contact / law (optionally [k] of a list), a field
-_PATH = re.compile(r"^(?:(plant|contact|law)(?:\[(\d+)\])?\.([A-Za-z_]\w*)|force_amplitude)$")
+#: a grid key: force_amplitude or base_amplitude, or plant / contact / law (optionally [k]
+#: of a list), a field
+_PATH = re.compile(
+    r"^(?:(plant|contact|law)(?:\[(\d+)\])?\.([A-Za-z_]\w*)|force_amplitude|base_amplitude)$"
+)
 #: the most combinations a grid may have (each is a sweep, built before anything runs)
 MAX_COMBINATIONS = 100_000
-#: the metrics per combination, in the order of ParameterStudy.table's columns
+#: the metrics per combination of a force study, in the order of ParameterStudy.table's
+#: columns (a base-motion study has peak_transmissibility for peak_receptance: see
+#: ParameterStudy.metrics)
 METRICS = (
     "peak_receptance",
     "peak_omega",
@@ -56,25 +62,40 @@ class Combination:
     plant: object = _unit("")
     contact: object = _unit("")
     law: object = _unit("")
-    force_amplitude: float = _unit("N")
+    force_amplitude: float | None = _unit("N", "None in a base-motion study")
+    base_amplitude: float | None = _unit("m", "None in a force study")
+
+    @property
+    def amplitude(self) -> dict:
+        """The sweep's excitation keyword: {"force_amplitude": F0} or {"base_amplitude": Y0}."""
+        if self.base_amplitude is None:
+            return {"force_amplitude": self.force_amplitude}
+        return {"base_amplitude": self.base_amplitude}
 
 
 @dataclass(frozen=True)
 class ParameterStudy:
-    """A receptance sweep per grid combination and its metrics (one entry per combination,
-    in grid order: for a dict grid the last key varies fastest, a list of combinations
-    keeps its order)."""
+    """A receptance sweep (a transmissibility sweep, in a base-motion study) per grid
+    combination and its metrics (one entry per combination, in grid order: for a dict grid
+    the last key varies fastest, a list of combinations keeps its order)."""
 
     names: tuple = _unit("", "the grid keys, in grid order")
     values: np.ndarray = _unit("", "(combinations, keys): each combination's values")
     omega: np.ndarray = _unit("rad/s", "the sweeps' frequencies")
-    peak_receptance: np.ndarray = _unit("m/N", "largest |receptance| of the sweep")
+    excitation: str = _unit("", "'force' or 'base', the sweeps' (see FrequencySweep)")
+    peak_receptance: np.ndarray = _unit(
+        "m/N", "largest |receptance| of the sweep (NaN in a base-motion study)"
+    )
+    peak_transmissibility: np.ndarray = _unit(
+        "1", "largest |transmissibility| of the sweep (NaN in a force study)"
+    )
     peak_omega: np.ndarray = _unit("rad/s", "where it lies")
     peak_amplitude: np.ndarray = _unit("m", "largest steady-state amplitude of the sweep")
     peak_reduction: np.ndarray = _unit(
         "dB",
-        "20 log10 of the free damper's peak |receptance| (every normal force 0, same "
-        "structure and force) over this one's; NaN if either sweep has no usable point",
+        "20 log10 of the free damper's peak |receptance| (|transmissibility|; every normal "
+        "force 0, same structure and excitation) over this one's; NaN if either sweep has "
+        "no usable point",
     )
     friction_force_max: np.ndarray = _unit("N", "largest friction force over the sweep")
     normal_force_max: np.ndarray = _unit("N", "largest normal force over the sweep")
@@ -85,16 +106,23 @@ class ParameterStudy:
     parameters: dict = _unit("", "sweep options and the base model")
     version: str = _unit("", "fricdamp version")
 
+    @property
+    def metrics(self) -> tuple[str, ...]:
+        """This study's metric names, in table order (METRICS, with peak_transmissibility
+        for peak_receptance in a base-motion study)."""
+        return metric_names(self.excitation)
+
     def table(self) -> tuple[list[str], list[list]]:
         """(header, rows): one row per combination, its values then the metrics, units in
         the header."""
         units = {f.name: f.metadata["unit"] for f in dataclasses.fields(self)}
-        header = list(self.names) + [f"{name} [{units[name]}]" for name in METRICS]
+        metrics = self.metrics
+        header = list(self.names) + [f"{name} [{units[name]}]" for name in metrics]
         header[-1] = f"converged [of {self.omega.size}]"
         rows = []
         for i in range(len(self.sweeps)):
             row = [_plain(v) for v in self.values[i]]
-            row += [float(getattr(self, name)[i]) for name in METRICS[:-1]]
+            row += [float(getattr(self, name)[i]) for name in metrics[:-1]]
             rows.append(row + [int(self.converged[i])])
         return header, rows
 
@@ -117,10 +145,18 @@ class ParameterStudy:
         return plot_study(self, metric, **kwargs)
 
     def plot_receptances(self, **kwargs):
-        """Every combination's |receptance| and the free damper's (matplotlib Figure)."""
+        """Every combination's |receptance| (|transmissibility| in a base-motion study) and
+        the free damper's (matplotlib Figure)."""
         from ..plotting import plot_study_receptances
 
         return plot_study_receptances(self, **kwargs)
+
+
+def metric_names(excitation: str = "force") -> tuple[str, ...]:
+    """The metrics of a study of this excitation ('force' or 'base'), in table order."""
+    if excitation == "force":
+        return METRICS
+    return tuple("peak_transmissibility" if m == "peak_receptance" else m for m in METRICS)
 
 
 def _plain(value):
@@ -131,18 +167,29 @@ def _plain(value):
     return str(value)
 
 
-def grid_combinations(plant, contact, law, grid, *, force_amplitude: float):
+def grid_combinations(
+    plant,
+    contact,
+    law,
+    grid,
+    *,
+    force_amplitude: float | None = None,
+    base_amplitude: float | None = None,
+):
     """(keys, the model at every combination of ``grid``), in grid order.
+
+    Exactly one of ``force_amplitude`` (N) and ``base_amplitude`` (m) is given, as for
+    :func:`fricdamp.frequency_sweep`; the grid may vary that one.
 
     ``grid`` is a dict of key -> list of values (every combination of them: the last key
     varies fastest) or a list of dicts of key -> value, the same keys in each (these
     combinations, in this order: a random or space-filling sample, say). Keys:
-    ``force_amplitude``, or ``plant.<field>``, ``contact.<field>``, ``law.<field>`` (a
-    dataclass field of that object, e.g. ``law.gain``, ``contact.friction_coefficient``,
-    ``plant.damping``); where contact or law is a list, ``contact[k].<field>`` names one
-    entry and ``contact.<field>`` all of them. Every combination is built (and so validated
-    by the objects themselves) before anything runs; a bad key or value raises
-    ParameterError naming the key and the combination.
+    ``force_amplitude`` (or ``base_amplitude``), or ``plant.<field>``, ``contact.<field>``,
+    ``law.<field>`` (a dataclass field of that object, e.g. ``law.gain``,
+    ``contact.friction_coefficient``, ``plant.damping``); where contact or law is a list,
+    ``contact[k].<field>`` names one entry and ``contact.<field>`` all of them. Every
+    combination is built (and so validated by the objects themselves) before anything runs;
+    a bad key or value raises ParameterError naming the key and the combination.
     """
     if isinstance(grid, dict) and grid:
         names = list(grid)
@@ -188,25 +235,36 @@ def grid_combinations(plant, contact, law, grid, *, force_amplitude: float):
             "grid must be a non-empty dict of key -> list of values, or a non-empty list of "
             f"dicts of key -> value, got {grid!r}"
         )
+    excitation, given = excitation_of(force_amplitude, base_amplitude)
+    names_of = ("force_amplitude", "base_amplitude")
+    driven, other = names_of if excitation == "force" else names_of[::-1]
+    if other in names:
+        raise ParameterError(
+            f"grid key {other!r}: this study is driven by {driven} (the grid may vary "
+            f"{driven}, or give {other} instead of {driven} to the study)"
+        )
     combinations = []
     for values in chosen:
         model = {"plant": plant, "contact": contact, "law": law}
-        amplitude = force_amplitude
+        amplitude = given
         for name, value in values.items():
-            if name == "force_amplitude":
+            if name == driven:
                 amplitude = value
                 continue
             which, index, field = _PATH.match(name).groups()
             model[which] = _replaced(model[which], which, index, field, value, values)
-        amplitude = finite("force_amplitude", amplitude)
-        combinations.append(Combination(values, **model, force_amplitude=amplitude))
+        try:
+            _, amplitude = excitation_of(**{driven: amplitude, other: None})
+        except ParameterError as error:
+            raise ParameterError(f"grid combination {values}: {error}") from None
+        combinations.append(Combination(values, **model, **{driven: amplitude, other: None}))
     return names, combinations
 
 
 def _check_key(name) -> None:
     if not isinstance(name, str) or not _PATH.match(name):
         raise ParameterError(
-            f"grid key {name!r}: expected force_amplitude or plant.<field>, "
+            f"grid key {name!r}: expected force_amplitude, base_amplitude or plant.<field>, "
             "contact.<field>, law.<field> (contact[k]. / law[k]. for one entry of a list)"
         )
 
@@ -252,7 +310,8 @@ def parameter_study(
     law,
     omegas,
     *,
-    force_amplitude: float,
+    force_amplitude: float | None = None,
+    base_amplitude: float | None = None,
     grid: dict | list,
     jobs: int | None = None,
     progress: bool = True,
@@ -260,12 +319,15 @@ def parameter_study(
     **sweep_options,
 ) -> ParameterStudy:
     """A receptance sweep and its metrics at every combination of a parameter grid (or at
-    each of a list of combinations).
+    each of a list of combinations); with ``base_amplitude`` a transmissibility sweep.
 
     Parameters
     ----------
-    plant, contact, law, force_amplitude
+    plant, contact, law
         The base model, as for :func:`fricdamp.frequency_sweep`.
+    force_amplitude, base_amplitude : float
+        Exactly one: the harmonic force (N) or support motion (m) amplitude, as for
+        :func:`fricdamp.frequency_sweep`.
     omegas : array of float
         Forcing frequencies, rad/s, the same for every combination.
     grid : dict or list of dict
@@ -287,11 +349,16 @@ def parameter_study(
         the up branch's.
 
     The free damper (every law replaced by a passive one at N = 0) is swept once per
-    distinct structure and force, i.e. per combination of the keys outside ``law``.
+    distinct structure and excitation, i.e. per combination of the keys outside ``law``.
     """
     omegas = np.sort(array_1d("omegas", omegas, strictly_positive=True))
     names, combinations = grid_combinations(
-        plant, contact, law, grid, force_amplitude=force_amplitude
+        plant,
+        contact,
+        law,
+        grid,
+        force_amplitude=force_amplitude,
+        base_amplitude=base_amplitude,
     )
     from ..laws import Passive
 
@@ -312,7 +379,7 @@ def parameter_study(
             c.plant,
             c.contact,
             free(c.law),
-            c.force_amplitude,
+            c.amplitude,
             None if folder is None else folder / f"reference-{index:04d}",
         )
         for index, c in references.values()
@@ -321,7 +388,7 @@ def parameter_study(
             c.plant,
             c.contact,
             c.law,
-            c.force_amplitude,
+            c.amplitude,
             None if folder is None else folder / f"combination-{i:04d}",
         )
         for i, c in enumerate(combinations)
@@ -346,7 +413,7 @@ def parameter_study(
     bar.close()
     free_sweeps, sweeps = done[: len(references)], done[len(references) :]
     reference_sweeps = tuple(free_sweeps[k] for k in reference_of)
-    metrics = {name: [] for name in METRICS}
+    metrics = {name: [] for name in (*METRICS, "peak_transmissibility")}
     for sweep, reference in zip(sweeps, reference_sweeps, strict=True):
         for name, value in _metrics(sweep, reference).items():
             metrics[name].append(value)
@@ -358,6 +425,7 @@ def parameter_study(
         names=tuple(names),
         values=values,
         omega=omegas,
+        excitation="force" if base_amplitude is None else "base",
         sweeps=tuple(sweeps),
         references=reference_sweeps,
         parameters={
@@ -365,6 +433,7 @@ def parameter_study(
             "contact": contact,
             "law": law,
             "force_amplitude": force_amplitude,
+            "base_amplitude": base_amplitude,
             "grid": (
                 {k: list(v) for k, v in grid.items()}
                 if isinstance(grid, dict)
@@ -385,7 +454,7 @@ def _sweep_task(arguments) -> FrequencySweep:
         contact,
         law,
         omegas,
-        force_amplitude=amplitude,
+        **amplitude,
         jobs=1,
         progress=False,
         checkpoint=checkpoint,
@@ -394,7 +463,7 @@ def _sweep_task(arguments) -> FrequencySweep:
 
 
 def _metrics(sweep: FrequencySweep, reference: FrequencySweep) -> dict:
-    magnitude = np.abs(sweep.receptance)
+    magnitude = np.abs(sweep.frequency_response)
     usable = np.isfinite(magnitude)
     peak = int(np.argmax(np.where(usable, magnitude, -np.inf))) if usable.any() else None
     try:
@@ -406,8 +475,11 @@ def _metrics(sweep: FrequencySweep, reference: FrequencySweep) -> dict:
         finite_values = values[np.isfinite(values)]
         return float(finite_values.max()) if finite_values.size else np.nan
 
+    peak_value = np.nan if peak is None else float(magnitude[peak])
+    force = sweep.excitation == "force"
     return {
-        "peak_receptance": np.nan if peak is None else float(magnitude[peak]),
+        "peak_receptance": peak_value if force else np.nan,
+        "peak_transmissibility": np.nan if force else peak_value,
         "peak_omega": np.nan if peak is None else float(sweep.omega[peak]),
         "peak_amplitude": largest(sweep.amplitude),
         "peak_reduction": reduction,

@@ -19,28 +19,43 @@ import numpy as np
 from .. import __version__
 from .._files import write_table
 from .._records import unit as _unit
-from .._validate import array_1d, finite
+from .._validate import array_1d, finite, positive
 from ..errors import ParameterError
-from ..models import Harmonic
+from ..models import BaseMotion, Harmonic
 from .metrics import cycle_metrics
 from .steady_state import steady_state
 
 DIRECTIONS = ("up", "down", "both")
+#: what drives a sweep: a harmonic force on a dof, or harmonic motion of the support
+EXCITATIONS = ("force", "base")
 #: what a checkpoint's saved points mean; raised when their meaning changes, so an older
 #: checkpoint is refused rather than mixed in (2: points without a periodic orbit describe
 #: a window of the response, energies are per forcing period, sliding includes slider jumps;
-#: 3: each point records its solver and monodromy)
-POINT_FORMAT = 3
+#: 3: each point records its solver and monodromy; 4: the response ratio is stored as
+#: "response", the receptance or the transmissibility as the sweep's excitation says)
+POINT_FORMAT = 4
 
 
 @dataclass(frozen=True)
 class FrequencySweep:
-    """Steady-state response per forcing frequency, in ascending omega order."""
+    """Steady-state response per forcing frequency, in ascending omega order.
+
+    A force sweep (``excitation == "force"``) fills ``receptance``; a base-motion sweep
+    (``"base"``) fills ``transmissibility``; the other is NaN. ``frequency_response`` is
+    whichever the sweep has.
+    """
 
     omega: np.ndarray = _unit("rad/s")
-    amplitude: np.ndarray = _unit("m", "max |x| of the response dof over the orbit")
-    receptance: np.ndarray = _unit("m/N", "complex first-harmonic X1 / F0")
-    phase: np.ndarray = _unit("rad", "angle of the receptance")
+    amplitude: np.ndarray = _unit("m", "max |x| of the response dof over the orbit (absolute)")
+    receptance: np.ndarray = _unit(
+        "m/N", "complex first-harmonic X1 / F0 (force sweeps; NaN in a base-motion sweep)"
+    )
+    transmissibility: np.ndarray = _unit(
+        "1",
+        "complex first-harmonic X1 / Y0 of the absolute displacement over the support's "
+        "(base-motion sweeps; NaN in a force sweep); also the ratio of absolute accelerations",
+    )
+    phase: np.ndarray = _unit("rad", "angle of the frequency response")
     friction_force_max: np.ndarray = _unit("N", "largest |friction force| (sum over contacts)")
     friction_force_rms: np.ndarray = _unit("N")
     normal_force_max: np.ndarray = _unit("N", "largest normal force over contacts")
@@ -67,13 +82,30 @@ class FrequencySweep:
         "estimate) or 'none', see SteadyState.monodromy",
     )
     direction: str = _unit("", "'up' or 'down'")
-    force_amplitude: float = _unit("N")
+    excitation: str = _unit("", "'force' (a harmonic force) or 'base' (harmonic support motion)")
+    force_amplitude: float = _unit("N", "the harmonic force's amplitude (NaN in a base sweep)")
+    base_amplitude: float = _unit("m", "the support's motion amplitude (NaN in a force sweep)")
     parameters: dict = _unit("")
     version: str = _unit("")
     down: FrequencySweep | None = _unit("", "the down sweep when direction='both'")
 
+    @property
+    def frequency_response(self) -> np.ndarray:
+        """The receptance (m/N) of a force sweep, the transmissibility (1) of a base sweep."""
+        return self.receptance if self.excitation == "force" else self.transmissibility
+
+    @property
+    def frequency_response_name(self) -> str:
+        """'receptance' or 'transmissibility' (what frequency_response holds)."""
+        return "receptance" if self.excitation == "force" else "transmissibility"
+
+    @property
+    def frequency_response_unit(self) -> str:
+        """'m/N' or '1' (frequency_response's unit)."""
+        return "m/N" if self.excitation == "force" else "1"
+
     def plot(self, **kwargs):
-        """Receptance magnitude against frequency (matplotlib Figure)."""
+        """Frequency response magnitude and phase against frequency (matplotlib Figure)."""
         from ..plotting import plot_sweep
 
         return plot_sweep(self, **kwargs)
@@ -84,14 +116,26 @@ class FrequencySweep:
         path = Path(path)
         if path.suffix != ".csv":
             path = path.with_name(path.name + ".csv")
-        paths = [write_table(path, list(CSV_COLUMNS), _rows(self))]
+        columns = csv_columns(self.excitation)
+        paths = [write_table(path, columns, _rows(self))]
         if self.down is not None:
             down = path.with_name(path.stem + "_down.csv")
-            paths.append(write_table(down, list(CSV_COLUMNS), _rows(self.down)))
+            paths.append(write_table(down, columns, _rows(self.down)))
         return paths
 
 
-#: FrequencySweep.save's columns
+def csv_columns(excitation: str = "force") -> list[str]:
+    """FrequencySweep.save's columns: CSV_COLUMNS, with the transmissibility's in place of
+    the receptance's for a base-motion sweep."""
+    if excitation == "force":
+        return list(CSV_COLUMNS)
+    return [
+        name.replace("receptance", "transmissibility").replace("[m/N]", "[1]")
+        for name in CSV_COLUMNS
+    ]
+
+
+#: FrequencySweep.save's columns (a force sweep's; see csv_columns)
 CSV_COLUMNS = (
     "omega [rad/s]",
     "amplitude [m]",
@@ -114,13 +158,14 @@ CSV_COLUMNS = (
 
 
 def _rows(branch) -> list[list]:
-    """CSV rows of one branch, in CSV_COLUMNS order."""
+    """CSV rows of one branch, in csv_columns order."""
+    response = branch.frequency_response
     return [
         [
             branch.omega[i],
             branch.amplitude[i],
-            branch.receptance[i].real,
-            branch.receptance[i].imag,
+            response[i].real,
+            response[i].imag,
             branch.phase[i],
             branch.friction_force_max[i],
             branch.friction_force_rms[i],
@@ -141,7 +186,7 @@ def _rows(branch) -> list[list]:
 
 _FIELDS = (
     "amplitude",
-    "receptance",
+    "response",
     "friction_force_max",
     "friction_force_rms",
     "normal_force_max",
@@ -155,11 +200,12 @@ _FIELDS = (
 )
 
 
-def _point(ss, dof) -> dict:
+def _point(ss, dof, excitation) -> dict:
     level = cycle_metrics(ss)
+    response = ss.receptance if excitation == "force" else ss.transmissibility
     return {
         "amplitude": float(ss.amplitude[dof]),
-        "receptance": complex(ss.receptance[dof]),
+        "response": complex(response[dof]),
         "friction_force_max": level.friction_force_max,
         "friction_force_rms": level.friction_force_rms,
         "normal_force_max": level.normal_force_max,
@@ -197,7 +243,7 @@ def _not_converged(ss) -> str:
 def _failed(message: str) -> dict:
     return {
         "amplitude": np.nan,
-        "receptance": complex(np.nan, np.nan),
+        "response": complex(np.nan, np.nan),
         "friction_force_max": np.nan,
         "friction_force_rms": np.nan,
         "normal_force_max": np.nan,
@@ -221,8 +267,8 @@ def _point_path(checkpoint, branch: str, index: int) -> Path:
 def _save_point(path: Path, point: dict, state) -> None:
     """Write one finished point and its continuation state atomically (temp + rename)."""
     encoded = dict(point)
-    value = encoded["receptance"]
-    encoded["receptance"] = [value.real, value.imag]
+    value = encoded["response"]
+    encoded["response"] = [value.real, value.imag]
     arrays = {"point": np.array(json.dumps(encoded))}
     if state is not None:
         for name, array in zip(("x0", "v0", "slider", "law_state"), state["state"], strict=True):
@@ -253,8 +299,22 @@ def _load_point(path: Path) -> tuple[dict, dict | None]:
             state["multiplier_error"] = (
                 float(data["multiplier_error"]) if "multiplier_error" in data else None
             )
-    point["receptance"] = complex(*point["receptance"])
+    point["response"] = complex(*point["response"])
     return point, state
+
+
+def excitation_of(force_amplitude, base_amplitude) -> tuple[str, float]:
+    """("force", F0) or ("base", Y0) from a sweep's two amplitude keywords, exactly one of
+    them given (F0 finite, N; Y0 > 0, m); ParameterError otherwise."""
+    if (force_amplitude is None) == (base_amplitude is None):
+        raise ParameterError(
+            "give exactly one of force_amplitude (N, a harmonic force: receptance) and "
+            "base_amplitude (m, harmonic support motion: transmissibility), got "
+            f"force_amplitude={force_amplitude!r}, base_amplitude={base_amplitude!r}"
+        )
+    if force_amplitude is not None:
+        return "force", finite("force_amplitude", force_amplitude)
+    return "base", positive("base_amplitude", base_amplitude)
 
 
 def _continuation(
@@ -262,8 +322,7 @@ def _continuation(
     contact,
     law,
     omegas,
-    force_amplitude,
-    excitation_dof,
+    forcing,
     dof,
     options,
     checkpoint=None,
@@ -274,8 +333,10 @@ def _continuation(
 
     With ``checkpoint`` (a folder) every finished point is written as it completes and a
     point already there is read instead of computed, continuing from its stored state: a
-    resumed block computes exactly what an uninterrupted one would.
+    resumed block computes exactly what an uninterrupted one would. forcing: (excitation,
+    amplitude, excitation_dof) as frequency_sweep checked them.
     """
+    excitation, amplitude, excitation_dof = forcing
     out = []
     start = None
     for position, omega in enumerate(omegas):
@@ -293,12 +354,14 @@ def _continuation(
                 plant,
                 contact,
                 law,
-                Harmonic(force_amplitude, float(omega), dof=excitation_dof),
+                Harmonic(amplitude, float(omega), dof=excitation_dof)
+                if excitation == "force"
+                else BaseMotion(amplitude, float(omega)),
                 start=start,
                 warmup_periods=0 if start else 3,
                 **options,
             )
-            point = _point(ss, dof)
+            point = _point(ss, dof, excitation)
             state = ss.state
         except (ValueError, RuntimeError, ArithmeticError) as error:
             point = _failed(f"{type(error).__name__}: {error}")
@@ -353,7 +416,8 @@ def frequency_sweep(
     law,
     omegas,
     *,
-    force_amplitude: float,
+    force_amplitude: float | None = None,
+    base_amplitude: float | None = None,
     direction: str = "up",
     jobs: int | None = None,
     excitation_dof: int = 0,
@@ -362,7 +426,11 @@ def frequency_sweep(
     checkpoint: str | os.PathLike | None = None,
     **options,
 ) -> FrequencySweep:
-    """Steady-state receptance of a friction-damped structure over forcing frequencies.
+    """Steady-state receptance (or transmissibility) of a friction-damped structure over
+    forcing frequencies.
+
+    Give exactly one of ``force_amplitude`` (a force sweep: ``receptance``) and
+    ``base_amplitude`` (the support moves: ``transmissibility``).
 
     Parameters
     ----------
@@ -372,6 +440,10 @@ def frequency_sweep(
         Forcing frequencies, rad/s (> 0, distinct); returned in ascending order.
     force_amplitude : float
         Harmonic force amplitude, N, applied to ``excitation_dof``.
+    base_amplitude : float
+        Harmonic support displacement amplitude, m (> 0): every spring, dashpot and contact
+        attached to the support moves with it (a seismic or motor-side input; see
+        :class:`fricdamp.BaseMotion`). ``excitation_dof`` must then be 0 (unused).
     direction : {"up", "down", "both"}
         Continuation direction; "both" also returns the down sweep as ``.down``.
     jobs : int or None
@@ -391,7 +463,18 @@ def frequency_sweep(
     omegas = np.sort(array_1d("omegas", omegas, strictly_positive=True))
     if omegas.size == 0 or np.any(np.diff(omegas) == 0.0):
         raise ParameterError("omegas must hold at least one frequency, without repeats")
-    force_amplitude = finite("force_amplitude", force_amplitude)
+    excitation, amplitude = excitation_of(force_amplitude, base_amplitude)
+    if excitation == "force":
+        force_amplitude = amplitude
+        forcing = ("force", force_amplitude, excitation_dof)
+    else:
+        base_amplitude = amplitude
+        if excitation_dof != 0:
+            raise ParameterError(
+                f"excitation_dof is for force sweeps; a base_amplitude sweep moves the "
+                f"support, got excitation_dof={excitation_dof!r}"
+            )
+        forcing = ("base", base_amplitude, 0)
     if direction not in DIRECTIONS:
         raise ParameterError(f"direction must be one of {DIRECTIONS}, got {direction!r}")
     unknown = set(options) - {
@@ -423,7 +506,7 @@ def frequency_sweep(
         description = {
             "omegas": [repr(float(w)) for w in omegas],
             "direction": direction,
-            "force_amplitude": repr(force_amplitude),
+            "excitation": [forcing[0], repr(forcing[1])],
             "model": [repr(plant), repr(contact), repr(law)],
             "excitation_dof": excitation_dof,
             "dof": dof,
@@ -440,8 +523,7 @@ def frequency_sweep(
         return (
             *args,
             omegas[block],
-            force_amplitude,
-            excitation_dof,
+            forcing,
             dof,
             options,
             checkpoint,
@@ -481,14 +563,20 @@ def frequency_sweep(
     for branch in branches:
         points = [results[branch][float(w)] for w in omegas]
         values = {name: np.array([p[name] for p in points]) for name in _FIELDS}
+        response = values.pop("response")
+        missing = np.full(omegas.size, complex(np.nan, np.nan))
         records[branch] = FrequencySweep(
             omega=omegas.copy(),
-            phase=np.angle(values["receptance"]),
+            receptance=response if forcing[0] == "force" else missing,
+            transmissibility=missing if forcing[0] == "force" else response,
+            phase=np.angle(response),
             errors=tuple(p["error"] for p in points),
             solver=tuple(p["solver"] for p in points),
             monodromy=tuple(p["monodromy"] for p in points),
             direction=branch,
-            force_amplitude=force_amplitude,
+            excitation=forcing[0],
+            force_amplitude=np.nan if force_amplitude is None else force_amplitude,
+            base_amplitude=np.nan if base_amplitude is None else base_amplitude,
             parameters=parameters,
             version=__version__,
             down=None,

@@ -64,7 +64,8 @@ def plot_time_response(result, *, dof: int = 0, contact: int = 0, title: str | N
 
 
 def plot_sweep(sweep, *, title: str | None = None):
-    """Receptance magnitude (log) and phase against frequency; the down branch dashed.
+    """Frequency response magnitude (log) and phase against frequency (the receptance of a
+    force sweep, the transmissibility of a base-motion sweep); the down branch dashed.
 
     Points without a periodic orbit are crossed (their values: a window of the irregular
     response, see steady_state's window_periods); subharmonic orbits (of n > 1 forcing
@@ -79,28 +80,32 @@ def plot_sweep(sweep, *, title: str | None = None):
         branches.append((sweep.down, "--", "down"))
     for branch, style, label in branches:
         f = branch.omega / (2 * np.pi)
-        axes[0].semilogy(f, np.abs(branch.receptance), style, label=f"sweep {label}")
+        response = branch.frequency_response
+        axes[0].semilogy(f, np.abs(response), style, label=f"sweep {label}")
         axes[1].plot(f, np.degrees(branch.phase), style)
         bad = ~branch.converged
         if bad.any():
-            axes[0].semilogy(
-                f[bad], np.abs(branch.receptance[bad]), "rx", label="no periodic orbit"
-            )
+            axes[0].semilogy(f[bad], np.abs(response[bad]), "rx", label="no periodic orbit")
         subharmonic = branch.converged & (branch.order > 1)
         if subharmonic.any():
             axes[0].semilogy(
                 f[subharmonic],
-                np.abs(branch.receptance[subharmonic]),
+                np.abs(response[subharmonic]),
                 "o",
                 markerfacecolor="none",
                 color="tab:orange",
                 label="subharmonic (orbit of n > 1 periods)",
             )
-    axes[0].set_ylabel("|receptance| (m/N)")
+    axes[0].set_ylabel(f"|{sweep.frequency_response_name}| ({sweep.frequency_response_unit})")
     axes[1].set_ylabel("phase (deg)")
     axes[1].set_xlabel("frequency (Hz)")
     axes[0].legend()
-    axes[0].set_title(title or f"fricdamp {sweep.version}: F0 = {sweep.force_amplitude:g} N")
+    drive = (
+        f"F0 = {sweep.force_amplitude:g} N"
+        if sweep.excitation == "force"
+        else f"base motion Y0 = {sweep.base_amplitude:g} m"
+    )
+    axes[0].set_title(title or f"fricdamp {sweep.version}: {drive}")
     return figure
 
 
@@ -256,11 +261,10 @@ def _metric_label(study, metric: str) -> str:
     import dataclasses
 
     units = {f.name: f.metadata["unit"] for f in dataclasses.fields(study)}
-    if metric not in units or metric in ("names", "values", "omega", "sweeps", "references"):
-        from ..analysis.study import METRICS
+    if metric not in study.metrics:
         from ..errors import ParameterError
 
-        raise ParameterError(f"metric must be one of {METRICS}, got {metric!r}")
+        raise ParameterError(f"metric must be one of {study.metrics}, got {metric!r}")
     name = metric.replace("_", " ")
     return f"{name} ({units[metric]})" if units[metric] not in ("", "1") else name
 
@@ -381,9 +385,9 @@ def plot_study(study, metric: str = "peak_reduction", *, title: str | None = Non
 
 
 def plot_study_receptances(study, *, title: str | None = None):
-    """|receptance| against frequency for every combination of a ParameterStudy, with the
-    free damper's (N = 0) dashed; the legend names each combination's values (up to 12;
-    colours only beyond)."""
+    """|receptance| (|transmissibility| in a base-motion study) against frequency for every
+    combination of a ParameterStudy, with the free damper's (N = 0) dashed; the legend names
+    each combination's values (up to 12; colours only beyond)."""
     import numpy as np
 
     plt = _pyplot()
@@ -396,7 +400,7 @@ def plot_study_receptances(study, *, title: str | None = None):
         shown.add(id(reference))
         axis.semilogy(
             f,
-            np.abs(reference.receptance),
+            np.abs(reference.frequency_response),
             "--",
             color="0.5",
             label="free damper (N = 0)" if len(shown) == 1 else None,
@@ -409,12 +413,13 @@ def plot_study_receptances(study, *, title: str | None = None):
         )
         axis.semilogy(
             f,
-            np.abs(sweep.receptance),
+            np.abs(sweep.frequency_response),
             color=colours[k],
             label=text if len(study.sweeps) <= 12 else None,
         )
     axis.set_xlabel("frequency (Hz)")
-    axis.set_ylabel("|receptance| (m/N)")
+    name, unit = ("receptance", "m/N") if study.excitation == "force" else ("transmissibility", "1")
+    axis.set_ylabel(f"|{name}| ({unit})")
     axis.legend(fontsize=7)
     axis.grid(True, which="both", alpha=0.3)
     axis.set_title(

@@ -79,7 +79,7 @@ def test_grid_keys_for_lists_plant_and_force():
     ("grid", "message"),
     [
         ({}, "non-empty dict"),
-        ({"sweep.tolerance": [1e-8]}, "expected force_amplitude or plant"),
+        ({"sweep.tolerance": [1e-8]}, "expected force_amplitude, base_amplitude or plant"),
         ({"law.gain": 3.0}, "non-empty list"),
         ({"law.gain": []}, "non-empty list"),
         ({"law.gian": [1.0]}, "has no field 'gian'; its fields are"),
@@ -354,3 +354,48 @@ def test_bad_lists_of_combinations_are_refused(grid, message):
         grid_combinations(
             PLANT, CONTACT, fd.laws.BoundaryLayer(gain=1e5, eta=1e-3), grid, force_amplitude=1.0
         )
+
+
+def test_a_base_motion_study_reports_transmissibility_peaks():
+    # free (N = 0) and stuck (N = 1e7 N) dampers on a moving support: the linear
+    # transmissibilities (k_total + i c w) / (k_total - m w^2 + i c w), k_total = k or k + kt
+    omegas = np.linspace(0.6, 2.0, 15) * WN
+    study = study_of(
+        fd.laws.Passive(0.0),
+        omegas,
+        {"law.normal_force": [0.0, 1e7]},
+        force_amplitude=None,
+        base_amplitude=1e-3,
+    )
+    assert study.excitation == "base" and "peak_transmissibility" in study.metrics
+    for k, total in enumerate((STIFFNESS, STIFFNESS + TANGENTIAL)):
+        expected = (total + 1j * DAMPING * omegas) * linear_receptance(MASS, total, DAMPING, omegas)
+        assert study.peak_transmissibility[k] == pytest.approx(np.abs(expected).max(), rel=1e-8)
+        assert study.peak_omega[k] == omegas[np.argmax(np.abs(expected))]
+    assert np.isnan(study.peak_receptance).all()
+    assert study.peak_reduction[0] == pytest.approx(0.0, abs=1e-9)
+    header, _ = study.table()
+    assert "peak_transmissibility [1]" in header and not any("receptance" in h for h in header)
+    figure = study.plot_receptances()
+    assert figure.axes[0].get_ylabel() == "|transmissibility| (1)"
+    with pytest.raises(ParameterError, match="metric must be one of"):
+        study.plot("peak_receptance")
+
+
+def test_a_study_is_driven_by_one_excitation():
+    law = fd.laws.Passive(0.0)
+    with pytest.raises(ParameterError, match="exactly one of force_amplitude"):
+        grid_combinations(PLANT, CONTACT, law, {"law.normal_force": [0.0]})
+    with pytest.raises(ParameterError, match="grid key 'force_amplitude'"):
+        grid_combinations(PLANT, CONTACT, law, {"force_amplitude": [1.0, 2.0]}, base_amplitude=1e-3)
+    with pytest.raises(ParameterError, match="base_amplitude must be > 0"):
+        grid_combinations(
+            PLANT, CONTACT, law, {"base_amplitude": [1e-3, -1e-3]}, base_amplitude=1e-3
+        )
+    _, combinations = grid_combinations(
+        PLANT, CONTACT, law, {"base_amplitude": [1e-3, 2e-3]}, base_amplitude=5e-3
+    )
+    assert [c.amplitude for c in combinations] == [
+        {"base_amplitude": 1e-3},
+        {"base_amplitude": 2e-3},
+    ]
