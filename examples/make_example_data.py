@@ -160,10 +160,31 @@ def broadband(generator):
             handle.create_dataset(name, data=values, compression="gzip").attrs["unit"] = unit
 
 
+def ground_record(generator):
+    """The synthetic accelerogram of examples/seismic.py (its own seed), in g, as a CSV."""
+    import importlib.util
+
+    spec = importlib.util.spec_from_file_location("seismic", Path(__file__).parent / "seismic.py")
+    seismic = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(seismic)
+    record = seismic.ground_motion(seed=3, pga=3.0)
+    write_csv(
+        DATA / "ground_record.csv",
+        {"time": record.time, "acceleration": record.acceleration / 9.80665},
+        {"time": "s", "acceleration": "g"},
+        [
+            "SYNTHESISED by examples/make_example_data.py (examples/seismic.py's record); "
+            "not a measured earthquake",
+            "Kanai-Tajimi filtered white noise (2.5 Hz, damping 0.6), trapezoidal envelope,",
+            "20 s at 100 samples/s, peak 3 m/s^2 (0.306 g)",
+        ],
+    )
+
+
 def main() -> None:
     DATA.mkdir(exist_ok=True)
     generator = np.random.default_rng(2014)
-    for make in (free_decay, friction_line, jenkins_loop, receptances, broadband):
+    for make in (free_decay, friction_line, jenkins_loop, receptances, broadband, ground_record):
         make(generator)
         print(f"wrote {make.__name__}")
 

@@ -186,7 +186,10 @@ def _simulate(args) -> int:
 
     settings = configs.load(args.config, "simulate")
     plant, contact, law = configs.build(settings, args.config)
-    excitation = settings.excitation.build()
+    try:
+        excitation = settings.excitation.build(Path(args.config).parent)
+    except ParameterError as error:
+        raise configs.ConfigError(f"{args.config}: {error}") from None
     out = _run_folder(args, args.config)
     record = RunRecord(out, "simulate", settings.seed, settings.title)
     write_config(out / "config.toml", configs.resolved(settings))

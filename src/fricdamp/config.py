@@ -163,7 +163,7 @@ class HarmonicConfig(_Section):
     phase: Real = 0.0
     dof: Dof = 0
 
-    def build(self):
+    def build(self, folder: Path | None = None):
         from .models import Harmonic
 
         return Harmonic(self.amplitude, self.omega, self.phase, self.dof)
@@ -177,10 +177,34 @@ class BaseMotionConfig(_Section):
     omega: Positive
     phase: Real = 0.0
 
-    def build(self):
+    def build(self, folder: Path | None = None):
         from .models import BaseMotion
 
         return BaseMotion(self.amplitude, self.omega, self.phase)
+
+
+class GroundAccelerationConfig(_Section):
+    """[excitation] type = "ground_acceleration": an accelerogram from a measurement file
+    (CSV, HDF5 or UFF as ``fricdamp identify`` reads them; columns time and acceleration,
+    units in the header, e.g. m/s^2 or g), its path relative to the config, times ``scale``.
+    The results are then relative to the ground (see fricdamp.GroundAcceleration)."""
+
+    type: Literal["ground_acceleration"]
+    file: str
+    scale: Positive = 1.0
+
+    def build(self, folder: Path | None = None):
+        from .identify import read_measurements
+        from .models import GroundAcceleration
+
+        path = Path(self.file)
+        if folder is not None and not path.is_absolute():
+            path = Path(folder) / path
+        try:
+            record = read_measurements(path, required=("time", "acceleration"))
+        except (OSError, ValueError) as error:
+            raise ParameterError(f"excitation.file: {error}") from None
+        return GroundAcceleration(record["time"], self.scale * record["acceleration"])
 
 
 class NoExcitation(_Section):
@@ -188,12 +212,13 @@ class NoExcitation(_Section):
 
     type: Literal["none"]
 
-    def build(self):
+    def build(self, folder: Path | None = None):
         return None
 
 
 Excitation = Annotated[
-    HarmonicConfig | BaseMotionConfig | NoExcitation, Field(discriminator="type")
+    HarmonicConfig | BaseMotionConfig | GroundAccelerationConfig | NoExcitation,
+    Field(discriminator="type"),
 ]
 
 
@@ -471,7 +496,17 @@ def _describe(error: dict) -> str:
     return f"{location or 'top level'}: {error['msg']}{shown}"
 
 
-_TAGS = {"oscillator", "rotary", "chain", "coulomb", "jenkins", "harmonic", "base_motion", "none"}
+_TAGS = {
+    "oscillator",
+    "rotary",
+    "chain",
+    "coulomb",
+    "jenkins",
+    "harmonic",
+    "base_motion",
+    "ground_acceleration",
+    "none",
+}
 
 
 def load(path: str | Path, kind: str):

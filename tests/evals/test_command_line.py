@@ -13,6 +13,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+import fricdamp as fd
 from fricdamp import __version__
 from fricdamp.cli import main
 
@@ -363,3 +364,35 @@ def test_a_base_motion_sweep_writes_transmissibility(tmp_path, capsys):
     error = capsys.readouterr().err
     assert str(both) in error and "exactly one of force_amplitude" in error
     assert not (tmp_path / "bad").exists()
+
+
+def test_simulate_with_a_ground_acceleration_record(tmp_path, capsys):
+    # the config's record file (in g) is the seismic example's record: the same drift as
+    # a Python run with that record
+    import importlib.util
+
+    out = tmp_path / "out"
+    config = EXAMPLES / "simulate_seismic.toml"
+    assert main(["simulate", str(config), "--out", str(out), "--quiet"]) == 0
+    summary = json.loads((out / "summary.json").read_text())
+    spec = importlib.util.spec_from_file_location("seismic", EXAMPLES / "seismic.py")
+    seismic = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(seismic)
+    plant = fd.Oscillator.from_damping_ratio(seismic.MASS, seismic.STIFFNESS, 0.02)
+    law = fd.laws.BoundaryLayer(gain=1.05e6, eta=5e-2)  # the config's (about 2 kt / (2 mu))
+    direct = fd.simulate(
+        plant,
+        fd.Jenkins(seismic.MU, seismic.TANGENTIAL),
+        law,
+        seismic.ground_motion(3, 3.0),
+        dt=seismic.DT,
+        duration=seismic.DURATION,
+    )
+    drift = summary["statistics"]["max_abs_displacement"][0]
+    assert drift == pytest.approx(np.max(np.abs(direct.displacement)), rel=1e-9)
+    assert abs(summary["energy_balance_residual_J"]) < 1e-9 * summary["input_work_J"]
+    missing = tmp_path / "missing.toml"
+    missing.write_text(config.read_text().replace("data/ground_record.csv", "data/nothing.csv"))
+    assert main(["simulate", str(missing), "--out", str(tmp_path / "bad"), "--quiet"]) == 2
+    error = capsys.readouterr().err
+    assert str(missing) in error and "excitation.file" in error and "nothing.csv" in error

@@ -81,3 +81,32 @@ def test_transmissibility_example(tmp_path):
     lines = (tmp_path / "transmissibility.csv").read_text().splitlines()
     assert len(lines) == 1 + 4 * 12
     assert (tmp_path / "transmissibility.png").stat().st_size > 1000
+
+
+def test_seismic_example(tmp_path):
+    # the free brace is the linear frame under -m a(t): scipy's simulation of the same
+    # record (exact for its piecewise-linear samples); the laws' braces cut the drift
+    from scipy import signal
+
+    module = load("seismic")
+    results = module.main(tmp_path, seed=3, pga=3.0)
+    ground = module.ground_motion(3, 3.0)
+    assert np.max(np.abs(ground.acceleration)) == pytest.approx(3.0, rel=1e-12)
+    plant = fd.Oscillator.from_damping_ratio(module.MASS, module.STIFFNESS, module.DAMPING_RATIO)
+    system = signal.lti(
+        [[0, 1], [-plant.stiffness / plant.mass, -plant.damping / plant.mass]],
+        [[0], [-1]],
+        [[1, 0]],
+        0,
+    )
+    free, free_metrics = results["free brace (N = 0)"]
+    _, expected, _ = signal.lsim(system, ground.acceleration, ground.time, interp=True)
+    on_record = np.interp(ground.time, free.time, free.displacement)
+    assert np.max(np.abs(on_record - expected)) <= 1e-9 * np.max(np.abs(expected))
+    for name, (_, metrics) in results.items():
+        assert 0.0 <= metrics["friction_share_of_input_energy"] <= 1.0
+        if name.startswith("case"):
+            assert metrics["peak_drift [m]"] < 0.7 * free_metrics["peak_drift [m]"]
+    lines = (tmp_path / "seismic.csv").read_text().splitlines()
+    assert len(lines) == 5 and lines[0].startswith("law,peak_drift [m]")
+    assert (tmp_path / "seismic.png").stat().st_size > 1000

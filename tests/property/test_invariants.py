@@ -110,8 +110,13 @@ def chains(draw):
             contacts.append(fd.Coulomb(mu, dof=dof, other_dof=other))
     normals = [draw(st.floats(0.0, 10.0)), draw(st.floats(0.0, 10.0))]
     excitation = [fd.Harmonic(draw(st.floats(0.0, 10.0)), draw(st.floats(0.5, 20.0)), dof=1)]
-    if draw(st.booleans()):
+    support = draw(st.sampled_from(["fixed", "harmonic", "accelerogram"]))
+    if support == "harmonic":
         excitation.append(fd.BaseMotion(draw(st.floats(0.0, 0.05)), draw(st.floats(0.5, 20.0))))
+    elif support == "accelerogram":
+        time = np.linspace(0.0, 3.0, 61)
+        values = st.lists(st.floats(-20.0, 20.0), min_size=time.size, max_size=time.size)
+        excitation.append(fd.GroundAcceleration(time, draw(values)))
     return chain, contacts, normals, excitation
 
 

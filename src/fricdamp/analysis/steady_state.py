@@ -166,7 +166,8 @@ def _forcing(excitation) -> tuple[float, complex, complex]:
     harmonics, series, base = split_excitation(excitation)
     if series:
         raise ParameterError(
-            "steady_state needs a harmonic excitation; a ForceSeries is not periodic"
+            "steady_state needs a harmonic excitation; a sampled series (ForceSeries, "
+            "GroundAcceleration) is not periodic"
         )
     omegas = {h.omega for h in harmonics} | ({base.omega} if base else set())
     if len(omegas) != 1:

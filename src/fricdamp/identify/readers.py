@@ -41,6 +41,7 @@ UNITS: dict[str, tuple[str, float]] = {
     "rad/s": ("angular speed", 1.0),
     "deg/s": ("angular speed", math.pi / 180.0),
     "m/s^2": ("acceleration", 1.0),
+    "g": ("acceleration", 9.80665),  # standard gravity (accelerograms)
     "N": ("force", 1.0),
     "kN": ("force", 1e3),
     "N m": ("torque", 1.0),

@@ -1,7 +1,7 @@
 """Models: plants, contacts and excitations (frozen, validated dataclasses, SI units)."""
 
 from .contacts import Contact, Coulomb, Jenkins
-from .excitations import BaseMotion, Excitation, ForceSeries, Harmonic
+from .excitations import BaseMotion, Excitation, ForceSeries, GroundAcceleration, Harmonic
 from .plants import GROUND, Chain, Element, Oscillator, Plant
 
 __all__ = [
@@ -13,6 +13,7 @@ __all__ = [
     "Element",
     "Excitation",
     "ForceSeries",
+    "GroundAcceleration",
     "Harmonic",
     "Jenkins",
     "Oscillator",

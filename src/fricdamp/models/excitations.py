@@ -1,4 +1,5 @@
-"""Excitations: harmonic force, sampled force series, harmonic base (support) motion.
+"""Excitations: harmonic force, sampled force series, harmonic base (support) motion, a
+sampled ground acceleration (an accelerogram).
 
 ``None`` passed as excitation means a free response from the initial conditions.
 """
@@ -37,6 +38,27 @@ class Harmonic:
         return 2.0 * np.pi / self.omega
 
 
+def _samples(series, name: str) -> tuple[np.ndarray, np.ndarray]:
+    """(time, values) of a sampled series, validated: 1-D, finite, the same length (at least
+    2), time strictly increasing; ``name`` is the values' field."""
+    kind = type(series).__name__
+    time = array_1d("time", series.time)
+    values = array_1d(name, getattr(series, name))
+    if time.size != values.size:
+        raise ParameterError(
+            f"time and {name} must have the same length, got {time.size} and {values.size}"
+        )
+    if time.size < 2:
+        raise ParameterError(f"a {kind} needs at least 2 samples, got {time.size}")
+    if np.any(np.diff(time) <= 0.0):
+        bad = int(np.flatnonzero(np.diff(time) <= 0.0)[0])
+        raise ParameterError(
+            f"time must be strictly increasing; time[{bad + 1}] = {time[bad + 1]!r} "
+            f"follows time[{bad}] = {time[bad]!r}"
+        )
+    return time, values
+
+
 @dataclass(frozen=True)
 class ForceSeries:
     """A sampled force on ``dof``, linearly interpolated in time; zero outside its span.
@@ -51,20 +73,7 @@ class ForceSeries:
     dof: int = 0
 
     def __post_init__(self) -> None:
-        time = array_1d("time", self.time)
-        force = array_1d("force", self.force)
-        if time.size != force.size:
-            raise ParameterError(
-                f"time and force must have the same length, got {time.size} and {force.size}"
-            )
-        if time.size < 2:
-            raise ParameterError(f"a ForceSeries needs at least 2 samples, got {time.size}")
-        if np.any(np.diff(time) <= 0.0):
-            bad = int(np.flatnonzero(np.diff(time) <= 0.0)[0])
-            raise ParameterError(
-                f"time must be strictly increasing; time[{bad + 1}] = {time[bad + 1]!r} "
-                f"follows time[{bad}] = {time[bad]!r}"
-            )
+        time, force = _samples(self, "force")
         object.__setattr__(self, "time", time)
         object.__setattr__(self, "force", force)
         object.__setattr__(self, "dof", dof_index("dof", self.dof))
@@ -92,4 +101,34 @@ class BaseMotion:
         object.__setattr__(self, "phase", finite("phase", self.phase))
 
 
-Excitation = Harmonic | ForceSeries | BaseMotion
+@dataclass(frozen=True)
+class GroundAcceleration:
+    """A sampled support acceleration (an accelerogram), m/s^2, linearly interpolated in
+    time; zero outside its span.
+
+    The structure is then solved relative to the support (the usual seismic form): with r =
+    x - x_ground, M r'' + C r' + K r + friction = -M 1 a(t), so every displacement, velocity
+    and contact deformation a result reports is relative to the ground (the storey drift of
+    a frame, a brace's stroke), and the input work is that of the inertial forces -m a(t) on
+    the relative motion. Every spring, dashpot and contact attached to the support moves with
+    it. time in s (strictly increasing); acceleration in m/s^2 (for a rotary joint, rad/s^2
+    of its base). Not to be combined with BaseMotion (absolute coordinates).
+    """
+
+    time: np.ndarray
+    acceleration: np.ndarray
+
+    def __post_init__(self) -> None:
+        time, acceleration = _samples(self, "acceleration")
+        object.__setattr__(self, "time", time)
+        object.__setattr__(self, "acceleration", acceleration)
+
+    def forces(self, masses) -> list[ForceSeries]:
+        """The inertial forces -m_i a(t) on every dof (masses in kg, one per dof), N."""
+        return [
+            ForceSeries(self.time, -float(mass) * self.acceleration, dof=dof)
+            for dof, mass in enumerate(np.atleast_1d(masses))
+        ]
+
+
+Excitation = Harmonic | ForceSeries | BaseMotion | GroundAcceleration

@@ -13,7 +13,7 @@ from .. import __version__
 from .._validate import positive
 from ..errors import ParameterError, SimulationError
 from ..laws.base import KIND_PYTHON, KIND_USER_COMPILED, Law, Observation
-from ..models import Chain, Coulomb, ForceSeries, Harmonic, Jenkins, Oscillator
+from ..models import Chain, Coulomb, ForceSeries, GroundAcceleration, Harmonic, Jenkins, Oscillator
 from . import kernel as compiled_kernel
 from ._jit import load_pure
 from .kernel import (
@@ -26,7 +26,7 @@ from .kernel import (
     S_STICK_EVENTS,
     S_STUCK_TIME,
 )
-from .packing import pack, retune
+from .packing import pack, retune, split_excitation
 from .result import SimulationResult, SimulationStatistics
 
 METHODS = {"exact": compiled_kernel.METHOD_EXACT, "lu2006": compiled_kernel.METHOD_LU2006}
@@ -101,8 +101,9 @@ def simulate(
     law : Law or list of Law
         One control law per contact; a single law is used for every contact (each with its
         own state).
-    excitation : Harmonic, ForceSeries, BaseMotion, a list of them, or None
-        ``None`` gives the free response from x0, v0.
+    excitation : Harmonic, ForceSeries, BaseMotion, GroundAcceleration, a list of them, or None
+        ``None`` gives the free response from x0, v0. With a GroundAcceleration every
+        displacement and velocity (x0, v0 and the results) is relative to the ground.
     dt : float
         Time step, s. The exact method is exact for any dt (it only sets the output grid and
         the law sample instants); lu2006 is first-order accurate in dt.
@@ -709,8 +710,9 @@ def _packed(plant, contacts, excitation, dt, n_steps, method):
         ):
             if all(a is b for a, b in zip(cached_key[2], key[2], strict=True)):
                 return packed
-            # force series on the same dofs: same matrices, only the samples differ
-            series = [item for item in items if isinstance(item, ForceSeries)]
+            # force series on the same dofs (or ground accelerations): same matrices, only
+            # the samples differ
+            series = split_excitation(items, plant.masses)[1]
             grid = np.arange(n_steps + 1) * dt
             values = np.column_stack([s.sample(grid) for s in series])
             return dataclasses.replace(packed, series_values=values)
@@ -758,6 +760,8 @@ def _same_matrices(cached, item) -> bool:
     force series on the same dof, whose samples are not part of the matrices)."""
     if cached is item:
         return True
+    if isinstance(cached, GroundAcceleration) and isinstance(item, GroundAcceleration):
+        return True  # the same inertial force series on every dof
     return (
         isinstance(cached, ForceSeries) and isinstance(item, ForceSeries) and cached.dof == item.dof
     )

@@ -24,7 +24,7 @@ from dataclasses import dataclass, replace
 import numpy as np
 
 from ..errors import ParameterError
-from ..models import GROUND, BaseMotion, ForceSeries, Harmonic, Jenkins
+from ..models import GROUND, BaseMotion, ForceSeries, GroundAcceleration, Harmonic, Jenkins
 from . import linalg
 
 MAX_CONTACTS = 8
@@ -90,8 +90,14 @@ def _van_loan(a: np.ndarray, q: np.ndarray, dt: float) -> np.ndarray:
     return linalg.van_loan(np.ascontiguousarray(a), np.ascontiguousarray(q), dt)
 
 
-def split_excitation(excitation) -> tuple[list[Harmonic], list[ForceSeries], BaseMotion | None]:
-    """Sort an excitation argument (None, one object or a list) into its kinds."""
+def split_excitation(
+    excitation, masses=None
+) -> tuple[list[Harmonic], list[ForceSeries], BaseMotion | None]:
+    """Sort an excitation argument (None, one object or a list) into its kinds.
+
+    A GroundAcceleration counts among the series: with the plant's ``masses`` (kg per dof)
+    as its inertial forces -m_i a(t) (GroundAcceleration.forces), without them as itself.
+    """
     if excitation is None:
         items = []
     elif isinstance(excitation, (list, tuple)):
@@ -106,11 +112,25 @@ def split_excitation(excitation) -> tuple[list[Harmonic], list[ForceSeries], Bas
             series.append(item)
         elif isinstance(item, BaseMotion):
             bases.append(item)
+        elif isinstance(item, GroundAcceleration):
+            series.extend(item.forces(masses) if masses is not None else [item])
+            grounds = [i for i in items if isinstance(i, GroundAcceleration)]
+            if len(grounds) > 1:
+                raise ParameterError(
+                    f"at most one GroundAcceleration is supported, got {len(grounds)}; add "
+                    "the accelerograms into one"
+                )
         else:
             raise ParameterError(
-                f"excitation must be None, Harmonic, ForceSeries, BaseMotion or a list of "
-                f"them, got {item!r}"
+                "excitation must be None, Harmonic, ForceSeries, BaseMotion, "
+                f"GroundAcceleration or a list of them, got {item!r}"
             )
+    if bases and any(isinstance(item, GroundAcceleration) for item in items):
+        raise ParameterError(
+            "a BaseMotion (absolute coordinates) and a GroundAcceleration (coordinates "
+            "relative to the support) can not be combined; give the support's motion as one "
+            "of them"
+        )
     if len(bases) > 1:
         raise ParameterError(
             f"at most one BaseMotion is supported, got {len(bases)}; combine them into one"
@@ -131,7 +151,7 @@ def pack(plant, contacts, excitation, dt: float, n_steps: int, method: str = "ex
             f"at most {MAX_CONTACTS} contacts are supported, got {nc}; merge contacts that "
             "act between the same points"
         )
-    harmonics, series, base = split_excitation(excitation)
+    harmonics, series, base = split_excitation(excitation, plant.masses)
     for item in harmonics + series:
         if item.dof >= n:
             raise ParameterError(
