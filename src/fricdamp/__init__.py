@@ -16,9 +16,11 @@ from .analysis import (  # noqa: E402
     FrequencySweep,
     ParameterStudy,
     SteadyState,
+    TimeHistoryStudy,
     frequency_sweep,
     parameter_study,
     steady_state,
+    time_history_study,
 )
 from .errors import FricdampError, ParameterError, SimulationError  # noqa: E402
 from .identify import read_measurements  # noqa: E402
@@ -53,6 +55,7 @@ __all__ = [
     "SimulationResult",
     "SimulationStatistics",
     "SteadyState",
+    "TimeHistoryStudy",
     "__version__",
     "analysis",
     "identify",
@@ -63,4 +66,5 @@ __all__ = [
     "parameter_study",
     "simulate",
     "steady_state",
+    "time_history_study",
 ]

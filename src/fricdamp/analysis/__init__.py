@@ -1,11 +1,12 @@
-"""Analysis: periodic steady state, frequency sweeps, hysteresis loops, law metrics and
-parameter studies."""
+"""Analysis: periodic steady state, frequency sweeps, hysteresis loops, law metrics,
+parameter studies and time-history studies."""
 
 from .hysteresis import HysteresisLoop, hysteresis_loop
 from .metrics import CycleMetrics, cycle_metrics, peak_reduction
 from .steady_state import SteadyState, steady_state
 from .study import Combination, ParameterStudy, grid_combinations, parameter_study
 from .sweep import FrequencySweep, frequency_sweep
+from .time_history import TimeHistoryStudy, time_history_study
 
 __all__ = [
     "Combination",
@@ -14,6 +15,7 @@ __all__ = [
     "HysteresisLoop",
     "ParameterStudy",
     "SteadyState",
+    "TimeHistoryStudy",
     "cycle_metrics",
     "frequency_sweep",
     "grid_combinations",
@@ -21,4 +23,5 @@ __all__ = [
     "parameter_study",
     "peak_reduction",
     "steady_state",
+    "time_history_study",
 ]

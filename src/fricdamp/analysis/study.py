@@ -62,8 +62,8 @@ class Combination:
     plant: object = _unit("")
     contact: object = _unit("")
     law: object = _unit("")
-    force_amplitude: float | None = _unit("N", "None in a base-motion study")
-    base_amplitude: float | None = _unit("m", "None in a force study")
+    force_amplitude: float | None = _unit("N", "None in a base-motion or time-history study")
+    base_amplitude: float | None = _unit("m", "None in a force or time-history study")
 
     @property
     def amplitude(self) -> dict:
@@ -111,6 +111,12 @@ class ParameterStudy:
         """This study's metric names, in table order (METRICS, with peak_transmissibility
         for peak_receptance in a base-motion study)."""
         return metric_names(self.excitation)
+
+    def metric_values(self, metric: str) -> np.ndarray:
+        """A metric per combination (what a figure of the grid shows)."""
+        if metric not in self.metrics:
+            raise ParameterError(f"metric must be one of {self.metrics}, got {metric!r}")
+        return getattr(self, metric)
 
     def table(self) -> tuple[list[str], list[list]]:
         """(header, rows): one row per combination, its values then the metrics, units in
@@ -178,8 +184,10 @@ def grid_combinations(
 ):
     """(keys, the model at every combination of ``grid``), in grid order.
 
-    Exactly one of ``force_amplitude`` (N) and ``base_amplitude`` (m) is given, as for
-    :func:`fricdamp.frequency_sweep`; the grid may vary that one.
+    For a sweep study exactly one of ``force_amplitude`` (N) and ``base_amplitude`` (m) is
+    given, as for :func:`fricdamp.frequency_sweep`, and the grid may vary that one; neither
+    (a time-history study, :func:`fricdamp.time_history_study`) and the grid varies only
+    model fields.
 
     ``grid`` is a dict of key -> list of values (every combination of them: the last key
     varies fastest) or a list of dicts of key -> value, the same keys in each (these
@@ -235,14 +243,24 @@ def grid_combinations(
             "grid must be a non-empty dict of key -> list of values, or a non-empty list of "
             f"dicts of key -> value, got {grid!r}"
         )
-    excitation, given = excitation_of(force_amplitude, base_amplitude)
     names_of = ("force_amplitude", "base_amplitude")
-    driven, other = names_of if excitation == "force" else names_of[::-1]
-    if other in names:
-        raise ParameterError(
-            f"grid key {other!r}: this study is driven by {driven} (the grid may vary "
-            f"{driven}, or give {other} instead of {driven} to the study)"
-        )
+    if force_amplitude is None and base_amplitude is None:
+        # a time-history study: its excitations are given whole, no amplitude to vary
+        driven, given = None, None
+        for name in names_of:
+            if name in names:
+                raise ParameterError(
+                    f"grid key {name!r}: a time-history study has no amplitude to vary; "
+                    "give scaled copies of the excitation as separate records instead"
+                )
+    else:
+        excitation, given = excitation_of(force_amplitude, base_amplitude)
+        driven, other = names_of if excitation == "force" else names_of[::-1]
+        if other in names:
+            raise ParameterError(
+                f"grid key {other!r}: this study is driven by {driven} (the grid may vary "
+                f"{driven}, or give {other} instead of {driven} to the study)"
+            )
     combinations = []
     for values in chosen:
         model = {"plant": plant, "contact": contact, "law": law}
@@ -253,6 +271,11 @@ def grid_combinations(
                 continue
             which, index, field = _PATH.match(name).groups()
             model[which] = _replaced(model[which], which, index, field, value, values)
+        if driven is None:
+            combinations.append(
+                Combination(values, **model, force_amplitude=None, base_amplitude=None)
+            )
+            continue
         try:
             _, amplitude = excitation_of(**{driven: amplitude, other: None})
         except ParameterError as error:
@@ -352,6 +375,7 @@ def parameter_study(
     distinct structure and excitation, i.e. per combination of the keys outside ``law``.
     """
     omegas = np.sort(array_1d("omegas", omegas, strictly_positive=True))
+    excitation_of(force_amplitude, base_amplitude)  # exactly one, before the grid
     names, combinations = grid_combinations(
         plant,
         contact,

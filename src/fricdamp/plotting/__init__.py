@@ -266,6 +266,8 @@ def _metric_label(study, metric: str) -> str:
 
         raise ParameterError(f"metric must be one of {study.metrics}, got {metric!r}")
     name = metric.replace("_", " ")
+    if hasattr(study, "records"):
+        name = f"mean {name} over {len(study.records)} records"
     return f"{name} ({units[metric]})" if units[metric] not in ("", "1") else name
 
 
@@ -295,7 +297,8 @@ def _grid_axis(axis, values, which: str) -> list:
 
 
 def plot_study(study, metric: str = "peak_reduction", *, title: str | None = None):
-    """A ParameterStudy's metric over its grid: against the key for one key (log axis where
+    """A ParameterStudy's (or TimeHistoryStudy's: the mean over its suite) metric over its
+    grid: against the key for one key (log axis where
     the values are positive and span a factor 20), a map over two (each cell labelled with
     the value and the frequencies with a periodic orbit), curves against the first key, one
     per combination of the others, for more. A sample (combinations that are not a full
@@ -305,9 +308,12 @@ def plot_study(study, metric: str = "peak_reduction", *, title: str | None = Non
 
     plt = _pyplot()
     label = _metric_label(study, metric)
-    metric_values = np.asarray(getattr(study, metric), dtype=float)
+    metric_values = np.asarray(study.metric_values(metric), dtype=float)
     names, values = study.names, _hashable(study.values)
-    total = study.omega.size
+    if not names:
+        from ..errors import ParameterError
+
+        raise ParameterError("the study has no grid (one combination): nothing to plot over")
     rows_of_values = [tuple(row) for row in values.tolist()]
     distinct = [len(set(column)) for column in zip(*rows_of_values, strict=True)]
     # a full grid: every combination of the keys' values, each once
@@ -341,7 +347,7 @@ def plot_study(study, metric: str = "peak_reduction", *, title: str | None = Non
             axis.text(
                 j,
                 i,
-                f"{metric_values[k]:.3g}\n{int(study.converged[k])}/{total} periodic",
+                f"{metric_values[k]:.3g}" + _cell_note(study, k),
                 ha="center",
                 va="center",
                 color=colour,
@@ -378,10 +384,20 @@ def plot_study(study, metric: str = "peak_reduction", *, title: str | None = Non
         axis.set_xlabel(names[0])
         axis.set_ylabel(label)
         axis.grid(True, alpha=0.3)
-    axis.set_title(
-        title or f"fricdamp {study.version}: parameter study, {len(metric_values)} sweeps"
+    runs = (
+        f"{len(metric_values)} sweeps"
+        if hasattr(study, "omega")
+        else f"{len(metric_values)} combinations x {len(study.records)} records (means)"
     )
+    axis.set_title(title or f"fricdamp {study.version}: parameter study, {runs}")
     return figure
+
+
+def _cell_note(study, k: int) -> str:
+    """A grid cell's second line: a sweep study's periodic frequencies; nothing else."""
+    if hasattr(study, "converged") and hasattr(study, "omega"):
+        return f"\n{int(study.converged[k])}/{study.omega.size} periodic"
+    return ""
 
 
 def plot_study_receptances(study, *, title: str | None = None):

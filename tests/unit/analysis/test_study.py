@@ -385,7 +385,9 @@ def test_a_base_motion_study_reports_transmissibility_peaks():
 def test_a_study_is_driven_by_one_excitation():
     law = fd.laws.Passive(0.0)
     with pytest.raises(ParameterError, match="exactly one of force_amplitude"):
-        grid_combinations(PLANT, CONTACT, law, {"law.normal_force": [0.0]})
+        study_of(law, [WN], {"law.normal_force": [0.0]}, force_amplitude=None)
+    with pytest.raises(ParameterError, match="a time-history study has no amplitude"):
+        grid_combinations(PLANT, CONTACT, law, {"force_amplitude": [1.0]})
     with pytest.raises(ParameterError, match="grid key 'force_amplitude'"):
         grid_combinations(PLANT, CONTACT, law, {"force_amplitude": [1.0, 2.0]}, base_amplitude=1e-3)
     with pytest.raises(ParameterError, match="base_amplitude must be > 0"):
