@@ -8,8 +8,8 @@ a Kanai-Tajimi filter (ground 2.5 Hz, damping 0.6) under a trapezoidal envelope,
 100 samples/s, scaled to the peak ground acceleration --pga (m/s^2). The record is synthetic
 (seeded), not a measured earthquake; pass your own as ``fd.GroundAcceleration(time,
 acceleration)``. Every run is ``fricdamp.simulate`` with that excitation, so displacements
-are relative to the ground (the storey drift, also the brace's stroke); the absolute
-acceleration of the mass is -(k r + c r' + f) / m, f the brace's force. Writes
+are relative to the ground (the storey drift, also the brace's stroke);
+``fd.analysis.absolute_acceleration`` gives the mass's absolute acceleration. Writes
 seismic.csv (one row per law: peak and RMS drift, peak absolute acceleration, peak friction
 and normal forces, the share of the input energy the brace dissipated) and seismic.png to
 OUT_DIR (default runs/seismic).
@@ -68,7 +68,7 @@ def main(out: Path, *, seed: int = 3, pga: float = 3.0) -> dict:
     for name, law in laws().items():
         run = fd.simulate(plant, contact, law, ground, dt=DT, duration=DURATION)
         force = run.friction_force
-        absolute = -(STIFFNESS * run.displacement + plant.damping * run.velocity + force) / MASS
+        absolute = fd.analysis.absolute_acceleration(run)
         metrics = {
             "peak_drift [m]": float(np.max(np.abs(run.displacement))),
             "rms_drift [m]": float(np.sqrt(np.mean(run.displacement**2))),

@@ -3,6 +3,7 @@ parameter studies and time-history studies."""
 
 from .hysteresis import HysteresisLoop, hysteresis_loop
 from .metrics import CycleMetrics, cycle_metrics, peak_reduction
+from .response import absolute_acceleration
 from .steady_state import SteadyState, steady_state
 from .study import Combination, ParameterStudy, grid_combinations, parameter_study
 from .sweep import FrequencySweep, frequency_sweep
@@ -16,6 +17,7 @@ __all__ = [
     "ParameterStudy",
     "SteadyState",
     "TimeHistoryStudy",
+    "absolute_acceleration",
     "cycle_metrics",
     "frequency_sweep",
     "grid_combinations",

@@ -4,11 +4,11 @@ excitations (earthquake records, say).
 Each combination of the grid (plant, contact and law fields, as for parameter_study) is
 simulated under every excitation of the suite, and each run is reduced at once to the
 figures a design comparison needs: the peak and RMS displacement of a dof (relative to the
-ground under a GroundAcceleration), its peak velocity, the peak friction and normal forces,
-the share of the input energy the contacts dissipated, and how far the peak lies below the
-free damper's (every normal force 0, same structure and excitation), in dB. The mean over
-the suite is each combination's summary (the practice of seismic design codes, which ask
-for the mean of the peaks over several records).
+ground under a GroundAcceleration), its peak velocity and absolute acceleration, the peak
+friction and normal forces, the share of the input energy the contacts dissipated, and how
+far the peak lies below the free damper's (every normal force 0, same structure and
+excitation), in dB. The mean over the suite is each combination's summary (the practice
+of seismic design codes, which ask for the mean of the peaks over several records).
 """
 
 from __future__ import annotations
@@ -35,6 +35,7 @@ METRICS = (
     "peak_displacement",
     "rms_displacement",
     "peak_velocity",
+    "peak_absolute_acceleration",
     "peak_friction_force",
     "peak_normal_force",
     "friction_energy_share",
@@ -55,6 +56,9 @@ class TimeHistoryStudy:
     peak_displacement: np.ndarray = _unit("m", "largest |x| of the dof over the run")
     rms_displacement: np.ndarray = _unit("m", "RMS of x over the run (every step)")
     peak_velocity: np.ndarray = _unit("m/s", "largest |x'| of the dof")
+    peak_absolute_acceleration: np.ndarray = _unit(
+        "m/s^2", "largest |absolute acceleration| of the dof (see absolute_acceleration)"
+    )
     peak_friction_force: np.ndarray = _unit("N", "largest |friction force| of any contact")
     peak_normal_force: np.ndarray = _unit("N", "largest normal force of any contact")
     friction_energy_share: np.ndarray = _unit(
@@ -284,6 +288,7 @@ def time_history_study(
 def _run(task, raise_errors: bool = False) -> dict:
     """One simulation of a study reduced to its figures (a process pool's task)."""
     from ..sim import simulate
+    from .response import absolute_acceleration
 
     model, excitation, dt, duration, dof, options = task
     try:
@@ -300,6 +305,8 @@ def _run(task, raise_errors: bool = False) -> dict:
         if raise_errors:
             raise
         return {name: math.nan for name in METRICS} | {"error": f"{type(error).__name__}: {error}"}
+    acceleration = absolute_acceleration(result)
+    acceleration = acceleration if acceleration.ndim == 1 else acceleration[:, dof]
     x = result.displacement if result.displacement.ndim == 1 else result.displacement[:, dof]
     v = result.velocity if result.velocity.ndim == 1 else result.velocity[:, dof]
     friction = np.abs(np.asarray(result.friction_force))
@@ -309,6 +316,7 @@ def _run(task, raise_errors: bool = False) -> dict:
         "peak_displacement": float(result.statistics.max_abs_displacement[dof]),
         "rms_displacement": float(np.sqrt(np.mean(x * x))),
         "peak_velocity": float(np.max(np.abs(v))),
+        "peak_absolute_acceleration": float(np.max(np.abs(acceleration))),
         "peak_friction_force": float(friction.max()) if friction.size else 0.0,
         "peak_normal_force": float(normal.max()) if normal.size else 0.0,
         "friction_energy_share": (

@@ -34,12 +34,13 @@ SUITE = {"first": record(1), "second": record(2)}
 
 def linear_response(stiffness, ground):
     """scipy's m r'' + c r' + k r = -m a(t) on the study's step grid (piecewise-linear input,
-    exact), the record zero after its end."""
+    exact), the record zero after its end: r and the absolute acceleration -(k r + c r')/m."""
     time = np.arange(0.0, DURATION + DT / 2, DT)
     acceleration = np.interp(time, ground.time, ground.acceleration, right=0.0)
-    system = signal.lti([[0, 1], [-stiffness / MASS, -DAMPING / MASS]], [[0], [-1]], [[1, 0]], 0)
-    _, x, _ = signal.lsim(system, acceleration, time, interp=True)
-    return x
+    a = [[0, 1], [-stiffness / MASS, -DAMPING / MASS]]
+    output = [[1, 0], [-stiffness / MASS, -DAMPING / MASS]]
+    _, y, _ = signal.lsim(signal.lti(a, [[0], [-1]], output, [[0], [0]]), acceleration, time)
+    return y[:, 0], y[:, 1]
 
 
 def study(law, grid=None, **options):
@@ -51,11 +52,15 @@ def test_free_and_stuck_dampers_give_scipys_linear_peaks():
     result = study(fd.laws.Passive(0.0), {"law.normal_force": [0.0, 1e9]})
     assert result.records == ("first", "second") and result.values.shape == (2, 1)
     for j, ground in enumerate(SUITE.values()):
-        free = linear_response(STIFFNESS, ground)
-        stuck = linear_response(STIFFNESS + TANGENTIAL, ground)
-        for i, x in enumerate((free, stuck)):
+        (free, free_a), (stuck, stuck_a) = (
+            linear_response(STIFFNESS, ground),
+            linear_response(STIFFNESS + TANGENTIAL, ground),
+        )
+        for i, (x, a) in enumerate(((free, free_a), (stuck, stuck_a))):
             assert result.peak_displacement[i, j] == pytest.approx(np.abs(x).max(), rel=1e-8)
             assert result.rms_displacement[i, j] == pytest.approx(np.sqrt(np.mean(x**2)), rel=1e-8)
+            peak_a = result.peak_absolute_acceleration[i, j]
+            assert peak_a == pytest.approx(np.abs(a).max(), rel=1e-7)
         reduction = 20 * np.log10(np.abs(free).max() / np.abs(stuck).max())
         assert result.peak_reduction[0, j] == pytest.approx(0.0, abs=1e-9)
         assert result.peak_reduction[1, j] == pytest.approx(reduction, rel=1e-7)

@@ -1,0 +1,67 @@
+"""Quantities derived from a simulation's saved samples: the absolute acceleration."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from ..errors import ParameterError
+from ..models import GROUND, BaseMotion, ForceSeries, GroundAcceleration, Harmonic
+
+
+def absolute_acceleration(result) -> np.ndarray:
+    """Absolute acceleration of every dof at the saved samples, m/s^2 (rad/s^2 for a rotary
+    joint): shape (samples,) for one dof, else (samples, dofs).
+
+    From Newton's law at each sample, M a = F(t) - K x - C x' - B f, with F the harmonic and
+    sampled forces, f the contacts' friction forces (-f on a contact's dof, +f on its other
+    dof) and the springs and dashpots to the support stretched by the support's motion:
+    under a GroundAcceleration (x relative to the ground) the inertial forces -M 1 a_g and
+    the ground's acceleration cancel, so this is r'' + a_g, what an accelerometer on the
+    structure reads; under a BaseMotion (x absolute) the support's y, y' enter the ground
+    elements. A sample at a stick-slip instant takes the friction force saved there.
+    """
+    parameters = getattr(result, "parameters", None)
+    if not isinstance(parameters, dict) or "plant" not in parameters:
+        raise ParameterError(f"result must be a SimulationResult, got {type(result).__name__}")
+    plant, contacts = parameters["plant"], parameters["contacts"]
+    excitation = parameters["excitation"]
+    items = list(excitation) if isinstance(excitation, (list, tuple)) else [excitation]
+    n = plant.n_dof
+    t = result.time
+    x = result.displacement.reshape(t.size, n)
+    v = result.velocity.reshape(t.size, n)
+    force = -x @ _matrix(plant, n, "stiffness").T - v @ _matrix(plant, n, "damping").T
+    for item in items:
+        if isinstance(item, Harmonic):
+            force[:, item.dof] += item.amplitude * np.cos(item.omega * t + item.phase)
+        elif isinstance(item, ForceSeries):
+            force[:, item.dof] += item.sample(t)
+        elif isinstance(item, BaseMotion):
+            y = item.amplitude * np.cos(item.omega * t + item.phase)
+            dy = -item.amplitude * item.omega * np.sin(item.omega * t + item.phase)
+            for element in plant.elements:
+                if element.other == GROUND:
+                    force[:, element.dof] += element.stiffness * y + element.damping * dy
+        elif not (item is None or isinstance(item, GroundAcceleration)):
+            raise ParameterError(f"unknown excitation in the result: {item!r}")
+    friction = np.asarray(result.friction_force).reshape(t.size, len(contacts))
+    for c, contact in enumerate(contacts):
+        force[:, contact.dof] -= friction[:, c]
+        if contact.other_dof is not None and contact.other_dof != GROUND:
+            force[:, contact.other_dof] += friction[:, c]
+    acceleration = force / plant.masses
+    return acceleration[:, 0] if n == 1 else acceleration
+
+
+def _matrix(plant, n: int, attribute: str) -> np.ndarray:
+    """The stiffness or damping matrix of the plant's elements (ground ends at the support,
+    whose motion is added separately)."""
+    matrix = np.zeros((n, n))
+    for element in plant.elements:
+        value = getattr(element, attribute)
+        matrix[element.dof, element.dof] += value
+        if element.other != GROUND:
+            matrix[element.other, element.other] += value
+            matrix[element.dof, element.other] -= value
+            matrix[element.other, element.dof] -= value
+    return matrix
