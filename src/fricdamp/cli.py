@@ -186,10 +186,16 @@ def _simulate(args) -> int:
 
     settings = configs.load(args.config, "simulate")
     plant, contact, law = configs.build(settings, args.config)
+    folder = Path(args.config).parent
     try:
-        excitation = settings.excitation.build(Path(args.config).parent)
+        if settings.record is not None:
+            excitation = {item.name: item.build(folder) for item in settings.record}
+        else:
+            excitation = settings.excitation.build(folder)
     except ParameterError as error:
         raise configs.ConfigError(f"{args.config}: {error}") from None
+    if settings.study():
+        return _time_history_study(args, settings, (plant, contact, law), excitation)
     out = _run_folder(args, args.config)
     record = RunRecord(out, "simulate", settings.seed, settings.title)
     write_config(out / "config.toml", configs.resolved(settings))
@@ -315,6 +321,88 @@ def _sweep(args) -> int:
     converged = summary[branches[0][0]]["converged"]
     _say(args, f"swept {omegas.size} frequencies ({converged} converged): {out}/  report: {report}")
     return 0
+
+
+def _time_history_study(args, settings, model, excitation) -> int:
+    """fricdamp simulate with [grid] or [[record]] tables: a time-history study."""
+    import dataclasses
+
+    import fricdamp as fd
+
+    from . import config as configs
+    from .runs import RunRecord, save_figure, write_config, write_json
+
+    run = settings.simulation
+    grid = settings.study_grid() if settings.grid is not None else None
+    try:
+        if grid is not None:  # every combination built (and validated) before any file
+            fd.analysis.grid_combinations(*model, grid)
+        records = excitation if isinstance(excitation, dict) else {"excitation": excitation}
+        for name, item in records.items():  # every record fit for the model: one step
+            try:
+                fd.simulate(*model, item, dt=run.dt, duration=run.dt, method=run.method)
+            except ParameterError as error:
+                raise ParameterError(f"record {name!r}: {error}") from None
+    except ParameterError as error:
+        raise configs.ConfigError(f"{args.config}: {error}") from None
+    out = _run_folder(args, args.config)
+    record = RunRecord(out, "simulate", settings.seed, settings.title)
+    write_config(out / "config.toml", configs.resolved(settings))
+    try:
+        study = fd.time_history_study(
+            *model,
+            records,
+            dt=run.dt,
+            duration=run.duration,
+            grid=grid,
+            jobs=args.jobs,
+            progress=not args.quiet,
+            x0=run.x0,
+            v0=run.v0,
+            method=run.method,
+        )
+    except ParameterError as error:
+        raise configs.ConfigError(f"{args.config}: {error}") from None
+    runs_table, study_table = study.save(out)
+    means = {name: study.mean(name) for name in study.metrics}
+    combinations = [
+        {
+            "values": {n: _json_value(v) for n, v in zip(study.names, row, strict=True)},
+            **{f"mean_{name}": float(means[name][i]) for name in study.metrics},
+        }
+        for i, row in enumerate(study.values)
+    ]
+    reductions = means["peak_reduction"]
+    usable = [i for i in range(len(combinations)) if np.isfinite(reductions[i])]
+    best = max(usable, key=lambda i: reductions[i]) if usable else None
+    units = {f.name: f.metadata["unit"] for f in dataclasses.fields(study)}
+    summary = {
+        "records": list(study.records),
+        "runs": int(study.errors.size),
+        "failed_runs": int(np.sum(study.errors != "")),
+        "units": {name: units[name] for name in study.metrics},
+        "largest_mean_peak_reduction": None if best is None else combinations[best],
+        "combinations": combinations,
+    }
+    write_json(out / "summary.json", summary)
+    if study.names:
+        save_figure(study.plot(title=settings.title or None), out, "study")
+    report = record.finish(summary, {"runs": runs_table, "means per combination": study_table})
+    _say(
+        args,
+        f"simulated {len(combinations)} combinations x {len(study.records)} records: {out}/  "
+        f"report: {report}",
+    )
+    return 0
+
+
+def _json_value(value):
+    """A grid value for summary.json (a number or text as it is, anything else as text)."""
+    if isinstance(value, (int, float, str, bool)):
+        return value
+    if isinstance(value, np.generic):
+        return value.item()
+    return str(value)
 
 
 def _grid_study(args, settings, model, out: Path, finished) -> int:
@@ -531,7 +619,11 @@ def main(argv: list[str] | None = None) -> int:
     demo = command("demo", "reproduce the key figures of both papers on reduced settings")
     demo.add_argument("--out", type=Path, default=Path("runs/demo"), help="run folder")
     for name, text in (
-        ("simulate", "time response of the model in CONFIG"),
+        (
+            "simulate",
+            "time response of the model in CONFIG, or with [grid] / [[record]] a time-history "
+            "study",
+        ),
         (
             "sweep",
             "receptance sweep of the model in CONFIG, or with [grid] a parameter study (resumable)",
@@ -541,8 +633,9 @@ def main(argv: list[str] | None = None) -> int:
         sub = command(name, text)
         sub.add_argument("config", type=Path, help="TOML config (see examples/)")
         sub.add_argument("--out", type=Path, default=None, help="run folder (runs/<config>)")
-        if name == "sweep":
+        if name in ("sweep", "simulate"):
             sub.add_argument("--jobs", type=int, default=None, help="processes (all cores)")
+        if name == "sweep":
             sub.add_argument(
                 "--resume", action="store_true", help="continue an interrupted sweep in --out"
             )

@@ -203,8 +203,11 @@ class GroundAccelerationConfig(_Section):
         try:
             record = read_measurements(path, required=("time", "acceleration"))
         except (OSError, ValueError) as error:
-            raise ParameterError(f"excitation.file: {error}") from None
+            raise ParameterError(f"{self._where()}: {error}") from None
         return GroundAcceleration(record["time"], self.scale * record["acceleration"])
+
+    def _where(self) -> str:
+        return "excitation.file"
 
 
 class NoExcitation(_Section):
@@ -316,13 +319,6 @@ class _Model(_Section):
         return plant, contact[0] if len(contact) == 1 else contact, law[0] if len(law) == 1 else law
 
 
-class SimulateFile(_Model):
-    """A ``fricdamp simulate`` config."""
-
-    excitation: Excitation = NoExcitation(type="none")
-    simulation: SimulationConfig
-
-
 #: [grid] keys of a sweep config (config paths) and the model fields they set
 _GRID_KEY = re.compile(r"^(law|contact)(\[\d+\])?\.(.+)$")
 _PLANT_GRID_FIELDS = ("mass", "stiffness", "damping")
@@ -370,11 +366,9 @@ def _grid_key(key: str) -> str:
     )
 
 
-class SweepFile(_Model):
-    """A ``fricdamp sweep`` config; with a [grid] table, a parameter study (a sweep per
-    combination of the grid's values)."""
+class _Grid(_Section):
+    """A [grid] table: a study over model fields (see SweepFile and SimulateFile)."""
 
-    sweep: SweepConfig
     #: [grid]: key -> list of values (every combination), keys as config paths in nested
     #: tables ([grid.law.parameters] gain = [...]) or quoted ("law.parameters.gain" =
     #: [...]); or [[grid]] tables, one combination each (key = value, the same keys in each)
@@ -427,6 +421,52 @@ class SweepFile(_Model):
             keys = list(_flatten(self.grid[0]))
             return [{_grid_key(k): _flatten(table)[k] for k in keys} for table in self.grid]
         return {_grid_key(k): v for k, v in _flatten(self.grid or {}).items()}
+
+
+class SweepFile(_Model, _Grid):
+    """A ``fricdamp sweep`` config; with a [grid] table, a parameter study (a sweep per
+    combination of the grid's values)."""
+
+    sweep: SweepConfig
+
+
+class RecordConfig(GroundAccelerationConfig):
+    """[[record]]: one accelerogram of a suite (name, file relative to the config, scale);
+    as [excitation] type = "ground_acceleration" without the type."""
+
+    type: Literal["ground_acceleration"] = "ground_acceleration"
+    name: str = Field(min_length=1)
+
+    def _where(self) -> str:
+        return f"record {self.name!r}: file"
+
+
+class SimulateFile(_Model, _Grid):
+    """A ``fricdamp simulate`` config; with a [grid] table or [[record]] tables, a
+    time-history study (a simulation per combination of the grid and record)."""
+
+    excitation: Excitation = NoExcitation(type="none")
+    simulation: SimulationConfig
+    #: [[record]] tables: a suite of accelerograms (in place of [excitation])
+    record: list[RecordConfig] | None = None
+
+    @model_validator(mode="after")
+    def _one_excitation(self):
+        if self.record is not None:
+            if not self.record:
+                raise ValueError("give at least one [[record]] table")
+            if self.excitation.type != "none":
+                raise ValueError(
+                    "give [excitation] or [[record]] tables (a suite of accelerograms), not both"
+                )
+            names = [r.name for r in self.record]
+            if len(set(names)) != len(names):
+                raise ValueError(f"[[record]] names must differ, got {names}")
+        return self
+
+    def study(self) -> bool:
+        """Whether the config asks for a time-history study ([grid] or [[record]])."""
+        return self.grid is not None or self.record is not None
 
 
 class IdentifyConfig(_Section):

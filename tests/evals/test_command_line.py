@@ -396,3 +396,72 @@ def test_simulate_with_a_ground_acceleration_record(tmp_path, capsys):
     assert main(["simulate", str(missing), "--out", str(tmp_path / "bad"), "--quiet"]) == 2
     error = capsys.readouterr().err
     assert str(missing) in error and "excitation.file" in error and "nothing.csv" in error
+
+
+def test_simulate_with_a_grid_and_records_is_a_time_history_study(tmp_path, capsys):
+    import csv
+
+    out = tmp_path / "out"
+    config = EXAMPLES / "study_seismic.toml"
+    assert main(["simulate", str(config), "--out", str(out), "--jobs", "2", "--quiet"]) == 0
+    rows = list(csv.DictReader((out / "runs.csv").read_text().splitlines()))
+    assert len(rows) == 3 * 2 * 2  # gains x boundary layers x records
+    assert [r["record"] for r in rows[:2]] == ["synthetic", "synthetic x 1.5"]
+    means = list(csv.DictReader((out / "study.csv").read_text().splitlines()))
+    assert len(means) == 6
+    summary = json.loads((out / "summary.json").read_text())
+    assert summary["records"] == ["synthetic", "synthetic x 1.5"] and summary["failed_runs"] == 0
+    best = summary["largest_mean_peak_reduction"]
+    assert best["mean_peak_reduction"] == max(
+        c["mean_peak_reduction"] for c in summary["combinations"]
+    )
+    for name in ("study.png", "report.html"):
+        assert (out / name).stat().st_size > 1000
+    # the same study from Python: the record read as the config reads it
+    record = fd.read_measurements(EXAMPLES / "data" / "ground_record.csv")
+    suite = {
+        "synthetic": fd.GroundAcceleration(record["time"], record["acceleration"]),
+        "synthetic x 1.5": fd.GroundAcceleration(record["time"], 1.5 * record["acceleration"]),
+    }
+    study = fd.time_history_study(
+        fd.Oscillator.from_damping_ratio(1000.0, 1.579e5, 0.02),
+        fd.Jenkins(0.3, 3.158e5),
+        fd.laws.BoundaryLayer(gain=1.05e6, eta=5e-2),
+        suite,
+        dt=2e-3,
+        duration=20.0,
+        grid={"law.gain": [2.5e5, 1e6, 4e6], "law.eta": [1e-2, 5e-2]},
+        jobs=1,
+        progress=False,
+    )
+    np.testing.assert_array_equal(
+        [c["mean_peak_displacement"] for c in summary["combinations"]],
+        study.mean("peak_displacement"),
+    )
+
+
+@pytest.mark.parametrize(
+    ("change", "message"),
+    [
+        (
+            lambda t: t + '\n[excitation]\ntype = "harmonic"\namplitude = 1.0\nomega = 10.0\n',
+            "not both",
+        ),
+        (
+            lambda t: t.replace('file = "data/ground_record.csv"', 'file = "data/none.csv"', 1),
+            "record 'synthetic': file",
+        ),
+        (lambda t: t.replace('"synthetic x 1.5"', '"synthetic"'), "names must differ"),
+        (lambda t: t + "\n[grid.sweep]\nforce_amplitude = [1.0, 2.0]\n", "no amplitude"),
+    ],
+)
+def test_bad_time_history_studies_are_refused_before_anything_is_written(
+    tmp_path, capsys, change, message
+):
+    path = tmp_path / "study.toml"
+    shutil.copytree(EXAMPLES / "data", tmp_path / "data")
+    path.write_text(change((EXAMPLES / "study_seismic.toml").read_text()))
+    assert main(["simulate", str(path), "--out", str(tmp_path / "out"), "--quiet"]) == 2
+    error = capsys.readouterr().err
+    assert str(path) in error and message in error
+    assert not (tmp_path / "out").exists()
