@@ -465,3 +465,20 @@ def test_bad_time_history_studies_are_refused_before_anything_is_written(
     error = capsys.readouterr().err
     assert str(path) in error and message in error
     assert not (tmp_path / "out").exists()
+
+
+def test_a_base_motion_study_from_the_command_line(tmp_path):
+    import csv
+
+    text = (EXAMPLES / "sweep_base_motion.toml").read_text().replace("count = 40", "count = 3")
+    text += "\n[grid.sweep]\nbase_amplitude = [2e-3, 5e-3]\n"
+    path = tmp_path / "study.toml"
+    path.write_text(text)
+    out = tmp_path / "out"
+    assert main(["sweep", str(path), "--out", str(out), "--jobs", "1", "--quiet"]) == 0
+    rows = list(csv.DictReader((out / "study.csv").read_text().splitlines()))
+    assert [float(r["base_amplitude"]) for r in rows] == [2e-3, 5e-3]
+    assert all(float(r["peak_transmissibility [1]"]) > 0.5 for r in rows)
+    summary = json.loads((out / "summary.json").read_text())
+    assert summary["units"]["peak_transmissibility"] == "1"
+    assert "peak_receptance" not in summary["units"]
