@@ -110,3 +110,22 @@ def test_seismic_example(tmp_path):
     lines = (tmp_path / "seismic.csv").read_text().splitlines()
     assert len(lines) == 5 and lines[0].startswith("law,peak_drift [m]")
     assert (tmp_path / "seismic.png").stat().st_size > 1000
+
+
+def test_vpda_forced_response_example(tmp_path):
+    # the damping-ratio loop on the simulated rig (sensors, piezo, inner force loop) against
+    # the closed-form receptance of the viscous joint it is asked to be
+    module = load("vpda_forced_response")
+    rows = module.main(tmp_path, zetas=(0.4,), ratios=(0.8, 1.0, 1.2), duration=4.0, settle=2.5)
+    assert len(rows) == 3
+    for row in rows:
+        assert abs(row["magnitude_ratio"] - 1.0) < 0.05, row
+        assert abs(row["phase_difference"]) < 5.0, row
+        assert row["force_saturated_fraction"] == 0.0
+    # and far from the joint's own damping (zeta 0.107): the loop really adds damping
+    device = module.replace(fd.presets.vpda2010(), stop_angle=None)
+    resonance = rows[1]
+    own = module.ideal_receptance(device, 0.107, resonance["omega"])
+    assert abs(resonance["measured"]) < 0.4 * abs(own)
+    assert (tmp_path / "vpda_forced_response.png").stat().st_size > 1000
+    assert len((tmp_path / "vpda_forced_response.csv").read_text().splitlines()) == 4
