@@ -56,6 +56,10 @@ def test_free_and_stuck_dampers_give_the_linear_transmissibility(normal_force, s
     exact = BASE * np.abs(expected)
     assert np.all(result.amplitude <= exact * (1 + 1e-9))
     assert np.all(result.amplitude >= exact * np.cos(np.pi / 100))
+    # the damper's stroke is the motion relative to the support: Y |T - 1|
+    relative = BASE * np.abs(expected - 1.0)
+    assert np.all(result.stroke <= relative * (1 + 1e-9))
+    assert np.all(result.stroke >= relative * np.cos(np.pi / 100))
     assert np.isnan(result.receptance).all() and np.isnan(result.force_amplitude)
     assert result.base_amplitude == BASE
 
@@ -135,3 +139,25 @@ def test_a_base_sweep_saves_and_plots_its_transmissibility(tmp_path):
     figure = result.plot()
     assert figure.axes[0].get_ylabel() == "|transmissibility| (1)"
     assert "base motion" in figure.axes[0].get_title()
+
+
+def test_a_checkpoint_belongs_to_one_excitation_and_resumes(tmp_path):
+    law = fd.laws.Passive(0.5)
+    first = sweep(law, OMEGAS[:4], checkpoint=tmp_path / "points")
+    stamps = {p: p.stat().st_mtime_ns for p in (tmp_path / "points").glob("*.npz")}
+    assert len(stamps) == 4
+    again = sweep(law, OMEGAS[:4], checkpoint=tmp_path / "points")  # read back, not rerun
+    assert all(p.stat().st_mtime_ns == stamp for p, stamp in stamps.items())
+    np.testing.assert_array_equal(again.transmissibility, first.transmissibility)
+    np.testing.assert_array_equal(again.stroke, first.stroke)
+    with pytest.raises(ParameterError, match="excitation differs"):
+        fd.frequency_sweep(
+            PLANT,
+            fd.Jenkins(0.2, KT),
+            law,
+            OMEGAS[:4],
+            force_amplitude=1.0,
+            jobs=1,
+            progress=False,
+            checkpoint=tmp_path / "points",
+        )

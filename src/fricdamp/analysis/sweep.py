@@ -62,6 +62,12 @@ class FrequencySweep:
     normal_force_rms: np.ndarray = _unit("N")
     energy_per_cycle: np.ndarray = _unit("J", "friction dissipation per forcing period")
     stick_fraction: np.ndarray = _unit("1", "mean over contacts")
+    stroke: np.ndarray = _unit(
+        "m",
+        "largest |contact deformation| over the orbit and the contacts (the damper's stroke; "
+        "relative to the support for a grounded contact, so in a base-motion sweep the "
+        "relative displacement); 0 without contacts",
+    )
     floquet_multiplier: np.ndarray = _unit(
         "1",
         "largest |Floquet multiplier| of the orbit (< 1: stable; NaN where it was marched), "
@@ -148,6 +154,7 @@ CSV_COLUMNS = (
     "normal_force_rms [N]",
     "energy_per_cycle [J]",
     "stick_fraction",
+    "stroke [m]",
     "floquet_multiplier",
     "monodromy",
     "converged",
@@ -173,6 +180,7 @@ def _rows(branch) -> list[list]:
             branch.normal_force_rms[i],
             branch.energy_per_cycle[i],
             branch.stick_fraction[i],
+            branch.stroke[i],
             branch.floquet_multiplier[i],
             branch.monodromy[i],
             bool(branch.converged[i]),
@@ -193,6 +201,7 @@ _FIELDS = (
     "normal_force_rms",
     "energy_per_cycle",
     "stick_fraction",
+    "stroke",
     "floquet_multiplier",
     "converged",
     "order",
@@ -212,6 +221,7 @@ def _point(ss, dof, excitation) -> dict:
         "normal_force_rms": level.normal_force_rms,
         "energy_per_cycle": level.friction_work,
         "stick_fraction": float(np.mean(ss.stick_fraction)) if ss.stick_fraction.size else 0.0,
+        "stroke": float(np.max(np.abs(ss.orbit.deformation))) if ss.orbit.deformation.size else 0.0,
         "floquet_multiplier": float(ss.floquet_multiplier),
         "converged": bool(ss.converged),
         "order": int(ss.order),
@@ -250,6 +260,7 @@ def _failed(message: str) -> dict:
         "normal_force_rms": np.nan,
         "energy_per_cycle": np.nan,
         "stick_fraction": np.nan,
+        "stroke": np.nan,
         "floquet_multiplier": np.nan,
         "converged": False,
         "order": 0,
