@@ -240,6 +240,7 @@ def _sweep_options(sweep_settings) -> dict:
     """frequency_sweep's keyword arguments from a [sweep] table (force and jobs aside)."""
     return {
         "direction": sweep_settings.direction,
+        "after_irregular": sweep_settings.after_irregular,
         "steps_per_period": sweep_settings.steps_per_period,
         "tolerance": sweep_settings.tolerance,
         "solver": sweep_settings.solver,

@@ -250,6 +250,8 @@ class SweepConfig(_Section):
     spacing: Literal["linear", "log"] = "linear"
     omegas: list[Positive] | None = None
     direction: Literal["up", "down", "both"] = "up"
+    #: after a frequency without a periodic orbit: from rest, or where its window ended
+    after_irregular: Literal["rest", "continue"] = "rest"
     steps_per_period: Annotated[int, Field(ge=8, le=100_000)] = 100
     tolerance: Positive = 1e-10
     solver: Literal["auto", "shooting", "marching"] = "auto"

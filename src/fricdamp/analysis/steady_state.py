@@ -228,7 +228,8 @@ def steady_state(
         harmonic (and receptance) its mean over the window, energy, stops and stick
         fraction their means per period; ``orbit`` is the window and
         ``orbit_periods`` its length. 0: the last period alone. The continuation state
-        (``state``) stays where marching ended.
+        (``state["state"]``) stays where marching ended; ``state["end"]`` is where the
+        window ends.
     start : dict, optional
         ``SteadyState.state`` of a nearby solution (continuation in frequency). With
         ``"previous"`` (the ``state`` of the solution before it) both solvers start from
@@ -786,6 +787,9 @@ def steady_state(
             "order": order,
             "monodromy_age": age,
             "multiplier_error": estimate_error,
+            # where the record ends (an irregular response's window: where a stepped-sine
+            # experiment would go on from)
+            "end": _end(result, n),
         },
         version=__version__,
     )

@@ -26,6 +26,9 @@ from .metrics import cycle_metrics
 from .steady_state import steady_state
 
 DIRECTIONS = ("up", "down", "both")
+#: where a sweep goes on after a frequency without a periodic orbit: from rest, or from the
+#: end of the irregular response's window (the path of a stepped-sine experiment)
+AFTER_IRREGULAR = ("rest", "continue")
 #: what drives a sweep: a harmonic force on a dof, or harmonic motion of the support
 EXCITATIONS = ("force", "base")
 #: what a checkpoint's saved points mean; raised when their meaning changes, so an older
@@ -290,6 +293,9 @@ def _save_point(path: Path, point: dict, state) -> None:
         arrays["monodromy_age"] = np.asarray(int(state.get("monodromy_age", 0)))
         if state.get("multiplier_error") is not None:
             arrays["multiplier_error"] = np.asarray(float(state["multiplier_error"]))
+        if state.get("end") is not None:
+            for name, array in zip(("x0", "v0", "slider", "law_state"), state["end"], strict=True):
+                arrays[f"end_{name}"] = np.asarray(array)
     partial = path.with_name(path.name + ".partial")
     with open(partial, "wb") as handle:
         np.savez(handle, **arrays)
@@ -309,6 +315,11 @@ def _load_point(path: Path) -> tuple[dict, dict | None]:
             state["monodromy_age"] = int(data["monodromy_age"])
             state["multiplier_error"] = (
                 float(data["multiplier_error"]) if "multiplier_error" in data else None
+            )
+            state["end"] = (
+                tuple(data[f"end_{n}"].copy() for n in ("x0", "v0", "slider", "law_state"))
+                if "end_x0" in data
+                else None
             )
     point["response"] = complex(*point["response"])
     return point, state
@@ -339,6 +350,7 @@ def _continuation(
     checkpoint=None,
     branch="up",
     indices=None,
+    after_irregular="rest",
 ):
     """Steady states along omegas in the given order, each started from the previous one.
 
@@ -357,7 +369,7 @@ def _continuation(
             if path.exists():
                 point, state = _load_point(path)
                 out.append(point)
-                start = _next_start(start, state, point)
+                start = _next_start(start, state, point, after_irregular)
                 continue
         state = None
         try:
@@ -376,18 +388,23 @@ def _continuation(
             state = ss.state
         except (ValueError, RuntimeError, ArithmeticError) as error:
             point = _failed(f"{type(error).__name__}: {error}")
-        start = _next_start(start, state, point)
+        start = _next_start(start, state, point, after_irregular)
         out.append(point)
         if path is not None:
             _save_point(path, point, state)
     return out
 
 
-def _next_start(start, state, point):
+def _next_start(start, state, point, after_irregular="rest"):
     """Where the next frequency starts: this orbit, with the one before it when both are
     converged orbits of the same order (for one period: the secant predictor; for n > 1:
-    shooting on the n-period map); rest (None) after a failure."""
-    if state is None or not point["converged"]:
+    shooting on the n-period map); rest (None) after a failure, and after a point without
+    a periodic orbit unless ``after_irregular == "continue"``: then where its window ended."""
+    if state is None:
+        return None
+    if not point["converged"]:
+        if after_irregular == "continue" and state.get("end") is not None:
+            return {"state": state["end"], "omega": state["omega"], "order": 1}
         return None
     if start is None or point["order"] != start.get("order", 1):
         return dict(state, order=point["order"])
@@ -435,6 +452,7 @@ def frequency_sweep(
     dof: int = 0,
     progress: bool = True,
     checkpoint: str | os.PathLike | None = None,
+    after_irregular: str = "rest",
     **options,
 ) -> FrequencySweep:
     """Steady-state receptance (or transmissibility) of a friction-damped structure over
@@ -468,6 +486,11 @@ def frequency_sweep(
         A folder where every finished point is written as it completes (atomically). Run
         again with the same folder and settings to resume: finished points are read, not
         recomputed, and the result equals an uninterrupted run's.
+    after_irregular : {"rest", "continue"}
+        Where the sweep goes on after a frequency without a periodic orbit: from rest (the
+        default: the next point's solve does not inherit a wandering state), or from where
+        that point's window of the irregular response ended, as a stepped-sine experiment
+        carries its state on (compare with measurements this way).
     **options
         Passed to :func:`fricdamp.steady_state` (steps_per_period, tolerance, ...).
     """
@@ -488,6 +511,10 @@ def frequency_sweep(
         forcing = ("base", base_amplitude, 0)
     if direction not in DIRECTIONS:
         raise ParameterError(f"direction must be one of {DIRECTIONS}, got {direction!r}")
+    if after_irregular not in AFTER_IRREGULAR:
+        raise ParameterError(
+            f"after_irregular must be one of {AFTER_IRREGULAR}, got {after_irregular!r}"
+        )
     unknown = set(options) - {
         "steps_per_period",
         "tolerance",
@@ -518,6 +545,7 @@ def frequency_sweep(
             "omegas": [repr(float(w)) for w in omegas],
             "direction": direction,
             "excitation": [forcing[0], repr(forcing[1])],
+            "after_irregular": after_irregular,
             "model": [repr(plant), repr(contact), repr(law)],
             "excitation_dof": excitation_dof,
             "dof": dof,
@@ -540,6 +568,7 @@ def frequency_sweep(
             checkpoint,
             branch,
             block,
+            after_irregular,
         )
 
     if jobs == 1 or len(tasks) == 1:
@@ -568,6 +597,7 @@ def frequency_sweep(
         "jobs": jobs,
         "excitation_dof": excitation_dof,
         "dof": dof,
+        "after_irregular": after_irregular,
         **options,
     }
     records = {}

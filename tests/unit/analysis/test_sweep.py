@@ -220,3 +220,83 @@ def test_save_writes_every_point_back_exactly(tmp_path):
         np.testing.assert_array_equal(received, branch.receptance)
         assert [r["converged"] for r in rows] == ["True"] * 4
         assert {r["solver"] for r in rows} <= {"shooting", "marching"}
+
+
+@pytest.mark.parametrize("after", ["rest", "continue"])
+def test_after_an_irregular_point_the_sweep_starts_from_rest_or_where_it_ended(after, tmp_path):
+    # marching allowed 2 periods: no point converges, each describes a 3-period window;
+    # "continue" starts the next frequency where that window ended (a stepped-sine test
+    # carries its state on), "rest" from rest with the usual warm-up
+    contact, law = fd.Jenkins(0.2, 2 * STIFFNESS), fd.laws.Passive(2.0)
+    options = {"solver": "marching", "max_periods": 2, "window_periods": 3}
+    result = fd.frequency_sweep(
+        PLANT,
+        contact,
+        law,
+        OMEGAS[:3],
+        force_amplitude=1.0,
+        jobs=1,
+        progress=False,
+        after_irregular=after,
+        checkpoint=tmp_path / "points",
+        **options,
+    )
+    assert not result.converged.any() and result.parameters["after_irregular"] == after
+    first = fd.steady_state(PLANT, contact, law, fd.Harmonic(1.0, OMEGAS[0]), **options)
+    start = (
+        {"state": first.state["end"], "omega": OMEGAS[0], "order": 1}
+        if after == "continue"
+        else None
+    )
+    second = fd.steady_state(
+        PLANT,
+        contact,
+        law,
+        fd.Harmonic(1.0, OMEGAS[1]),
+        start=start,
+        warmup_periods=0 if start else 3,
+        **options,
+    )
+    assert result.amplitude[1] == second.amplitude[0]
+    assert result.receptance[1] == second.receptance[0]
+    # the window's end is where its record ends
+    np.testing.assert_array_equal(first.state["end"][0], first.orbit.final_state["y"][:1])
+    # resumed from the checkpoint: the same (the window ends were stored with the points)
+    again = fd.frequency_sweep(
+        PLANT,
+        contact,
+        law,
+        OMEGAS[:3],
+        force_amplitude=1.0,
+        jobs=1,
+        progress=False,
+        after_irregular=after,
+        checkpoint=tmp_path / "points",
+        **options,
+    )
+    np.testing.assert_array_equal(again.amplitude, result.amplitude)
+
+
+def test_the_two_paths_differ_where_the_response_is_irregular():
+    contact, law = fd.Jenkins(0.2, 2 * STIFFNESS), fd.laws.Passive(2.0)
+    options = {"solver": "marching", "max_periods": 2, "window_periods": 3}
+    runs = {
+        after: fd.frequency_sweep(
+            PLANT,
+            contact,
+            law,
+            OMEGAS[:3],
+            force_amplitude=1.0,
+            jobs=1,
+            progress=False,
+            after_irregular=after,
+            **options,
+        )
+        for after in ("rest", "continue")
+    }
+    assert runs["rest"].amplitude[0] == runs["continue"].amplitude[0]
+    assert runs["rest"].amplitude[1] != runs["continue"].amplitude[1]
+    with pytest.raises(ParameterError, match="after_irregular"):
+        fd.frequency_sweep(
+            PLANT, contact, law, OMEGAS[:2], force_amplitude=1.0, after_irregular="stay"
+        )
