@@ -299,9 +299,17 @@ def _sweep(args) -> int:
     for (name, branch), path in zip(branches, sweep.save(out / "sweep.csv"), strict=True):
         tables[f"{name} sweep"] = path
         peak = int(np.nanargmax(branch.amplitude)) if np.any(np.isfinite(branch.amplitude)) else 0
+        response = np.abs(branch.frequency_response)
+        response_key = (
+            "peak_receptance_m_per_N" if branch.excitation == "force" else "peak_transmissibility"
+        )
         summary[name] = {
             "peak_amplitude_m": float(branch.amplitude[peak]),
             "peak_omega_rad_s": float(branch.omega[peak]),
+            response_key: float(np.nanmax(response)) if np.isfinite(response).any() else None,
+            "stroke_max_m": (
+                float(np.nanmax(branch.stroke)) if np.isfinite(branch.stroke).any() else None
+            ),
             "converged": int(np.sum(branch.converged)),
             # no periodic orbit within reach (values: a window of the irregular response)
             "not_converged_rad_s": [

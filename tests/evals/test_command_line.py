@@ -358,6 +358,13 @@ def test_a_base_motion_sweep_writes_transmissibility(tmp_path, capsys):
     )
     assert 0.9 < abs(first) < 1.5
     assert (out / "transmissibility.png").stat().st_size > 1000
+    summary = json.loads((out / "summary.json").read_text())["up"]
+    peak = max(
+        abs(complex(float(r["transmissibility_real [1]"]), float(r["transmissibility_imag [1]"])))
+        for r in rows
+    )
+    assert summary["peak_transmissibility"] == pytest.approx(peak, rel=1e-12)
+    assert summary["stroke_max_m"] == max(float(r["stroke [m]"]) for r in rows)
     both = tmp_path / "both.toml"
     both.write_text(text.replace("[sweep]\n", "[sweep]\nforce_amplitude = 1.0\n"))
     assert main(["sweep", str(both), "--out", str(tmp_path / "bad"), "--quiet"]) == 2
