@@ -1,8 +1,9 @@
 """Identification from measured data: readers and fits of the papers' parameters.
 
 Readers: :func:`read_measurements` (CSV with units, HDF5, UFF 58). Fits: :func:`free_decay`,
-:func:`friction_line`, :func:`jenkins_loop`, :func:`receptance`. FRFs from time records:
-:func:`stepped_sine`, :func:`h1`. Numerical against experimental: :func:`compare_receptance`.
+:func:`friction_line`, :func:`jenkins_loop`, :func:`receptance`, :func:`transmissibility`.
+FRFs from time records: :func:`stepped_sine`, :func:`h1`. Numerical against experimental:
+:func:`compare_receptance`.
 """
 
 from .fits import (
@@ -20,10 +21,12 @@ from .frf import (
     FrfEstimate,
     ReceptanceComparison,
     ReceptanceFit,
+    TransmissibilityFit,
     compare_receptance,
     h1,
     receptance,
     stepped_sine,
+    transmissibility,
 )
 from .readers import Measurements, read_measurements, write_csv
 
@@ -36,6 +39,7 @@ __all__ = [
     "Measurements",
     "ReceptanceComparison",
     "ReceptanceFit",
+    "TransmissibilityFit",
     "compare_receptance",
     "coulomb_viscous_decay",
     "free_decay",
@@ -46,5 +50,6 @@ __all__ = [
     "read_measurements",
     "receptance",
     "stepped_sine",
+    "transmissibility",
     "write_csv",
 ]

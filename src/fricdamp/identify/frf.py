@@ -183,18 +183,7 @@ def receptance(omega, receptance, *, exclude=(), band=None) -> ReceptanceFit:
         )
     if not np.all(np.isfinite(values)) or np.any(values == 0):
         raise ParameterError("receptance must be finite and non-zero everywhere")
-    used = np.ones(omega.size, dtype=bool)
-    if band is not None:
-        low, high = band
-        used &= (omega >= low) & (omega <= high)
-    for low, high in exclude:
-        if not low < high:
-            raise ParameterError(
-                f"exclude bands must be (low, high) with low < high, got {(low, high)}"
-            )
-        used &= ~((omega >= low) & (omega <= high))
-    if used.sum() < 4:
-        raise ParameterError(f"only {int(used.sum())} points left after band/exclude; need 4")
+    used = _selected(omega, band, exclude, needed=4)
     w, h = omega[used], values[used]
     # linear start: h (k - m w^2 + i c w) = 1, real and imaginary parts
     design = np.vstack(
@@ -237,6 +226,137 @@ def receptance(omega, receptance, *, exclude=(), band=None) -> ReceptanceFit:
         rms_relative_error=rms,
         omega=omega,
         receptance=values,
+        used=used,
+    )
+
+
+def _selected(omega, band, exclude, needed: int) -> np.ndarray:
+    """The points a fit uses: inside ``band`` (low, high) if given, outside every
+    ``exclude`` band (rad/s); at least ``needed`` of them."""
+    used = np.ones(omega.size, dtype=bool)
+    if band is not None:
+        low, high = band
+        used &= (omega >= low) & (omega <= high)
+    for low, high in exclude:
+        if not low < high:
+            raise ParameterError(
+                f"exclude bands must be (low, high) with low < high, got {(low, high)}"
+            )
+        used &= ~((omega >= low) & (omega <= high))
+    if used.sum() < needed:
+        raise ParameterError(
+            f"only {int(used.sum())} points left after band/exclude; need {needed}"
+        )
+    return used
+
+
+# --- transmissibility fit ----------------------------------------------------------------------
+@dataclass(frozen=True)
+class TransmissibilityFit:
+    """Linear 1-DOF fit T = (wn^2 + 2 i zeta wn w) / (wn^2 - w^2 + 2 i zeta wn w) to a
+    measured transmissibility (absolute response over the support's motion, or the ratio
+    of absolute accelerations). The mass cancels: with ``mass`` given, stiffness and
+    damping follow."""
+
+    natural_frequency: float = unit("rad/s", "")
+    damping_ratio: float = unit("1", "")
+    mass: float | None = unit("kg", "as given (None: stiffness and damping are None)")
+    standard_errors: dict = unit("", "standard error of each estimate, same units")
+    rms_relative_error: float = unit("", "RMS of |T_fit - T| / |T| over the points used")
+    omega: np.ndarray = unit("rad/s", "the data")
+    transmissibility: np.ndarray = unit("1", "the data")
+    used: np.ndarray = unit("", "True where a point entered the fit")
+
+    @property
+    def stiffness(self) -> float | None:
+        """m wn^2, N/m (None without the mass)."""
+        return None if self.mass is None else self.mass * self.natural_frequency**2
+
+    @property
+    def damping(self) -> float | None:
+        """2 zeta m wn, N s/m (None without the mass)."""
+        if self.mass is None:
+            return None
+        return 2.0 * self.damping_ratio * self.mass * self.natural_frequency
+
+    def model(self, omega) -> np.ndarray:
+        """The fitted transmissibility at ``omega`` (rad/s)."""
+        return _transmissibility(
+            np.asarray(omega, dtype=float), self.natural_frequency, self.damping_ratio
+        )
+
+
+def _transmissibility(omega, natural_frequency, damping_ratio):
+    wn2 = natural_frequency**2
+    viscous = 2j * damping_ratio * natural_frequency * omega
+    return (wn2 + viscous) / (wn2 - omega**2 + viscous)
+
+
+def transmissibility(
+    omega, transmissibility, *, mass: float | None = None, exclude=(), band=None
+) -> TransmissibilityFit:
+    """Fit the natural frequency and damping ratio of a linear 1-DOF model to a measured
+    transmissibility (a shaker-table or ground-motion test).
+
+    Parameters
+    ----------
+    omega : array
+        Frequencies, rad/s.
+    transmissibility : array of complex
+        Measured X / Y (absolute), 1.
+    mass : float, optional
+        The moving mass, kg: then the fit's stiffness and damping are given too.
+    exclude, band
+        As for :func:`receptance`.
+
+    A linear least-squares solution of (T - 1)(wn^2 + i c' w) = T w^2 (c' = 2 zeta wn)
+    starts a nonlinear fit of the relative error |T_model - T| / |T|.
+    """
+    omega = array_1d("omega", omega, strictly_positive=True)
+    values = np.asarray(transmissibility, dtype=complex).reshape(-1)
+    if values.size != omega.size:
+        raise ParameterError(
+            f"omega and transmissibility must have the same length, got {omega.size} and "
+            f"{values.size}"
+        )
+    if not np.all(np.isfinite(values)) or np.any(values == 0):
+        raise ParameterError("transmissibility must be finite and non-zero everywhere")
+    if mass is not None:
+        mass = positive("mass", mass)
+    used = _selected(omega, band, exclude, needed=3)
+    w, t = omega[used], values[used]
+    # linear start: (t - 1) a + i w (t - 1) b = t w^2, a = wn^2, b = 2 zeta wn
+    lhs = np.column_stack([t - 1.0, 1j * w * (t - 1.0)])
+    rhs = t * w**2
+    design = np.vstack([lhs.real, lhs.imag])
+    start, *_ = np.linalg.lstsq(design, np.concatenate([rhs.real, rhs.imag]), rcond=None)
+    a0, b0 = start
+    if not a0 > 0:
+        raise ParameterError(
+            "the data do not look like a 1-DOF transmissibility (no positive natural "
+            "frequency fits); restrict band= to one resonance"
+        )
+    wn0 = math.sqrt(a0)
+    zeta0 = max(b0 / (2.0 * wn0), 1e-6)
+    scale = np.array([wn0, zeta0])
+
+    def residual(p):
+        wn, zeta = p * scale
+        relative = (_transmissibility(w, wn, zeta) - t) / np.abs(t)
+        return np.concatenate([relative.real, relative.imag])
+
+    solution = scipy.optimize.least_squares(residual, np.ones(2), bounds=(1e-9, np.inf))
+    wn, zeta = solution.x * scale
+    errors = _standard_errors(solution.jac, solution.fun) * scale
+    model = _transmissibility(w, wn, zeta)
+    return TransmissibilityFit(
+        natural_frequency=float(wn),
+        damping_ratio=float(zeta),
+        mass=mass,
+        standard_errors={"natural_frequency": float(errors[0]), "damping_ratio": float(errors[1])},
+        rms_relative_error=float(np.sqrt(np.mean(np.abs(model - t) ** 2 / np.abs(t) ** 2))),
+        omega=omega,
+        transmissibility=values,
         used=used,
     )
 
