@@ -30,7 +30,7 @@ def absolute_acceleration(result) -> np.ndarray:
     t = result.time
     x = result.displacement.reshape(t.size, n)
     v = result.velocity.reshape(t.size, n)
-    force = -x @ _matrix(plant, n, "stiffness").T - v @ _matrix(plant, n, "damping").T
+    force = -x @ plant.stiffness_matrix().T - v @ plant.damping_matrix().T
     for item in items:
         if isinstance(item, Harmonic):
             force[:, item.dof] += item.amplitude * np.cos(item.omega * t + item.phase)
@@ -51,17 +51,3 @@ def absolute_acceleration(result) -> np.ndarray:
             force[:, contact.other_dof] += friction[:, c]
     acceleration = force / plant.masses
     return acceleration[:, 0] if n == 1 else acceleration
-
-
-def _matrix(plant, n: int, attribute: str) -> np.ndarray:
-    """The stiffness or damping matrix of the plant's elements (ground ends at the support,
-    whose motion is added separately)."""
-    matrix = np.zeros((n, n))
-    for element in plant.elements:
-        value = getattr(element, attribute)
-        matrix[element.dof, element.dof] += value
-        if element.other != GROUND:
-            matrix[element.other, element.other] += value
-            matrix[element.dof, element.other] -= value
-            matrix[element.other, element.dof] -= value
-    return matrix

@@ -384,11 +384,6 @@ def parameter_study(
         force_amplitude=force_amplitude,
         base_amplitude=base_amplitude,
     )
-    from ..laws import Passive
-
-    def free(item):
-        return [Passive(0.0)] * len(item) if isinstance(item, (list, tuple)) else Passive(0.0)
-
     # the free damper per distinct structure and force (keys outside law)
     structure_keys = [k for k in names if not k.startswith("law")]
     reference_of, references = [], {}
@@ -402,7 +397,7 @@ def parameter_study(
         (
             c.plant,
             c.contact,
-            free(c.law),
+            free_laws(c.law),
             c.amplitude,
             None if folder is None else folder / f"reference-{index:04d}",
         )
@@ -441,13 +436,9 @@ def parameter_study(
     for sweep, reference in zip(sweeps, reference_sweeps, strict=True):
         for name, value in _metrics(sweep, reference).items():
             metrics[name].append(value)
-    values = np.empty((len(combinations), len(names)), dtype=object)
-    for i, combination in enumerate(combinations):
-        for j, name in enumerate(names):
-            values[i, j] = combination.values[name]
     return ParameterStudy(
         names=tuple(names),
-        values=values,
+        values=grid_values(names, combinations),
         omega=omegas,
         excitation="force" if base_amplitude is None else "base",
         sweeps=tuple(sweeps),
@@ -468,6 +459,22 @@ def parameter_study(
         version=__version__,
         **{name: np.array(v) for name, v in metrics.items()},
     )
+
+
+def free_laws(law):
+    """The free damper's laws for ``law`` (one law or a list): passive, N = 0."""
+    from ..laws import Passive
+
+    return [Passive(0.0)] * len(law) if isinstance(law, (list, tuple)) else Passive(0.0)
+
+
+def grid_values(names, combinations) -> np.ndarray:
+    """(combinations, keys) object array of each combination's values."""
+    values = np.empty((len(combinations), len(names)), dtype=object)
+    for i, combination in enumerate(combinations):
+        for j, name in enumerate(names):
+            values[i, j] = combination.values[name]
+    return values
 
 
 def _sweep_task(arguments) -> FrequencySweep:

@@ -27,7 +27,7 @@ from .._files import write_table
 from .._records import unit as _unit
 from .._validate import positive
 from ..errors import ParameterError
-from .study import _plain, grid_combinations
+from .study import _plain, free_laws, grid_combinations, grid_values
 from .sweep import _progress
 
 #: the figures of every run, in the order of the tables' columns
@@ -188,8 +188,6 @@ def time_history_study(
     (combination of the keys outside ``law``) and excitation. A run that raises is recorded
     in ``errors`` (its figures NaN), not raised; bad arguments raise before anything runs.
     """
-    from ..laws import Passive
-
     suite = _suite(excitations)
     dt, duration = positive("dt", dt), positive("duration", duration)
     for name in ("save_every", "save_at"):
@@ -211,15 +209,12 @@ def time_history_study(
     if isinstance(dof, bool) or not isinstance(dof, (int, np.integer)) or not 0 <= dof < n_dof:
         raise ParameterError(f"dof must be an integer from 0 to {n_dof - 1}, got {dof!r}")
 
-    def free(item):
-        return [Passive(0.0)] * len(item) if isinstance(item, (list, tuple)) else Passive(0.0)
-
     structure_keys = [k for k in names if not k.startswith("law")]
     reference_of, references = [], {}
     for c, model in zip(combinations, models, strict=True):
         key = () if c is None else tuple(repr(c.values[k]) for k in structure_keys)
         if key not in references:
-            references[key] = (len(references), dict(model, law=free(model["law"])))
+            references[key] = (len(references), dict(model, law=free_laws(model["law"])))
         reference_of.append(references[key][0])
     runs = [model for _, model in references.values()] + models
     tasks = [
@@ -261,13 +256,9 @@ def time_history_study(
     )
     with np.errstate(divide="ignore", invalid="ignore"):
         arrays["peak_reduction"] = 20.0 * np.log10(free_peaks / arrays["peak_displacement"])
-    values = np.empty((len(models), len(names)), dtype=object)
-    for i, c in enumerate(combinations):
-        for j, name in enumerate(names):
-            values[i, j] = c.values[name]
     return TimeHistoryStudy(
         names=tuple(names),
-        values=values,
+        values=grid_values(names, combinations),
         records=tuple(suite),
         dof=int(dof),
         errors=np.array([[run["error"] for run in row] for row in own_runs], dtype=object),

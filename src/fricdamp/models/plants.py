@@ -82,6 +82,14 @@ class Oscillator:
         """Springs and dashpots of the plant."""
         return (Element(0, GROUND, self.stiffness, self.damping),)
 
+    def stiffness_matrix(self) -> np.ndarray:
+        """Stiffness matrix K (1 x 1), N/m."""
+        return _assemble(1, self.elements, "stiffness")
+
+    def damping_matrix(self) -> np.ndarray:
+        """Damping matrix C (1 x 1), N s/m."""
+        return _assemble(1, self.elements, "damping")
+
     @property
     def natural_frequency(self) -> float:
         """Undamped natural frequency sqrt(k/m), rad/s."""
