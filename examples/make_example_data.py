@@ -181,10 +181,50 @@ def ground_record(generator):
     )
 
 
+def transmissibility_data(generator):
+    """A shaker-table test of the frame of examples/transmissibility.py with the brace free
+    (N = 0): X / Y over 0.5-2 omega_n with 1 % noise, CSV (its own seed, so adding it left
+    the other files as they were)."""
+    generator = np.random.default_rng(2010)
+    mass, stiffness, zeta = 1000.0, 1.579e5, 0.02
+    plant = fd.Oscillator.from_damping_ratio(mass, stiffness, zeta)
+    omegas = np.linspace(0.5, 2.0, 60) * math.sqrt(stiffness / mass)
+    sweep = fd.frequency_sweep(
+        plant,
+        fd.Jenkins(0.3, 2 * stiffness),
+        fd.laws.Passive(0.0),
+        omegas,
+        base_amplitude=5e-3,
+        jobs=1,
+        progress=False,
+    )
+    noise = 1.0 + 0.01 * (
+        generator.normal(size=omegas.size) + 1j * generator.normal(size=omegas.size)
+    )
+    write_csv(
+        DATA / "transmissibility.csv",
+        {"omega": omegas, "transmissibility": sweep.transmissibility * noise},
+        {"omega": "rad/s", "transmissibility": "1"},
+        [
+            LABEL,
+            f"frame m = {mass:g} kg, k = {stiffness:g} N/m, zeta = {zeta:g} (wn = "
+            f"{math.sqrt(stiffness / mass):.4f} rad/s), brace free; base motion 5 mm, 1 % noise",
+        ],
+    )
+
+
 def main() -> None:
     DATA.mkdir(exist_ok=True)
     generator = np.random.default_rng(2014)
-    for make in (free_decay, friction_line, jenkins_loop, receptances, broadband, ground_record):
+    for make in (
+        free_decay,
+        friction_line,
+        jenkins_loop,
+        receptances,
+        broadband,
+        ground_record,
+        transmissibility_data,
+    ):
         make(generator)
         print(f"wrote {make.__name__}")
 

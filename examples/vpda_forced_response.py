@@ -1,6 +1,7 @@
 """The VPDA in forced vibration: does the damping-ratio loop make a viscous joint?
 
     python examples/vpda_forced_response.py [OUT_DIR] [--zetas 0.2 0.4 0.7] [--points 9]
+                                            [--sensorless]
 
 Laffranchi et al. (2010) test the damping-ratio controller on free responses only. Here the
 simulated rig (``fricdamp.rig.SimulatedRig``: the exact joint, the piezo stack and its
@@ -39,14 +40,24 @@ def ideal_receptance(device, zeta: float, omega):
     return 1.0 / (device.stiffness - device.inertia * omega**2 + 1j * damping * omega)
 
 
-def forced_point(device, zeta: float, omega: float, *, duration: float, settle: float, seed: int):
-    """One stepped-sine point: (measured FirstHarmonic, saturated fraction of samples)."""
+def forced_point(
+    device,
+    zeta: float,
+    omega: float,
+    *,
+    duration: float,
+    settle: float,
+    seed: int,
+    force_loop: bool = True,
+):
+    """One stepped-sine point: (measured FirstHarmonic, saturated fraction of samples);
+    ``force_loop=False`` drives the piezo open loop (the paper's sensorless variant)."""
 
     def torque(t):
         return TORQUE * np.sin(omega * np.atleast_1d(np.asarray(t, dtype=float)))
 
     rig = SimulatedRig(device, external_torque=torque, seed=seed)
-    log = run_loop(rig, VpdaController(device, target=zeta), duration)
+    log = run_loop(rig, VpdaController(device, target=zeta, force_loop=force_loop), duration)
     angle = np.array([device.encoder.angle(count) for count in log["encoder"]])
     settled = log["time"] >= settle
     first = fd.identify.stepped_sine(
@@ -63,6 +74,7 @@ def main(
     duration: float = 5.0,
     settle: float = 3.0,
     seed: int = 11,
+    force_loop: bool = True,
 ) -> list[dict]:
     """Run the stepped-sine tests; write the table and the figure; returns the rows."""
     out = Path(out)
@@ -74,7 +86,13 @@ def main(
         for j, ratio in enumerate(ratios):
             omega = float(ratio * device.natural_frequency)
             first, saturated = forced_point(
-                device, zeta, omega, duration=duration, settle=settle, seed=seed + 100 * i + j
+                device,
+                zeta,
+                omega,
+                duration=duration,
+                settle=settle,
+                seed=seed + 100 * i + j,
+                force_loop=force_loop,
             )
             ideal = ideal_receptance(device, zeta, omega)
             rows.append(
@@ -160,9 +178,17 @@ if __name__ == "__main__":
     parser.add_argument("out", nargs="?", default="runs/vpda_forced_response", type=Path)
     parser.add_argument("--zetas", type=float, nargs="+", default=list(ZETAS))
     parser.add_argument("--points", type=int, default=9, help="frequencies over 0.5-1.5 omega_n")
+    parser.add_argument(
+        "--sensorless",
+        action="store_true",
+        help="drive the piezo open loop (no load cell; the paper's future-work variant)",
+    )
     arguments = parser.parse_args()
     results = main(
-        arguments.out, zetas=arguments.zetas, ratios=np.linspace(0.5, 1.5, arguments.points)
+        arguments.out,
+        zetas=arguments.zetas,
+        ratios=np.linspace(0.5, 1.5, arguments.points),
+        force_loop=not arguments.sensorless,
     )
     for zeta in arguments.zetas:
         mine = [r for r in results if r["zeta_desired"] == zeta]

@@ -487,6 +487,7 @@ _FIT_COLUMNS = {
     "friction_line": (("normal_force",), ("friction", "friction_force", "torque")),
     "jenkins_loop": (("displacement", "deformation"), ("force", "friction_force")),
     "receptance": (("omega",), ("receptance",)),
+    "transmissibility": (("omega",), ("transmissibility",)),
     "compare_receptance": (("omega",), ("receptance",)),
 }
 
@@ -563,6 +564,18 @@ def _identify(args) -> int:
             "points_not_converged": float(np.sum(~sweep.converged)),
         }
         errors = {}
+    elif task.fit == "transmissibility":
+        fit = identify.transmissibility(
+            *columns, mass=task.mass, exclude=task.exclude, band=task.band
+        )
+        estimates = {
+            "natural_frequency": fit.natural_frequency,
+            "damping_ratio": fit.damping_ratio,
+            "stiffness": fit.stiffness,
+            "damping": fit.damping,
+            "rms_relative_error": fit.rms_relative_error,
+        }
+        errors = fit.standard_errors
     else:
         fit = identify.receptance(*columns, exclude=task.exclude, band=task.band)
         estimates = {

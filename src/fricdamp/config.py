@@ -474,7 +474,14 @@ class SimulateFile(_Model, _Grid):
 class IdentifyConfig(_Section):
     """[identify]: which fit, on which file (relative to the config), with its options."""
 
-    fit: Literal["free_decay", "friction_line", "jenkins_loop", "receptance", "compare_receptance"]
+    fit: Literal[
+        "free_decay",
+        "friction_line",
+        "jenkins_loop",
+        "receptance",
+        "transmissibility",
+        "compare_receptance",
+    ]
     file: str
     #: compare_receptance: the model ([plant], [contact], [law]) swept at this force, N
     force_amplitude: Positive | None = None

@@ -73,6 +73,14 @@ def test_simulate_writes_a_complete_run_folder_and_repeats_bit_for_bit(tmp_path)
         ),
         ("identify_receptance.toml", {"mass": (1.0, 0.02), "stiffness": (2.5e4, 0.02)}),
         ("identify_compare_receptance.toml", {"rms_error_db": (0.0, 0.5)}),
+        (
+            "identify_transmissibility.toml",
+            {
+                "natural_frequency": (np.sqrt(1.579e5 / 1000.0), 0.003),
+                "damping_ratio": (0.02, 0.05),
+                "stiffness": (1.579e5, 0.006),
+            },
+        ),
     ],
 )
 def test_identify_examples(tmp_path, name, expected):

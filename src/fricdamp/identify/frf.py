@@ -285,6 +285,12 @@ class TransmissibilityFit:
             np.asarray(omega, dtype=float), self.natural_frequency, self.damping_ratio
         )
 
+    def plot(self):
+        """Measured and fitted transmissibility (magnitude and phase); returns the figure."""
+        from ..plotting import plot_receptance_fit
+
+        return plot_receptance_fit(self)
+
 
 def _transmissibility(omega, natural_frequency, damping_ratio):
     wn2 = natural_frequency**2

@@ -55,6 +55,7 @@ UNITS: dict[str, tuple[str, float]] = {
     "rad/(N m)": ("angular receptance", 1.0),
     "": ("dimensionless", 1.0),
     "-": ("dimensionless", 1.0),
+    "1": ("dimensionless", 1.0),
 }
 
 #: known column -> dimensions it may have (SI unit of each follows from UNITS)
@@ -79,12 +80,18 @@ COLUMNS: dict[str, tuple[str, ...]] = {
     "receptance": ("receptance", "angular receptance"),  # complex (HDF5 only)
     "receptance_real": ("receptance", "angular receptance"),
     "receptance_imag": ("receptance", "angular receptance"),
+    "transmissibility": ("dimensionless",),  # complex (HDF5 only)
+    "transmissibility_real": ("dimensionless",),
+    "transmissibility_imag": ("dimensionless",),
     # controller signals of fricdamp.rig loop logs
     "estimate": ("dimensionless",),
     "correction": ("dimensionless",),
     "force_demand": ("force",),
     "force_saturated": ("dimensionless",),
 }
+
+#: complex FRF columns: given as <name>_real and <name>_imag (or complex HDF5 datasets)
+COMPLEX_COLUMNS = ("receptance", "transmissibility")
 
 #: columns that must be strictly increasing (an abscissa)
 ABSCISSAE = ("time", "frequency", "omega")
@@ -170,11 +177,12 @@ def _finish(
         raise ParameterError(f"{source}: columns have different lengths: {lengths}")
     if next(iter(lengths.values())) < 2:
         raise ParameterError(f"{source}: needs at least 2 rows, got {next(iter(lengths.values()))}")
-    if "receptance" in raw:
-        raise ParameterError(
-            f"{source}: a real 'receptance' column is ambiguous; give receptance_real and "
-            "receptance_imag (or a complex HDF5 dataset)"
-        )
+    for name in COMPLEX_COLUMNS:
+        if name in raw:
+            raise ParameterError(
+                f"{source}: a real {name!r} column is ambiguous; give {name}_real and "
+                f"{name}_imag (or a complex HDF5 dataset)"
+            )
     columns, si_units = {}, {}
     for name, values in raw.items():
         if values.ndim != 1:
@@ -200,13 +208,13 @@ def _finish(
                     f"({columns[name][i]!r}, {columns[name][i + 1]!r}); {name} must be "
                     "strictly increasing"
                 )
-    if "receptance_real" in columns or "receptance_imag" in columns:
-        if not {"receptance_real", "receptance_imag"} <= set(columns):
-            raise ParameterError(
-                f"{source}: an FRF needs both receptance_real and receptance_imag columns"
-            )
-        columns["receptance"] = columns["receptance_real"] + 1j * columns["receptance_imag"]
-        si_units["receptance"] = si_units["receptance_real"]
+    for name in COMPLEX_COLUMNS:
+        real, imag = f"{name}_real", f"{name}_imag"
+        if real in columns or imag in columns:
+            if not {real, imag} <= set(columns):
+                raise ParameterError(f"{source}: an FRF needs both {real} and {imag} columns")
+            columns[name] = columns[real] + 1j * columns[imag]
+            si_units[name] = si_units[real]
     if "frequency" in columns and "omega" not in columns:
         columns["omega"] = 2.0 * math.pi * columns["frequency"]
         si_units["omega"] = "rad/s"
@@ -277,9 +285,9 @@ def _read_hdf5(source: Path, required, allow_unknown: bool, group: str | None) -
             values = item[()]
             if values.dtype.kind not in "fiuc":
                 raise ParameterError(f"{source}: dataset {name!r} is not numeric ({values.dtype})")
-            if key == "receptance" and values.dtype.kind == "c":
-                raw["receptance_real"], raw["receptance_imag"] = values.real, values.imag
-                units["receptance_real"] = units["receptance_imag"] = unit
+            if key in COMPLEX_COLUMNS and values.dtype.kind == "c":
+                raw[f"{key}_real"], raw[f"{key}_imag"] = values.real, values.imag
+                units[f"{key}_real"] = units[f"{key}_imag"] = unit
                 continue
             raw[key] = np.asarray(values, dtype=float)
             units[key] = unit
@@ -406,7 +414,8 @@ def read_measurements(
 def write_csv(path: str | os.PathLike, columns: dict, units: dict, comments=()) -> Path:
     """Write columns (SI) as a CSV that :func:`read_measurements` reads back, atomically.
 
-    A complex ``receptance`` column is written as ``receptance_real`` / ``receptance_imag``.
+    A complex column (``receptance``, ``transmissibility``) is written as ``<name>_real`` /
+    ``<name>_imag``.
     """
     target = Path(path)
     names, arrays, labels = [], [], []

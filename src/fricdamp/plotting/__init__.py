@@ -186,27 +186,30 @@ def plot_jenkins_loop(fit, *, ax=None):
 
 
 def plot_receptance_fit(fit):
-    """Measured receptance (points used and left out) with the 1-DOF fit; returns the Figure."""
+    """Measured receptance or transmissibility (points used and left out) with the 1-DOF
+    fit (a ReceptanceFit or TransmissibilityFit); returns the Figure."""
     import numpy as np
 
     plt = _pyplot()
     figure, axes = plt.subplots(2, 1, sharex=True, figsize=(7, 6), layout="constrained")
     model = fit.model(fit.omega)
+    measured = getattr(fit, "receptance", None)
+    if measured is None:
+        measured = fit.transmissibility
+        text = f"fit: wn = {fit.natural_frequency:.4g} rad/s, zeta = {fit.damping_ratio:.4g}"
+        ylabel = "|X / Y|"
+    else:
+        text = (
+            f"fit: m = {fit.mass:.4g} kg, k = {fit.stiffness:.4g} N/m, c = {fit.damping:.4g} N s/m"
+        )
+        ylabel = "|X / F| (m/N)"
     for mask, style, label in ((fit.used, "o", "used"), (~fit.used, "x", "left out")):
         if mask.any():
-            axes[0].semilogy(
-                fit.omega[mask], np.abs(fit.receptance[mask]), style, ms=3, label=label
-            )
-            axes[1].plot(fit.omega[mask], np.degrees(np.angle(fit.receptance[mask])), style, ms=3)
-    axes[0].semilogy(
-        fit.omega,
-        np.abs(model),
-        color="C3",
-        label=f"fit: m = {fit.mass:.4g} kg, k = {fit.stiffness:.4g} N/m, "
-        f"c = {fit.damping:.4g} N s/m",
-    )
+            axes[0].semilogy(fit.omega[mask], np.abs(measured[mask]), style, ms=3, label=label)
+            axes[1].plot(fit.omega[mask], np.degrees(np.angle(measured[mask])), style, ms=3)
+    axes[0].semilogy(fit.omega, np.abs(model), color="C3", label=text)
     axes[1].plot(fit.omega, np.degrees(np.angle(model)), color="C3")
-    axes[0].set_ylabel("|X / F| (m/N)")
+    axes[0].set_ylabel(ylabel)
     axes[1].set_ylabel("phase (deg)")
     axes[1].set_xlabel("omega (rad/s)")
     axes[0].legend(fontsize=8)
