@@ -112,7 +112,9 @@ class GroundAcceleration:
     a frame, a brace's stroke), and the input work is that of the inertial forces -m a(t) on
     the relative motion. Every spring, dashpot and contact attached to the support moves with
     it. time in s (strictly increasing); acceleration in m/s^2 (for a rotary joint, rad/s^2
-    of its base). Not to be combined with BaseMotion (absolute coordinates).
+    of its base). Not to be combined with BaseMotion (absolute coordinates). As for a
+    ForceSeries, samples off the simulation grid are resampled onto it: with a step that
+    divides the record's sample interval the record is integrated exactly.
     """
 
     time: np.ndarray
