@@ -36,6 +36,7 @@ METRICS = (
     "rms_displacement",
     "peak_velocity",
     "peak_absolute_acceleration",
+    "peak_stroke",
     "peak_friction_force",
     "peak_normal_force",
     "friction_energy_share",
@@ -58,6 +59,11 @@ class TimeHistoryStudy:
     peak_velocity: np.ndarray = _unit("m/s", "largest |x'| of the dof")
     peak_absolute_acceleration: np.ndarray = _unit(
         "m/s^2", "largest |absolute acceleration| of the dof (see absolute_acceleration)"
+    )
+    peak_stroke: np.ndarray = _unit(
+        "m",
+        "largest |deformation| of any contact (a brace's stroke: between two floors of a "
+        "chain, the inter-storey drift); 0 without contacts",
     )
     peak_friction_force: np.ndarray = _unit("N", "largest |friction force| of any contact")
     peak_normal_force: np.ndarray = _unit("N", "largest normal force of any contact")
@@ -301,6 +307,7 @@ def _run(task, raise_errors: bool = False) -> dict:
     x = result.displacement if result.displacement.ndim == 1 else result.displacement[:, dof]
     v = result.velocity if result.velocity.ndim == 1 else result.velocity[:, dof]
     friction = np.abs(np.asarray(result.friction_force))
+    deformation = np.abs(np.asarray(result.deformation))
     normal = np.asarray(result.normal_force)
     work = float(result.input_work[-1])
     return {
@@ -308,6 +315,7 @@ def _run(task, raise_errors: bool = False) -> dict:
         "rms_displacement": float(np.sqrt(np.mean(x * x))),
         "peak_velocity": float(np.max(np.abs(v))),
         "peak_absolute_acceleration": float(np.max(np.abs(acceleration))),
+        "peak_stroke": float(deformation.max()) if deformation.size else 0.0,
         "peak_friction_force": float(friction.max()) if friction.size else 0.0,
         "peak_normal_force": float(normal.max()) if normal.size else 0.0,
         "friction_energy_share": (

@@ -61,6 +61,8 @@ def test_free_and_stuck_dampers_give_scipys_linear_peaks():
             assert result.rms_displacement[i, j] == pytest.approx(np.sqrt(np.mean(x**2)), rel=1e-8)
             peak_a = result.peak_absolute_acceleration[i, j]
             assert peak_a == pytest.approx(np.abs(a).max(), rel=1e-7)
+            # a grounded brace's stroke is the drift
+            assert result.peak_stroke[i, j] == pytest.approx(np.abs(x).max(), rel=1e-8)
         reduction = 20 * np.log10(np.abs(free).max() / np.abs(stuck).max())
         assert result.peak_reduction[0, j] == pytest.approx(0.0, abs=1e-9)
         assert result.peak_reduction[1, j] == pytest.approx(reduction, rel=1e-7)
@@ -87,6 +89,7 @@ def test_each_run_is_its_combination_alone_and_parallel_is_serial():
     )
     assert serial.peak_displacement[1, 1] == np.abs(alone.displacement).max()
     assert serial.peak_normal_force[1, 1] == alone.normal_force.max()
+    assert serial.peak_stroke[1, 1] == np.abs(alone.deformation).max()
     share = alone.friction_dissipation[-1] / alone.input_work[-1]
     assert serial.friction_energy_share[1, 1] == pytest.approx(share, rel=1e-12)
     assert 0.5 < share <= 1.0
@@ -138,3 +141,30 @@ def test_bad_studies_are_refused_before_anything_runs():
         fd.time_history_study(PLANT, CONTACT, law, bad, dt=DT, duration=1.0, progress=False)
     with pytest.raises(ParameterError, match="has no field"):
         study(law, {"law.gian": [1.0]})
+
+
+def test_a_brace_between_two_floors_reports_the_inter_storey_drift():
+    frame = fd.Chain(
+        [1000.0, 1000.0],
+        coupling_stiffness=[1.5e5],
+        coupling_damping=[300.0],
+        ground_stiffness=[3e5, 0.0],
+        ground_damping=[600.0, 0.0],
+    )
+    brace = fd.Jenkins(0.3, 2e5, dof=1, other_dof=0)  # between the floors
+    result = fd.time_history_study(
+        frame,
+        brace,
+        fd.laws.Passive(1e3),
+        SUITE,
+        dt=DT,
+        duration=DURATION,
+        dof=1,
+        jobs=1,
+        progress=False,
+    )
+    for j, ground in enumerate(SUITE.values()):
+        run = fd.simulate(frame, brace, fd.laws.Passive(1e3), ground, dt=DT, duration=DURATION)
+        drift = run.displacement[:, 1] - run.displacement[:, 0]
+        assert result.peak_stroke[0, j] == pytest.approx(np.abs(drift).max(), rel=1e-12)
+        assert result.peak_displacement[0, j] == np.abs(run.displacement[:, 1]).max()
