@@ -90,17 +90,26 @@ def main(out: Path, *, seed: int = 3, pga: float = 3.0) -> dict:
 def figure(ground, results):
     import matplotlib.pyplot as plt
 
-    fig, axes = plt.subplots(3, 1, sharex=True, figsize=(9, 7.5), layout="constrained")
+    fig = plt.figure(figsize=(12, 7.5), layout="constrained")
+    grid = fig.add_gridspec(3, 3)
+    axes = [fig.add_subplot(grid[0, :2])]
+    axes += [fig.add_subplot(grid[k, :2], sharex=axes[0]) for k in (1, 2)]
+    loops = fig.add_subplot(grid[:, 2])
     axes[0].plot(ground.time, ground.acceleration, color="0.3", lw=0.8)
     axes[0].set_ylabel("ground acceleration (m/s^2)")
     for name, (run, _) in results.items():
         axes[1].plot(run.time, 1e3 * run.displacement, lw=0.9, label=name)
         axes[2].plot(run.time, 1e-3 * run.friction_force, lw=0.9)
+        # the brace's force against its stroke (the drift, for a brace to the ground)
+        loops.plot(1e3 * run.deformation, 1e-3 * run.friction_force, lw=0.6)
     axes[1].set_ylabel("storey drift (mm)")
     axes[1].legend(fontsize=8, ncol=2)
     axes[2].set_ylabel("brace force (kN)")
     axes[2].set_xlabel("time (s)")
-    for axis in axes:
+    loops.set_xlabel("brace stroke = drift (mm)")
+    loops.set_ylabel("brace force (kN)")
+    loops.set_title("hysteresis over the record", fontsize=9)
+    for axis in [*axes, loops]:
         axis.grid(True, alpha=0.3)
     axes[0].set_title(
         f"fricdamp {fd.__version__}: frame with a friction brace, synthetic record "
