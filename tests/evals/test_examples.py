@@ -129,3 +129,25 @@ def test_vpda_forced_response_example(tmp_path):
     assert abs(resonance["measured"]) < 0.4 * abs(own)
     assert (tmp_path / "vpda_forced_response.png").stat().st_size > 1000
     assert len((tmp_path / "vpda_forced_response.csv").read_text().splitlines()) == 4
+
+
+def test_seismic_spectrum_example(tmp_path):
+    # the free brace's spectrum is the elastic one: scipy's lsim of each frame (its
+    # stiffness and damping set together by the list grid); the braces lower the drift
+    from scipy import signal
+
+    module = load("seismic_spectrum")
+    studies = module.main(tmp_path, periods=4, records=1, jobs=1)
+    free = studies["free brace (N = 0)"]
+    record = module._seismic().ground_motion(0, 3.0)
+    time = np.arange(0.0, 20.0 + 1e-9, 0.002)
+    acceleration = np.interp(time, record.time, record.acceleration, right=0.0)
+    for i, stiffness in enumerate(free.values[:, 0]):
+        damping = 2 * module.DAMPING_RATIO * np.sqrt(stiffness * module.MASS)
+        a = [[0, 1], [-stiffness / module.MASS, -damping / module.MASS]]
+        _, x, _ = signal.lsim(signal.lti(a, [[0], [-1]], [[1, 0]], 0), acceleration, time)
+        assert free.peak_displacement[i, 0] == pytest.approx(np.abs(x).max(), rel=1e-8)
+    for name in ("passive, mu N = 0.05 m g", "case C"):
+        assert np.all(studies[name].mean("peak_reduction") > 2.0)
+    assert len((tmp_path / "seismic_spectrum.csv").read_text().splitlines()) == 5
+    assert (tmp_path / "seismic_spectrum.png").stat().st_size > 1000
