@@ -648,7 +648,8 @@ def main(argv: list[str] | None = None) -> int:
         ),
         (
             "sweep",
-            "receptance sweep of the model in CONFIG, or with [grid] a parameter study (resumable)",
+            "receptance (or, with base_amplitude, transmissibility) sweep of the model in CONFIG, "
+            "or with [grid] a parameter study (resumable)",
         ),
         ("identify", "fit the model of CONFIG to a measurement file"),
     ):
