@@ -497,3 +497,24 @@ def test_a_base_motion_study_from_the_command_line(tmp_path):
     summary = json.loads((out / "summary.json").read_text())
     assert summary["units"]["peak_transmissibility"] == "1"
     assert "peak_receptance" not in summary["units"]
+
+
+def test_simulate_with_a_grid_and_one_excitation(tmp_path):
+    import csv
+
+    text = (
+        (EXAMPLES / "simulate_case_a.toml").read_text().replace("duration = 2.0", "duration = 0.5")
+    )
+    text += "\n[grid.law.parameters]\ngain = [6.25e4, 1.25e5, 2.5e5]\n"
+    path = tmp_path / "grid.toml"
+    path.write_text(text)
+    out = tmp_path / "out"
+    assert main(["simulate", str(path), "--out", str(out), "--jobs", "1", "--quiet"]) == 0
+    rows = list(csv.DictReader((out / "runs.csv").read_text().splitlines()))
+    assert [r["record"] for r in rows] == ["excitation"] * 3
+    assert [float(r["law.gain"]) for r in rows] == [6.25e4, 1.25e5, 2.5e5]
+    summary = json.loads((out / "summary.json").read_text())
+    assert summary["records"] == ["excitation"] and summary["failed_runs"] == 0
+    # case A's peak falls as its gain rises towards the optimum kt / (2 mu) = 1.25e5 N/m
+    drifts = [float(r["peak_displacement [m]"]) for r in rows]
+    assert drifts[1] < drifts[0]
