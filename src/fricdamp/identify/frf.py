@@ -390,7 +390,9 @@ class ReceptanceComparison:
 def compare_receptance(
     measured_omega, measured, simulated_omega, simulated, *, label: str = ""
 ) -> ReceptanceComparison:
-    """Compare measured and simulated receptances (as in Coelho et al. Fig. 8).
+    """Compare measured and simulated receptances (as in Coelho et al. Fig. 8); any two
+    complex FRFs of one kind compare alike (transmissibilities: a base-motion sweep's
+    ``transmissibility`` against a shaker-table test).
 
     The simulated curve is interpolated (log magnitude and unwrapped phase, linear in
     omega) onto the measured frequencies inside its range; points outside are left out.
