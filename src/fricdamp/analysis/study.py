@@ -50,6 +50,7 @@ METRICS = (
     "friction_force_max",
     "normal_force_max",
     "energy_per_cycle_max",
+    "stroke_max",
     "converged",
 )
 
@@ -100,6 +101,7 @@ class ParameterStudy:
     friction_force_max: np.ndarray = _unit("N", "largest friction force over the sweep")
     normal_force_max: np.ndarray = _unit("N", "largest normal force over the sweep")
     energy_per_cycle_max: np.ndarray = _unit("J", "largest friction work per forcing period")
+    stroke_max: np.ndarray = _unit("m", "largest damper stroke over the sweep (see FrequencySweep)")
     converged: np.ndarray = _unit("1", "frequencies with a periodic orbit")
     sweeps: tuple = _unit("", "each combination's FrequencySweep")
     references: tuple = _unit("", "each combination's free-damper FrequencySweep")
@@ -517,5 +519,6 @@ def _metrics(sweep: FrequencySweep, reference: FrequencySweep) -> dict:
         "friction_force_max": largest(sweep.friction_force_max),
         "normal_force_max": largest(sweep.normal_force_max),
         "energy_per_cycle_max": largest(sweep.energy_per_cycle),
+        "stroke_max": largest(sweep.stroke),
         "converged": int(np.sum(sweep.converged)),
     }

@@ -122,6 +122,8 @@ def test_free_and_stuck_dampers_against_their_closed_forms():
         study.friction_force_max[1], TANGENTIAL * 2.0 * np.abs(stuck).max(), rtol=5e-4
     )
     np.testing.assert_allclose(study.normal_force_max, [0.0, 1e6])
+    # a grounded damper's stroke is the displacement: F0 |H| at the peak
+    np.testing.assert_allclose(study.stroke_max, 2.0 * study.peak_receptance, rtol=5e-4)
     assert np.all(study.energy_per_cycle_max < 1e-12)  # neither slips
     assert list(study.converged) == [31, 31]
 
