@@ -56,6 +56,10 @@ def test_free_and_stuck_dampers_give_the_linear_transmissibility(normal_force, s
     exact = BASE * np.abs(expected)
     assert np.all(result.amplitude <= exact * (1 + 1e-9))
     assert np.all(result.amplitude >= exact * np.cos(np.pi / 100))
+    # a harmonic absolute motion accelerates by omega^2 its amplitude
+    acceleration = OMEGAS**2 * exact
+    assert np.all(result.acceleration_max <= acceleration * (1 + 1e-8))
+    assert np.all(result.acceleration_max >= acceleration * np.cos(np.pi / 100))
     # the damper's stroke is the motion relative to the support: Y |T - 1|
     relative = BASE * np.abs(expected - 1.0)
     assert np.all(result.stroke <= relative * (1 + 1e-9))

@@ -23,6 +23,7 @@ from .._validate import array_1d, finite, positive
 from ..errors import ParameterError
 from ..models import BaseMotion, Harmonic
 from .metrics import cycle_metrics
+from .response import absolute_acceleration
 from .steady_state import steady_state
 
 DIRECTIONS = ("up", "down", "both")
@@ -65,6 +66,11 @@ class FrequencySweep:
     normal_force_rms: np.ndarray = _unit("N")
     energy_per_cycle: np.ndarray = _unit("J", "friction dissipation per forcing period")
     stick_fraction: np.ndarray = _unit("1", "mean over contacts")
+    acceleration_max: np.ndarray = _unit(
+        "m/s^2",
+        "largest |absolute acceleration| of the response dof over the orbit (see "
+        "fricdamp.analysis.absolute_acceleration: stick-slip harmonics included)",
+    )
     stroke: np.ndarray = _unit(
         "m",
         "largest |contact deformation| over the orbit and the contacts (the damper's stroke; "
@@ -157,6 +163,7 @@ CSV_COLUMNS = (
     "normal_force_rms [N]",
     "energy_per_cycle [J]",
     "stick_fraction",
+    "acceleration_max [m/s^2]",
     "stroke [m]",
     "floquet_multiplier",
     "monodromy",
@@ -183,6 +190,7 @@ def _rows(branch) -> list[list]:
             branch.normal_force_rms[i],
             branch.energy_per_cycle[i],
             branch.stick_fraction[i],
+            branch.acceleration_max[i],
             branch.stroke[i],
             branch.floquet_multiplier[i],
             branch.monodromy[i],
@@ -204,6 +212,7 @@ _FIELDS = (
     "normal_force_rms",
     "energy_per_cycle",
     "stick_fraction",
+    "acceleration_max",
     "stroke",
     "floquet_multiplier",
     "converged",
@@ -224,6 +233,7 @@ def _point(ss, dof, excitation) -> dict:
         "normal_force_rms": level.normal_force_rms,
         "energy_per_cycle": level.friction_work,
         "stick_fraction": float(np.mean(ss.stick_fraction)) if ss.stick_fraction.size else 0.0,
+        "acceleration_max": float(np.max(np.abs(_acceleration(ss.orbit, dof)))),
         "stroke": float(np.max(np.abs(ss.orbit.deformation))) if ss.orbit.deformation.size else 0.0,
         "floquet_multiplier": float(ss.floquet_multiplier),
         "converged": bool(ss.converged),
@@ -233,6 +243,12 @@ def _point(ss, dof, excitation) -> dict:
         "solver": ss.solver,
         "monodromy": ss.monodromy,
     }
+
+
+def _acceleration(orbit, dof: int) -> np.ndarray:
+    """The response dof's absolute acceleration over an orbit record, m/s^2."""
+    acceleration = absolute_acceleration(orbit)
+    return acceleration if acceleration.ndim == 1 else acceleration[:, dof]
 
 
 def _not_converged(ss) -> str:
@@ -263,6 +279,7 @@ def _failed(message: str) -> dict:
         "normal_force_rms": np.nan,
         "energy_per_cycle": np.nan,
         "stick_fraction": np.nan,
+        "acceleration_max": np.nan,
         "stroke": np.nan,
         "floquet_multiplier": np.nan,
         "converged": False,

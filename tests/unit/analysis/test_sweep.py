@@ -29,6 +29,10 @@ def test_open_contact_sweep_is_the_linear_receptance():
     np.testing.assert_allclose(sweep.receptance, expected, rtol=1e-9)
     np.testing.assert_allclose(sweep.phase, np.angle(expected), atol=1e-9)
     assert np.all(sweep.friction_force_max == 0.0)
+    # the largest of 100 samples a period of omega^2 F0 |H| cos(...)
+    acceleration = OMEGAS**2 * 2.0 * np.abs(expected)
+    assert np.all(sweep.acceleration_max <= acceleration * (1 + 1e-8))
+    assert np.all(sweep.acceleration_max >= acceleration * np.cos(np.pi / 100))
 
 
 def test_both_directions_and_parallel_blocks_agree_for_an_isolated_branch():
