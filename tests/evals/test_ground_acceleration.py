@@ -8,6 +8,7 @@ harmonic BaseMotion path, which integrates the absolute motion through exosystem
 
 import numpy as np
 import pytest
+from conftest import two_dof_chain
 from scipy import signal
 
 import fricdamp as fd
@@ -89,14 +90,7 @@ def test_the_same_ground_motion_as_a_base_motion_gives_the_same_relative_respons
 
 
 def test_a_chain_feels_the_inertial_force_on_every_mass():
-    chain = fd.Chain(
-        [1.0, 0.5],
-        coupling_stiffness=[4e3],
-        coupling_damping=[0.5],
-        ground_stiffness=[1e4, 0.0],
-        ground_damping=[0.2, 0.0],
-    )
-    contacts = [fd.Jenkins(0.2, 2e3, dof=0), fd.Coulomb(0.4, dof=1, other_dof=0)]
+    chain, contacts = two_dof_chain()
     laws = [fd.laws.Passive(3.0), fd.laws.Passive(1.0)]
     amplitude, omega = 2e-3, 90.0
     dt = 2 * np.pi / omega / 400

@@ -3,6 +3,7 @@ the saved velocity (independent of the formula), converging with the step."""
 
 import numpy as np
 import pytest
+from conftest import two_dof_chain
 from scipy import signal
 from scipy.integrate import cumulative_trapezoid
 
@@ -19,14 +20,8 @@ GROUND = fd.GroundAcceleration(
 
 
 def chain_model():
-    chain = fd.Chain(
-        [1.0, 0.5],
-        coupling_stiffness=[4e3],
-        coupling_damping=[0.5],
-        ground_stiffness=[1e4, 0.0],
-        ground_damping=[0.2, 0.0],
-    )
-    contacts = [fd.Jenkins(0.2, 2e3, dof=0), fd.Coulomb(0.4, dof=1, other_dof=0)]
+    """conftest's two-mass chain and its two contacts, with passive laws."""
+    chain, contacts = two_dof_chain()
     return chain, contacts, [fd.laws.Passive(3.0), fd.laws.Passive(1.0)]
 
 
