@@ -34,6 +34,8 @@ from .models import (  # noqa: E402
     Harmonic,
     Jenkins,
     Oscillator,
+    Structure,
+    craig_bampton,
 )
 from .sim import SimulationResult, SimulationStatistics, simulate  # noqa: E402
 
@@ -55,9 +57,11 @@ __all__ = [
     "SimulationResult",
     "SimulationStatistics",
     "SteadyState",
+    "Structure",
     "TimeHistoryStudy",
     "__version__",
     "analysis",
+    "craig_bampton",
     "identify",
     "laws",
     "presets",

@@ -15,8 +15,9 @@ def absolute_acceleration(result) -> np.ndarray:
     From Newton's law at each sample, M a = F(t) - K x - C x' - B f, with F the harmonic and
     sampled forces, f the contacts' friction forces (-f on a contact's dof, +f on its other
     dof) and the springs and dashpots to the support stretched by the support's motion:
-    under a GroundAcceleration (x relative to the ground) the inertial forces -M 1 a_g and
-    the ground's acceleration cancel, so this is r'' + a_g, what an accelerometer on the
+    under a GroundAcceleration (x relative to the ground) the inertial forces -M r a_g and
+    the ground's acceleration cancel, so this is x'' + r a_g (r the plant's
+    ground_influence), what an accelerometer on the
     structure reads; under a BaseMotion (x absolute) the support's y, y' enter the ground
     elements. A sample at a stick-slip instant takes the friction force saved there.
     """
@@ -39,9 +40,10 @@ def absolute_acceleration(result) -> np.ndarray:
         elif isinstance(item, BaseMotion):
             y = item.amplitude * np.cos(item.omega * t + item.phase)
             dy = -item.amplitude * item.omega * np.sin(item.omega * t + item.phase)
-            for element in plant.elements:
-                if element.other == GROUND:
-                    force[:, element.dof] += element.stiffness * y + element.damping * dy
+            # the springs and dashpots to the support stretched by r y (Structure docs)
+            influence = np.asarray(plant.ground_influence, dtype=float)
+            force += np.outer(y, plant.stiffness_matrix() @ influence)
+            force += np.outer(dy, plant.damping_matrix() @ influence)
         elif not (item is None or isinstance(item, GroundAcceleration)):
             raise ParameterError(f"unknown excitation in the result: {item!r}")
     friction = np.asarray(result.friction_force).reshape(t.size, len(contacts))
@@ -49,5 +51,5 @@ def absolute_acceleration(result) -> np.ndarray:
         force[:, contact.dof] -= friction[:, c]
         if contact.other_dof is not None and contact.other_dof != GROUND:
             force[:, contact.other_dof] += friction[:, c]
-    acceleration = force / plant.masses
+    acceleration = np.linalg.solve(plant.mass_matrix(), force.T).T
     return acceleration[:, 0] if n == 1 else acceleration

@@ -946,12 +946,11 @@ def _rest_scale(plant, contacts, excitation, omega) -> float:
     Below every response the forcing can drive, it measures an orbit at rest."""
     harmonics, _, base = split_excitation(excitation)
     force = sum(h.amplitude for h in harmonics)
-    elements = plant.elements
     stiffest = (
-        max([e.stiffness for e in elements] + [0.0])
+        _largest(plant, "stiffness")
         + sum(getattr(c, "tangential_stiffness", 0.0) for c in contacts)
-        + float(np.max(plant.masses)) * omega**2
-        + max([e.damping for e in elements] + [0.0]) * omega
+        + float(np.max(np.diag(plant.mass_matrix()))) * omega**2
+        + _largest(plant, "damping") * omega
     )
     return REST_SCALE * (force / stiffest + (base.amplitude if base else 0.0))
 
@@ -965,7 +964,7 @@ def _scales(z, mapped, n, omega, contacts, laws, continuous, jenkins, plant, res
     scale_v = max(np.max(np.abs(z[n : 2 * n])), omega * scale_x, 1e-300)
     scales = np.full(z.size, scale_x)
     scales[n : 2 * n] = scale_v
-    stiffness = max([e.stiffness for e in plant.elements] + [0.0])
+    stiffness = _largest(plant, "stiffness")
     offset = 2 * n + len(jenkins)
     for k, (c, i) in enumerate(continuous):
         if i == 4:  # actuator output (normal force)
@@ -976,3 +975,11 @@ def _scales(z, mapped, n, omega, contacts, laws, continuous, jenkins, plant, res
         elif i == 5:  # previous rate
             scales[offset + k] = scale_v
     return scales
+
+
+def _largest(plant, attribute: str) -> float:
+    """The plant's largest spring (N/m) or dashpot (N s/m): of its elements, or the largest
+    diagonal entry of a matrix plant's K or C."""
+    if hasattr(plant, "elements"):
+        return max([getattr(e, attribute) for e in plant.elements] + [0.0])
+    return max(float(np.max(np.diag(getattr(plant, attribute)))), 0.0)

@@ -1,8 +1,10 @@
 """Models: plants, contacts and excitations (frozen, validated dataclasses, SI units)."""
 
+from .beams import cantilever_beam
 from .contacts import Contact, Coulomb, Jenkins
 from .excitations import BaseMotion, Excitation, ForceSeries, GroundAcceleration, Harmonic
-from .plants import GROUND, Chain, Element, Oscillator, Plant
+from .plants import GROUND, Chain, Element, Oscillator, Plant, Structure
+from .reduction import Reduction, craig_bampton
 
 __all__ = [
     "GROUND",
@@ -18,4 +20,8 @@ __all__ = [
     "Jenkins",
     "Oscillator",
     "Plant",
+    "Reduction",
+    "Structure",
+    "cantilever_beam",
+    "craig_bampton",
 ]

@@ -82,6 +82,15 @@ class Oscillator:
         """Springs and dashpots of the plant."""
         return (Element(0, GROUND, self.stiffness, self.damping),)
 
+    @property
+    def ground_influence(self) -> np.ndarray:
+        """How far the dof moves per unit support motion (1)."""
+        return np.ones(1)
+
+    def mass_matrix(self) -> np.ndarray:
+        """Mass matrix M (1 x 1), kg."""
+        return np.diag(self.masses)
+
     def stiffness_matrix(self) -> np.ndarray:
         """Stiffness matrix K (1 x 1), N/m."""
         return _assemble(1, self.elements, "stiffness")
@@ -171,6 +180,15 @@ class Chain:
                 )
         return tuple(out)
 
+    @property
+    def ground_influence(self) -> np.ndarray:
+        """How far each dof moves per unit support motion (ones: all along the chain)."""
+        return np.ones(self.n_dof)
+
+    def mass_matrix(self) -> np.ndarray:
+        """Mass matrix M, kg (n x n, diagonal)."""
+        return np.diag(self.masses)
+
     def stiffness_matrix(self) -> np.ndarray:
         """Stiffness matrix K, N/m (n x n)."""
         return _assemble(self.n_dof, self.elements, "stiffness")
@@ -192,4 +210,157 @@ def _assemble(n: int, elements: tuple[Element, ...], attribute: str) -> np.ndarr
     return matrix
 
 
-Plant = Oscillator | Chain
+@dataclass(frozen=True, eq=False)
+class Structure:
+    """A linear structure given by its matrices: M x'' + C x' + K x = forces.
+
+    For models that are not a chain of lumped masses: a finite-element model (or a reduced
+    one, see :func:`fricdamp.models.craig_bampton`) with a consistent mass matrix and
+    coupled stiffness. Contacts, forces and sensors attach to its dofs as to a Chain's.
+
+    Parameters
+    ----------
+    mass : (n, n) array
+        Mass matrix M, kg (kg m^2 for rotational dofs): symmetric positive definite.
+    stiffness : (n, n) array
+        Stiffness matrix K, N/m: symmetric positive semi-definite (a free structure's
+        rigid-body modes allowed).
+    damping : (n, n) array, optional
+        Viscous damping matrix C, N s/m: symmetric positive semi-definite. Default zeros;
+        see :meth:`rayleigh` for C = alpha M + beta K.
+    ground_influence : (n,) array, optional
+        How far each dof moves per unit motion of the support (the influence vector r;
+        default ones: every dof translates along the support's motion). A ``BaseMotion`` y
+        stretches the structure by x - r y (forces -K (x - r y) - C (x' - r y'), valid
+        when r is a rigid-body motion of the structure with its support, K r being the
+        support's springs); a ``GroundAcceleration`` a loads it with -M r a. A contact to
+        the ground on dof i slides against r_i y.
+    """
+
+    mass: np.ndarray
+    stiffness: np.ndarray
+    damping: np.ndarray = field(default=None)  # type: ignore[assignment]
+    ground_influence: np.ndarray = field(default=None)  # type: ignore[assignment]
+
+    def __post_init__(self) -> None:
+        mass = _square("mass", self.mass)
+        n = mass.shape[0]
+        stiffness = _square("stiffness", self.stiffness, n)
+        damping = np.zeros((n, n)) if self.damping is None else _square("damping", self.damping, n)
+        for name, matrix, definite in (
+            ("mass", mass, True),
+            ("stiffness", stiffness, False),
+            ("damping", damping, False),
+        ):
+            _check_symmetric_definite(name, matrix, definite)
+        if self.ground_influence is None:
+            influence = np.ones(n)
+        else:
+            influence = np.array(array_1d("ground_influence", self.ground_influence))
+            if influence.size != n:
+                raise ParameterError(
+                    f"ground_influence must have {n} values (one per dof), got {influence.size}"
+                )
+        for name, value in (
+            ("mass", mass),
+            ("stiffness", stiffness),
+            ("damping", damping),
+            ("ground_influence", influence),
+        ):
+            value.setflags(write=False)
+            object.__setattr__(self, name, value)
+
+    @classmethod
+    def rayleigh(
+        cls,
+        mass,
+        stiffness,
+        mass_coefficient: float,
+        stiffness_coefficient: float,
+        ground_influence=None,
+    ) -> Structure:
+        """Rayleigh (proportional) damping C = alpha M + beta K: ``mass_coefficient``
+        alpha in 1/s, ``stiffness_coefficient`` beta in s (both >= 0). Mode r's damping
+        ratio is then alpha / (2 omega_r) + beta omega_r / 2."""
+        alpha = non_negative("mass_coefficient", mass_coefficient)
+        beta = non_negative("stiffness_coefficient", stiffness_coefficient)
+        mass = _square("mass", mass)
+        stiffness = _square("stiffness", stiffness, mass.shape[0])
+        return cls(mass, stiffness, alpha * mass + beta * stiffness, ground_influence)
+
+    @property
+    def n_dof(self) -> int:
+        """Number of degrees of freedom."""
+        return int(self.mass.shape[0])
+
+    def mass_matrix(self) -> np.ndarray:
+        """Mass matrix M, kg (n x n)."""
+        return self.mass.copy()
+
+    def stiffness_matrix(self) -> np.ndarray:
+        """Stiffness matrix K, N/m (n x n)."""
+        return self.stiffness.copy()
+
+    def damping_matrix(self) -> np.ndarray:
+        """Damping matrix C, N s/m (n x n)."""
+        return self.damping.copy()
+
+    def natural_frequencies(self) -> np.ndarray:
+        """Undamped natural frequencies sqrt(eig(K, M)), rad/s, ascending."""
+        return _natural_frequencies(self.mass, self.stiffness)
+
+
+def _square(name: str, value, n: int | None = None) -> np.ndarray:
+    try:
+        matrix = np.array(value, dtype=float)
+    except (TypeError, ValueError):
+        raise ParameterError(
+            f"{name} must be a square matrix of real numbers, got {value!r}"
+        ) from None
+    if matrix.ndim == 0 and n in (None, 1):
+        matrix = matrix.reshape(1, 1)
+    if matrix.ndim != 2 or matrix.shape[0] != matrix.shape[1] or matrix.shape[0] == 0:
+        raise ParameterError(f"{name} must be a square (n x n) matrix, got shape {matrix.shape}")
+    if n is not None and matrix.shape[0] != n:
+        raise ParameterError(
+            f"{name} must be {n} x {n} like the mass matrix, got {matrix.shape[0]} x "
+            f"{matrix.shape[1]}"
+        )
+    if not np.all(np.isfinite(matrix)):
+        i, j = np.argwhere(~np.isfinite(matrix))[0]
+        raise ParameterError(f"{name}[{i}, {j}] must be finite, got {matrix[i, j]!r}")
+    return matrix
+
+
+def _check_symmetric_definite(name: str, matrix: np.ndarray, definite: bool) -> None:
+    """Symmetric to 1e-10 of its largest entry; positive definite (mass) or semi-definite
+    (eigenvalues >= -1e-10 of the largest)."""
+    size = float(np.max(np.abs(matrix))) if matrix.size else 0.0
+    asymmetry = float(np.max(np.abs(matrix - matrix.T)))
+    if asymmetry > 1e-10 * size:
+        i, j = np.unravel_index(np.argmax(np.abs(matrix - matrix.T)), matrix.shape)
+        raise ParameterError(
+            f"{name} must be symmetric: {name}[{i}, {j}] = {matrix[i, j]!r} but {name}[{j}, "
+            f"{i}] = {matrix[j, i]!r}; pass (A + A.T) / 2 if the difference is rounding"
+        )
+    eigenvalues = np.linalg.eigvalsh(0.5 * (matrix + matrix.T))
+    floor = 1e-10 * max(size, 1e-300)
+    if definite and eigenvalues[0] <= floor:
+        raise ParameterError(
+            f"{name} must be positive definite, its smallest eigenvalue is {float(eigenvalues[0])!r}"
+        )
+    if eigenvalues[0] < -floor:
+        raise ParameterError(
+            f"{name} must be positive semi-definite, its smallest eigenvalue is "
+            f"{float(eigenvalues[0])!r} (it would supply energy)"
+        )
+
+
+def _natural_frequencies(mass: np.ndarray, stiffness: np.ndarray) -> np.ndarray:
+    from scipy.linalg import eigh
+
+    values = eigh(stiffness, mass, eigvals_only=True)
+    return np.sqrt(np.clip(values, 0.0, None))
+
+
+Plant = Oscillator | Chain | Structure

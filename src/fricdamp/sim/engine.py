@@ -13,7 +13,16 @@ from .. import __version__
 from .._validate import positive
 from ..errors import ParameterError, SimulationError
 from ..laws.base import KIND_PYTHON, KIND_USER_COMPILED, Law, Observation
-from ..models import Chain, Coulomb, ForceSeries, GroundAcceleration, Harmonic, Jenkins, Oscillator
+from ..models import (
+    Chain,
+    Coulomb,
+    ForceSeries,
+    GroundAcceleration,
+    Harmonic,
+    Jenkins,
+    Oscillator,
+    Structure,
+)
 from . import kernel as compiled_kernel
 from ._jit import load_pure
 from .kernel import (
@@ -26,7 +35,7 @@ from .kernel import (
     S_STICK_EVENTS,
     S_STUCK_TIME,
 )
-from .packing import pack, retune, split_excitation
+from .packing import ground_inertia, pack, retune, split_excitation
 from .result import SimulationResult, SimulationStatistics
 
 METHODS = {"exact": compiled_kernel.METHOD_EXACT, "lu2006": compiled_kernel.METHOD_LU2006}
@@ -182,8 +191,8 @@ def prepare(
     ...)``; keep the prepared object to run the same problem again (shooting, Monte Carlo
     over initial conditions) without validating and packing each time.
     """
-    if not isinstance(plant, (Oscillator, Chain)):
-        raise ParameterError(f"plant must be an Oscillator or a Chain, got {plant!r}")
+    if not isinstance(plant, (Oscillator, Chain, Structure)):
+        raise ParameterError(f"plant must be an Oscillator, a Chain or a Structure, got {plant!r}")
     contacts = _as_list("contact", contact, (Coulomb, Jenkins))
     laws = _as_list("law", law, (Law,))
     if len(laws) == 1 and len(contacts) > 1:
@@ -284,7 +293,7 @@ def prepare(
         n,
         packed.offset_w,
         packed.offset_g,
-        packed.masses,
+        packed.mass_matrix,
         packed.is_jenkins,
         packed.mu_kinetic,
         packed.mu_static,
@@ -712,7 +721,7 @@ def _packed(plant, contacts, excitation, dt, n_steps, method):
                 return packed
             # force series on the same dofs (or ground accelerations): same matrices, only
             # the samples differ
-            series = split_excitation(items, plant.masses)[1]
+            series = split_excitation(items, ground_inertia(plant))[1]
             grid = np.arange(n_steps + 1) * dt
             values = np.column_stack([s.sample(grid) for s in series])
             return dataclasses.replace(packed, series_values=values)

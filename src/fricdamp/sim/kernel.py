@@ -422,16 +422,23 @@ def _project(y, projection, mask, masses, c, energy, buffer):
     """Apply the stick projection of mode `mask` (zero relative rates) and book the kinetic
     energy it removes (an impulsive friction, at most rounding-level at a located event) on
     contact c. `buffer` is scratch space of y's size."""
-    n = masses.shape[0]
-    before = 0.0
-    for i in range(n):
-        before += masses[i] * y[n + i] * y[n + i]
+    before = _twice_kinetic(masses, y)
     matvec_at(buffer, projection, mask, y)
     copy_into(y, buffer)
-    after = 0.0
+    energy[2 + c] += 0.5 * (before - _twice_kinetic(masses, y))
+
+
+@jit_inline
+def _twice_kinetic(masses, y):
+    """v' M v (twice the kinetic energy, J) of the state y; masses is the mass matrix M."""
+    n = masses.shape[0]
+    total = 0.0
     for i in range(n):
-        after += masses[i] * y[n + i] * y[n + i]
-    energy[2 + c] += 0.5 * (before - after)
+        row = 0.0
+        for j in range(n):
+            row += masses[i, j] * y[n + j]
+        total += row * y[n + i]
+    return total
 
 
 @jit_plain
@@ -1233,7 +1240,7 @@ def _save_if_due(k, t, method, system, state, outputs):
     for i in range(n_dof):
         out_x[position, i] = y[i]
         out_v[position, i] = y[n_dof + i]
-        stored += 0.5 * masses[i] * y[n_dof + i] ** 2
+    stored += 0.5 * _twice_kinetic(masses, y)
     for e in range(element_rows.shape[0]):
         d = dot_at(element_rows, e, y)
         stored += 0.5 * element_stiffness[e] * d * d

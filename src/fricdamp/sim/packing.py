@@ -40,7 +40,7 @@ class Packed:
     ny: int
     offset_w: int
     offset_g: int
-    masses: np.ndarray
+    mass_matrix: np.ndarray  # (n, n) kg
     # contacts
     is_jenkins: np.ndarray  # (nc,) int64
     mu_kinetic: np.ndarray  # (nc,)
@@ -88,6 +88,35 @@ def _sym(a: np.ndarray, b: np.ndarray) -> np.ndarray:
 def _van_loan(a: np.ndarray, q: np.ndarray, dt: float) -> np.ndarray:
     """Integral over [0, dt] of expm(a' s) q expm(a s) (compiled Van Loan, see linalg)."""
     return linalg.van_loan(np.ascontiguousarray(a), np.ascontiguousarray(q), dt)
+
+
+def ground_inertia(plant) -> np.ndarray:
+    """M r: the mass (kg per dof) a unit ground acceleration loads each dof with."""
+    return np.asarray(plant.mass_matrix(), dtype=float) @ np.asarray(plant.ground_influence)
+
+
+def _spring_terms(plant) -> list[tuple[np.ndarray, float, float]]:
+    """The plant's springs and dashpots as terms (a (n,), k, c), each storing k (a . x)^2 / 2
+    and dissipating c (a . x')^2: a lumped plant's elements (a = e_dof - e_other); a matrix
+    plant's K and C by their eigenvectors (K = sum k a a^T), so the forces the kernel steps
+    and the energies it books come from the same terms."""
+    n = plant.n_dof
+    terms = []
+    if hasattr(plant, "elements"):
+        for element in plant.elements:
+            coefficients = np.zeros(n)
+            coefficients[element.dof] = 1.0
+            if element.other != GROUND:
+                coefficients[element.other] = -1.0
+            terms.append((coefficients, element.stiffness, element.damping))
+        return terms
+    for matrix, is_stiffness in ((plant.stiffness, True), (plant.damping, False)):
+        values, vectors = np.linalg.eigh(matrix)
+        for value, vector in zip(values, vectors.T, strict=True):
+            if value > 0.0:
+                k, c = (float(value), 0.0) if is_stiffness else (0.0, float(value))
+                terms.append((np.ascontiguousarray(vector), k, c))
+    return terms
 
 
 def split_excitation(
@@ -151,7 +180,7 @@ def pack(plant, contacts, excitation, dt: float, n_steps: int, method: str = "ex
             f"at most {MAX_CONTACTS} contacts are supported, got {nc}; merge contacts that "
             "act between the same points"
         )
-    harmonics, series, base = split_excitation(excitation, plant.masses)
+    harmonics, series, base = split_excitation(excitation, ground_inertia(plant))
     for item in harmonics + series:
         if item.dof >= n:
             raise ParameterError(
@@ -201,14 +230,17 @@ def pack(plant, contacts, excitation, dt: float, n_steps: int, method: str = "ex
     else:
         xb = vb = ab = zero
 
+    influence = np.asarray(plant.ground_influence, dtype=float)
+
     def side_rows(dof: int, other: int | None) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """Deformation, rate and acceleration-of-the-other-side rows of a connection."""
         if other is None or other == GROUND:
-            return e(dof) - xb, e(n + dof) - vb, ab
+            r = influence[dof]
+            return e(dof) - r * xb, e(n + dof) - r * vb, r * ab
         return e(dof) - e(other), e(n + dof) - e(n + other), zero
 
-    masses = np.asarray(plant.masses, dtype=float)
-    inv_m = 1.0 / masses
+    mass_matrix = np.asarray(plant.mass_matrix(), dtype=float)
+    inv_m = np.linalg.inv(mass_matrix)
 
     # free accelerating forces on each dof (n x ny), without contact forces
     forces_free = np.zeros((n, ny))
@@ -217,21 +249,22 @@ def pack(plant, contacts, excitation, dt: float, n_steps: int, method: str = "ex
     q_input_base = np.zeros((ny, ny))
     pairs_input_base: list[tuple[np.ndarray, np.ndarray]] = []
     pairs_viscous: list[tuple[np.ndarray, np.ndarray]] = []
-    for element in plant.elements:
-        other = None if element.other == GROUND else element.other
-        d_row, r_row, _ = side_rows(element.dof, other)
-        force = element.stiffness * d_row + element.damping * r_row
-        forces_free[element.dof] -= force
-        if other is not None:
-            forces_free[other] += force
-        else:
-            q_input_base -= _sym(force, vb)
-            pairs_input_base.append((-force, vb))
-        element_rows.append(d_row)
-        element_stiffness.append(element.stiffness)
-        q_viscous += element.damping * np.outer(r_row, r_row)
-        if element.damping:
-            pairs_viscous.append((element.damping * r_row, r_row))
+    for coefficients, stiffness, damping in _spring_terms(plant):
+        # the term's deformation is a . (x - r y), y the support's motion
+        grounded = float(coefficients @ influence)
+        d_row = coefficients @ np.eye(n, ny) - grounded * xb
+        r_row = coefficients @ np.eye(n, ny, n) - grounded * vb
+        force = stiffness * d_row + damping * r_row
+        forces_free -= np.outer(coefficients, force)
+        if grounded != 0.0:
+            q_input_base -= grounded * _sym(force, vb)
+            pairs_input_base.append((-grounded * force, vb))
+        if stiffness:
+            element_rows.append(d_row)
+            element_stiffness.append(stiffness)
+        q_viscous += damping * np.outer(r_row, r_row)
+        if damping:
+            pairs_viscous.append((damping * r_row, r_row))
     for item in harmonics:
         row = harmonic_row(item.amplitude, item.omega, item.phase)
         forces_free[item.dof] += row
@@ -294,19 +327,19 @@ def pack(plant, contacts, excitation, dt: float, n_steps: int, method: str = "ex
         projection = np.eye(ny)
         if cs:
             bmat = b_cols[cs].T  # n x m
-            gmat = bmat.T @ (inv_m[:, None] * bmat)  # m x m, SPD
-            rhs = bmat.T @ (inv_m[:, None] * rest) - other_acc_rows[cs]
+            gmat = bmat.T @ (inv_m @ bmat)  # m x m, SPD
+            rhs = bmat.T @ (inv_m @ rest) - other_acc_rows[cs]
             fcs = np.linalg.solve(gmat, rhs)
             for k, c in enumerate(cs):
                 force[c] = fcs[k]
             rest = rest - bmat @ fcs
             # rate_rows[cs] . y is the relative velocity the constraint must null
             violation = rate_rows[cs]
-            correction = (inv_m[:, None] * bmat) @ np.linalg.solve(gmat, violation)
+            correction = (inv_m @ bmat) @ np.linalg.solve(gmat, violation)
             projection[n : 2 * n] -= correction
         a = np.zeros((ny, ny))
         a[:n, n : 2 * n] = np.eye(n)
-        a[n : 2 * n] = inv_m[:, None] * rest
+        a[n : 2 * n] = inv_m @ rest
         if not freeze_exo:
             a += exo
         return a, force, projection
@@ -386,7 +419,7 @@ def pack(plant, contacts, excitation, dt: float, n_steps: int, method: str = "ex
         ny=ny,
         offset_w=offset_w,
         offset_g=offset_g,
-        masses=masses,
+        mass_matrix=mass_matrix,
         is_jenkins=is_jenkins,
         mu_kinetic=np.array([c.friction_coefficient for c in contacts], dtype=float),
         mu_static=np.array([c.static_friction_coefficient for c in contacts], dtype=float),

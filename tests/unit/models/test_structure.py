@@ -1,0 +1,118 @@
+"""Matrix plants (Structure), the finite-element cantilever and Craig-Bampton reduction,
+checked against closed forms: Euler-Bernoulli's cantilever frequencies and static tip
+flexibility, Rayleigh damping's modal ratios, and what a reduction must keep exactly."""
+
+import numpy as np
+import pytest
+from scipy.linalg import eigh
+
+import fricdamp as fd
+from fricdamp.errors import ParameterError
+
+#: beta_r L of a clamped-free Euler-Bernoulli beam, the roots of cos(x) cosh(x) = -1
+CANTILEVER_ROOTS = np.array([1.875104068711961, 4.694091132974175, 7.854757438237613])
+
+
+def test_the_finite_element_cantilever_has_euler_bernoullis_frequencies():
+    length, ei, rho_a = 0.8, 250.0, 1.7
+    beam = fd.models.cantilever_beam(length, 24, ei, rho_a)
+    exact = CANTILEVER_ROOTS**2 * np.sqrt(ei / rho_a) / length**2
+    # cubic elements converge as h^4: 24 elements give the first three to 1e-5
+    np.testing.assert_allclose(beam.natural_frequencies()[:3], exact, rtol=1e-5)
+    tip = 2 * (24 - 1)
+    flexibility = np.linalg.inv(beam.stiffness)[tip, tip]
+    assert flexibility == pytest.approx(length**3 / (3 * ei), rel=1e-10)  # exact for cubics
+
+
+def test_rayleigh_damping_gives_each_mode_its_ratio():
+    beam = fd.models.cantilever_beam(1.0, 10, 1.0, 1.0)
+    alpha, beta = 0.3, 2e-4
+    structure = fd.Structure.rayleigh(beam.mass, beam.stiffness, alpha, beta)
+    values, shapes = eigh(beam.stiffness, beam.mass)
+    omega = np.sqrt(values)
+    modal = np.diag(shapes.T @ structure.damping @ shapes)
+    np.testing.assert_allclose(modal / (2 * omega), alpha / (2 * omega) + beta * omega / 2)
+
+
+def test_a_full_reduction_keeps_every_frequency():
+    beam = fd.models.cantilever_beam(1.0, 8, 3.0, 2.0)
+    reduction = fd.craig_bampton(beam, [14, 6], modes=14)
+    np.testing.assert_allclose(
+        reduction.structure.natural_frequencies()[: beam.n_dof],
+        beam.natural_frequencies(),
+        rtol=1e-9,
+    )
+
+
+def test_a_reduction_bounds_the_frequencies_from_above_and_converges():
+    beam = fd.models.cantilever_beam(1.0, 30, 1.0, 1.0)
+    exact = beam.natural_frequencies()[:3]
+    errors = []
+    for modes in (1, 3, 6):
+        reduced = fd.craig_bampton(beam, [58], modes).structure.natural_frequencies()[:3]
+        assert np.all(reduced >= exact * (1 - 1e-12))  # a Rayleigh-Ritz basis
+        errors.append(reduced[1] / exact[1] - 1)
+    assert errors[0] > errors[1] > errors[2]
+    assert errors[2] < 1e-4
+
+
+def test_guyan_reduction_keeps_the_static_flexibility_of_the_boundary():
+    beam = fd.models.cantilever_beam(1.0, 12, 5.0, 1.0)
+    boundary = [22, 10]
+    reduction = fd.craig_bampton(beam, boundary, modes=0)
+    flexibility = np.linalg.inv(beam.stiffness)[np.ix_(boundary, boundary)]
+    np.testing.assert_allclose(np.linalg.inv(reduction.structure.stiffness)[:2, :2], flexibility)
+
+
+def test_the_reduced_model_moves_and_loads_with_its_support_as_the_full_one():
+    beam = fd.models.cantilever_beam(1.0, 12, 5.0, 1.0, stiffness_coefficient=1e-3)
+    reduction = fd.craig_bampton(beam, [22], modes=2)
+    reduced = reduction.structure
+    # a clamped root: the support's translation is not the tip's static response, so a
+    # support-mode coordinate joins the basis
+    assert reduced.n_dof == 1 + 2 + 1
+    t = reduction.transformation
+    np.testing.assert_allclose(t @ reduced.ground_influence, beam.ground_influence, atol=1e-14)
+    np.testing.assert_allclose(
+        reduced.mass @ reduced.ground_influence, t.T @ beam.mass @ beam.ground_influence
+    )
+    assert reduction.dof(22) == 0
+    assert reduction.expand(np.eye(4)[0]) == pytest.approx(t[:, 0])
+
+
+def test_structure_validation_names_the_problem():
+    mass = np.eye(2)
+    with pytest.raises(ParameterError, match="square"):
+        fd.Structure(np.ones((2, 3)), np.eye(2))
+    with pytest.raises(ParameterError, match="stiffness must be 2 x 2"):
+        fd.Structure(mass, np.eye(3))
+    with pytest.raises(ParameterError, match="symmetric"):
+        fd.Structure(mass, [[2.0, 1.0], [0.0, 2.0]])
+    with pytest.raises(ParameterError, match="mass must be positive definite"):
+        fd.Structure([[1.0, 0.0], [0.0, 0.0]], np.eye(2))
+    with pytest.raises(ParameterError, match="damping must be positive semi-definite"):
+        fd.Structure(mass, np.eye(2), [[0.0, 1.0], [1.0, 0.0]])
+    with pytest.raises(ParameterError, match=r"stiffness\[0, 1\] must be finite"):
+        fd.Structure(mass, [[1.0, np.nan], [np.nan, 1.0]])
+    with pytest.raises(ParameterError, match="ground_influence must have 2"):
+        fd.Structure(mass, np.eye(2), ground_influence=[1.0])
+    # a free structure (rigid-body mode) is allowed: K semi-definite
+    fd.Structure(mass, [[1.0, -1.0], [-1.0, 1.0]])
+
+
+def test_reduction_validation_names_the_problem():
+    beam = fd.models.cantilever_beam(1.0, 4, 1.0, 1.0)
+    with pytest.raises(ParameterError, match="boundary must list distinct dofs"):
+        fd.craig_bampton(beam, [2, 2], 1)
+    with pytest.raises(ParameterError, match="boundary must list distinct dofs"):
+        fd.craig_bampton(beam, [8], 1)
+    with pytest.raises(ParameterError, match="modes must be at most 7"):
+        fd.craig_bampton(beam, [6], 8)
+    free = fd.Structure(np.eye(3), [[1.0, -1.0, 0.0], [-1.0, 2.0, -1.0], [0.0, -1.0, 1.0]])
+    with pytest.raises(ParameterError, match="not held by its boundary"):
+        fd.craig_bampton(fd.Structure(np.eye(3), np.diag([1.0, 0.0, 0.0])), [0], 1)
+    fd.craig_bampton(free, [0], 1)  # a free chain held at one end: its interior is held
+    with pytest.raises(ParameterError, match="not a boundary dof"):
+        fd.craig_bampton(beam, [6], 1).dof(4)
+    with pytest.raises(ParameterError, match="elements must be an integer"):
+        fd.models.cantilever_beam(1.0, 0, 1.0, 1.0)
