@@ -198,7 +198,7 @@ def _simulate(args) -> int:
         return _time_history_study(args, settings, (plant, contact, law), excitation)
     out = _run_folder(args, args.config)
     record = RunRecord(out, "simulate", settings.seed, settings.title)
-    write_config(out / "config.toml", configs.resolved(settings))
+    write_config(out / "config.toml", configs.resolved(settings, Path(args.config).parent))
     run = settings.simulation
     try:
         result = fd.simulate(
@@ -272,7 +272,7 @@ def _sweep(args) -> int:
     if settings.grid is not None:
         return _grid_study(args, settings, (plant, contact, law), out, finished)
     record = RunRecord(out, "sweep", settings.seed, settings.title)
-    write_config(out / "config.toml", configs.resolved(settings))
+    write_config(out / "config.toml", configs.resolved(settings, Path(args.config).parent))
     sweep_settings = settings.sweep
     omegas = sweep_settings.frequencies()
     if finished:
@@ -356,7 +356,7 @@ def _time_history_study(args, settings, model, excitation) -> int:
         raise configs.ConfigError(f"{args.config}: {error}") from None
     out = _run_folder(args, args.config)
     record = RunRecord(out, "simulate", settings.seed, settings.title)
-    write_config(out / "config.toml", configs.resolved(settings))
+    write_config(out / "config.toml", configs.resolved(settings, Path(args.config).parent))
     try:
         study = fd.time_history_study(
             *model,
@@ -431,7 +431,7 @@ def _grid_study(args, settings, model, out: Path, finished) -> int:
     except ParameterError as error:
         raise configs.ConfigError(f"{args.config}: [grid]: {error}") from None
     record = RunRecord(out, "sweep", settings.seed, settings.title)
-    write_config(out / "config.toml", configs.resolved(settings))
+    write_config(out / "config.toml", configs.resolved(settings, Path(args.config).parent))
     if finished:
         _say(args, f"resuming: {len(finished)} finished points read from {out / 'points'}/")
     try:
@@ -515,7 +515,7 @@ def _identify(args) -> int:
             )
         columns.append(data[name])
     record = RunRecord(out, "identify", settings.seed, settings.title)
-    write_config(out / "config.toml", configs.resolved(settings))
+    write_config(out / "config.toml", configs.resolved(settings, Path(args.config).parent))
     if task.fit == "free_decay":
         fit = identify.free_decay(*columns, mass=task.mass)
         names = ["damping_ratio", "natural_frequency", "coulomb_displacement", "offset"]

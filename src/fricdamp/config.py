@@ -57,7 +57,7 @@ class OscillatorConfig(_Section):
             raise ValueError("give damping or damping_ratio, not both")
         return self
 
-    def build(self):
+    def build(self, folder: Path | None = None):
         from .models import Oscillator
 
         if self.damping_ratio is not None:
@@ -73,7 +73,7 @@ class RotaryConfig(_Section):
     torsional_stiffness: NonNegative
     torsional_damping: NonNegative = 0.0
 
-    def build(self):
+    def build(self, folder: Path | None = None):
         from .models import Oscillator
 
         return Oscillator.rotary(self.inertia, self.torsional_stiffness, self.torsional_damping)
@@ -89,13 +89,149 @@ class ChainConfig(_Section):
     ground_stiffness: list[NonNegative] | None = None
     ground_damping: list[NonNegative] | None = None
 
-    def build(self):
+    def build(self, folder: Path | None = None):
         from .models import Chain
 
         return Chain(**{k: v for k, v in self.model_dump().items() if k != "type"})
 
 
-Plant = Annotated[OscillatorConfig | RotaryConfig | ChainConfig, Field(discriminator="type")]
+class ReduceConfig(_Section):
+    """[plant.reduce]: Craig-Bampton reduction (fricdamp.craig_bampton) to the boundary dofs
+    (full-model indices) and that many fixed-interface modes. Every other dof in the config
+    (contacts, forces, the sweep's response) then counts in the reduced model: dof j is
+    boundary[j]."""
+
+    boundary: list[Dof] = Field(min_length=1)
+    modes: Annotated[int, Field(ge=0)]
+
+    def apply(self, structure):
+        from .models import craig_bampton
+
+        return craig_bampton(structure, self.boundary, self.modes).structure
+
+
+class StructureConfig(_Section):
+    """[plant] type = "structure": mass, stiffness and optional damping matrices (SI),
+    inline (lists of rows) or from ``matrices``, a .npz or MATLAB .mat file (relative to the
+    config) holding arrays named mass, stiffness and optionally damping and
+    ground_influence; Rayleigh damping with mass_coefficient (1/s) and
+    stiffness_coefficient (s) instead of a damping matrix; optional [plant.reduce]."""
+
+    type: Literal["structure"]
+    matrices: str | None = None
+    mass: list[list[Real]] | None = None
+    stiffness: list[list[Real]] | None = None
+    damping: list[list[Real]] | None = None
+    ground_influence: list[Real] | None = None
+    mass_coefficient: NonNegative | None = None
+    stiffness_coefficient: NonNegative | None = None
+    reduce: ReduceConfig | None = None
+
+    @model_validator(mode="after")
+    def _one_source(self):
+        inline = self.mass is not None or self.stiffness is not None
+        if self.matrices is not None and inline:
+            raise ValueError("give the matrices inline (mass, stiffness) or in a file, not both")
+        if self.matrices is None and (self.mass is None or self.stiffness is None):
+            raise ValueError("give mass and stiffness (lists of rows) or matrices = FILE")
+        rayleigh = self.mass_coefficient is not None or self.stiffness_coefficient is not None
+        if rayleigh and self.damping is not None:
+            raise ValueError("give a damping matrix or Rayleigh coefficients, not both")
+        return self
+
+    def build(self, folder: Path | None = None):
+        from .models import Structure
+
+        arrays = {
+            "mass": self.mass,
+            "stiffness": self.stiffness,
+            "damping": self.damping,
+            "ground_influence": self.ground_influence,
+        }
+        if self.matrices is not None:
+            arrays = _read_matrices(self.matrices, folder, arrays)
+        if self.mass_coefficient is not None or self.stiffness_coefficient is not None:
+            if arrays["damping"] is not None:
+                raise ParameterError(
+                    "plant: the matrices file holds a damping matrix and the config gives "
+                    "Rayleigh coefficients; keep one"
+                )
+            structure = Structure.rayleigh(
+                arrays["mass"],
+                arrays["stiffness"],
+                self.mass_coefficient or 0.0,
+                self.stiffness_coefficient or 0.0,
+                arrays["ground_influence"],
+            )
+        else:
+            structure = Structure(**arrays)
+        return structure if self.reduce is None else self.reduce.apply(structure)
+
+
+def _read_matrices(name: str, folder: Path | None, given: dict) -> dict:
+    """The arrays of a .npz or .mat matrices file; unknown names are refused."""
+    path = Path(name)
+    if folder is not None and not path.is_absolute():
+        path = Path(folder) / path
+    try:
+        if path.suffix == ".npz":
+            with np.load(path) as data:
+                content = {key: np.asarray(data[key]) for key in data.files}
+        elif path.suffix == ".mat":
+            from scipy.io import loadmat
+
+            content = {k: v for k, v in loadmat(path).items() if not k.startswith("__")}
+        else:
+            raise ParameterError(
+                f"plant.matrices: {path} must be a .npz or .mat file, got suffix {path.suffix!r}"
+            )
+    except OSError as error:
+        raise ParameterError(f"plant.matrices: cannot read {path}: {error}") from None
+    unknown = sorted(set(content) - set(given))
+    if unknown:
+        raise ParameterError(
+            f"plant.matrices: {path} holds {unknown}, expected only {sorted(given)}"
+        )
+    for key in ("mass", "stiffness"):
+        if key not in content:
+            raise ParameterError(f"plant.matrices: {path} has no array named {key!r}")
+    arrays = dict.fromkeys(given)
+    for key, value in content.items():
+        value = np.asarray(value, dtype=float)
+        arrays[key] = value.reshape(-1) if key == "ground_influence" else value
+    return arrays
+
+
+class CantileverConfig(_Section):
+    """[plant] type = "cantilever": a clamped-free Euler-Bernoulli beam (length m, elements,
+    bending_stiffness N m^2, mass_per_length kg/m, stiffness_coefficient s); node k's
+    deflection is dof 2 (k - 1); optional [plant.reduce]."""
+
+    type: Literal["cantilever"]
+    length: Positive
+    elements: Annotated[int, Field(ge=1)]
+    bending_stiffness: Positive
+    mass_per_length: Positive
+    stiffness_coefficient: NonNegative = 0.0
+    reduce: ReduceConfig | None = None
+
+    def build(self, folder: Path | None = None):
+        from .models import cantilever_beam
+
+        beam = cantilever_beam(
+            self.length,
+            self.elements,
+            self.bending_stiffness,
+            self.mass_per_length,
+            self.stiffness_coefficient,
+        )
+        return beam if self.reduce is None else self.reduce.apply(beam)
+
+
+Plant = Annotated[
+    OscillatorConfig | RotaryConfig | ChainConfig | StructureConfig | CantileverConfig,
+    Field(discriminator="type"),
+]
 
 
 # --- contacts -----------------------------------------------------------------------------------
@@ -309,8 +445,9 @@ class _Model(_Section):
     def _as_list(cls, value):
         return [value] if isinstance(value, dict) else value
 
-    def build_model(self):
-        plant = self.plant.build()
+    def build_model(self, folder: Path | None = None):
+        """Plant, contact(s) and law(s); files named in the config are relative to folder."""
+        plant = self.plant.build(folder)
         contact = [c.build() for c in self.contact]
         law = [item.build() for item in self.law]
         if len(contact) != len(law):
@@ -518,8 +655,8 @@ class IdentifyFile(_Section):
                 raise ValueError(f"compare_receptance needs {', '.join(missing)}")
         return self
 
-    def build_model(self):
-        return _Model.build_model(self)
+    def build_model(self, folder: Path | None = None):
+        return _Model.build_model(self, folder)
 
 
 KINDS = {"simulate": SimulateFile, "sweep": SweepFile, "identify": IdentifyFile}
@@ -582,19 +719,29 @@ def load(path: str | Path, kind: str):
 def build(config, source: str | Path):
     """Build the fricdamp objects of a model config, naming the section of a physics error."""
     try:
-        return config.build_model()
+        return config.build_model(Path(source).parent)
     except ParameterError as error:
         raise ConfigError(f"{source}: {error}") from None
     except TypeError as error:
         raise ConfigError(f"{source}: [law.parameters]: {error}") from None
 
 
-def resolved(config) -> dict:
-    """The config with every default filled in, ready for TOML (None values left out)."""
+#: config keys that name a file relative to the config
+_FILE_KEYS = ("file", "matrices")
+
+
+def resolved(config, folder: str | Path | None = None) -> dict:
+    """The config with every default filled in, ready for TOML (None values left out);
+    files it names relative to ``folder`` (the config's) made absolute, so the copy in a
+    run folder runs as it is."""
 
     def clean(value):
         if isinstance(value, dict):
-            return {k: clean(v) for k, v in value.items() if v is not None}
+            return {
+                k: _absolute(v, folder) if k in _FILE_KEYS else clean(v)
+                for k, v in value.items()
+                if v is not None
+            }
         if isinstance(value, (list, tuple)):
             return [clean(v) for v in value]
         if isinstance(value, float) and not math.isfinite(value):
@@ -602,6 +749,12 @@ def resolved(config) -> dict:
         return value
 
     return clean(config.model_dump())
+
+
+def _absolute(name, folder):
+    if not isinstance(name, str) or folder is None or Path(name).is_absolute():
+        return name
+    return str((Path(folder) / name).resolve())
 
 
 def study_options(path: str | Path, run_function) -> dict[str, Any]:

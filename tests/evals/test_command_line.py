@@ -518,3 +518,125 @@ def test_simulate_with_a_grid_and_one_excitation(tmp_path):
     # case A's peak falls as its gain rises towards the optimum kt / (2 mu) = 1.25e5 N/m
     drifts = [float(r["peak_displacement [m]"]) for r in rows]
     assert drifts[1] < drifts[0]
+
+
+def test_the_blade_damper_sweep_is_the_python_apis_reduced_cantilever(tmp_path):
+    text = (EXAMPLES / "sweep_blade_damper.toml").read_text().replace("count = 40", "count = 5")
+    config = tmp_path / "blade.toml"
+    config.write_text(text)
+    out = tmp_path / "run"
+    assert main(["sweep", str(config), "--out", str(out), "--jobs", "1", "--quiet"]) == 0
+    beam = fd.models.cantilever_beam(0.15, 10, 14.18, 0.7065, 5.7e-6)
+    reduced = fd.craig_bampton(beam, [18], 3).structure
+    sweep = fd.frequency_sweep(
+        reduced,
+        fd.Jenkins(0.5, 2e4),
+        fd.laws.PeakOptimal(),
+        np.linspace(400.0, 1300.0, 5),
+        force_amplitude=1.0,
+        steps_per_period=400,
+        jobs=1,
+        progress=False,
+    )
+    table = np.genfromtxt(out / "sweep.csv", delimiter=",", names=True)
+    np.testing.assert_allclose(table["amplitude_m"], sweep.amplitude, rtol=1e-12)
+
+
+def _structure_config(tmp_path, plant: str) -> Path:
+    path = tmp_path / "structure.toml"
+    path.write_text(
+        plant
+        + """
+[contact]
+type = "jenkins"
+friction_coefficient = 0.3
+tangential_stiffness = 500.0
+dof = 2
+
+[law]
+name = "passive"
+[law.parameters]
+normal_force = 2.0
+
+[excitation]
+type = "harmonic"
+amplitude = 3.0
+omega = 15.0
+dof = 1
+
+[simulation]
+dt = 0.01
+duration = 3.0
+"""
+    )
+    return path
+
+
+MATRICES = {
+    "mass": np.array([[2.0, 0.4, 0.1], [0.4, 1.5, 0.3], [0.1, 0.3, 1.0]]),
+    "stiffness": np.array([[900.0, -300.0, 0.0], [-300.0, 700.0, -250.0], [0.0, -250.0, 400.0]]),
+}
+
+
+@pytest.mark.parametrize("suffix", [".npz", ".mat"])
+def test_a_structure_from_a_matrices_file_is_the_python_apis(tmp_path, suffix):
+    from scipy.io import savemat
+
+    if suffix == ".npz":
+        np.savez(tmp_path / "model.npz", **MATRICES)
+    else:
+        savemat(tmp_path / "model.mat", MATRICES)
+    config = _structure_config(
+        tmp_path,
+        f'[plant]\ntype = "structure"\nmatrices = "model{suffix}"\n'
+        "mass_coefficient = 0.05\nstiffness_coefficient = 2e-3\n",
+    )
+    out = tmp_path / "run"
+    assert main(["simulate", str(config), "--out", str(out), "--quiet"]) == 0
+    plant = fd.Structure.rayleigh(MATRICES["mass"], MATRICES["stiffness"], 0.05, 2e-3)
+    expected = fd.simulate(
+        plant,
+        fd.Jenkins(0.3, 500.0, dof=2),
+        fd.laws.Passive(2.0),
+        fd.Harmonic(3.0, 15.0, dof=1),
+        dt=0.01,
+        duration=3.0,
+    )
+    saved = np.load(out / "timeseries.npz")
+    np.testing.assert_array_equal(saved["displacement"], expected.displacement)
+    # the run folder's config names the matrices file absolutely, so it runs from there
+    again = tmp_path / "again"
+    assert main(["simulate", str(out / "config.toml"), "--out", str(again), "--quiet"]) == 0
+    np.testing.assert_array_equal(
+        np.load(again / "timeseries.npz")["displacement"], expected.displacement
+    )
+
+
+@pytest.mark.parametrize(
+    ("plant", "message"),
+    [
+        ('type = "structure"\nmass = [[1.0]]\n', "give mass and stiffness"),
+        (
+            'type = "structure"\nmatrices = "model.npz"\nmass = [[1.0]]\nstiffness = [[1.0]]\n',
+            "inline (mass, stiffness) or in a file",
+        ),
+        ('type = "structure"\nmatrices = "missing.npz"\n', "cannot read"),
+        ('type = "structure"\nmatrices = "extra.npz"\n', "holds ['extra']"),
+        (
+            'type = "structure"\nmass = [[1.0, 0.0], [0.0, 1.0]]\nstiffness = [[1.0, 2.0], '
+            "[0.0, 1.0]]\n",
+            "stiffness must be symmetric",
+        ),
+        (
+            'type = "cantilever"\nlength = 1.0\nelements = 4\nbending_stiffness = 1.0\n'
+            "mass_per_length = 1.0\n[plant.reduce]\nboundary = [6]\nmodes = 9\n",
+            "modes must be at most 7",
+        ),
+    ],
+)
+def test_bad_structure_configs_are_refused_naming_the_problem(tmp_path, capsys, plant, message):
+    np.savez(tmp_path / "extra.npz", extra=np.eye(2), **MATRICES)
+    config = _structure_config(tmp_path, "[plant]\n" + plant)
+    assert main(["simulate", str(config), "--out", str(tmp_path / "run"), "--quiet"]) == 2
+    assert message in capsys.readouterr().err
+    assert not (tmp_path / "run").exists()

@@ -347,7 +347,8 @@ def _check_symmetric_definite(name: str, matrix: np.ndarray, definite: bool) -> 
     floor = 1e-10 * max(size, 1e-300)
     if definite and eigenvalues[0] <= floor:
         raise ParameterError(
-            f"{name} must be positive definite, its smallest eigenvalue is {float(eigenvalues[0])!r}"
+            f"{name} must be positive definite, its smallest eigenvalue is "
+            f"{float(eigenvalues[0])!r}"
         )
     if eigenvalues[0] < -floor:
         raise ParameterError(
