@@ -200,3 +200,53 @@ def test_a_damper_on_a_reduced_beam_converges_to_the_full_beams_response():
     assert abs(coarse.amplitude[0] / full.amplitude[tip] - 1) > abs(
         reduced.amplitude[0] / full.amplitude[tip] - 1
     )
+
+
+def test_a_reduced_cantilever_on_a_shaking_clamp_has_the_full_beams_transmissibility():
+    # the clamp moves as Y cos(omega t): absolute tip motion X = Y (1 + omega^2 [(K -
+    # omega^2 M + i omega C)^-1 M r]_tip) for the free damper, from the full 16-dof model;
+    # the reduction keeps the support's motion through its support-mode coordinate
+    beam = fd.models.cantilever_beam(1.0, 8, 50.0, 2.0, stiffness_coefficient=2e-3)
+    tip = 2 * 7
+    reduction = fd.craig_bampton(beam, [tip], 4)
+    omegas = np.linspace(0.5, 1.5, 7) * beam.natural_frequencies()[0]
+    sweep = fd.frequency_sweep(
+        reduction.structure,
+        fd.Jenkins(0.3, 200.0),
+        fd.laws.Passive(0.0),
+        omegas,
+        base_amplitude=1e-3,
+        jobs=1,
+        progress=False,
+    )
+    m, k, c, r = beam.mass, beam.stiffness, beam.damping, beam.ground_influence
+    exact = np.array(
+        [1 + w * w * np.linalg.solve(k - w * w * m + 1j * w * c, m @ r)[tip] for w in omegas]
+    )
+    assert sweep.converged.all()
+    # 4 modes: within 2e-4 of |T| (measured), the resonance included
+    assert np.max(np.abs(sweep.transmissibility - exact) / np.abs(exact)) < 5e-4
+    assert reduction.structure.ground_influence[-1] == 1.0  # the support mode
+    # a full model through the same base-motion path: its closed form. (A model
+    # whose modes span three decades loses accuracy: x and v entries of the step matrices
+    # differ by (omega_max / omega_1)^2, so the exact method drifts by about eps times that
+    # per sub-step, 5e-9 of the velocity per period for 6 elements, 5e-7 on this 8-element
+    # beam's lightly damped resonance; and it sub-steps at omega_max. Reduce such models.)
+    beam = fd.models.cantilever_beam(1.0, 4, 50.0, 2.0, stiffness_coefficient=2e-3)
+    tip = 2 * 3
+    m, k, c, r = beam.mass, beam.stiffness, beam.damping, beam.ground_influence
+    exact = np.array(
+        [1 + w * w * np.linalg.solve(k - w * w * m + 1j * w * c, m @ r)[tip] for w in omegas]
+    )
+    full = fd.frequency_sweep(
+        beam,
+        fd.Jenkins(0.3, 200.0, dof=tip),
+        fd.laws.Passive(0.0),
+        omegas,
+        base_amplitude=1e-3,
+        dof=tip,
+        jobs=1,
+        progress=False,
+    )
+    # measured: 3e-8 at the resonance (|T| = 44, multiplier 0.9), 1e-9 elsewhere
+    np.testing.assert_allclose(full.transmissibility, exact, rtol=1e-7)
