@@ -137,6 +137,60 @@ def test_two_contact_chains_keep_limits_and_energy(problem):
 
 
 @st.composite
+def structures(draw):
+    """A random 3-dof matrix plant (consistent mass, coupled K and C, a ground influence of
+    0s and 1s), a contact to ground and one between two dofs, forcing and support motion."""
+    floats = st.floats(-1.0, 1.0)
+    factor = np.array(draw(st.lists(floats, min_size=9, max_size=9))).reshape(3, 3)
+    mass = 0.5 * factor @ factor.T + np.diag(
+        draw(st.lists(st.floats(0.2, 3.0), min_size=3, max_size=3))
+    )
+    shape = np.array(draw(st.lists(floats, min_size=9, max_size=9))).reshape(3, 3)
+    stiffness = draw(st.floats(10.0, 500.0)) * (shape @ shape.T + 0.05 * np.eye(3))
+    damping = draw(st.floats(0.0, 0.01)) * stiffness
+    influence = draw(st.lists(st.sampled_from([0.0, 1.0]), min_size=3, max_size=3))
+    plant = fd.Structure(mass, stiffness, damping, influence)
+    contacts = []
+    for dof, other in ((draw(st.integers(0, 2)), None), (0, draw(st.integers(1, 2)))):
+        mu = draw(st.floats(0.05, 1.0))
+        if draw(st.booleans()):
+            contacts.append(fd.Jenkins(mu, draw(st.floats(10.0, 2000.0)), dof=dof, other_dof=other))
+        else:
+            contacts.append(fd.Coulomb(mu, dof=dof, other_dof=other))
+    # 0 or at least 1e-9 N: limits below rounding are an open issue (test_known_issues)
+    normal = st.one_of(st.just(0.0), st.floats(1e-9, 10.0))
+    normals = [draw(normal), draw(normal)]
+    excitation = [
+        fd.Harmonic(
+            draw(st.floats(0.0, 10.0)), draw(st.floats(0.5, 20.0)), dof=draw(st.integers(0, 2))
+        )
+    ]
+    support = draw(st.sampled_from(["fixed", "harmonic", "accelerogram"]))
+    if support == "harmonic":
+        excitation.append(fd.BaseMotion(draw(st.floats(0.0, 0.05)), draw(st.floats(0.5, 20.0))))
+    elif support == "accelerogram":
+        time = np.linspace(0.0, 3.0, 61)
+        values = st.lists(st.floats(-20.0, 20.0), min_size=time.size, max_size=time.size)
+        excitation.append(fd.GroundAcceleration(time, draw(values)))
+    return plant, contacts, normals, excitation
+
+
+@SETTINGS
+@given(structures())
+def test_matrix_plants_keep_limits_and_energy(problem):
+    plant, contacts, normals, excitation = problem
+    laws = [fd.laws.Passive(n) for n in normals]
+    result = fd.simulate(plant, contacts, laws, excitation, dt=0.02, duration=3.0)
+    limits = np.array(
+        [c.static_friction_coefficient * n for c, n in zip(contacts, normals, strict=True)]
+    )
+    assert np.all(np.abs(result.friction_force) <= limits * (1 + 1e-9) + 1e-12)
+    scale = np.abs(result.input_work).max() + result.stored_energy.max()
+    assert np.max(np.abs(result.energy_balance_residual)) <= 1e-8 * scale + 1e-12
+    assert np.all(np.diff(result.friction_dissipation, axis=0) >= -1e-9 * scale - 1e-12)
+
+
+@st.composite
 def contacts_on_their_limit(draw):
     """A Jenkins contact started exactly on its slip limit, far from the origin (large states
     make rounding of the holding force visible), with a small velocity; often the velocity

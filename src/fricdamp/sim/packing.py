@@ -283,7 +283,8 @@ def pack(plant, contacts, excitation, dt: float, n_steps: int, method: str = "ex
     deformation_rows = np.zeros((nc, ny))
     rate_rows = np.zeros((nc, ny))
     other_acc_rows = np.zeros((nc, ny))
-    to_ground = np.zeros(nc, dtype=bool)
+    # how far a contact's ground side moves per unit support motion (0: between dofs)
+    support_share = np.zeros(nc)
     for c, contact in enumerate(contacts):
         d_row, r_row, acc_row = side_rows(contact.dof, contact.other_dof)
         deformation_rows[c], rate_rows[c], other_acc_rows[c] = d_row, r_row, acc_row
@@ -291,7 +292,7 @@ def pack(plant, contacts, excitation, dt: float, n_steps: int, method: str = "ex
         if contact.other_dof is not None:
             b_cols[c, contact.other_dof] = -1.0
         else:
-            to_ground[c] = True
+            support_share[c] = influence[contact.dof]
     coulomb = np.flatnonzero(is_jenkins == 0)
     if coulomb.size > 1 and np.linalg.matrix_rank(b_cols[coulomb]) < coulomb.size:
         raise ParameterError(
@@ -364,8 +365,8 @@ def pack(plant, contacts, excitation, dt: float, n_steps: int, method: str = "ex
         if method == "lu2006":
             a_z, force_z, _ = mode_matrices(mask, False, True)
             q_in_z = q_input_base.copy()
-            for c in np.flatnonzero(to_ground):
-                q_in_z -= _sym(force_z[c], vb)
+            for c in np.flatnonzero(support_share):
+                q_in_z -= support_share[c] * _sym(force_z[c], vb)
             phi_zoh[mask] = linalg.expm(np.ascontiguousarray(a_z), dt)
             force_rows_zoh[mask] = force_z
             q_input_zoh[mask] = q_in_z
@@ -374,9 +375,9 @@ def pack(plant, contacts, excitation, dt: float, n_steps: int, method: str = "ex
         a, force, proj = mode_matrices(mask, True, False)
         q_in = q_input_base.copy()
         pairs = list(pairs_input_base)
-        for c in np.flatnonzero(to_ground):
-            q_in -= _sym(force[c], vb)
-            pairs.append((-force[c], vb))
+        for c in np.flatnonzero(support_share):
+            q_in -= support_share[c] * _sym(force[c], vb)
+            pairs.append((-support_share[c] * force[c], vb))
         pairs_input.append(pairs)
         a_modes[mask], force_rows[mask], projection[mask], q_input[mask] = a, force, proj, q_in
         force_rate_rows[mask] = force @ a

@@ -1,6 +1,7 @@
 """Regressions of engine bugs found by property testing."""
 
 import numpy as np
+import pytest
 
 import fricdamp as fd
 
@@ -61,3 +62,26 @@ def test_jenkins_at_its_limit_with_a_reversing_rate_does_not_chatter():
         assert result.status == "ok"
         assert result.statistics.max_mode_changes_per_step <= 4
         assert np.all(np.abs(result.friction_force) <= 1.0 * (1 + 1e-9))
+
+
+@pytest.mark.xfail(strict=True, reason="open: a slip limit below rounding, see the docstring")
+def test_a_jenkins_with_a_slip_limit_below_rounding_starting_from_rest():
+    """Open (found by the matrix-plant property test, session 12): a Jenkins element whose
+    slip limit (1e-30 N here) lies below the rounding of its stuck force, between dofs that
+    the mass matrix couples to a forced dof, starting from rest under a ground acceleration:
+    stick, slip and stop alternate at t = 0 and the accumulation guard cannot resolve them
+    (STATUS_ZENO). Limits of 1e-12 N and up run, as does the same problem with a diagonal
+    mass matrix; the property tests draw normal forces of 0 or at least 1e-9 N."""
+    mass = np.array([[1.0, 0.0, 0.0], [0.0, 1.00048828, -0.0078125], [0.0, -0.0078125, 1.125]])
+    plant = fd.Structure(mass, np.diag([5.4, 5.4, 113.4]), ground_influence=[0.0, 0.0, 1.0])
+    time = np.linspace(0.0, 3.0, 61)
+    acceleration = np.zeros(61)
+    acceleration[1] = 11.0
+    fd.simulate(
+        plant,
+        fd.Jenkins(1.0, 10.0, dof=0, other_dof=2),
+        fd.laws.Passive(1e-30),
+        [fd.Harmonic(1.0, 1.0, dof=1), fd.GroundAcceleration(time, acceleration)],
+        dt=0.02,
+        duration=3.0,
+    )
