@@ -151,3 +151,26 @@ def test_seismic_spectrum_example(tmp_path):
         assert np.all(studies[name].mean("peak_reduction") > 2.0)
     assert len((tmp_path / "seismic_spectrum.csv").read_text().splitlines()) == 5
     assert (tmp_path / "seismic_spectrum.png").stat().st_size > 1000
+
+
+def test_blade_damper_example(tmp_path):
+    # the free damper on the reduced blade is the full beam's closed form up to the
+    # reduction's error (3 modes: the first mode 2e-5 high, which at its 0.2 % damped peak
+    # moves the receptance by about a per cent); the dampers lower the peak
+    module = load("blade_damper")
+    sweeps, comparison = module.main(tmp_path, frequencies=8, jobs=1, full=False)
+    assert comparison is None
+    beam, tip, _, _ = module.model()
+    free = sweeps["free damper (N = 0)"]
+    expected = module.closed_form(beam, tip, free.omega)
+    np.testing.assert_allclose(free.receptance, expected, rtol=2e-2)
+    assert np.max(np.abs(free.receptance / expected - 1)) > 1e-8  # it is a reduction
+    case_a = sweeps["case A (peak-based)"]
+    # periodic everywhere but at 0.6 omega_1, where case A's response is irregular (the
+    # figure's red crosses at 67-72 Hz)
+    assert case_a.converged[1:].all()
+    # (8 frequencies miss the free blade's sharp peak: 19 dB here, 36 dB on the script's 60)
+    assert fd.analysis.peak_reduction(case_a, free) > 15.0
+    lines = (tmp_path / "blade_damper.csv").read_text().splitlines()
+    assert len(lines) == 1 + 5 * 8
+    assert (tmp_path / "blade_damper.png").stat().st_size > 1000
