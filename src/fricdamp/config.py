@@ -114,8 +114,8 @@ class StructureConfig(_Section):
     """[plant] type = "structure": mass, stiffness and optional damping matrices (SI),
     inline (lists of rows) or from ``matrices``, a .npz or MATLAB .mat file (relative to the
     config) holding arrays named mass, stiffness and optionally damping and
-    ground_influence; Rayleigh damping with mass_coefficient (1/s) and
-    stiffness_coefficient (s) instead of a damping matrix; optional [plant.reduce]."""
+    ground_influence; instead of a damping matrix, Rayleigh damping (mass_coefficient 1/s,
+    stiffness_coefficient s) or damping_ratios per mode; optional [plant.reduce]."""
 
     type: Literal["structure"]
     matrices: str | None = None
@@ -125,6 +125,8 @@ class StructureConfig(_Section):
     ground_influence: list[Real] | None = None
     mass_coefficient: NonNegative | None = None
     stiffness_coefficient: NonNegative | None = None
+    #: damping ratio per mode (ascending frequency; a single value for every mode)
+    damping_ratios: list[NonNegative] | None = None
     reduce: ReduceConfig | None = None
 
     @model_validator(mode="after")
@@ -135,8 +137,12 @@ class StructureConfig(_Section):
         if self.matrices is None and (self.mass is None or self.stiffness is None):
             raise ValueError("give mass and stiffness (lists of rows) or matrices = FILE")
         rayleigh = self.mass_coefficient is not None or self.stiffness_coefficient is not None
-        if rayleigh and self.damping is not None:
-            raise ValueError("give a damping matrix or Rayleigh coefficients, not both")
+        kinds = [self.damping is not None, rayleigh, self.damping_ratios is not None]
+        if sum(kinds) > 1:
+            raise ValueError(
+                "give one of a damping matrix, Rayleigh coefficients (mass_coefficient, "
+                "stiffness_coefficient) and damping_ratios"
+            )
         return self
 
     def build(self, folder: Path | None = None):
@@ -150,12 +156,24 @@ class StructureConfig(_Section):
         }
         if self.matrices is not None:
             arrays = _read_matrices(self.matrices, folder, arrays)
-        if self.mass_coefficient is not None or self.stiffness_coefficient is not None:
-            if arrays["damping"] is not None:
-                raise ParameterError(
-                    "plant: the matrices file holds a damping matrix and the config gives "
-                    "Rayleigh coefficients; keep one"
-                )
+        given = (
+            self.mass_coefficient is not None
+            or self.stiffness_coefficient is not None
+            or self.damping_ratios is not None
+        )
+        if given and arrays["damping"] is not None:
+            raise ParameterError(
+                "plant: the matrices file holds a damping matrix and the config gives "
+                "damping coefficients or ratios too; keep one"
+            )
+        if self.damping_ratios is not None:
+            structure = Structure.modal(
+                arrays["mass"],
+                arrays["stiffness"],
+                self.damping_ratios,
+                arrays["ground_influence"],
+            )
+        elif given:
             structure = Structure.rayleigh(
                 arrays["mass"],
                 arrays["stiffness"],

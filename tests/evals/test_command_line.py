@@ -578,6 +578,29 @@ MATRICES = {
 }
 
 
+def test_a_structure_with_modal_damping_from_a_config_is_the_python_apis(tmp_path):
+    rows = ", ".join(f"[{', '.join(map(str, row))}]" for row in MATRICES["stiffness"])
+    masses = ", ".join(f"[{', '.join(map(str, row))}]" for row in MATRICES["mass"])
+    config = _structure_config(
+        tmp_path,
+        f'[plant]\ntype = "structure"\nmass = [{masses}]\nstiffness = [{rows}]\n'
+        "damping_ratios = [0.02, 0.05]\n",
+    )
+    out = tmp_path / "run"
+    assert main(["simulate", str(config), "--out", str(out), "--quiet"]) == 0
+    plant = fd.Structure.modal(MATRICES["mass"], MATRICES["stiffness"], [0.02, 0.05])
+    expected = fd.simulate(
+        plant,
+        fd.Jenkins(0.3, 500.0, dof=2),
+        fd.laws.Passive(2.0),
+        fd.Harmonic(3.0, 15.0, dof=1),
+        dt=0.01,
+        duration=3.0,
+    )
+    saved = np.load(out / "timeseries.npz")
+    np.testing.assert_array_equal(saved["displacement"], expected.displacement)
+
+
 @pytest.mark.parametrize("suffix", [".npz", ".mat"])
 def test_a_structure_from_a_matrices_file_is_the_python_apis(tmp_path, suffix):
     from scipy.io import savemat
@@ -626,6 +649,11 @@ def test_a_structure_from_a_matrices_file_is_the_python_apis(tmp_path, suffix):
             'type = "structure"\nmass = [[1.0, 0.0], [0.0, 1.0]]\nstiffness = [[1.0, 2.0], '
             "[0.0, 1.0]]\n",
             "stiffness must be symmetric",
+        ),
+        (
+            'type = "structure"\nmass = [[1.0]]\nstiffness = [[1.0]]\ndamping = [[0.1]]\n'
+            "damping_ratios = [0.01]\n",
+            "give one of a damping matrix",
         ),
         (
             'type = "cantilever"\nlength = 1.0\nelements = 4\nbending_stiffness = 1.0\n'

@@ -288,6 +288,34 @@ class Structure:
         stiffness = _square("stiffness", stiffness, mass.shape[0])
         return cls(mass, stiffness, alpha * mass + beta * stiffness, ground_influence)
 
+    @classmethod
+    def modal(cls, mass, stiffness, damping_ratios, ground_influence=None) -> Structure:
+        """Damping given per mode: C = M Phi diag(2 zeta_r omega_r) Phi' M with Phi the
+        mass-normalised modes of (K, M), so mode r (ascending frequency) has damping ratio
+        ``damping_ratios[r]`` (>= 0; a scalar for every mode; a shorter list leaves the
+        higher modes undamped)."""
+        from scipy.linalg import eigh
+
+        mass = _square("mass", mass)
+        stiffness = _square("stiffness", stiffness, mass.shape[0])
+        _check_symmetric_definite("mass", mass, True)
+        n = mass.shape[0]
+        ratios = np.atleast_1d(np.asarray(array_1d("damping_ratios", damping_ratios)))
+        if ratios.size == 1:
+            ratios = np.full(n, ratios[0])
+        if ratios.size > n or np.any(ratios < 0.0):
+            raise ParameterError(
+                f"damping_ratios must hold at most {n} values (one per mode), each >= 0, got "
+                f"{damping_ratios!r}"
+            )
+        values, shapes = eigh(stiffness, mass)
+        omega = np.sqrt(np.clip(values, 0.0, None))
+        coefficients = np.zeros(n)
+        coefficients[: ratios.size] = 2.0 * ratios * omega[: ratios.size]
+        weighted = mass @ shapes
+        damping = (weighted * coefficients) @ weighted.T
+        return cls(mass, stiffness, 0.5 * (damping + damping.T), ground_influence)
+
     @property
     def n_dof(self) -> int:
         """Number of degrees of freedom."""

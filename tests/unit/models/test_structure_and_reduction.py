@@ -34,6 +34,40 @@ def test_rayleigh_damping_gives_each_mode_its_ratio():
     np.testing.assert_allclose(modal / (2 * omega), alpha / (2 * omega) + beta * omega / 2)
 
 
+def test_modal_damping_gives_each_mode_its_ratio():
+    beam = fd.models.cantilever_beam(1.0, 6, 1.0, 1.0)
+    ratios = [0.01, 0.02, 0.05]
+    structure = fd.Structure.modal(beam.mass, beam.stiffness, ratios)
+    values, shapes = eigh(beam.stiffness, beam.mass)
+    modal = shapes.T @ structure.damping @ shapes  # diagonal in the modes
+    expected = np.zeros(beam.n_dof)
+    expected[:3] = 2 * np.array(ratios) * np.sqrt(values[:3])
+    np.testing.assert_allclose(modal, np.diag(expected), atol=1e-10 * expected.max())
+    # the free-decay envelope of mode 1 from a simulation: exp(-zeta omega t)
+    omega = np.sqrt(values[0])
+    start = shapes[:, 0] * 1e-3
+    result = fd.simulate(
+        structure,
+        fd.Jenkins(0.3, 1.0),
+        fd.laws.Passive(0.0),
+        None,
+        dt=0.01,
+        duration=20.0,
+        x0=start,
+    )
+    modal_x = result.displacement @ (beam.mass @ shapes[:, 0])
+    zeta, t = 0.01, result.time
+    damped = omega * np.sqrt(1 - zeta**2)
+    exact = (
+        1e-3
+        * np.exp(-zeta * omega * t)
+        * (np.cos(damped * t) + zeta / np.sqrt(1 - zeta**2) * np.sin(damped * t))
+    )
+    np.testing.assert_allclose(modal_x, exact, atol=1e-9 * 1e-3)
+    with pytest.raises(ParameterError, match="damping_ratios must hold at most 12"):
+        fd.Structure.modal(beam.mass, beam.stiffness, np.full(13, 0.01))
+
+
 def test_a_full_reduction_keeps_every_frequency():
     beam = fd.models.cantilever_beam(1.0, 8, 3.0, 2.0)
     reduction = fd.craig_bampton(beam, [14, 6], modes=14)
