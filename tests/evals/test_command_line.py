@@ -572,6 +572,18 @@ duration = 3.0
     return path
 
 
+def _structure_run(plant):
+    """What _structure_config's model does in Python with this plant."""
+    return fd.simulate(
+        plant,
+        fd.Jenkins(0.3, 500.0, dof=2),
+        fd.laws.Passive(2.0),
+        fd.Harmonic(3.0, 15.0, dof=1),
+        dt=0.01,
+        duration=3.0,
+    )
+
+
 MATRICES = {
     "mass": np.array([[2.0, 0.4, 0.1], [0.4, 1.5, 0.3], [0.1, 0.3, 1.0]]),
     "stiffness": np.array([[900.0, -300.0, 0.0], [-300.0, 700.0, -250.0], [0.0, -250.0, 400.0]]),
@@ -589,14 +601,7 @@ def test_a_structure_with_modal_damping_from_a_config_is_the_python_apis(tmp_pat
     out = tmp_path / "run"
     assert main(["simulate", str(config), "--out", str(out), "--quiet"]) == 0
     plant = fd.Structure.modal(MATRICES["mass"], MATRICES["stiffness"], [0.02, 0.05])
-    expected = fd.simulate(
-        plant,
-        fd.Jenkins(0.3, 500.0, dof=2),
-        fd.laws.Passive(2.0),
-        fd.Harmonic(3.0, 15.0, dof=1),
-        dt=0.01,
-        duration=3.0,
-    )
+    expected = _structure_run(plant)
     saved = np.load(out / "timeseries.npz")
     np.testing.assert_array_equal(saved["displacement"], expected.displacement)
 
@@ -617,14 +622,7 @@ def test_a_structure_from_a_matrices_file_is_the_python_apis(tmp_path, suffix):
     out = tmp_path / "run"
     assert main(["simulate", str(config), "--out", str(out), "--quiet"]) == 0
     plant = fd.Structure.rayleigh(MATRICES["mass"], MATRICES["stiffness"], 0.05, 2e-3)
-    expected = fd.simulate(
-        plant,
-        fd.Jenkins(0.3, 500.0, dof=2),
-        fd.laws.Passive(2.0),
-        fd.Harmonic(3.0, 15.0, dof=1),
-        dt=0.01,
-        duration=3.0,
-    )
+    expected = _structure_run(plant)
     saved = np.load(out / "timeseries.npz")
     np.testing.assert_array_equal(saved["displacement"], expected.displacement)
     # the run folder's config names the matrices file absolutely, so it runs from there

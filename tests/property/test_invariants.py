@@ -91,6 +91,45 @@ def test_compiled_and_reference_paths_agree(problem, method):
     assert np.array_equal(compiled.sticking, reference.sticking)
 
 
+def _draw_contacts(draw, connections):
+    """A random Jenkins or Coulomb contact for each (dof, other_dof)."""
+    contacts = []
+    for dof, other in connections:
+        mu = draw(st.floats(0.05, 1.0))
+        if draw(st.booleans()):
+            contacts.append(fd.Jenkins(mu, draw(st.floats(10.0, 2000.0)), dof=dof, other_dof=other))
+        else:
+            contacts.append(fd.Coulomb(mu, dof=dof, other_dof=other))
+    return contacts
+
+
+def _draw_support(draw, excitation):
+    """excitation with a random support motion added: none, harmonic or an accelerogram."""
+    support = draw(st.sampled_from(["fixed", "harmonic", "accelerogram"]))
+    if support == "harmonic":
+        excitation.append(fd.BaseMotion(draw(st.floats(0.0, 0.05)), draw(st.floats(0.5, 20.0))))
+    elif support == "accelerogram":
+        time = np.linspace(0.0, 3.0, 61)
+        values = st.lists(st.floats(-20.0, 20.0), min_size=time.size, max_size=time.size)
+        excitation.append(fd.GroundAcceleration(time, draw(values)))
+    return excitation
+
+
+def _check_passive_contacts(problem):
+    """Simulate (plant, contacts, normals, excitation): friction within every slip limit,
+    the energy balance closed, no contact supplying energy."""
+    plant, contacts, normals, excitation = problem
+    laws = [fd.laws.Passive(n) for n in normals]
+    result = fd.simulate(plant, contacts, laws, excitation, dt=0.02, duration=3.0)
+    limits = np.array(
+        [c.static_friction_coefficient * n for c, n in zip(contacts, normals, strict=True)]
+    )
+    assert np.all(np.abs(result.friction_force) <= limits * (1 + 1e-9) + 1e-12)
+    scale = np.abs(result.input_work).max() + result.stored_energy.max()
+    assert np.max(np.abs(result.energy_balance_residual)) <= 1e-8 * scale + 1e-12
+    assert np.all(np.diff(result.friction_dissipation, axis=0) >= -1e-9 * scale - 1e-12)
+
+
 @st.composite
 def chains(draw):
     masses = [draw(st.floats(0.2, 3.0)), draw(st.floats(0.2, 3.0))]
@@ -101,22 +140,10 @@ def chains(draw):
         ground_stiffness=[draw(st.floats(1.0, 200.0)), draw(st.floats(0.0, 50.0))],
         ground_damping=[draw(st.floats(0.0, 1.0)), 0.0],
     )
-    contacts = []
-    for dof, other in ((0, None), (1, 0)):
-        mu = draw(st.floats(0.05, 1.0))
-        if draw(st.booleans()):
-            contacts.append(fd.Jenkins(mu, draw(st.floats(10.0, 2000.0)), dof=dof, other_dof=other))
-        else:
-            contacts.append(fd.Coulomb(mu, dof=dof, other_dof=other))
+    contacts = _draw_contacts(draw, ((0, None), (1, 0)))
     normals = [draw(st.floats(0.0, 10.0)), draw(st.floats(0.0, 10.0))]
     excitation = [fd.Harmonic(draw(st.floats(0.0, 10.0)), draw(st.floats(0.5, 20.0)), dof=1)]
-    support = draw(st.sampled_from(["fixed", "harmonic", "accelerogram"]))
-    if support == "harmonic":
-        excitation.append(fd.BaseMotion(draw(st.floats(0.0, 0.05)), draw(st.floats(0.5, 20.0))))
-    elif support == "accelerogram":
-        time = np.linspace(0.0, 3.0, 61)
-        values = st.lists(st.floats(-20.0, 20.0), min_size=time.size, max_size=time.size)
-        excitation.append(fd.GroundAcceleration(time, draw(values)))
+    _draw_support(draw, excitation)
     return chain, contacts, normals, excitation
 
 
@@ -125,15 +152,7 @@ def chains(draw):
 @SETTINGS
 @given(chains())
 def test_two_contact_chains_keep_limits_and_energy(problem):
-    chain, contacts, normals, excitation = problem
-    laws = [fd.laws.Passive(n) for n in normals]
-    result = fd.simulate(chain, contacts, laws, excitation, dt=0.02, duration=3.0)
-    limits = np.array(
-        [c.static_friction_coefficient * n for c, n in zip(contacts, normals, strict=True)]
-    )
-    assert np.all(np.abs(result.friction_force) <= limits * (1 + 1e-9) + 1e-12)
-    scale = np.abs(result.input_work).max() + result.stored_energy.max()
-    assert np.max(np.abs(result.energy_balance_residual)) <= 1e-8 * scale + 1e-12
+    _check_passive_contacts(problem)
 
 
 @st.composite
@@ -150,13 +169,7 @@ def structures(draw):
     damping = draw(st.floats(0.0, 0.01)) * stiffness
     influence = draw(st.lists(st.sampled_from([0.0, 1.0]), min_size=3, max_size=3))
     plant = fd.Structure(mass, stiffness, damping, influence)
-    contacts = []
-    for dof, other in ((draw(st.integers(0, 2)), None), (0, draw(st.integers(1, 2)))):
-        mu = draw(st.floats(0.05, 1.0))
-        if draw(st.booleans()):
-            contacts.append(fd.Jenkins(mu, draw(st.floats(10.0, 2000.0)), dof=dof, other_dof=other))
-        else:
-            contacts.append(fd.Coulomb(mu, dof=dof, other_dof=other))
+    contacts = _draw_contacts(draw, ((draw(st.integers(0, 2)), None), (0, draw(st.integers(1, 2)))))
     # 0 or at least 1e-9 N: limits below rounding are an open issue (test_known_issues)
     normal = st.one_of(st.just(0.0), st.floats(1e-9, 10.0))
     normals = [draw(normal), draw(normal)]
@@ -165,29 +178,14 @@ def structures(draw):
             draw(st.floats(0.0, 10.0)), draw(st.floats(0.5, 20.0)), dof=draw(st.integers(0, 2))
         )
     ]
-    support = draw(st.sampled_from(["fixed", "harmonic", "accelerogram"]))
-    if support == "harmonic":
-        excitation.append(fd.BaseMotion(draw(st.floats(0.0, 0.05)), draw(st.floats(0.5, 20.0))))
-    elif support == "accelerogram":
-        time = np.linspace(0.0, 3.0, 61)
-        values = st.lists(st.floats(-20.0, 20.0), min_size=time.size, max_size=time.size)
-        excitation.append(fd.GroundAcceleration(time, draw(values)))
+    _draw_support(draw, excitation)
     return plant, contacts, normals, excitation
 
 
 @SETTINGS
 @given(structures())
 def test_matrix_plants_keep_limits_and_energy(problem):
-    plant, contacts, normals, excitation = problem
-    laws = [fd.laws.Passive(n) for n in normals]
-    result = fd.simulate(plant, contacts, laws, excitation, dt=0.02, duration=3.0)
-    limits = np.array(
-        [c.static_friction_coefficient * n for c, n in zip(contacts, normals, strict=True)]
-    )
-    assert np.all(np.abs(result.friction_force) <= limits * (1 + 1e-9) + 1e-12)
-    scale = np.abs(result.input_work).max() + result.stored_energy.max()
-    assert np.max(np.abs(result.energy_balance_residual)) <= 1e-8 * scale + 1e-12
-    assert np.all(np.diff(result.friction_dissipation, axis=0) >= -1e-9 * scale - 1e-12)
+    _check_passive_contacts(problem)
 
 
 @st.composite
