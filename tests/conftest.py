@@ -98,3 +98,17 @@ def run_from_steady_state(
         slider_position=slider,
         law_state=law_state,
     )
+
+
+def peer_record(path, values, dt=0.01, units="G", count_line=None):
+    """A PEER NGA record laid out as the database writes it (5 samples a line, E15.7)."""
+    lines = [
+        "PEER NGA STRONG MOTION DATABASE RECORD (SYNTHESISED for a test)",
+        "TEST EVENT 1/1/2000, TEST STATION, 090",
+        f"ACCELERATION TIME SERIES IN UNITS OF {units}",
+        count_line or f"NPTS=  {len(values)}, DT=   {dt:.4f} SEC",
+    ]
+    for start in range(0, len(values), 5):
+        lines.append("".join(f"{v:15.7E}" for v in values[start : start + 5]))
+    path.write_text("\n".join(lines) + "\n")
+    return path

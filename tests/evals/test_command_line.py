@@ -666,3 +666,29 @@ def test_bad_structure_configs_are_refused_naming_the_problem(tmp_path, capsys, 
     assert main(["simulate", str(config), "--out", str(tmp_path / "run"), "--quiet"]) == 2
     assert message in capsys.readouterr().err
     assert not (tmp_path / "run").exists()
+
+
+def test_a_ground_acceleration_from_a_peer_record_is_the_python_apis(tmp_path):
+    from conftest import peer_record
+
+    csv = fd.read_measurements(EXAMPLES / "data" / "ground_record.csv")
+    values = csv["acceleration"][:501] / 9.80665  # in g, as PEER files give it
+    record = peer_record(tmp_path / "RSN0_SYNTHETIC.AT2", values, dt=0.01)
+    text = (EXAMPLES / "simulate_seismic.toml").read_text()
+    text = text.replace('file = "data/ground_record.csv"', 'file = "RSN0_SYNTHETIC.AT2"')
+    text = text.replace("duration = 20.0", "duration = 5.0")
+    config = tmp_path / "peer.toml"
+    config.write_text(text)
+    out = tmp_path / "run"
+    assert main(["simulate", str(config), "--out", str(out), "--quiet"]) == 0
+    read = fd.read_measurements(record)
+    expected = fd.simulate(
+        fd.Oscillator.from_damping_ratio(1000.0, 1.579e5, 0.02),
+        fd.Jenkins(0.3, 3.158e5),
+        fd.laws.BoundaryLayer(gain=1.05e6, eta=5e-2),
+        fd.GroundAcceleration(read["time"], read["acceleration"]),
+        dt=2e-3,
+        duration=5.0,
+    )
+    saved = np.load(out / "timeseries.npz")
+    np.testing.assert_array_equal(saved["displacement"], expected.displacement)

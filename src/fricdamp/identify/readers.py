@@ -20,6 +20,7 @@ from __future__ import annotations
 import csv
 import math
 import os
+import re
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -42,6 +43,7 @@ UNITS: dict[str, tuple[str, float]] = {
     "deg/s": ("angular speed", math.pi / 180.0),
     "m/s^2": ("acceleration", 1.0),
     "g": ("acceleration", 9.80665),  # standard gravity (accelerograms)
+    "cm/s^2": ("acceleration", 1e-2),
     "N": ("force", 1.0),
     "kN": ("force", 1e3),
     "N m": ("torque", 1.0),
@@ -373,6 +375,53 @@ def _read_uff(source: Path, required, dataset: int) -> Measurements:
     return _finish(source, raw, units, required, metadata)
 
 
+#: PEER strong-motion record headers: units line, NGA-West2 and older NGA count lines
+_PEER_UNITS = {"G": "g", "CM/S/S": "cm/s^2", "CM/SEC/SEC": "cm/s^2", "CM/S^2": "cm/s^2"}
+_PEER_COUNT_NEW = re.compile(r"NPTS\s*=\s*(\d+)\s*,\s*DT\s*=\s*([-+0-9.EeDd]+)")
+_PEER_COUNT_OLD = re.compile(r"^\s*(\d+)\s+([-+0-9.EeDd]+)\s+NPTS\s*,\s*DT", re.I)
+
+
+def _read_peer(source: Path, required) -> Measurements:
+    """A PEER NGA strong-motion record (.AT2): four header lines (database, event and
+    station, 'ACCELERATION TIME SERIES IN UNITS OF G', 'NPTS= n, DT= dt SEC' or the older
+    'n dt NPTS, DT'), then the n samples, several a line."""
+    lines = source.read_text(errors="replace").splitlines()
+    if len(lines) < 5:
+        raise ParameterError(f"{source}: a PEER record needs 4 header lines and data")
+    kind = lines[2].upper()
+    if "ACCELERATION" not in kind:
+        raise ParameterError(
+            f"{source}: line 3 says {lines[2].strip()!r}; only acceleration records (.AT2) are read"
+        )
+    match = re.search(r"UNITS OF\s+(\S+)", kind)
+    unit = _PEER_UNITS.get(match.group(1).rstrip(".")) if match else None
+    if unit is None:
+        raise ParameterError(
+            f"{source}: line 3 gives no known units ({lines[2].strip()!r}); expected UNITS OF G"
+            " or CM/S/S"
+        )
+    count = _PEER_COUNT_NEW.search(lines[3].upper()) or _PEER_COUNT_OLD.search(lines[3])
+    if count is None:
+        raise ParameterError(
+            f"{source}: line 4 ({lines[3].strip()!r}) gives no sample count and step: expected "
+            "'NPTS= n, DT= dt SEC'"
+        )
+    n, dt = int(count.group(1)), float(count.group(2).upper().replace("D", "E"))
+    if dt <= 0.0:
+        raise ParameterError(f"{source}: line 4 gives a time step DT = {dt!r}; it must be > 0")
+    try:
+        values = np.array(" ".join(lines[4:]).replace("D", "E").split(), dtype=float)
+    except ValueError as error:
+        raise ParameterError(f"{source}: a sample is not a number ({error})") from None
+    if values.size != n:
+        raise ParameterError(
+            f"{source}: the header says NPTS = {n} but the file holds {values.size} samples"
+        )
+    metadata = {"database": lines[0].strip(), "record": lines[1].strip(), "time_step": dt}
+    raw = {"time": np.arange(n) * dt, "acceleration": values}
+    return _finish(source, raw, {"time": "s", "acceleration": unit}, required, metadata)
+
+
 def read_measurements(
     path: str | os.PathLike,
     *,
@@ -381,7 +430,8 @@ def read_measurements(
     group: str | None = None,
     dataset: int = 0,
 ) -> Measurements:
-    """Read a measurement file (by suffix: .csv/.txt, .h5/.hdf5, .uff/.unv) into SI units.
+    """Read a measurement file into SI units, by suffix: .csv/.txt, .h5/.hdf5, .uff/.unv,
+    or .at2 (a PEER NGA strong-motion acceleration record: columns time and acceleration).
 
     Parameters
     ----------
@@ -406,8 +456,10 @@ def read_measurements(
         return _read_hdf5(source, required, allow_unknown, group)
     if suffix in (".uff", ".unv"):
         return _read_uff(source, required, dataset)
+    if suffix == ".at2":
+        return _read_peer(source, required)
     raise ParameterError(
-        f"{source}: unknown file type {suffix!r}; use .csv, .txt, .h5, .hdf5, .uff or .unv"
+        f"{source}: unknown file type {suffix!r}; use .csv, .txt, .h5, .hdf5, .uff, .unv or .at2"
     )
 
 

@@ -6,6 +6,7 @@ import h5py
 import numpy as np
 import pytest
 import pyuff
+from conftest import peer_record
 
 from fricdamp.errors import ParameterError
 from fricdamp.identify import read_measurements, write_csv
@@ -139,4 +140,44 @@ def test_uff58_frf_round_trip_converted_to_receptance(tmp_path, ordinate, power)
 def test_garbage_uff_is_refused(tmp_path):
     path = write(tmp_path / "bad.uff", "    -1\n    58\nnot a dataset\n")
     with pytest.raises(ParameterError, match="dataset 58|UFF"):
+        read_measurements(path)
+
+
+def test_peer_records_are_read_in_si_units(tmp_path):
+    values = np.sin(np.arange(23) * 0.4) * 0.3  # 23 samples: the last line holds 3
+    data = read_measurements(
+        peer_record(tmp_path / "RSN1_TEST.AT2", values), required=("time", "acceleration")
+    )
+    np.testing.assert_allclose(data["time"], np.arange(23) * 0.01)
+    np.testing.assert_allclose(data["acceleration"], values * 9.80665, rtol=1e-7)
+    assert data.units == {"time": "s", "acceleration": "m/s^2"}
+    assert data.metadata["record"] == "TEST EVENT 1/1/2000, TEST STATION, 090"
+    # the older NGA header and centimetres per second squared
+    old = peer_record(
+        tmp_path / "old.at2", values, units="CM/S/S", count_line="   23    0.0050    NPTS, DT"
+    )
+    data = read_measurements(old)
+    np.testing.assert_allclose(data["time"], np.arange(23) * 0.005)
+    np.testing.assert_allclose(data["acceleration"], values * 1e-2, rtol=1e-7)
+
+
+@pytest.mark.parametrize(
+    ("change", "message"),
+    [
+        (dict(count_line="NPTS=  24, DT=   .0100 SEC"), "NPTS = 24 but the file holds 23"),
+        (dict(count_line="a line without the count"), "gives no sample count"),
+        (dict(units="FURLONGS"), "no known units"),
+        (dict(count_line="NPTS=  23, DT=   0.0 SEC"), "DT = 0.0"),
+    ],
+)
+def test_bad_peer_records_are_refused_naming_the_problem(tmp_path, change, message):
+    path = peer_record(tmp_path / "bad.AT2", np.zeros(23), **change)
+    with pytest.raises(ParameterError, match=message):
+        read_measurements(path)
+
+
+def test_a_peer_velocity_record_is_refused(tmp_path):
+    path = peer_record(tmp_path / "v.AT2", np.zeros(10))
+    path.write_text(path.read_text().replace("ACCELERATION", "VELOCITY"))
+    with pytest.raises(ParameterError, match="only acceleration records"):
         read_measurements(path)
