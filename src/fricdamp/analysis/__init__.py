@@ -1,6 +1,7 @@
-"""Analysis: periodic steady state, frequency sweeps, hysteresis loops, law metrics,
-parameter studies and time-history studies."""
+"""Analysis: periodic steady state (exact, and by harmonic balance), frequency sweeps,
+hysteresis loops, law metrics, parameter studies and time-history studies."""
 
+from .harmonic_balance import HarmonicBalance, harmonic_balance
 from .hysteresis import HysteresisLoop, hysteresis_loop
 from .metrics import CycleMetrics, cycle_metrics, peak_reduction
 from .response import absolute_acceleration
@@ -13,6 +14,7 @@ __all__ = [
     "Combination",
     "CycleMetrics",
     "FrequencySweep",
+    "HarmonicBalance",
     "HysteresisLoop",
     "ParameterStudy",
     "SteadyState",
@@ -21,6 +23,7 @@ __all__ = [
     "cycle_metrics",
     "frequency_sweep",
     "grid_combinations",
+    "harmonic_balance",
     "hysteresis_loop",
     "parameter_study",
     "peak_reduction",

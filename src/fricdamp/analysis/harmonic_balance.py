@@ -1,0 +1,326 @@
+"""Multi-harmonic balance for passive Jenkins dampers: the frequency-domain method of the
+turbomachinery friction-damping literature, beside the exact time-domain steady state.
+
+The response is sought as a truncated Fourier series x(t) = a_0 + sum_k (a_k cos k w t +
+b_k sin k w t), k = 1..H. The linear structure is balanced harmonic by harmonic; the
+contacts' friction forces are computed in the time domain from the series (alternating
+frequency-time, AFT: Cameron and Griffin 1989): each Jenkins element's force history is
+marched exactly over the sampled deformation (two periods, the second kept), then
+projected back onto the harmonics. Newton's method (MINPACK's hybrj through
+scipy.optimize.root) uses the exact Jacobian of that sampled map: a stuck sample's force
+is the slip limit at the sample where it stuck plus kt times the deformation since, so its
+derivative is kt times the difference of the two samples' Fourier rows (Petrov and Ewins
+2003); a slipping sample's is zero.
+
+It approximates what :func:`fricdamp.steady_state` solves exactly: with one harmonic it is
+the describing-function (equivalent stiffness and damping) solution of Griffin (1980); the
+truncation error falls as harmonics are added. Constant normal forces only (the laws of
+cases A-D change the normal force within the cycle from a memory, which the exact
+solver handles), and force excitation.
+
+References: J. H. Griffin, J. Eng. Power 102 (1980) 329-333; T. M. Cameron and J. H.
+Griffin, J. Appl. Mech. 56 (1989) 149-154; E. P. Petrov and D. J. Ewins, J. Turbomach.
+125 (2003) 364-371.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from scipy.optimize import root
+
+from .. import __version__
+from .._records import unit as _unit
+from .._validate import dof_index, positive
+from ..errors import ParameterError
+from ..models import GROUND, Jenkins
+
+
+@dataclass(frozen=True)
+class HarmonicBalance:
+    """Harmonic-balance steady states over forcing frequencies (one row per frequency)."""
+
+    omega: np.ndarray = _unit("rad/s", "forcing frequencies, ascending")
+    coefficients: np.ndarray = _unit(
+        "m", "Fourier coefficients per frequency and dof: [a0, a1, b1, ..., aH, bH]"
+    )
+    receptance: np.ndarray = _unit("m/N", "complex first harmonic (a1 - i b1) / F0 of dof")
+    amplitude: np.ndarray = _unit("m", "max |x| of dof over the reconstructed period")
+    phase: np.ndarray = _unit("rad", "angle of the receptance")
+    friction_force_max: np.ndarray = _unit("N", "largest |friction force|, per contact")
+    energy_per_cycle: np.ndarray = _unit("J", "friction work per period, per contact")
+    stick_fraction: np.ndarray = _unit("1", "fraction of the samples stuck, per contact")
+    converged: np.ndarray = _unit("", "the balance residual is below the tolerance")
+    residual: np.ndarray = _unit("1", "largest residual over the force amplitude")
+    iterations: np.ndarray = _unit("1", "residual evaluations")
+    harmonics: int = _unit("1", "harmonics H kept")
+    samples: int = _unit("1", "time samples per period of the AFT")
+    force_amplitude: float = _unit("N")
+    dof: int = _unit("", "the response dof of receptance and amplitude")
+    parameters: dict = _unit("", "what produced the result")
+    version: str = _unit("", "fricdamp version")
+
+    def displacement(self, index: int, samples: int = 200) -> tuple[np.ndarray, np.ndarray]:
+        """(time s, displacement (samples, dofs) m) over one period at frequency row index."""
+        omega = self.omega[index]
+        time = np.linspace(0.0, 2 * np.pi / omega, samples, endpoint=False)
+        basis = _basis(self.harmonics, omega * time)
+        return time, basis @ self.coefficients[index].T
+
+    def plot(self, *, title: str | None = None):
+        """|receptance| and phase against frequency (matplotlib Figure)."""
+        from ..plotting import plot_harmonic_balance
+
+        return plot_harmonic_balance(self, title=title)
+
+
+def harmonic_balance(
+    plant,
+    contact,
+    normal_force,
+    omegas,
+    *,
+    force_amplitude: float,
+    harmonics: int,
+    samples: int | None = None,
+    excitation_dof: int = 0,
+    dof: int = 0,
+    tolerance: float = 1e-10,
+    max_evaluations: int = 400,
+) -> HarmonicBalance:
+    """Steady states of a structure with passive Jenkins dampers by harmonic balance,
+    continued from one frequency to the next (each solve starts from the previous one).
+
+    Parameters
+    ----------
+    plant : Oscillator, Chain or Structure
+    contact : Jenkins or list of Jenkins
+        The dampers (a rigid Coulomb slider has no finite-stiffness force history for the
+        AFT; model it as a Jenkins element with a large kt).
+    normal_force : float or list of float
+        Constant normal force per contact, N (>= 0).
+    omegas : array of float
+        Forcing frequencies, rad/s (> 0; solved in the order given).
+    force_amplitude : float
+        Harmonic force F0 cos(omega t) on ``excitation_dof``, N.
+    harmonics : int
+        Harmonics H kept (>= 1; 1 is the describing-function solution). No default: the
+        truncation sets the accuracy.
+    samples : int, optional
+        Time samples per period for the AFT (default 64 H, at least 128; at least 4 H). The
+        sampled hysteresis loop's kinks put an error of about 1 / samples^2 on the
+        harmonics (one harmonic of the Coelho-type oscillator: 6e-4 at 128 samples, 3e-5
+        at 512, 5e-6 at 2048 against the describing function).
+    dof : int
+        Response dof of ``receptance`` and ``amplitude``.
+    tolerance : float
+        Largest residual (N) relative to F0 to count as converged.
+    max_evaluations : int
+        Residual evaluations per frequency.
+    """
+    contacts = list(contact) if isinstance(contact, (list, tuple)) else [contact]
+    if not contacts or not all(isinstance(c, Jenkins) for c in contacts):
+        raise ParameterError(
+            f"contact must be a Jenkins element or a list of them, got {contact!r}; the "
+            "harmonic balance marches each element's spring and slider"
+        )
+    normals = np.atleast_1d(np.asarray(normal_force, dtype=float))
+    if normals.size == 1 and len(contacts) > 1:
+        normals = np.full(len(contacts), normals[0])
+    if normals.size != len(contacts) or not np.all(np.isfinite(normals)) or np.any(normals < 0):
+        raise ParameterError(
+            f"normal_force must give one finite value >= 0 (N) per contact, got {normal_force!r}"
+        )
+    omegas = np.atleast_1d(np.asarray(omegas, dtype=float))
+    if omegas.ndim != 1 or omegas.size == 0 or np.any(~np.isfinite(omegas)) or np.any(omegas <= 0):
+        raise ParameterError(f"omegas must be frequencies > 0 (rad/s), got {omegas!r}")
+    force = positive("force_amplitude", force_amplitude)
+    if isinstance(harmonics, bool) or not isinstance(harmonics, (int, np.integer)) or harmonics < 1:
+        raise ParameterError(f"harmonics must be an integer >= 1, got {harmonics!r}")
+    h = int(harmonics)
+    samples = max(128, 64 * h) if samples is None else samples
+    if isinstance(samples, bool) or not isinstance(samples, (int, np.integer)) or samples < 4 * h:
+        raise ParameterError(
+            f"samples must be an integer >= 4 harmonics ({4 * h}), got {samples!r}"
+        )
+    n = plant.n_dof
+    excitation_dof = dof_index("excitation_dof", excitation_dof)
+    dof = dof_index("dof", dof)
+    for name, value in (("excitation_dof", excitation_dof), ("dof", dof)):
+        if value >= n:
+            raise ParameterError(f"{name} must be < {n} (the plant's dofs), got {value}")
+    for index, item in enumerate(contacts):
+        for name in ("dof", "other_dof"):
+            value = getattr(item, name)
+            if value is not None and value != GROUND and value >= n:
+                raise ParameterError(f"contact[{index}].{name} must be < {n}, got {value}")
+    tolerance = positive("tolerance", tolerance)
+
+    mass, stiffness, damping = plant.mass_matrix(), plant.stiffness_matrix(), plant.damping_matrix()
+    width = 2 * h + 1
+    theta = 2 * np.pi * np.arange(samples) / samples
+    basis = _basis(h, theta)  # (samples, width): x(theta_j) = basis[j] @ a
+    projection = np.linalg.pinv(basis)  # (width, samples): exact for the sampled harmonics
+    connection = np.zeros((len(contacts), n))
+    for c, item in enumerate(contacts):
+        connection[c, item.dof] = 1.0
+        if item.other_dof is not None and item.other_dof != GROUND:
+            connection[c, item.other_dof] = -1.0
+    kt = np.array([c.tangential_stiffness for c in contacts])
+    limit = np.array([c.friction_coefficient for c in contacts]) * normals
+    load = np.zeros(n * width)
+    load[excitation_dof * width + 1] = force  # the cos coefficient of harmonic 1
+
+    def linear(omega):
+        """The structure's balance matrix (n width x n width) at omega."""
+        matrix = np.kron(stiffness, np.eye(width))
+        for k in range(1, h + 1):
+            block = np.zeros((width, width))
+            block[2 * k - 1, 2 * k - 1] = block[2 * k, 2 * k] = 1.0
+            matrix -= (k * omega) ** 2 * np.kron(mass, block)
+            rotation = np.zeros((width, width))
+            rotation[2 * k - 1, 2 * k] = k * omega  # cos row: + k w C b
+            rotation[2 * k, 2 * k - 1] = -k * omega  # sin row: - k w C a
+            matrix += np.kron(damping, rotation)
+        return matrix
+
+    def contact_forces(coefficients):
+        """Friction force harmonics (contacts, width), their Jacobian (contacts, width,
+        width) on the deformation harmonics, the sampled forces and stuck flags."""
+        deformation = connection @ coefficients.reshape(n, width)  # (contacts, width)
+        u = deformation @ basis.T  # (contacts, samples)
+        forces, jacobian, stuck = _jenkins(u, kt, limit, basis)
+        return (
+            forces @ projection.T,
+            np.einsum("ws,csv->cwv", projection, jacobian),
+            u,
+            forces,
+            stuck,
+        )
+
+    rows = []
+    start = None
+    for omega in omegas:
+        matrix = linear(omega)
+
+        def residual(x, matrix=matrix):
+            harmonics_f, jac_f, *_ = contact_forces(x)
+            value = matrix @ x - load
+            jac = matrix.copy()
+            for c in range(len(contacts)):
+                lift = np.kron(connection[c], np.eye(width))  # (width, n width)
+                value += lift.T @ harmonics_f[c]
+                jac += lift.T @ jac_f[c] @ lift
+            return value, jac
+
+        if start is None:
+            start = _linear_start(matrix, load, connection, kt, width, n)
+        solution = root(
+            residual,
+            start,
+            jac=True,
+            method="hybr",
+            options={"maxfev": max_evaluations, "xtol": 1e-13},
+        )
+        x = solution.x
+        value, _ = residual(x)
+        worst = float(np.max(np.abs(value)) / force)
+        _, _, u, forces, stuck = contact_forces(x)
+        rows.append((x.reshape(n, width), worst, int(solution.nfev), u, forces, stuck))
+        start = x
+
+    coefficients = np.array([r[0] for r in rows])
+    first = coefficients[:, dof, 1] - 1j * coefficients[:, dof, 2]
+    receptance = first / force
+    fine = _basis(h, np.linspace(0.0, 2 * np.pi, 16 * width + 200, endpoint=False))
+    amplitude = [float(np.max(np.abs(fine @ r[0][dof]))) for r in rows]
+    energy = np.array(
+        [[_loop_work(u_c, f_c) for u_c, f_c in zip(r[3], r[4], strict=True)] for r in rows]
+    )
+    return HarmonicBalance(
+        omega=omegas,
+        coefficients=coefficients,
+        receptance=receptance,
+        amplitude=np.array(amplitude),
+        phase=np.angle(receptance),
+        friction_force_max=np.array([np.max(np.abs(r[4]), axis=1) for r in rows]),
+        energy_per_cycle=energy,
+        stick_fraction=np.array([np.mean(r[5], axis=1) for r in rows]),
+        converged=np.array([r[1] <= tolerance for r in rows]),
+        residual=np.array([r[1] for r in rows]),
+        iterations=np.array([r[2] for r in rows]),
+        harmonics=h,
+        samples=int(samples),
+        force_amplitude=force,
+        dof=dof,
+        parameters={
+            "plant": plant,
+            "contacts": tuple(contacts),
+            "normal_force": normals.tolist(),
+            "excitation_dof": excitation_dof,
+            "tolerance": tolerance,
+        },
+        version=__version__,
+    )
+
+
+def _basis(h: int, theta: np.ndarray) -> np.ndarray:
+    """[1, cos theta, sin theta, ..., cos H theta, sin H theta] per angle (angles, 2H+1)."""
+    columns = [np.ones_like(theta)]
+    for k in range(1, h + 1):
+        columns += [np.cos(k * theta), np.sin(k * theta)]
+    return np.column_stack(columns)
+
+
+def _jenkins(u, kt, limit, basis):
+    """Periodic force histories of Jenkins elements under sampled periodic deformations u
+    (contacts, samples): marched over two periods from a stuck start, the second kept.
+    Returns forces (contacts, samples), d force / d deformation harmonics (contacts,
+    samples, width) and stuck flags. A stuck sample's force is its stick-onset force plus
+    kt (u - u_onset): derivative kt (basis[j] - basis[onset]); slipping: zero. An element
+    that never slips holds kt (u - mean u) (its slider at the mean deformation)."""
+    contacts, count = u.shape
+    forces = np.zeros((contacts, count))
+    jacobian = np.zeros((contacts, count, basis.shape[1]))
+    stuck = np.zeros((contacts, count), dtype=bool)
+    for c in range(contacts):
+        series = u[c]
+        if limit[c] == 0.0:
+            continue  # a free slider: no force
+        if kt[c] * (series.max() - series.min()) <= 2.0 * limit[c]:
+            forces[c] = kt[c] * (series - series.mean())
+            jacobian[c] = kt[c] * (basis - basis.mean(axis=0))
+            stuck[c] = True
+            continue
+        # start at the sample of the largest deformation, on the slip limit (the element
+        # slips there whatever came before, so one period from it is already periodic)
+        first = int(np.argmax(series))
+        force, onset = limit[c], first
+        for step in range(1, count + 1):
+            j = (first + step) % count
+            trial = force + kt[c] * (series[j] - series[j - 1])
+            if abs(trial) > limit[c]:
+                force = np.sign(trial) * limit[c]  # slipping: the slip limit, no derivative
+                onset = j  # sticks from here when the rate reverses
+            else:
+                force = trial
+                jacobian[c, j] = kt[c] * (basis[j] - basis[onset])
+                stuck[c, j] = True
+            forces[c, j] = force
+    return forces, jacobian, stuck
+
+
+def _loop_work(u, f) -> float:
+    """Friction work over the sampled period: the loop integral of f du (trapezoids)."""
+    du = np.roll(u, -1) - u
+    return float(np.sum(0.5 * (f + np.roll(f, -1)) * du))
+
+
+def _linear_start(matrix, load, connection, kt, width, n):
+    """The linear solution with every damper stuck (kt added between its dofs)."""
+    stuck = matrix.copy()
+    for c in range(connection.shape[0]):
+        lift = np.kron(connection[c], np.eye(width))
+        stuck += kt[c] * lift.T @ lift
+    return np.linalg.solve(stuck, load)

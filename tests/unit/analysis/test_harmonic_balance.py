@@ -1,0 +1,156 @@
+"""Harmonic balance against results it did not produce: the describing function of the
+Jenkins element (Griffin 1980) in closed form, the linear receptances of the free and the
+stuck damper, finite differences of its own residual, and the exact time-domain steady
+state (fricdamp.steady_state), which it must approach as harmonics are added."""
+
+import numpy as np
+import pytest
+from conftest import linear_receptance, two_dof_chain
+from scipy.optimize import brentq
+
+import fricdamp as fd
+from fricdamp.analysis import harmonic_balance
+from fricdamp.analysis.harmonic_balance import _basis, _jenkins
+from fricdamp.errors import ParameterError
+
+MASS, STIFFNESS = 1.0, 2.5e4
+PLANT = fd.Oscillator.from_damping_ratio(MASS, STIFFNESS, 0.01)
+WN = np.sqrt(STIFFNESS / MASS)
+DAMPER = fd.Jenkins(0.2, 5e4)
+NORMAL = 2.0  # N: slip limit 0.4 N against a 1 N force
+
+
+def describing_function(amplitude, kt, limit):
+    """Griffin's equivalent stiffness + i damping of a Jenkins element under u = U cos."""
+    slip = limit / kt
+    if amplitude <= slip:
+        return kt + 0j
+    beta = np.arccos(1.0 - 2.0 * slip / amplitude)
+    real = kt / np.pi * (beta - np.sin(2.0 * beta) / 2.0)
+    imaginary = 4.0 * limit / (np.pi * amplitude) * (1.0 - slip / amplitude)
+    return real + 1j * imaginary
+
+
+def test_one_harmonic_is_the_describing_function_solution():
+    # the AFT samples the hysteresis loop: its kinks put an error of about 1 / samples^2 on
+    # the first harmonic (measured 5.8e-4 at 128 samples, 3.1e-5 at 512, 4.7e-6 at 2048)
+    kt, limit = DAMPER.tangential_stiffness, DAMPER.friction_coefficient * NORMAL
+    omegas = np.linspace(0.8, 1.8, 9) * WN
+    expected = []
+    for omega in omegas:
+        dynamic = STIFFNESS - MASS * omega**2 + 1j * PLANT.damping * omega
+
+        def mismatch(amplitude, dynamic=dynamic):
+            return amplitude * abs(dynamic + describing_function(amplitude, kt, limit)) - 1.0
+
+        amplitude = brentq(mismatch, 1e-9, 1.0, xtol=1e-15)  # one root on this grid
+        expected.append(1.0 / (dynamic + describing_function(amplitude, kt, limit)))
+    errors = []
+    for samples in (128, 512, 2048):
+        balance = harmonic_balance(
+            PLANT, DAMPER, NORMAL, omegas, force_amplitude=1.0, harmonics=1, samples=samples
+        )
+        assert balance.converged.all()
+        errors.append(np.max(np.abs(balance.receptance / np.array(expected) - 1)))
+    assert errors[0] > 5 * errors[1] > 25 * errors[2]
+    assert errors[2] < 1e-5
+
+
+def test_the_free_and_the_stuck_damper_are_linear():
+    omegas = np.linspace(0.5, 2.0, 7) * WN
+    free = harmonic_balance(PLANT, DAMPER, 0.0, omegas, force_amplitude=1.0, harmonics=3)
+    np.testing.assert_allclose(
+        free.receptance, linear_receptance(MASS, STIFFNESS, PLANT.damping, omegas), rtol=1e-10
+    )
+    stuck = harmonic_balance(PLANT, DAMPER, 1e6, omegas, force_amplitude=1.0, harmonics=3)
+    stiff = STIFFNESS + DAMPER.tangential_stiffness
+    np.testing.assert_allclose(
+        stuck.receptance, linear_receptance(MASS, stiff, PLANT.damping, omegas), rtol=1e-10
+    )
+    assert stuck.stick_fraction.min() == 1.0 and free.friction_force_max.max() == 0.0
+
+
+def test_the_force_jacobian_is_the_derivative_of_the_sampled_forces():
+    h, samples = 5, 256
+    basis = _basis(h, 2 * np.pi * np.arange(samples) / samples)
+    coefficients = np.array([0.0, 1e-4, -3e-5, 2e-5, 1e-5, 0.0, 4e-6, 0.0, 0.0, 1e-6, 0.0])
+    kt, limit = np.array([5e4]), np.array([0.4])
+    forces, jacobian, stuck = _jenkins((basis @ coefficients)[None], kt, limit, basis)
+    assert 0.1 < stuck.mean() < 0.9  # both stick and slip
+    for column in range(coefficients.size):
+        step = np.zeros(coefficients.size)
+        step[column] = 1e-10
+        shifted, *_ = _jenkins((basis @ (coefficients + step))[None], kt, limit, basis)
+        numeric = (shifted - forces)[0] / 1e-10
+        np.testing.assert_allclose(numeric, jacobian[0, :, column], atol=1e-6 * kt[0])
+
+
+def test_harmonics_converge_to_the_exact_steady_state():
+    omegas = np.linspace(0.8, 1.8, 11) * WN
+    exact = fd.frequency_sweep(
+        PLANT,
+        DAMPER,
+        fd.laws.Passive(NORMAL),
+        omegas,
+        force_amplitude=1.0,
+        jobs=1,
+        progress=False,
+        steps_per_period=400,
+    )
+    assert exact.converged.all()
+    errors = []
+    for harmonics in (1, 3, 7, 15):
+        balance = harmonic_balance(
+            PLANT, DAMPER, NORMAL, omegas, force_amplitude=1.0, harmonics=harmonics
+        )
+        assert balance.converged.all()
+        errors.append(np.max(np.abs(balance.receptance / exact.receptance - 1)))
+    # measured: 2.3e-2, 2.4e-3, 4.4e-4, 3.9e-5
+    assert errors[0] > errors[1] > errors[2] > errors[3]
+    assert errors[0] > 1e-2 and errors[3] < 1e-4
+    np.testing.assert_allclose(balance.energy_per_cycle[:, 0], exact.energy_per_cycle, rtol=1e-3)
+    np.testing.assert_allclose(balance.amplitude, exact.amplitude, rtol=1e-3)
+
+
+def test_two_dampers_on_a_chain_approach_the_exact_steady_state():
+    chain, _ = two_dof_chain()
+    dampers = [fd.Jenkins(0.2, 2e3, dof=0), fd.Jenkins(0.4, 1e3, dof=1, other_dof=0)]
+    normals = [5.0, 2.0]
+    omega = 80.0
+    balance = harmonic_balance(
+        chain,
+        dampers,
+        normals,
+        [omega],
+        force_amplitude=20.0,
+        harmonics=15,
+        excitation_dof=1,
+        dof=1,
+    )
+    exact = fd.steady_state(
+        chain,
+        dampers,
+        [fd.laws.Passive(n) for n in normals],
+        fd.Harmonic(20.0, omega, dof=1),
+        steps_per_period=400,
+    )
+    assert balance.converged[0] and exact.converged
+    assert 0.05 < exact.stick_fraction.min() and exact.stick_fraction.max() < 0.95
+    assert balance.receptance[0] == pytest.approx(exact.receptance[1], rel=1e-3)
+    np.testing.assert_allclose(balance.energy_per_cycle[0], exact.energy_per_cycle, rtol=2e-3)
+
+
+def test_bad_arguments_are_refused_naming_them():
+    options = dict(force_amplitude=1.0, harmonics=3)
+    with pytest.raises(ParameterError, match="Jenkins element"):
+        harmonic_balance(PLANT, fd.Coulomb(0.2), 1.0, [WN], **options)
+    with pytest.raises(ParameterError, match="normal_force must give one"):
+        harmonic_balance(PLANT, [DAMPER, DAMPER], [1.0, 2.0, 3.0], [WN], **options)
+    with pytest.raises(ParameterError, match="harmonics must be an integer >= 1"):
+        harmonic_balance(PLANT, DAMPER, 1.0, [WN], force_amplitude=1.0, harmonics=0)
+    with pytest.raises(ParameterError, match="samples must be an integer >= 4 harmonics"):
+        harmonic_balance(PLANT, DAMPER, 1.0, [WN], samples=8, **options)
+    with pytest.raises(ParameterError, match="omegas must be frequencies > 0"):
+        harmonic_balance(PLANT, DAMPER, 1.0, [-1.0], **options)
+    with pytest.raises(ParameterError, match="dof must be < 1"):
+        harmonic_balance(PLANT, DAMPER, 1.0, [WN], dof=1, **options)
