@@ -35,6 +35,7 @@ from .._records import unit as _unit
 from .._validate import dof_index, positive
 from ..errors import ParameterError
 from ..models import GROUND, Jenkins
+from ..sim.aft import jenkins_histories
 
 
 @dataclass(frozen=True)
@@ -275,39 +276,26 @@ def _basis(h: int, theta: np.ndarray) -> np.ndarray:
 
 def _jenkins(u, kt, limit, basis):
     """Periodic force histories of Jenkins elements under sampled periodic deformations u
-    (contacts, samples): marched over two periods from a stuck start, the second kept.
-    Returns forces (contacts, samples), d force / d deformation harmonics (contacts,
-    samples, width) and stuck flags. A stuck sample's force is its stick-onset force plus
-    kt (u - u_onset): derivative kt (basis[j] - basis[onset]); slipping: zero. An element
-    that never slips holds kt (u - mean u) (its slider at the mean deformation)."""
+    (contacts, samples), marched from the sample of the largest deformation, where an
+    element that slips at all is on its slip limit (a play operator at a global maximum
+    after a global minimum), so one period is already periodic. Returns forces
+    (contacts, samples), d force / d deformation harmonics (contacts, samples, width) and
+    stuck flags. A stuck sample's force is its stick-onset force plus kt (u - u_onset):
+    derivative kt (basis[j] - basis[onset]); slipping: zero. An element that never slips
+    holds kt (u - mean u) (its slider at the mean deformation). Compiled (sim.aft)."""
     contacts, count = u.shape
-    forces = np.zeros((contacts, count))
-    jacobian = np.zeros((contacts, count, basis.shape[1]))
-    stuck = np.zeros((contacts, count), dtype=bool)
-    for c in range(contacts):
-        series = u[c]
-        if limit[c] == 0.0:
-            continue  # a free slider: no force
-        if kt[c] * (series.max() - series.min()) <= 2.0 * limit[c]:
-            forces[c] = kt[c] * (series - series.mean())
-            jacobian[c] = kt[c] * (basis - basis.mean(axis=0))
-            stuck[c] = True
-            continue
-        # start at the sample of the largest deformation, on the slip limit (the element
-        # slips there whatever came before, so one period from it is already periodic)
-        first = int(np.argmax(series))
-        force, onset = limit[c], first
-        for step in range(1, count + 1):
-            j = (first + step) % count
-            trial = force + kt[c] * (series[j] - series[j - 1])
-            if abs(trial) > limit[c]:
-                force = np.sign(trial) * limit[c]  # slipping: the slip limit, no derivative
-                onset = j  # sticks from here when the rate reverses
-            else:
-                force = trial
-                jacobian[c, j] = kt[c] * (basis[j] - basis[onset])
-                stuck[c, j] = True
-            forces[c, j] = force
+    forces = np.empty((contacts, count))
+    jacobian = np.empty((contacts, count, basis.shape[1]))
+    stuck = np.empty((contacts, count), dtype=np.bool_)
+    jenkins_histories(
+        np.ascontiguousarray(u, dtype=float),
+        np.ascontiguousarray(kt, dtype=float),
+        np.ascontiguousarray(limit, dtype=float),
+        np.ascontiguousarray(basis),
+        forces,
+        jacobian,
+        stuck,
+    )
     return forces, jacobian, stuck
 
 
