@@ -174,3 +174,20 @@ def test_blade_damper_example(tmp_path):
     lines = (tmp_path / "blade_damper.csv").read_text().splitlines()
     assert len(lines) == 1 + 5 * 8
     assert (tmp_path / "blade_damper.png").stat().st_size > 1000
+
+
+def test_optimal_normal_force_example(tmp_path):
+    # the chart's two ends are the linear oscillators' closed-form peaks; the harmonic
+    # balance follows the exact peaks; the least peak lies in between, far below both
+    module = load("optimal_normal_force")
+    result = module.main(tmp_path, forces=7, frequencies=20, jobs=1)
+    plant, _ = module.model()
+    exact = result["exact"]
+    free = module._linear_peak(module.MASS, module.STIFFNESS, plant.damping)
+    stuck = module._linear_peak(module.MASS, module.STIFFNESS + module.TANGENTIAL, plant.damping)
+    assert exact[0] == pytest.approx(free, rel=0.02)  # N = 0.05 N slips nearly freely
+    assert exact[-1] == pytest.approx(stuck, rel=0.005)  # N = 500 N sticks
+    assert exact.min() < 0.1 * min(free, stuck)
+    np.testing.assert_allclose(result["balance H = 5"], exact, rtol=0.01)
+    np.testing.assert_allclose(result["balance H = 1"], exact, rtol=0.05)
+    assert (tmp_path / "optimal_normal_force.png").stat().st_size > 1000
