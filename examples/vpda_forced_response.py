@@ -11,7 +11,9 @@ no mechanical stops), and the link's first harmonic over the settled part of eac
 (``fd.identify.stepped_sine``) is compared with the receptance of the linear joint the
 controller is asked to be: 1 / (K - J omega^2 + i 2 zeta sqrt(K J) omega). Writes
 vpda_forced_response.csv (per desired damping ratio and frequency: the measured and ideal
-receptance, their ratio and phase difference, the force loop's saturation) and
+receptance, their ratio and phase difference, the force loop's saturation, and what the
+rig adds to the viscous joint's dynamic stiffness: a stiffness, a damping and the delay of
+the damping torque that stiffness amounts to, c omega^2 tau) and
 vpda_forced_response.png to OUT_DIR (default runs/vpda_forced_response). About 2 s of
 computing a frequency (the controller runs in Python, sample by sample).
 """
@@ -95,6 +97,11 @@ def main(
                 force_loop=force_loop,
             )
             ideal = ideal_receptance(device, zeta, omega)
+            # what the rig adds to the viscous joint's dynamic stiffness 1 / H: a real part
+            # (stiffness, N m/rad) and an imaginary one (damping times omega); a delay tau
+            # of the damping torque c theta' adds c omega^2 tau of stiffness to first order
+            added = 1.0 / first.receptance - 1.0 / ideal
+            damping = 2.0 * zeta * math.sqrt(device.stiffness * device.inertia)
             rows.append(
                 {
                     "zeta_desired": float(zeta),
@@ -106,6 +113,9 @@ def main(
                     "phase_difference": float(np.degrees(np.angle(first.receptance / ideal))),
                     "distortion": float(first.distortion),
                     "force_saturated_fraction": saturated,
+                    "added_stiffness": float(added.real),
+                    "added_damping": float(added.imag / omega),
+                    "delay": float(added.real / (damping * omega**2)),
                 }
             )
     write_table(
@@ -120,6 +130,9 @@ def main(
             "phase_difference [deg]",
             "distortion",
             "force_saturated_fraction",
+            "added_stiffness [N m/rad]",
+            "added_damping [N m s/rad]",
+            "equivalent_delay [s]",
         ],
         [
             [
@@ -132,6 +145,9 @@ def main(
                 r["phase_difference"],
                 r["distortion"],
                 r["force_saturated_fraction"],
+                r["added_stiffness"],
+                r["added_damping"],
+                r["delay"],
             ]
             for r in rows
         ],
@@ -198,5 +214,15 @@ if __name__ == "__main__":
             f"zeta {zeta:g}: |measured| / |viscous| {min(r['magnitude_ratio'] for r in mine):.3f}"
             f"-{max(r['magnitude_ratio'] for r in mine):.3f} (worst at "
             f"{worst['frequency_ratio']:.2f} omega_n), phase within {phase:.1f} deg"
+        )
+        device = fd.presets.vpda2010()
+        stiffness = max(abs(r["added_stiffness"]) for r in mine) / device.stiffness
+        damping = max(abs(r["added_damping"]) for r in mine)
+        share = damping / (2 * zeta * math.sqrt(device.stiffness * device.inertia))
+        delays = [r["delay"] * 1e3 for r in mine]
+        print(
+            f"   the rig adds up to {stiffness:.1%} of K in stiffness and {share:.1%} of c in "
+            f"damping: an equivalent delay of the damping torque of "
+            f"{min(delays):.1f}-{max(delays):.1f} ms"
         )
     print(f"wrote {arguments.out}/vpda_forced_response.csv and .png")

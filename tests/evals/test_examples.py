@@ -122,6 +122,8 @@ def test_vpda_forced_response_example(tmp_path):
         assert abs(row["magnitude_ratio"] - 1.0) < 0.05, row
         assert abs(row["phase_difference"]) < 5.0, row
         assert row["force_saturated_fraction"] == 0.0
+        # the deviation is a delay of the damping torque (measured 2.0-2.6 ms over the band)
+        assert 0.5e-3 < row["delay"] < 5e-3, row
     # and far from the joint's own damping (zeta 0.107): the loop really adds damping
     device = module.replace(fd.presets.vpda2010(), stop_angle=None)
     resonance = rows[1]
