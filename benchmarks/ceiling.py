@@ -263,7 +263,7 @@ def run_ceiling(plant, slip_force, omega, dt, duration):
         packed.force_rows[:, 0],
         packed.force_rate_rows[:, 0],
         packed.projection,
-        packed.masses,
+        np.diag(packed.mass_matrix).copy(),  # one dof: its mass
         plant.stiffness,
         out_x,
         out_v,
