@@ -571,6 +571,20 @@ class _Grid(_Section):
                 raise ValueError(f"{key}: a value is repeated")
         return value
 
+    @model_validator(mode="after")
+    def _plant_keys_fit_the_plant(self):
+        plant = getattr(self, "plant", None)
+        if self.grid is None or getattr(plant, "type", None) not in ("structure", "cantilever"):
+            return self
+        tables = self.grid if isinstance(self.grid, list) else [self.grid]
+        keys = sorted({k for table in tables for k in _flatten(table) if k.startswith("plant.")})
+        if keys:
+            raise ValueError(
+                f"grid: {', '.join(keys)}: a {plant.type} plant's matrices are not grid "
+                "fields; vary contact and law keys here, and the plant with one config each"
+            )
+        return self
+
     def study_grid(self) -> dict | list:
         """The grid as fricdamp.parameter_study takes it (model fields -> values; a list of
         combinations for [[grid]] tables, their keys in the first table's order)."""

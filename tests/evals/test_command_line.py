@@ -658,6 +658,11 @@ def test_a_structure_from_a_matrices_file_is_the_python_apis(tmp_path, suffix):
             "mass_per_length = 1.0\n[plant.reduce]\nboundary = [6]\nmodes = 9\n",
             "modes must be at most 7",
         ),
+        (
+            'type = "cantilever"\nlength = 1.0\nelements = 4\nbending_stiffness = 1.0\n'
+            'mass_per_length = 1.0\n[grid]\n"plant.stiffness" = [1.0, 2.0]\n',
+            "a cantilever plant's matrices are not grid fields",
+        ),
     ],
 )
 def test_bad_structure_configs_are_refused_naming_the_problem(tmp_path, capsys, plant, message):
