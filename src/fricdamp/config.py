@@ -105,6 +105,7 @@ class ReduceConfig(_Section):
     modes: Annotated[int, Field(ge=0)]
 
     def apply(self, structure):
+        """The reduced Structure of a Structure or of a dict of (sparse) matrices."""
         from .models import craig_bampton
 
         return craig_bampton(structure, self.boundary, self.modes).structure
@@ -156,6 +157,10 @@ class StructureConfig(_Section):
         }
         if self.matrices is not None:
             arrays = _read_matrices(self.matrices, folder, arrays)
+        else:
+            arrays = {
+                k: None if v is None else np.asarray(v, dtype=float) for k, v in arrays.items()
+            }
         given = (
             self.mass_coefficient is not None
             or self.stiffness_coefficient is not None
@@ -166,6 +171,16 @@ class StructureConfig(_Section):
                 "plant: the matrices file holds a damping matrix and the config gives "
                 "damping coefficients or ratios too; keep one"
             )
+        if self.reduce is not None and self.damping_ratios is None:
+            # reduced straight from the matrices (sparse ones from a .mat file stay sparse):
+            # a model too large to hold densely is never built whole
+            if given:
+                arrays["damping"] = (self.mass_coefficient or 0.0) * arrays["mass"] + (
+                    self.stiffness_coefficient or 0.0
+                ) * arrays["stiffness"]
+            model = {k: v for k, v in arrays.items() if v is not None}
+            return self.reduce.apply(model)
+        arrays = {k: v.toarray() if hasattr(v, "toarray") else v for k, v in arrays.items()}
         if self.damping_ratios is not None:
             structure = Structure.modal(
                 arrays["mass"],
@@ -213,9 +228,14 @@ def _read_matrices(name: str, folder: Path | None, given: dict) -> dict:
     for key in ("mass", "stiffness"):
         if key not in content:
             raise ParameterError(f"plant.matrices: {path} has no array named {key!r}")
+    from scipy import sparse
+
     arrays = dict.fromkeys(given)
     for key, value in content.items():
-        value = np.asarray(value, dtype=float)
+        if sparse.issparse(value) and key != "ground_influence":
+            arrays[key] = sparse.csr_matrix(value, dtype=float)  # MATLAB sparse matrices
+            continue
+        value = np.asarray(value.toarray() if sparse.issparse(value) else value, dtype=float)
         arrays[key] = value.reshape(-1) if key == "ground_influence" else value
     return arrays
 

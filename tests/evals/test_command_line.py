@@ -697,3 +697,65 @@ def test_a_ground_acceleration_from_a_peer_record_is_the_python_apis(tmp_path):
     )
     saved = np.load(out / "timeseries.npz")
     np.testing.assert_array_equal(saved["displacement"], expected.displacement)
+
+
+def test_a_sparse_matlab_model_is_reduced_without_being_built_whole(tmp_path):
+    # a .mat file holding MATLAB sparse matrices of a 400-element cantilever, reduced to its
+    # tip and 4 modes by [plant.reduce]: the same run as the Python API's sparse reduction
+    from scipy.io import savemat
+
+    matrices = fd.models.cantilever_matrices(1.0, 400, 50.0, 2.0)
+    savemat(
+        tmp_path / "beam.mat",
+        {
+            "mass": matrices["mass"],
+            "stiffness": matrices["stiffness"],
+            "ground_influence": matrices["ground_influence"],
+        },
+    )
+    tip = 2 * 399
+    config = tmp_path / "beam.toml"
+    config.write_text(
+        f"""[plant]
+type = "structure"
+matrices = "beam.mat"
+stiffness_coefficient = 1e-4
+[plant.reduce]
+boundary = [{tip}]
+modes = 4
+
+[contact]
+type = "jenkins"
+friction_coefficient = 0.3
+tangential_stiffness = 200.0
+
+[law]
+name = "passive"
+[law.parameters]
+normal_force = 1.0
+
+[excitation]
+type = "harmonic"
+amplitude = 1.0
+omega = 17.0
+
+[simulation]
+dt = 0.002
+duration = 2.0
+"""
+    )
+    out = tmp_path / "run"
+    assert main(["simulate", str(config), "--out", str(out), "--quiet"]) == 0
+    reduced = fd.craig_bampton(
+        {**matrices, "damping": 1e-4 * matrices["stiffness"]}, [tip], 4
+    ).structure
+    expected = fd.simulate(
+        reduced,
+        fd.Jenkins(0.3, 200.0),
+        fd.laws.Passive(1.0),
+        fd.Harmonic(1.0, 17.0),
+        dt=0.002,
+        duration=2.0,
+    )
+    saved = np.load(out / "timeseries.npz")
+    np.testing.assert_array_equal(saved["displacement"], expected.displacement)

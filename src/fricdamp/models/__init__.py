@@ -1,6 +1,6 @@
 """Models: plants, contacts and excitations (frozen, validated dataclasses, SI units)."""
 
-from .beams import cantilever_beam
+from .beams import cantilever_beam, cantilever_matrices
 from .contacts import Contact, Coulomb, Jenkins
 from .excitations import BaseMotion, Excitation, ForceSeries, GroundAcceleration, Harmonic
 from .plants import GROUND, Chain, Element, Oscillator, Plant, Structure
@@ -23,5 +23,6 @@ __all__ = [
     "Reduction",
     "Structure",
     "cantilever_beam",
+    "cantilever_matrices",
     "craig_bampton",
 ]

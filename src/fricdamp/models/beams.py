@@ -44,13 +44,29 @@ def cantilever_beam(
         2 dofs per node: dof 2 (k - 1) is node k's deflection (m), dof 2 (k - 1) + 1 its
         rotation (rad); the tip's deflection is dof 2 (elements - 1). The ground influence
         is 1 on deflections and 0 on rotations (the clamp translating across the beam).
+        For many elements, reduce the sparse matrices of :func:`cantilever_matrices`
+        instead (see :func:`fricdamp.craig_bampton`).
     """
+    model = cantilever_matrices(length, elements, bending_stiffness, mass_per_length)
+    stiffness = model["stiffness"].toarray()
+    beta = non_negative("stiffness_coefficient", stiffness_coefficient)
+    return Structure(
+        model["mass"].toarray(), stiffness, beta * stiffness, model["ground_influence"]
+    )
+
+
+def cantilever_matrices(
+    length: float, elements: int, bending_stiffness: float, mass_per_length: float
+) -> dict:
+    """The clamped-free beam's matrices, sparse (scipy CSR), for models too large to hold
+    densely: {"mass", "stiffness", "ground_influence"}, dofs as in :func:`cantilever_beam`."""
+    from scipy import sparse
+
     length = positive("length", length)
     if isinstance(elements, bool) or not isinstance(elements, (int, np.integer)) or elements < 1:
         raise ParameterError(f"elements must be an integer >= 1, got {elements!r}")
     ei = positive("bending_stiffness", bending_stiffness)
     rho_a = positive("mass_per_length", mass_per_length)
-    beta = non_negative("stiffness_coefficient", stiffness_coefficient)
     h = length / elements
     # element matrices on [w1, theta1, w2, theta2] (e.g. Przemieniecki, Theory of Matrix
     # Structural Analysis, 1968)
@@ -70,14 +86,19 @@ def cantilever_beam(
             [-13 * h, -3 * h * h, -22 * h, 4 * h * h],
         ]
     )
+    rows, columns = np.meshgrid(np.arange(4), np.arange(4), indexing="ij")
+    starts = 2 * np.arange(elements)
+    row_index = (starts[:, None, None] + rows[None]).ravel()
+    column_index = (starts[:, None, None] + columns[None]).ravel()
     size = 2 * (elements + 1)
-    stiffness = np.zeros((size, size))
-    mass = np.zeros((size, size))
-    for element in range(elements):
-        dofs = slice(2 * element, 2 * element + 4)
-        stiffness[dofs, dofs] += k_e
-        mass[dofs, dofs] += m_e
-    # the clamp removes the root's deflection and rotation
-    stiffness, mass = stiffness[2:, 2:], mass[2:, 2:]
-    influence = np.tile([1.0, 0.0], elements)
-    return Structure(mass, stiffness, beta * stiffness, influence)
+
+    def assemble(element_matrix):
+        values = np.broadcast_to(element_matrix, (elements, 4, 4)).ravel()
+        full = sparse.coo_matrix((values, (row_index, column_index)), shape=(size, size))
+        return full.tocsr()[2:, 2:]  # the clamp removes the root's deflection and rotation
+
+    return {
+        "mass": assemble(m_e),
+        "stiffness": assemble(k_e),
+        "ground_influence": np.tile([1.0, 0.0], elements),
+    }

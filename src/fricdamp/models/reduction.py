@@ -17,6 +17,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
+from scipy import sparse
 from scipy.linalg import cho_factor, cho_solve, eigh
 
 from ..errors import ParameterError
@@ -71,17 +72,22 @@ class Reduction:
         return q @ self.transformation.T
 
 
-def craig_bampton(structure: Structure, boundary, modes: int) -> Reduction:
+def craig_bampton(structure, boundary, modes: int) -> Reduction:
     """Reduce ``structure`` to its ``boundary`` dofs and ``modes`` fixed-interface modes.
 
     Parameters
     ----------
-    structure : Structure
+    structure : Structure, or dict of matrices
         The full model (mass, stiffness and damping matrices, each projected: M_r = T' M T
         and so on). Its ground influence r is kept exact: the boundary dofs keep theirs,
         and where the boundary's static response does not carry the interior along with
         the support (a clamped root), the remainder of r joins the basis as one more
         coordinate, so a moving support loads and moves the reduced model as the full one.
+        A model too large to hold densely is given as {"mass": M, "stiffness": K,
+        "damping": C (optional), "ground_influence": r (optional, default ones)} with scipy
+        sparse matrices: its constraint modes then come from a sparse LU factorisation and
+        its modes from ARPACK in shift-invert mode (scipy's splu and eigsh); the reduced
+        model is validated as any Structure.
     boundary : sequence of int
         Dofs kept as physical coordinates: every dof a contact, a force or a sensor uses.
     modes : int
@@ -92,9 +98,8 @@ def craig_bampton(structure: Structure, boundary, modes: int) -> Reduction:
     -------
     Reduction
     """
-    if not isinstance(structure, Structure):
-        raise ParameterError(f"structure must be a Structure, got {structure!r}")
-    n = structure.n_dof
+    mass, stiffness, damping, r = _model(structure)
+    n = mass.shape[0]
     try:
         kept = [int(b) for b in boundary]
     except (TypeError, ValueError):
@@ -105,30 +110,20 @@ def craig_bampton(structure: Structure, boundary, modes: int) -> Reduction:
         raise ParameterError(
             f"boundary must list distinct dofs from 0 to {n - 1}, at least one, got {boundary!r}"
         )
-    interior = [i for i in range(n) if i not in kept]
+    interior = np.setdiff1d(np.arange(n), kept)
     if isinstance(modes, bool) or not isinstance(modes, (int, np.integer)) or modes < 0:
         raise ParameterError(f"modes must be an integer >= 0, got {modes!r}")
-    if modes > len(interior):
+    if modes > interior.size:
         raise ParameterError(
-            f"modes must be at most {len(interior)} (the interior dofs), got {modes}"
+            f"modes must be at most {interior.size} (the interior dofs), got {modes}"
         )
-    mass, stiffness = structure.mass, structure.stiffness
-    ii, ib = np.ix_(interior, interior), np.ix_(interior, kept)
     transformation = np.zeros((n, len(kept) + modes))
     transformation[kept, np.arange(len(kept))] = 1.0
     frequencies = np.zeros(0)
-    if interior:
-        try:
-            factor = cho_factor(stiffness[ii])
-        except np.linalg.LinAlgError:
-            raise ParameterError(
-                "the structure is not held by its boundary dofs (the interior's stiffness is "
-                "singular: a mechanism or a free part); add a dof that restrains it to the "
-                "boundary"
-            ) from None
-        transformation[interior, : len(kept)] = -cho_solve(factor, stiffness[ib])
+    if interior.size:
+        constraint, values, vectors = _interior(mass, stiffness, interior, kept, modes)
+        transformation[interior, : len(kept)] = constraint
         if modes:
-            values, vectors = eigh(stiffness[ii], mass[ii], subset_by_index=[0, modes - 1])
             transformation[interior, len(kept) :] = vectors
             frequencies = np.sqrt(np.clip(values, 0.0, None))
 
@@ -136,11 +131,10 @@ def craig_bampton(structure: Structure, boundary, modes: int) -> Reduction:
     # (T' M r) and move (r at the boundary) the reduced model differently: where the
     # boundary's static response does not carry the interior along (a clamped root), the
     # rest of r joins the basis as one more coordinate, the support mode
-    r = structure.ground_influence
     influence = np.zeros(transformation.shape[1])
     influence[: len(kept)] = r[kept]
     rest = r - transformation[:, : len(kept)] @ r[kept]  # zero on the boundary
-    if interior and np.linalg.norm(rest) > 1e-8 * np.linalg.norm(r):
+    if interior.size and np.linalg.norm(rest) > 1e-8 * np.linalg.norm(r):
         modal = transformation[interior, len(kept) :]
         coefficients = np.linalg.lstsq(modal, rest[interior], rcond=None)[0] if modes else []
         residual = rest[interior] - (modal @ coefficients if modes else 0.0)
@@ -151,8 +145,111 @@ def craig_bampton(structure: Structure, boundary, modes: int) -> Reduction:
             influence[len(kept) :] = coefficients
 
     def project(matrix):
-        reduced = transformation.T @ matrix @ transformation
+        reduced = np.asarray(transformation.T @ (matrix @ transformation))
         return 0.5 * (reduced + reduced.T)
 
-    reduced = Structure(project(mass), project(stiffness), project(structure.damping), influence)
+    reduced = Structure(project(mass), project(stiffness), project(damping), influence)
     return Reduction(reduced, transformation, tuple(kept), frequencies)
+
+
+_MODEL_KEYS = ("mass", "stiffness", "damping", "ground_influence")
+
+
+def _model(structure):
+    """(M, K, C, r) of a Structure or of a dict of (sparse or dense) matrices."""
+    if isinstance(structure, Structure):
+        return structure.mass, structure.stiffness, structure.damping, structure.ground_influence
+    if not isinstance(structure, dict):
+        raise ParameterError(
+            f"structure must be a Structure or a dict of matrices {list(_MODEL_KEYS)}, got "
+            f"{type(structure).__name__}"
+        )
+    unknown = sorted(set(structure) - set(_MODEL_KEYS))
+    missing = [k for k in ("mass", "stiffness") if k not in structure]
+    if unknown or missing:
+        raise ParameterError(
+            f"structure: unknown keys {unknown}, missing keys {missing}; give mass, "
+            "stiffness and optionally damping and ground_influence"
+        )
+    mass, stiffness = (_matrix(structure, k) for k in ("mass", "stiffness"))
+    n = mass.shape[0]
+    damping = (
+        sparse.csr_matrix((n, n))
+        if structure.get("damping") is None
+        else _matrix(structure, "damping")
+    )
+    for name, matrix in (("stiffness", stiffness), ("damping", damping)):
+        if matrix.shape != mass.shape:
+            raise ParameterError(f"structure: {name} is {matrix.shape}, mass {mass.shape}")
+    r = structure.get("ground_influence")
+    r = np.ones(n) if r is None else np.asarray(r, dtype=float).reshape(-1)
+    if r.size != n or not np.all(np.isfinite(r)):
+        raise ParameterError(f"structure: ground_influence must hold {n} finite values")
+    return mass, stiffness, damping, r
+
+
+def _matrix(structure: dict, name: str):
+    value = structure[name]
+    matrix = (
+        sparse.csr_matrix(value, dtype=float)
+        if sparse.issparse(value)
+        else np.asarray(value, dtype=float)
+    )
+    if matrix.ndim != 2 or matrix.shape[0] != matrix.shape[1]:
+        raise ParameterError(f"structure: {name} must be square, got shape {matrix.shape}")
+    data = matrix.data if sparse.issparse(matrix) else matrix
+    if not np.all(np.isfinite(data)):
+        raise ParameterError(f"structure: {name} holds a non-finite entry")
+    asymmetry = abs(matrix - matrix.T).max()
+    if asymmetry > 1e-10 * max(abs(matrix).max(), 1e-300):
+        raise ParameterError(f"structure: {name} must be symmetric (differs by {asymmetry!r})")
+    return matrix
+
+
+def _interior(mass, stiffness, interior, kept, modes):
+    """Constraint modes -K_ii^-1 K_ib and the lowest fixed-interface modes (mass-normalised)
+    with their eigenvalues: dense Cholesky and eigh, or sparse LU and shift-invert ARPACK."""
+    singular = ParameterError(
+        "the structure is not held by its boundary dofs (the interior's stiffness is "
+        "singular: a mechanism or a free part); add a dof that restrains it to the boundary"
+    )
+    if not sparse.issparse(stiffness):
+        ii, ib = np.ix_(interior, interior), np.ix_(interior, kept)
+        try:
+            factor = cho_factor(stiffness[ii])
+        except np.linalg.LinAlgError:
+            raise singular from None
+        constraint = -cho_solve(factor, stiffness[ib])
+        if not modes:
+            return constraint, None, None
+        values, vectors = eigh(stiffness[ii], mass[ii], subset_by_index=[0, modes - 1])
+        return constraint, values, _signed(vectors)
+    from scipy.sparse.linalg import eigsh, splu
+
+    k_ii = stiffness[interior][:, interior].tocsc()
+    m_ii = sparse.csr_matrix(mass)[interior][:, interior].tocsc()
+    try:
+        # symmetric ordering, no pivoting: K_ii is symmetric positive definite (measured on a
+        # 4000-dof beam: 4e-6 on the static tip flexibility against 6e-5 with splu's default
+        # and dense Cholesky, the matrix's conditioning, 1e14, being the limit)
+        factor = splu(k_ii, permc_spec="MMD_AT_PLUS_A", diag_pivot_thresh=0.0)
+    except RuntimeError:
+        raise singular from None
+    constraint = -factor.solve(stiffness[interior][:, kept].toarray())
+    if not modes:
+        return constraint, None, None
+    if modes >= interior.size - 1:  # ARPACK needs k < n - 1: small enough to go dense
+        values, vectors = eigh(k_ii.toarray(), m_ii.toarray(), subset_by_index=[0, modes - 1])
+        return constraint, values, _signed(vectors)
+    # a fixed start vector: ARPACK's default is random, and a config run again must repeat
+    values, vectors = eigsh(k_ii, k=modes, M=m_ii, sigma=0.0, which="LM", v0=np.ones(interior.size))
+    order = np.argsort(values)
+    values, vectors = values[order], vectors[:, order]
+    vectors /= np.sqrt(np.einsum("ij,ij->j", vectors, m_ii @ vectors))
+    return constraint, values, _signed(vectors)
+
+
+def _signed(vectors):
+    """Mode shapes with their largest entry positive (a convention: eigensolvers differ)."""
+    largest = vectors[np.argmax(np.abs(vectors), axis=0), np.arange(vectors.shape[1])]
+    return vectors * np.where(largest < 0.0, -1.0, 1.0)

@@ -150,3 +150,62 @@ def test_reduction_validation_names_the_problem():
         fd.craig_bampton(beam, [6], 1).dof(4)
     with pytest.raises(ParameterError, match="elements must be an integer"):
         fd.models.cantilever_beam(1.0, 0, 1.0, 1.0)
+
+
+def test_a_sparse_model_reduces_as_the_dense_one():
+    beam = fd.models.cantilever_beam(1.0, 12, 5.0, 1.0, stiffness_coefficient=1e-3)
+    matrices = fd.models.cantilever_matrices(1.0, 12, 5.0, 1.0)
+    model = {**matrices, "damping": 1e-3 * matrices["stiffness"]}
+    dense = fd.craig_bampton(beam, [22, 10], 4)
+    sparse = fd.craig_bampton(model, [22, 10], 4)
+    np.testing.assert_allclose(sparse.interior_frequencies, dense.interior_frequencies, rtol=1e-9)
+    np.testing.assert_allclose(
+        sparse.structure.natural_frequencies(), dense.structure.natural_frequencies(), rtol=1e-9
+    )
+    # the same basis (mode shapes signed alike: their largest entry positive), so the same
+    # reduced matrices
+    scale = np.abs(dense.transformation).max()
+    np.testing.assert_allclose(sparse.transformation, dense.transformation, atol=1e-9 * scale)
+    for name in ("mass", "stiffness", "damping"):
+        reduced = getattr(dense.structure, name)
+        np.testing.assert_allclose(
+            getattr(sparse.structure, name), reduced, atol=1e-9 * np.abs(reduced).max()
+        )
+    np.testing.assert_allclose(
+        sparse.transformation @ sparse.structure.ground_influence,
+        beam.ground_influence,
+        atol=1e-12,
+    )
+
+
+def test_a_large_sparse_beam_reduces_to_euler_bernoullis_frequencies():
+    # 4000 dofs: too many to hold densely at ease, quick to reduce sparsely (measured 3.6e-6,
+    # 1.6e-6, 9.3e-6 with 12 modes: the 4000-dof stiffness matrix's conditioning, about
+    # 1e13, bounds the first; 6 modes leave the third at 2.2e-4)
+    length, ei, rho_a = 2.0, 30.0, 1.5
+    matrices = fd.models.cantilever_matrices(length, 2000, ei, rho_a)
+    reduction = fd.craig_bampton(matrices, [2 * 1999], 12)
+    exact = CANTILEVER_ROOTS**2 * np.sqrt(ei / rho_a) / length**2
+    np.testing.assert_allclose(reduction.structure.natural_frequencies()[:3], exact, rtol=2e-5)
+    tip_flexibility = np.linalg.inv(reduction.structure.stiffness)[0, 0]
+    # exact for cubic elements but for rounding: the stiffness matrix's condition number is
+    # 1.4e14 (dense Cholesky: 5.5e-5; the sparse path's symmetric ordering: 4.5e-6)
+    assert tip_flexibility == pytest.approx(length**3 / (3 * ei), rel=2e-5)
+
+
+def test_bad_sparse_models_are_refused_naming_the_problem():
+    from scipy import sparse
+
+    matrices = fd.models.cantilever_matrices(1.0, 4, 1.0, 1.0)
+    with pytest.raises(ParameterError, match=r"missing keys \['stiffness'\]"):
+        fd.craig_bampton({"mass": matrices["mass"]}, [6], 1)
+    with pytest.raises(ParameterError, match=r"unknown keys \['colour'\]"):
+        fd.craig_bampton({**matrices, "colour": 1}, [6], 1)
+    lopsided = matrices["stiffness"].tolil()
+    lopsided[0, 1] += 1.0
+    with pytest.raises(ParameterError, match="stiffness must be symmetric"):
+        fd.craig_bampton({**matrices, "stiffness": lopsided.tocsr()}, [6], 1)
+    with pytest.raises(ParameterError, match="not held by its boundary"):
+        fd.craig_bampton({**matrices, "stiffness": sparse.csr_matrix((8, 8))}, [6], 1)
+    with pytest.raises(ParameterError, match="must be a Structure or a dict"):
+        fd.craig_bampton([1, 2], [0], 0)
