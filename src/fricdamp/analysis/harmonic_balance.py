@@ -34,7 +34,7 @@ from .. import __version__
 from .._records import unit as _unit
 from .._validate import dof_index, positive
 from ..errors import ParameterError
-from ..models import GROUND, Jenkins
+from ..models import GROUND, Chain, Jenkins, Oscillator, Structure
 from ..sim.aft import jenkins_histories
 
 
@@ -120,6 +120,8 @@ def harmonic_balance(
     max_evaluations : int
         Residual evaluations per frequency.
     """
+    if not isinstance(plant, (Oscillator, Chain, Structure)):
+        raise ParameterError(f"plant must be an Oscillator, a Chain or a Structure, got {plant!r}")
     contacts = list(contact) if isinstance(contact, (list, tuple)) else [contact]
     if not contacts or not all(isinstance(c, Jenkins) for c in contacts):
         raise ParameterError(
@@ -216,7 +218,7 @@ def harmonic_balance(
             return value, jac
 
         if start is None:
-            start = _linear_start(matrix, load, connection, kt, width, n)
+            start = _linear_start(matrix, load, connection, kt, width)
         solution = root(
             residual,
             start,
@@ -305,7 +307,7 @@ def _loop_work(u, f) -> float:
     return float(np.sum(0.5 * (f + np.roll(f, -1)) * du))
 
 
-def _linear_start(matrix, load, connection, kt, width, n):
+def _linear_start(matrix, load, connection, kt, width):
     """The linear solution with every damper stuck (kt added between its dofs)."""
     stuck = matrix.copy()
     for c in range(connection.shape[0]):

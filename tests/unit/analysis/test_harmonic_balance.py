@@ -142,6 +142,8 @@ def test_two_dampers_on_a_chain_approach_the_exact_steady_state():
 
 def test_bad_arguments_are_refused_naming_them():
     options = dict(force_amplitude=1.0, harmonics=3)
+    with pytest.raises(ParameterError, match="plant must be an Oscillator"):
+        harmonic_balance("beam", DAMPER, 1.0, [WN], **options)
     with pytest.raises(ParameterError, match="Jenkins element"):
         harmonic_balance(PLANT, fd.Coulomb(0.2), 1.0, [WN], **options)
     with pytest.raises(ParameterError, match="normal_force must give one"):
