@@ -16,7 +16,8 @@ It approximates what :func:`fricdamp.steady_state` solves exactly: with one harm
 the describing-function (equivalent stiffness and damping) solution of Griffin (1980); the
 truncation error falls as harmonics are added. Constant normal forces only (the laws of
 cases A-D change the normal force within the cycle from a memory, which the exact
-solver handles), and force excitation.
+solver handles); a harmonic force or a harmonic support motion (as frequency_sweep's
+force_amplitude and base_amplitude).
 
 References: J. H. Griffin, J. Eng. Power 102 (1980) 329-333; T. M. Cameron and J. H.
 Griffin, J. Appl. Mech. 56 (1989) 149-154; E. P. Petrov and D. J. Ewins, J. Turbomach.
@@ -46,21 +47,37 @@ class HarmonicBalance:
     coefficients: np.ndarray = _unit(
         "m", "Fourier coefficients per frequency and dof: [a0, a1, b1, ..., aH, bH]"
     )
-    receptance: np.ndarray = _unit("m/N", "complex first harmonic (a1 - i b1) / F0 of dof")
+    receptance: np.ndarray = _unit(
+        "m/N", "complex first harmonic (a1 - i b1) / F0 of dof; NaN under base motion"
+    )
+    transmissibility: np.ndarray = _unit(
+        "1", "complex first harmonic / Y of dof (absolute); NaN under a force"
+    )
     amplitude: np.ndarray = _unit("m", "max |x| of dof over the reconstructed period")
-    phase: np.ndarray = _unit("rad", "angle of the receptance")
+    phase: np.ndarray = _unit("rad", "angle of the receptance or transmissibility")
     friction_force_max: np.ndarray = _unit("N", "largest |friction force|, per contact")
     energy_per_cycle: np.ndarray = _unit("J", "friction work per period, per contact")
     stick_fraction: np.ndarray = _unit("1", "fraction of the samples stuck, per contact")
     converged: np.ndarray = _unit("", "the balance residual is below the tolerance")
-    residual: np.ndarray = _unit("1", "largest residual over the force amplitude")
+    residual: np.ndarray = _unit("1", "largest residual over the forcing's force scale")
     iterations: np.ndarray = _unit("1", "residual evaluations")
     harmonics: int = _unit("1", "harmonics H kept")
     samples: int = _unit("1", "time samples per period of the AFT")
-    force_amplitude: float = _unit("N")
+    force_amplitude: float = _unit("N", "NaN under base motion")
+    base_amplitude: float = _unit("m", "NaN under a force")
     dof: int = _unit("", "the response dof of receptance and amplitude")
     parameters: dict = _unit("", "what produced the result")
     version: str = _unit("", "fricdamp version")
+
+    @property
+    def excitation(self) -> str:
+        """ "force" or "base" (support motion)."""
+        return "force" if np.isnan(self.base_amplitude) else "base"
+
+    @property
+    def frequency_response(self) -> np.ndarray:
+        """The receptance (force) or the transmissibility (base motion)."""
+        return self.receptance if self.excitation == "force" else self.transmissibility
 
     def displacement(self, index: int, samples: int = 200) -> tuple[np.ndarray, np.ndarray]:
         """(time s, displacement (samples, dofs) m) over one period at frequency row index."""
@@ -82,7 +99,8 @@ def harmonic_balance(
     normal_force,
     omegas,
     *,
-    force_amplitude: float,
+    force_amplitude: float | None = None,
+    base_amplitude: float | None = None,
     harmonics: int,
     samples: int | None = None,
     excitation_dof: int = 0,
@@ -104,7 +122,11 @@ def harmonic_balance(
     omegas : array of float
         Forcing frequencies, rad/s (> 0; solved in the order given).
     force_amplitude : float
-        Harmonic force F0 cos(omega t) on ``excitation_dof``, N.
+        Harmonic force F0 cos(omega t) on ``excitation_dof``, N; or
+    base_amplitude : float
+        Harmonic support motion Y cos(omega t), m (absolute coordinates: the structure is
+        loaded by K r y + C r y', a contact to ground slides against r_dof y; r the plant's
+        ground_influence); exactly one of the two.
     harmonics : int
         Harmonics H kept (>= 1; 1 is the describing-function solution). No default: the
         truncation sets the accuracy.
@@ -138,7 +160,13 @@ def harmonic_balance(
     omegas = np.atleast_1d(np.asarray(omegas, dtype=float))
     if omegas.ndim != 1 or omegas.size == 0 or np.any(~np.isfinite(omegas)) or np.any(omegas <= 0):
         raise ParameterError(f"omegas must be frequencies > 0 (rad/s), got {omegas!r}")
-    force = positive("force_amplitude", force_amplitude)
+    if (force_amplitude is None) == (base_amplitude is None):
+        raise ParameterError(
+            "give exactly one of force_amplitude (N, a harmonic force) and base_amplitude "
+            f"(m, harmonic support motion), got {force_amplitude!r} and {base_amplitude!r}"
+        )
+    base = None if base_amplitude is None else positive("base_amplitude", base_amplitude)
+    force = None if force_amplitude is None else positive("force_amplitude", force_amplitude)
     if isinstance(harmonics, bool) or not isinstance(harmonics, (int, np.integer)) or harmonics < 1:
         raise ParameterError(f"harmonics must be an integer >= 1, got {harmonics!r}")
     h = int(harmonics)
@@ -172,8 +200,27 @@ def harmonic_balance(
             connection[c, item.other_dof] = -1.0
     kt = np.array([c.tangential_stiffness for c in contacts])
     limit = np.array([c.friction_coefficient for c in contacts]) * normals
-    load = np.zeros(n * width)
-    load[excitation_dof * width + 1] = force  # the cos coefficient of harmonic 1
+    influence = np.asarray(plant.ground_influence, dtype=float)
+    # a contact to ground slides against r_dof y: its deformation's cos-1 harmonic less r Y
+    offset = np.zeros((len(contacts), width))
+    if base is not None:
+        for c, item in enumerate(contacts):
+            if item.other_dof is None or item.other_dof == GROUND:
+                offset[c, 1] = influence[item.dof] * base
+
+    def loading(omega):
+        """The forcing's harmonics on every dof (n width), N."""
+        load = np.zeros((n, width))
+        if base is None:
+            load[excitation_dof, 1] = force  # the cos coefficient of harmonic 1
+        else:  # K r y + C r y' with y = Y cos(omega t)
+            load[:, 1] = stiffness @ influence * base
+            load[:, 2] = -omega * (damping @ influence) * base
+        return load.reshape(-1)
+
+    scale = (
+        force if base is None else max(float(np.max(np.abs(loading(omega)))) for omega in omegas)
+    )
 
     def linear(omega):
         """The structure's balance matrix (n width x n width) at omega."""
@@ -191,7 +238,7 @@ def harmonic_balance(
     def contact_forces(coefficients):
         """Friction force harmonics (contacts, width), their Jacobian (contacts, width,
         width) on the deformation harmonics, the sampled forces and stuck flags."""
-        deformation = connection @ coefficients.reshape(n, width)  # (contacts, width)
+        deformation = connection @ coefficients.reshape(n, width) - offset  # (contacts, width)
         u = deformation @ basis.T  # (contacts, samples)
         forces, jacobian, stuck = _jenkins(u, kt, limit, basis)
         return (
@@ -206,8 +253,9 @@ def harmonic_balance(
     start = None
     for omega in omegas:
         matrix = linear(omega)
+        load = loading(omega)
 
-        def residual(x, matrix=matrix):
+        def residual(x, matrix=matrix, load=load):
             harmonics_f, jac_f, *_ = contact_forces(x)
             value = matrix @ x - load
             jac = matrix.copy()
@@ -218,7 +266,7 @@ def harmonic_balance(
             return value, jac
 
         if start is None:
-            start = _linear_start(matrix, load, connection, kt, width)
+            start = _linear_start(matrix, load, connection, kt, width, offset)
         solution = root(
             residual,
             start,
@@ -228,14 +276,18 @@ def harmonic_balance(
         )
         x = solution.x
         value, _ = residual(x)
-        worst = float(np.max(np.abs(value)) / force)
+        worst = float(np.max(np.abs(value)) / scale)
         _, _, u, forces, stuck = contact_forces(x)
         rows.append((x.reshape(n, width), worst, int(solution.nfev), u, forces, stuck))
         start = x
 
     coefficients = np.array([r[0] for r in rows])
     first = coefficients[:, dof, 1] - 1j * coefficients[:, dof, 2]
-    receptance = first / force
+    receptance = first / force if base is None else np.full(first.shape, complex(np.nan, np.nan))
+    transmissibility = (
+        first / base if base is not None else np.full(first.shape, complex(np.nan, np.nan))
+    )
+    response = receptance if base is None else transmissibility
     fine = _basis(h, np.linspace(0.0, 2 * np.pi, 16 * width + 200, endpoint=False))
     amplitude = [float(np.max(np.abs(fine @ r[0][dof]))) for r in rows]
     energy = np.array(
@@ -245,8 +297,9 @@ def harmonic_balance(
         omega=omegas,
         coefficients=coefficients,
         receptance=receptance,
+        transmissibility=transmissibility,
         amplitude=np.array(amplitude),
-        phase=np.angle(receptance),
+        phase=np.angle(response),
         friction_force_max=np.array([np.max(np.abs(r[4]), axis=1) for r in rows]),
         energy_per_cycle=energy,
         stick_fraction=np.array([np.mean(r[5], axis=1) for r in rows]),
@@ -255,7 +308,8 @@ def harmonic_balance(
         iterations=np.array([r[2] for r in rows]),
         harmonics=h,
         samples=int(samples),
-        force_amplitude=force,
+        force_amplitude=float("nan") if force is None else force,
+        base_amplitude=float("nan") if base is None else base,
         dof=dof,
         parameters={
             "plant": plant,
@@ -307,10 +361,13 @@ def _loop_work(u, f) -> float:
     return float(np.sum(0.5 * (f + np.roll(f, -1)) * du))
 
 
-def _linear_start(matrix, load, connection, kt, width):
-    """The linear solution with every damper stuck (kt added between its dofs)."""
+def _linear_start(matrix, load, connection, kt, width, offset):
+    """The linear solution with every damper stuck (kt added between its dofs, and to the
+    moving support for a ground contact: its force kt (u - offset))."""
     stuck = matrix.copy()
+    load = load.copy()
     for c in range(connection.shape[0]):
         lift = np.kron(connection[c], np.eye(width))
         stuck += kt[c] * lift.T @ lift
+        load += kt[c] * lift.T @ offset[c]
     return np.linalg.solve(stuck, load)

@@ -110,25 +110,26 @@ def plot_sweep(sweep, *, title: str | None = None):
 
 
 def plot_harmonic_balance(balance, *, title: str | None = None):
-    """|receptance| (log) and phase of a harmonic balance against frequency; points whose
-    residual stayed above the tolerance crossed."""
+    """|receptance| or |transmissibility| (log) and phase of a harmonic balance against
+    frequency; points whose residual stayed above the tolerance crossed."""
     import numpy as np
 
     plt = _pyplot()
     figure, axes = plt.subplots(2, 1, sharex=True, figsize=(8, 6), layout="constrained")
     f = balance.omega / (2 * np.pi)
-    axes[0].semilogy(
-        f, np.abs(balance.receptance), label=f"harmonic balance, H = {balance.harmonics}"
-    )
+    response = balance.frequency_response
+    axes[0].semilogy(f, np.abs(response), label=f"harmonic balance, H = {balance.harmonics}")
     axes[1].plot(f, np.degrees(balance.phase))
     bad = ~balance.converged
     if bad.any():
-        axes[0].semilogy(f[bad], np.abs(balance.receptance[bad]), "rx", label="not converged")
-    axes[0].set_ylabel("|receptance| (m/N)")
+        axes[0].semilogy(f[bad], np.abs(response[bad]), "rx", label="not converged")
+    force = balance.excitation == "force"
+    axes[0].set_ylabel("|receptance| (m/N)" if force else "|transmissibility| (1)")
     axes[1].set_ylabel("phase (deg)")
     axes[1].set_xlabel("frequency (Hz)")
     axes[0].legend()
-    axes[0].set_title(title or f"fricdamp {balance.version}: F0 = {balance.force_amplitude:g} N")
+    drive = f"F0 = {balance.force_amplitude:g} N" if force else f"Y0 = {balance.base_amplitude:g} m"
+    axes[0].set_title(title or f"fricdamp {balance.version}: {drive}")
     return figure
 
 

@@ -140,8 +140,43 @@ def test_two_dampers_on_a_chain_approach_the_exact_steady_state():
     np.testing.assert_allclose(balance.energy_per_cycle[0], exact.energy_per_cycle, rtol=2e-3)
 
 
+def test_support_motion_gives_the_transmissibility():
+    omegas = np.linspace(0.5, 2.0, 7) * WN
+    c, kt = PLANT.damping, DAMPER.tangential_stiffness
+    options = dict(base_amplitude=1e-3, harmonics=3)
+    free = harmonic_balance(PLANT, DAMPER, 0.0, omegas, **options)
+    stuck = harmonic_balance(PLANT, DAMPER, 1e6, omegas, **options)
+    for balance, k in ((free, STIFFNESS), (stuck, STIFFNESS + kt)):
+        # a damper to the moving support: the stuck one is a spring kt to it
+        expected = (k + 1j * c * omegas) / (k - MASS * omegas**2 + 1j * c * omegas)
+        np.testing.assert_allclose(balance.transmissibility, expected, rtol=1e-10)
+        assert balance.excitation == "base" and np.isnan(balance.receptance).all()
+    # stick-slip: towards the exact base-motion sweep as harmonics are added
+    exact = fd.frequency_sweep(
+        PLANT,
+        DAMPER,
+        fd.laws.Passive(NORMAL),
+        omegas,
+        base_amplitude=1e-3,
+        jobs=1,
+        progress=False,
+        steps_per_period=400,
+    )
+    errors = []
+    for harmonics in (1, 15):
+        balance = harmonic_balance(
+            PLANT, DAMPER, NORMAL, omegas, base_amplitude=1e-3, harmonics=harmonics
+        )
+        errors.append(np.max(np.abs(balance.transmissibility / exact.transmissibility - 1)))
+    # measured: 1.2e-3 with one harmonic, 3.9e-6 with fifteen
+    assert errors[0] > 5e-4 and errors[1] < 1e-5
+    balance.plot()
+
+
 def test_bad_arguments_are_refused_naming_them():
     options = dict(force_amplitude=1.0, harmonics=3)
+    with pytest.raises(ParameterError, match="exactly one of force_amplitude"):
+        harmonic_balance(PLANT, DAMPER, 1.0, [WN], harmonics=3)
     with pytest.raises(ParameterError, match="plant must be an Oscillator"):
         harmonic_balance("beam", DAMPER, 1.0, [WN], **options)
     with pytest.raises(ParameterError, match="Jenkins element"):
