@@ -1,9 +1,10 @@
-"""Analysis: periodic steady state (exact, and by harmonic balance), frequency sweeps,
-hysteresis loops, law metrics, parameter studies and time-history studies."""
+"""Analysis: periodic steady state (exact, and by harmonic balance), nonlinear modes,
+frequency sweeps, hysteresis loops, law metrics, parameter studies and time-history studies."""
 
 from .harmonic_balance import HarmonicBalance, harmonic_balance
 from .hysteresis import HysteresisLoop, hysteresis_loop
 from .metrics import CycleMetrics, cycle_metrics, peak_reduction
+from .nonlinear_mode import ModalSynthesis, NonlinearMode, nonlinear_mode
 from .response import absolute_acceleration
 from .steady_state import SteadyState, steady_state
 from .study import Combination, ParameterStudy, grid_combinations, parameter_study
@@ -16,6 +17,8 @@ __all__ = [
     "FrequencySweep",
     "HarmonicBalance",
     "HysteresisLoop",
+    "ModalSynthesis",
+    "NonlinearMode",
     "ParameterStudy",
     "SteadyState",
     "TimeHistoryStudy",
@@ -25,6 +28,7 @@ __all__ = [
     "grid_combinations",
     "harmonic_balance",
     "hysteresis_loop",
+    "nonlinear_mode",
     "parameter_study",
     "peak_reduction",
     "steady_state",

@@ -142,21 +142,7 @@ def harmonic_balance(
     max_evaluations : int
         Residual evaluations per frequency.
     """
-    if not isinstance(plant, (Oscillator, Chain, Structure)):
-        raise ParameterError(f"plant must be an Oscillator, a Chain or a Structure, got {plant!r}")
-    contacts = list(contact) if isinstance(contact, (list, tuple)) else [contact]
-    if not contacts or not all(isinstance(c, Jenkins) for c in contacts):
-        raise ParameterError(
-            f"contact must be a Jenkins element or a list of them, got {contact!r}; the "
-            "harmonic balance marches each element's spring and slider"
-        )
-    normals = np.atleast_1d(np.asarray(normal_force, dtype=float))
-    if normals.size == 1 and len(contacts) > 1:
-        normals = np.full(len(contacts), normals[0])
-    if normals.size != len(contacts) or not np.all(np.isfinite(normals)) or np.any(normals < 0):
-        raise ParameterError(
-            f"normal_force must give one finite value >= 0 (N) per contact, got {normal_force!r}"
-        )
+    contacts, normals = _dampers(plant, contact, normal_force)
     omegas = np.atleast_1d(np.asarray(omegas, dtype=float))
     if omegas.ndim != 1 or omegas.size == 0 or np.any(~np.isfinite(omegas)) or np.any(omegas <= 0):
         raise ParameterError(f"omegas must be frequencies > 0 (rad/s), got {omegas!r}")
@@ -167,25 +153,13 @@ def harmonic_balance(
         )
     base = None if base_amplitude is None else positive("base_amplitude", base_amplitude)
     force = None if force_amplitude is None else positive("force_amplitude", force_amplitude)
-    if isinstance(harmonics, bool) or not isinstance(harmonics, (int, np.integer)) or harmonics < 1:
-        raise ParameterError(f"harmonics must be an integer >= 1, got {harmonics!r}")
-    h = int(harmonics)
-    samples = max(128, 64 * h) if samples is None else samples
-    if isinstance(samples, bool) or not isinstance(samples, (int, np.integer)) or samples < 4 * h:
-        raise ParameterError(
-            f"samples must be an integer >= 4 harmonics ({4 * h}), got {samples!r}"
-        )
+    h, samples = _harmonic_settings(harmonics, samples)
     n = plant.n_dof
     excitation_dof = dof_index("excitation_dof", excitation_dof)
     dof = dof_index("dof", dof)
     for name, value in (("excitation_dof", excitation_dof), ("dof", dof)):
         if value >= n:
             raise ParameterError(f"{name} must be < {n} (the plant's dofs), got {value}")
-    for index, item in enumerate(contacts):
-        for name in ("dof", "other_dof"):
-            value = getattr(item, name)
-            if value is not None and value != GROUND and value >= n:
-                raise ParameterError(f"contact[{index}].{name} must be < {n}, got {value}")
     tolerance = positive("tolerance", tolerance)
 
     mass, stiffness, damping = plant.mass_matrix(), plant.stiffness_matrix(), plant.damping_matrix()
@@ -193,13 +167,7 @@ def harmonic_balance(
     theta = 2 * np.pi * np.arange(samples) / samples
     basis = _basis(h, theta)  # (samples, width): x(theta_j) = basis[j] @ a
     projection = np.linalg.pinv(basis)  # (width, samples): exact for the sampled harmonics
-    connection = np.zeros((len(contacts), n))
-    for c, item in enumerate(contacts):
-        connection[c, item.dof] = 1.0
-        if item.other_dof is not None and item.other_dof != GROUND:
-            connection[c, item.other_dof] = -1.0
-    kt = np.array([c.tangential_stiffness for c in contacts])
-    limit = np.array([c.friction_coefficient for c in contacts]) * normals
+    connection, kt, limit = _connection(contacts, normals, n)
     influence = np.asarray(plant.ground_influence, dtype=float)
     # a contact to ground slides against r_dof y: its deformation's cos-1 harmonic less r Y
     offset = np.zeros((len(contacts), width))
@@ -222,48 +190,15 @@ def harmonic_balance(
         force if base is None else max(float(np.max(np.abs(loading(omega)))) for omega in omegas)
     )
 
-    def linear(omega):
-        """The structure's balance matrix (n width x n width) at omega."""
-        matrix = np.kron(stiffness, np.eye(width))
-        for k in range(1, h + 1):
-            block = np.zeros((width, width))
-            block[2 * k - 1, 2 * k - 1] = block[2 * k, 2 * k] = 1.0
-            matrix -= (k * omega) ** 2 * np.kron(mass, block)
-            rotation = np.zeros((width, width))
-            rotation[2 * k - 1, 2 * k] = k * omega  # cos row: + k w C b
-            rotation[2 * k, 2 * k - 1] = -k * omega  # sin row: - k w C a
-            matrix += np.kron(damping, rotation)
-        return matrix
-
-    def contact_forces(coefficients):
-        """Friction force harmonics (contacts, width), their Jacobian (contacts, width,
-        width) on the deformation harmonics, the sampled forces and stuck flags."""
-        deformation = connection @ coefficients.reshape(n, width) - offset  # (contacts, width)
-        u = deformation @ basis.T  # (contacts, samples)
-        forces, jacobian, stuck = _jenkins(u, kt, limit, basis)
-        return (
-            forces @ projection.T,
-            np.einsum("ws,csv->cwv", projection, jacobian),
-            u,
-            forces,
-            stuck,
-        )
-
     rows = []
     start = None
     for omega in omegas:
-        matrix = linear(omega)
+        matrix = _balance_matrix(mass, stiffness, damping, omega, h)
         load = loading(omega)
 
         def residual(x, matrix=matrix, load=load):
-            harmonics_f, jac_f, *_ = contact_forces(x)
-            value = matrix @ x - load
-            jac = matrix.copy()
-            for c in range(len(contacts)):
-                lift = np.kron(connection[c], np.eye(width))  # (width, n width)
-                value += lift.T @ harmonics_f[c]
-                jac += lift.T @ jac_f[c] @ lift
-            return value, jac
+            forces, jac, *_ = _friction(x, connection, offset, basis, projection, kt, limit)
+            return matrix @ x - load + forces, matrix + jac
 
         if start is None:
             start = _linear_start(matrix, load, connection, kt, width, offset)
@@ -277,7 +212,7 @@ def harmonic_balance(
         x = solution.x
         value, _ = residual(x)
         worst = float(np.max(np.abs(value)) / scale)
-        _, _, u, forces, stuck = contact_forces(x)
+        _, _, u, forces, stuck = _friction(x, connection, offset, basis, projection, kt, limit)
         rows.append((x.reshape(n, width), worst, int(solution.nfev), u, forces, stuck))
         start = x
 
@@ -320,6 +255,97 @@ def harmonic_balance(
         },
         version=__version__,
     )
+
+
+def _dampers(plant, contact, normal_force) -> tuple[list, np.ndarray]:
+    """The validated Jenkins dampers on ``plant`` and their normal forces (one per damper)."""
+    if not isinstance(plant, (Oscillator, Chain, Structure)):
+        raise ParameterError(f"plant must be an Oscillator, a Chain or a Structure, got {plant!r}")
+    contacts = list(contact) if isinstance(contact, (list, tuple)) else [contact]
+    if not contacts or not all(isinstance(c, Jenkins) for c in contacts):
+        raise ParameterError(
+            f"contact must be a Jenkins element or a list of them, got {contact!r}; the "
+            "harmonic balance marches each element's spring and slider"
+        )
+    normals = np.atleast_1d(np.asarray(normal_force, dtype=float))
+    if normals.size == 1 and len(contacts) > 1:
+        normals = np.full(len(contacts), normals[0])
+    if normals.size != len(contacts) or not np.all(np.isfinite(normals)) or np.any(normals < 0):
+        raise ParameterError(
+            f"normal_force must give one finite value >= 0 (N) per contact, got {normal_force!r}"
+        )
+    n = plant.n_dof
+    for index, item in enumerate(contacts):
+        for name in ("dof", "other_dof"):
+            value = getattr(item, name)
+            if value is not None and value != GROUND and value >= n:
+                raise ParameterError(f"contact[{index}].{name} must be < {n}, got {value}")
+    return contacts, normals
+
+
+def _harmonic_settings(harmonics, samples) -> tuple[int, int]:
+    """Harmonics H (>= 1) and AFT samples per period (default 64 H, at least 128)."""
+    if isinstance(harmonics, bool) or not isinstance(harmonics, (int, np.integer)) or harmonics < 1:
+        raise ParameterError(f"harmonics must be an integer >= 1, got {harmonics!r}")
+    h = int(harmonics)
+    samples = max(128, 64 * h) if samples is None else samples
+    if isinstance(samples, bool) or not isinstance(samples, (int, np.integer)) or samples < 4 * h:
+        raise ParameterError(
+            f"samples must be an integer >= 4 harmonics ({4 * h}), got {samples!r}"
+        )
+    return h, int(samples)
+
+
+def _connection(contacts, normals, n) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Each damper's deformation as a row over the dofs (contacts, n), kt (N/m) and slip
+    limit mu N (N)."""
+    connection = np.zeros((len(contacts), n))
+    for c, item in enumerate(contacts):
+        connection[c, item.dof] = 1.0
+        if item.other_dof is not None and item.other_dof != GROUND:
+            connection[c, item.other_dof] = -1.0
+    kt = np.array([c.tangential_stiffness for c in contacts])
+    limit = np.array([c.friction_coefficient for c in contacts]) * normals
+    return connection, kt, limit
+
+
+def _balance_matrix(mass, stiffness, damping, omega, h) -> np.ndarray:
+    """The linear structure's balance matrix (n width x n width, width = 2 H + 1) at omega:
+    harmonic k's cos and sin rows of K - (k omega)^2 M and k omega C."""
+    width = 2 * h + 1
+    matrix = np.kron(stiffness, np.eye(width))
+    for k in range(1, h + 1):
+        block = np.zeros((width, width))
+        block[2 * k - 1, 2 * k - 1] = block[2 * k, 2 * k] = 1.0
+        matrix -= (k * omega) ** 2 * np.kron(mass, block)
+        matrix += np.kron(damping, _rotation(k, omega, width))
+    return matrix
+
+
+def _rotation(k, omega, width) -> np.ndarray:
+    """d/dt on harmonic k's coefficients (width x width): cos row + k w b, sin row - k w a."""
+    rotation = np.zeros((width, width))
+    rotation[2 * k - 1, 2 * k] = k * omega
+    rotation[2 * k, 2 * k - 1] = -k * omega
+    return rotation
+
+
+def _friction(coefficients, connection, offset, basis, projection, kt, limit):
+    """The dampers' force harmonics on the dofs (n width), their Jacobian on the dof
+    harmonics (n width x n width), and per damper the sampled deformations, forces and
+    stuck flags, for dof coefficients (n width) and each damper's deformation offset
+    (contacts, width)."""
+    width = basis.shape[1]
+    deformation = connection @ coefficients.reshape(-1, width) - offset  # (contacts, width)
+    u = deformation @ basis.T  # (contacts, samples)
+    forces, jacobian, stuck = _jenkins(u, kt, limit, basis)
+    harmonics = forces @ projection.T  # (contacts, width)
+    derivative = np.einsum("ws,csv->cwv", projection, jacobian)  # (contacts, width, width)
+    # each damper's force enters its dofs' balance with its connection row's signs
+    vector = (connection.T @ harmonics).reshape(-1)
+    matrix = np.einsum("ci,cj,cwv->iwjv", connection, connection, derivative)
+    size = vector.size
+    return vector, matrix.reshape(size, size), u, forces, stuck
 
 
 def _basis(h: int, theta: np.ndarray) -> np.ndarray:

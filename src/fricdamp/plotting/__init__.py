@@ -133,6 +133,35 @@ def plot_harmonic_balance(balance, *, title: str | None = None):
     return figure
 
 
+def plot_nonlinear_mode(mode, *, title: str | None = None):
+    """A nonlinear mode's natural frequency (Hz) and damping ratio against its modal
+    amplitude (log); amplitudes whose residual stayed above the tolerance crossed."""
+    import numpy as np
+
+    plt = _pyplot()
+    figure, axes = plt.subplots(2, 1, sharex=True, figsize=(8, 6), layout="constrained")
+    q = mode.modal_amplitude
+    axes[0].semilogx(q, mode.frequency / (2 * np.pi), label=f"H = {mode.harmonics}")
+    for value, style, label in (
+        (mode.linear_frequency, "--", "dampers stuck"),
+        (mode.free_frequency, ":", "dampers free"),
+    ):
+        axes[0].axhline(value / (2 * np.pi), color="k", lw=1, ls=style, label=label)
+    axes[1].semilogx(q, mode.damping_ratio)
+    bad = ~mode.converged
+    if bad.any():
+        axes[0].semilogx(q[bad], mode.frequency[bad] / (2 * np.pi), "rx", label="not converged")
+        axes[1].semilogx(q[bad], mode.damping_ratio[bad], "rx")
+    axes[0].set_ylabel("natural frequency (Hz)")
+    axes[1].set_ylabel("damping ratio (1)")
+    axes[1].set_xlabel("modal amplitude q (m kg^0.5)")
+    axes[0].legend()
+    for axis in axes:
+        axis.grid(True, which="both", alpha=0.3)
+    axes[0].set_title(title or f"fricdamp {mode.version}: mode {mode.mode} against amplitude")
+    return figure
+
+
 def plot_loop(loop, *, normalised: bool = True, axis=None, label: str | None = None):
     """A hysteresis loop; normalised u/U against f/(kt U) when kt is known."""
     plt = _pyplot()

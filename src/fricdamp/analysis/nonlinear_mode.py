@@ -1,0 +1,539 @@
+"""Amplitude-dependent modal properties of a structure with passive Jenkins dampers
+(nonlinear modal analysis), and what they predict: forced resonance and free decay.
+
+A friction-damped mode is not periodic (it decays), so its frequency and damping ratio at
+an amplitude are defined through a periodic motion that an artificial negative
+mass-proportional damping keeps alive: the extended periodic motion concept (EPMC, Krack
+2015),
+
+    M x'' + (C - xi M) x' + K x + f(x) = 0,
+
+solved by multi-harmonic balance (the AFT of :mod:`fricdamp.analysis.harmonic_balance`)
+for x(t), the frequency omega and xi, with the first harmonic's mass-weighted magnitude
+fixed at the modal amplitude q (x1^H M x1 = q^2, x1 = a1 - i b1) and its sine
+coefficient at one dof set to zero (the phase). The damping ratio is xi / (2 omega): the
+energy xi takes out of the motion per cycle is what the dampers and C dissipate. Started
+from the linear mode of the structure with its loaded dampers stuck, continued in q.
+
+With one harmonic on one dof it is the describing-function result omega^2 = (k +
+Re D(q)) / m, xi = (c + Im D(q) / omega) / m (Griffin 1980). From the modal properties,
+single-nonlinear-mode theory gives the forced response near the mode's resonance at any
+force level, (omega^2 - Omega^2 + 2 i zeta omega Omega) q = phi^H F, phi = x1 / q, and the
+envelope of a free decay, dq/dt = -zeta omega q (slow-flow averaging, zeta small).
+
+References: M. Krack, Comput. Struct. 154 (2015) 59-71; M. Krack, L. Panning-von
+Scheidt, J. Wallaschek, J. Sound Vib. 332 (2013) 6798-6814; J. H. Griffin, J. Eng. Power
+102 (1980) 329-333.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from scipy.linalg import eigh
+from scipy.optimize import root
+
+from .. import __version__
+from .._records import unit as _unit
+from .._validate import dof_index, positive
+from ..errors import ParameterError
+from .harmonic_balance import (
+    _balance_matrix,
+    _basis,
+    _connection,
+    _dampers,
+    _friction,
+    _harmonic_settings,
+    _loop_work,
+    _rotation,
+)
+
+# steps of the modal amplitude between solves, at most this ratio (continuation), and
+# how often a failed step is halved (in log q) before the amplitude is given up
+MAX_RATIO = 1.25
+MAX_HALVINGS = 10
+
+
+@dataclass(frozen=True)
+class NonlinearMode:
+    """One mode's frequency and damping ratio against its amplitude (one row per modal
+    amplitude), from :func:`nonlinear_mode`."""
+
+    modal_amplitude: np.ndarray = _unit(
+        "m kg^0.5", "q: the first harmonic's mass-weighted magnitude sqrt(x1^H M x1)"
+    )
+    frequency: np.ndarray = _unit("rad/s", "the mode's natural frequency at q")
+    damping_ratio: np.ndarray = _unit("1", "xi / (2 omega): energy lost per cycle, as a ratio")
+    coefficients: np.ndarray = _unit(
+        "m", "Fourier coefficients per amplitude and dof: [a0, a1, b1, ..., aH, bH]"
+    )
+    mode_shape: np.ndarray = _unit(
+        "kg^-0.5", "complex first harmonic x1 / q per dof (phi^H M phi = 1)"
+    )
+    amplitude: np.ndarray = _unit("m", "max |x| per dof over the period")
+    energy_per_cycle: np.ndarray = _unit("J", "friction work per cycle, per contact")
+    dissipation_per_cycle: np.ndarray = _unit(
+        "J", "energy the negative damping xi M puts in per cycle (= friction + viscous)"
+    )
+    viscous_energy_per_cycle: np.ndarray = _unit("J", "work of the structure's damping C per cycle")
+    stick_fraction: np.ndarray = _unit("1", "fraction of the samples stuck, per contact")
+    converged: np.ndarray = _unit("", "the balance residual is below the tolerance")
+    residual: np.ndarray = _unit("1", "largest relative residual")
+    iterations: np.ndarray = _unit("1", "residual evaluations (steps to this amplitude)")
+    linear_frequency: float = _unit("rad/s", "the mode with the loaded dampers stuck")
+    free_frequency: float = _unit("rad/s", "the same mode with every damper free")
+    mode: int = _unit("", "mode number (0: lowest) of the structure with dampers stuck")
+    phase_dof: int = _unit("", "dof whose first-harmonic sine coefficient is zero")
+    harmonics: int = _unit("1", "harmonics H kept")
+    samples: int = _unit("1", "time samples per period of the AFT")
+    parameters: dict = _unit("", "what produced the result")
+    version: str = _unit("", "fricdamp version")
+
+    def forced_response(
+        self,
+        force_amplitude: float,
+        *,
+        excitation_dof: int = 0,
+        dof: int | None = None,
+        damping: str = "hysteretic",
+    ):
+        """The forced response near this mode's resonance under F0 cos(Omega t) on
+        ``excitation_dof`` by single-nonlinear-mode theory (``ModalSynthesis``): at each
+        modal amplitude q the (up to two) Omega at which |omega^2 - Omega^2 + i d(Omega)|
+        q = |phi^H F|, and the resonance where the two meet.
+
+        ``damping`` says how the modal damping xi = 2 zeta omega scales with the forcing
+        frequency: "hysteretic" (default) keeps the dampers' share of it rate-independent,
+        as friction is (d = xi_f omega + xi_v Omega, the shares from the friction and the
+        viscous energy per cycle; with one harmonic on one dof this is the describing
+        function's forced response exactly); "viscous" treats all of it as viscous (d = xi
+        Omega, Krack et al. 2013). The two agree at Omega = omega(q), so at the resonance
+        to first order; off it the viscous form is off by the friction share times |1 -
+        Omega / omega|. Valid near the resonance of a well-separated mode (the other
+        modes' share of the response is left out)."""
+        from scipy.optimize import brentq
+
+        force = positive("force_amplitude", force_amplitude)
+        if damping not in ("hysteretic", "viscous"):
+            raise ParameterError(f"damping must be 'hysteretic' or 'viscous', got {damping!r}")
+        n = self.mode_shape.shape[1]
+        excitation_dof = dof_index("excitation_dof", excitation_dof)
+        dof = self.phase_dof if dof is None else dof_index("dof", dof)
+        for name, value in (("excitation_dof", excitation_dof), ("dof", dof)):
+            if value >= n:
+                raise ParameterError(f"{name} must be < {n} (the plant's dofs), got {value}")
+        keep = self.converged
+        q = self.modal_amplitude[keep]
+        omega = self.frequency[keep]
+        xi = 2.0 * self.damping_ratio[keep] * omega
+        total = self.energy_per_cycle[keep].sum(axis=1) + self.viscous_energy_per_cycle[keep]
+        share = (
+            np.ones_like(q)
+            if damping == "viscous"
+            else np.divide(
+                self.viscous_energy_per_cycle[keep],
+                total,
+                out=np.ones_like(q),
+                where=total > 0,
+            )
+        )
+        xi_viscous, xi_friction = xi * share, xi * (1.0 - share)
+        shape = self.mode_shape[keep]
+        target = np.abs(shape[:, excitation_dof]) * force / q  # |phi^H F| / q
+
+        def modulus(big, i):
+            """|omega^2 - Omega^2 + i d(Omega)|^2 at Omega = big."""
+            imaginary = xi_viscous[i] * big + xi_friction[i] * omega[i]
+            return (omega[i] ** 2 - big**2) ** 2 + imaginary**2
+
+        rows, least, margin = [], np.empty(q.size), np.empty(q.size)
+        for i in range(q.size):
+            # the modulus's least value over Omega >= 0: at 0 or where d/dOmega vanishes,
+            # 4 W^3 + (2 xv^2 - 4 w^2) W + 2 xv xf w = 0
+            candidates = [0.0] + [
+                float(r.real)
+                for r in np.roots(
+                    [
+                        4.0,
+                        0.0,
+                        2 * xi_viscous[i] ** 2 - 4 * omega[i] ** 2,
+                        2 * xi_viscous[i] * xi_friction[i] * omega[i],
+                    ]
+                )
+                if abs(r.imag) <= 1e-9 * omega[i] and r.real > 0
+            ]
+            least[i] = min(candidates, key=lambda big, i=i: modulus(big, i))
+            margin[i] = modulus(least[i], i) / target[i] ** 2 - 1.0
+            if margin[i] > 0:
+                continue  # above the resonance amplitude: no forcing frequency reaches q
+
+            def excess(big, i=i):
+                return modulus(big, i) / target[i] ** 2 - 1.0
+
+            if excess(0.0) > 0 and least[i] > 0:
+                rows.append((-1, i, brentq(excess, 0.0, least[i], xtol=1e-15 * omega[i])))
+            high = 2.0 * max(least[i], omega[i])
+            while excess(high) <= 0:
+                high *= 2.0
+            rows.append((1, i, brentq(excess, least[i], high, xtol=1e-15 * omega[i])))
+        rows.sort(key=lambda row: (row[0], row[1] if row[0] < 0 else -row[1]))
+        branch = np.array([r[0] for r in rows], dtype=int)
+        index = np.array([r[1] for r in rows], dtype=int)
+        big_omega = np.array([r[2] for r in rows], dtype=float)
+        dynamic = (
+            omega[index] ** 2
+            - big_omega**2
+            + 1j * (xi_viscous[index] * big_omega + xi_friction[index] * omega[index])
+        )
+        modal = np.conj(shape[index, excitation_dof]) * force / dynamic  # complex q
+        first = modal[:, None] * shape[index]
+        # the resonance: the largest amplitude reached, where the margin (least modulus
+        # over the one q needs, less 1) turns positive for good (interpolated in ln q)
+        resonance = (np.nan, np.nan, np.nan)
+        turns = np.flatnonzero((margin[:-1] <= 0) & (margin[1:] > 0))
+        if turns.size and np.all(margin[turns[-1] + 1 :] > 0):
+            i = int(turns[-1])
+            fraction = margin[i] / (margin[i] - margin[i + 1])
+            log_peak = np.log(q[i]) + fraction * (np.log(q[i + 1]) - np.log(q[i]))
+            q_peak = float(np.exp(log_peak))
+            omega_peak = least[i] + fraction * (least[i + 1] - least[i])
+            shape_peak = np.interp(log_peak, np.log(q), np.abs(shape[:, dof]))
+            resonance = (q_peak, float(omega_peak), q_peak * float(shape_peak) / force)
+        return ModalSynthesis(
+            omega=big_omega,
+            modal_amplitude=q[index],
+            branch=branch,
+            first_harmonic=first,
+            receptance=first[:, dof] / force,
+            peak_modal_amplitude=resonance[0],
+            peak_omega=resonance[1],
+            peak_receptance=resonance[2],
+            force_amplitude=force,
+            excitation_dof=excitation_dof,
+            dof=dof,
+            damping=damping,
+            version=self.version,
+        )
+
+    def free_decay(self, initial_amplitude: float, time) -> np.ndarray:
+        """The envelope q(t) of a free decay from modal amplitude ``initial_amplitude`` at
+        t = 0 over ``time`` (s, ascending from 0), by slow-flow averaging: d ln q / dt =
+        -zeta(q) omega(q), zeta and omega interpolated linearly in ln q. Below the
+        smallest amplitude solved the properties are held at its values; the decay may not
+        start above the largest."""
+        from scipy.integrate import solve_ivp
+
+        q0 = positive("initial_amplitude", initial_amplitude)
+        time = np.asarray(time, dtype=float)
+        if time.ndim != 1 or time.size == 0 or time[0] != 0 or np.any(np.diff(time) <= 0):
+            raise ParameterError(f"time must ascend from 0 (s), got {time!r}")
+        keep = self.converged
+        log_q = np.log(self.modal_amplitude[keep])
+        if log_q.size == 0:
+            raise ParameterError("no converged amplitude to interpolate the decay from")
+        if np.log(q0) > log_q[-1] + 1e-12:
+            raise ParameterError(
+                f"initial_amplitude {q0!r} lies above the largest amplitude solved "
+                f"({np.exp(log_q[-1])!r}); solve the mode up to it"
+            )
+        rate = self.damping_ratio[keep] * self.frequency[keep]
+
+        def slope(_, y):
+            return [-np.interp(y[0], log_q, rate)]
+
+        solution = solve_ivp(
+            slope, (0.0, time[-1]), [np.log(q0)], t_eval=time, rtol=1e-10, atol=1e-12
+        )
+        return np.exp(solution.y[0])
+
+    def plot(self, *, title: str | None = None):
+        """Frequency and damping ratio against modal amplitude (matplotlib Figure)."""
+        from ..plotting import plot_nonlinear_mode
+
+        return plot_nonlinear_mode(self, title=title)
+
+
+@dataclass(frozen=True)
+class ModalSynthesis:
+    """A forced response predicted from a :class:`NonlinearMode` (single-nonlinear-mode
+    theory): points along the response curve, below the resonance (branch -1, amplitude
+    rising) then above it (branch +1, amplitude falling)."""
+
+    omega: np.ndarray = _unit("rad/s", "forcing frequency of each point")
+    modal_amplitude: np.ndarray = _unit("m kg^0.5", "|q| of each point")
+    branch: np.ndarray = _unit("", "-1 below the resonance, +1 above")
+    first_harmonic: np.ndarray = _unit("m", "complex first harmonic per dof")
+    receptance: np.ndarray = _unit("m/N", "first harmonic of dof / F0")
+    peak_modal_amplitude: float = _unit("m kg^0.5", "q at the resonance (NaN: not reached)")
+    peak_omega: float = _unit("rad/s", "forcing frequency of the resonance")
+    peak_receptance: float = _unit("m/N", "|receptance| of dof at the resonance")
+    force_amplitude: float = _unit("N", "F0")
+    excitation_dof: int = _unit("", "the forced dof")
+    dof: int = _unit("", "the response dof of receptance")
+    damping: str = _unit("", "how the modal damping scales with Omega: hysteretic or viscous")
+    version: str = _unit("", "fricdamp version")
+
+
+def nonlinear_mode(
+    plant,
+    contact,
+    normal_force,
+    amplitudes,
+    *,
+    harmonics: int,
+    mode: int = 0,
+    samples: int | None = None,
+    phase_dof: int | None = None,
+    tolerance: float = 1e-10,
+    max_evaluations: int = 400,
+) -> NonlinearMode:
+    """A mode's natural frequency and damping ratio at each modal amplitude, for a
+    structure with passive Jenkins dampers (extended periodic motion concept by harmonic
+    balance; see the module's docstring).
+
+    Parameters
+    ----------
+    plant : Oscillator, Chain or Structure
+    contact : Jenkins or list of Jenkins
+    normal_force : float or list of float
+        Constant normal force per contact, N (>= 0).
+    amplitudes : array of float
+        Modal amplitudes q (m kg^0.5: x1^H M x1 = q^2; for a unit mass on one dof, the
+        displacement amplitude in m), > 0 and ascending. Solved in order, continued from
+        the stuck linear mode below the first damper's slip onset (steps of at most 1.25
+        in q, halved where a solve fails).
+    harmonics : int
+        Harmonics H kept (1: the describing function). No default.
+    mode : int
+        Which mode, counted from the lowest of the structure with its loaded dampers stuck.
+    samples : int, optional
+        AFT samples per period (default 64 H, at least 128).
+    phase_dof : int, optional
+        The dof whose first-harmonic sine coefficient is held at zero (default: the
+        largest entry of the stuck mode shape).
+    tolerance : float
+        Largest residual to count as converged, relative (balance residual over
+        omega^2 max M_ii q, normalisation residuals as fractions).
+    max_evaluations : int
+        Residual evaluations per solve.
+    """
+    contacts, normals = _dampers(plant, contact, normal_force)
+    amplitudes = np.atleast_1d(np.asarray(amplitudes, dtype=float))
+    if (
+        amplitudes.ndim != 1
+        or amplitudes.size == 0
+        or not np.all(np.isfinite(amplitudes))
+        or np.any(amplitudes <= 0)
+        or np.any(np.diff(amplitudes) <= 0)
+    ):
+        raise ParameterError(
+            f"amplitudes must be modal amplitudes > 0 (m kg^0.5) in ascending order, got "
+            f"{amplitudes!r}"
+        )
+    h, samples = _harmonic_settings(harmonics, samples)
+    n = plant.n_dof
+    mode = dof_index("mode", mode)
+    if mode >= n:
+        raise ParameterError(f"mode must be < {n} (the plant's dofs), got {mode}")
+    tolerance = positive("tolerance", tolerance)
+    if isinstance(max_evaluations, bool) or not isinstance(max_evaluations, (int, np.integer)):
+        raise ParameterError(f"max_evaluations must be an integer, got {max_evaluations!r}")
+    if max_evaluations < 1:
+        raise ParameterError(f"max_evaluations must be >= 1, got {max_evaluations!r}")
+
+    mass, stiffness, damping = plant.mass_matrix(), plant.stiffness_matrix(), plant.damping_matrix()
+    connection, kt, limit = _connection(contacts, normals, n)
+    loaded = limit > 0
+    stuck = stiffness + (connection[loaded].T * kt[loaded]) @ connection[loaded]
+    if np.min(np.linalg.eigvalsh(stiffness + (connection.T * kt) @ connection)) <= 0:
+        raise ParameterError(
+            "the structure with its dampers stuck has a rigid-body motion (a singular "
+            "stiffness): a nonlinear mode needs a restoring structure"
+        )
+    values, vectors = eigh(stuck, mass)
+    if values[mode] <= 0:
+        raise ParameterError(
+            f"mode {mode} of the structure with its loaded dampers stuck has frequency^2 "
+            f"{values[mode]!r} rad^2/s^2; pick an elastic mode"
+        )
+    linear_frequency = float(np.sqrt(values[mode]))
+    free_values = eigh(stiffness, mass, eigvals_only=True)
+    free_frequency = float(np.sqrt(max(free_values[mode], 0.0)))
+    shape = vectors[:, mode]  # mass-normalised
+    if phase_dof is None:
+        phase_dof = int(np.argmax(np.abs(shape)))
+    else:
+        phase_dof = dof_index("phase_dof", phase_dof)
+        if phase_dof >= n:
+            raise ParameterError(f"phase_dof must be < {n} (the plant's dofs), got {phase_dof}")
+        if abs(shape[phase_dof]) < 1e-6 * np.max(np.abs(shape)):
+            raise ParameterError(
+                f"phase_dof {phase_dof} does not move in mode {mode} (a node): pick a dof "
+                "the mode moves"
+            )
+    shape = shape * np.sign(shape[phase_dof])
+
+    width = 2 * h + 1
+    size = n * width
+    theta = 2 * np.pi * np.arange(samples) / samples
+    basis = _basis(h, theta)
+    projection = np.linalg.pinv(basis)
+    offset = np.zeros((len(contacts), width))
+    omega0 = linear_frequency
+    force_scale = omega0**2 * float(np.max(np.diag(mass)))
+    first_cos = np.arange(n) * width + 1
+    first_sin = first_cos + 1
+    rotations = [np.kron(mass, _rotation(k, 1.0, width)) for k in range(1, h + 1)]
+    squares = []
+    for k in range(1, h + 1):
+        block = np.zeros((width, width))
+        block[2 * k - 1, 2 * k - 1] = block[2 * k, 2 * k] = 1.0
+        squares.append(np.kron(mass, block))
+    damping_rotations = [np.kron(damping, _rotation(k, 1.0, width)) for k in range(1, h + 1)]
+
+    def residual(y, q):
+        """Scaled residual and Jacobian in y = [x / q, omega / omega0, xi / omega0]."""
+        x = y[:size] * q
+        omega, xi = y[size] * omega0, y[size + 1] * omega0
+        matrix = _balance_matrix(mass, stiffness, damping - xi * mass, omega, h)
+        forces, jacobian, *_ = _friction(x, connection, offset, basis, projection, kt, limit)
+        value = np.empty(size + 2)
+        jac = np.zeros((size + 2, size + 2))
+        value[:size] = (matrix @ x + forces) / (q * force_scale)
+        jac[:size, :size] = (matrix + jacobian) / force_scale
+        d_omega = np.zeros(size)
+        d_xi = np.zeros(size)
+        for k in range(1, h + 1):
+            d_omega += -2.0 * k**2 * omega * (squares[k - 1] @ x)
+            # (C - xi M) kron rotation(k, omega) is linear in omega (rotations carry k)
+            d_omega += damping_rotations[k - 1] @ x - xi * (rotations[k - 1] @ x)
+            d_xi -= omega * (rotations[k - 1] @ x)
+        jac[:size, size] = d_omega * omega0 / (q * force_scale)
+        jac[:size, size + 1] = d_xi * omega0 / (q * force_scale)
+        a, b = y[first_cos], y[first_sin]
+        value[size] = a @ mass @ a + b @ mass @ b - 1.0
+        jac[size, first_cos] = 2.0 * mass @ a
+        jac[size, first_sin] = 2.0 * mass @ b
+        value[size + 1] = y[first_sin[phase_dof]]
+        jac[size + 1, first_sin[phase_dof]] = 1.0
+        return value, jac
+
+    def solve(q, guess):
+        solution = root(
+            residual,
+            guess,
+            args=(q,),
+            jac=True,
+            method="hybr",
+            options={"maxfev": max_evaluations, "xtol": 1e-13},
+        )
+        value, _ = residual(solution.x, q)
+        return solution.x, float(np.max(np.abs(value))), int(solution.nfev)
+
+    # the stuck linear mode, below the first slip onset: the continuation's start
+    linear = np.zeros(size + 2)
+    linear[first_cos] = shape
+    linear[size] = 1.0
+    linear[size + 1] = float(shape @ damping @ shape) / omega0
+    participation = np.abs(connection[loaded] @ shape)
+    onsets = limit[loaded][participation > 0] / (
+        kt[loaded][participation > 0] * participation[participation > 0]
+    )
+    q_start = min(0.5 * float(np.min(onsets)), amplitudes[0]) if onsets.size else amplitudes[0]
+    current, current_worst, _ = solve(q_start, linear)
+    if current_worst > tolerance:
+        current = linear
+    log_q = np.log(q_start)
+    rows = []
+    for q in amplitudes:
+        target = np.log(q)
+        y, worst, evaluations = current, current_worst, 0
+        while log_q < target - 1e-14:
+            step = min(target - log_q, np.log(MAX_RATIO))
+            for _ in range(MAX_HALVINGS + 1):
+                trial = target if step >= target - log_q - 1e-15 else log_q + step
+                y, worst, count = solve(np.exp(trial), current)
+                evaluations += count
+                if worst <= tolerance:
+                    break
+                step *= 0.5
+            if worst > tolerance:
+                # given up: this amplitude's row is a solve from the last converged one
+                y, worst, count = solve(q, current)
+                evaluations += count
+                break
+            log_q, current, current_worst = trial, y, worst
+        rows.append((q, y, worst, evaluations))
+
+    q_values = np.array([r[0] for r in rows])
+    ys = np.array([r[1] for r in rows])
+    coefficients = ys[:, :size].reshape(-1, n, width) * q_values[:, None, None]
+    frequency = ys[:, size] * omega0
+    xi = ys[:, size + 1] * omega0
+    residuals = np.array([r[2] for r in rows])
+    fine = _basis(h, np.linspace(0.0, 2 * np.pi, 16 * width + 200, endpoint=False))
+    amplitude = np.array([np.max(np.abs(fine @ c.T), axis=0) for c in coefficients])
+    energy, stick, dissipation, viscous = [], [], [], []
+
+    def rate_integral(matrix, c_row, omega):
+        """The integral of x'^T A x' over a period: (pi / omega) sum (k omega)^2 (a_k' A
+        a_k + b_k' A b_k)."""
+        return (
+            np.pi
+            / omega
+            * sum(
+                (k * omega) ** 2
+                * (
+                    c_row[:, 2 * k - 1] @ matrix @ c_row[:, 2 * k - 1]
+                    + c_row[:, 2 * k] @ matrix @ c_row[:, 2 * k]
+                )
+                for k in range(1, h + 1)
+            )
+        )
+
+    for c_row, omega, xi_value in zip(coefficients, frequency, xi, strict=True):
+        _, _, u, forces, stuck_flags = _friction(
+            c_row.reshape(-1), connection, offset, basis, projection, kt, limit
+        )
+        energy.append([_loop_work(u_c, f_c) for u_c, f_c in zip(u, forces, strict=True)])
+        stick.append(np.mean(stuck_flags, axis=1))
+        dissipation.append(xi_value * rate_integral(mass, c_row, omega))
+        viscous.append(rate_integral(damping, c_row, omega))
+    first = coefficients[:, :, 1] - 1j * coefficients[:, :, 2]
+    return NonlinearMode(
+        modal_amplitude=q_values,
+        frequency=frequency,
+        damping_ratio=xi / (2.0 * frequency),
+        coefficients=coefficients,
+        mode_shape=first / q_values[:, None],
+        amplitude=amplitude,
+        energy_per_cycle=np.array(energy),
+        dissipation_per_cycle=np.array(dissipation),
+        viscous_energy_per_cycle=np.array(viscous),
+        stick_fraction=np.array(stick),
+        converged=residuals <= tolerance,
+        residual=residuals,
+        iterations=np.array([r[3] for r in rows]),
+        linear_frequency=linear_frequency,
+        free_frequency=free_frequency,
+        mode=mode,
+        phase_dof=phase_dof,
+        harmonics=h,
+        samples=samples,
+        parameters={
+            "plant": plant,
+            "contacts": tuple(contacts),
+            "normal_force": normals.tolist(),
+            "tolerance": tolerance,
+        },
+        version=__version__,
+    )
+
+
+def _crossing(x: np.ndarray, y: np.ndarray) -> float | None:
+    """The first x where y falls from >= 0 to < 0 (linear interpolation), or None."""
+    for i in range(1, y.size):
+        if y[i - 1] >= 0 > y[i]:
+            return float(x[i - 1] + (x[i] - x[i - 1]) * y[i - 1] / (y[i - 1] - y[i]))
+    return None
