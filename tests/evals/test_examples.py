@@ -193,3 +193,21 @@ def test_optimal_normal_force_example(tmp_path):
     np.testing.assert_allclose(result["balance H = 5"], exact, rtol=0.01)
     np.testing.assert_allclose(result["balance H = 1"], exact, rtol=0.05)
     assert (tmp_path / "optimal_normal_force.png").stat().st_size > 1000
+
+
+def test_blade_nonlinear_mode_example(tmp_path):
+    # the resonance predicted from the nonlinear mode against the exact resonance (the
+    # largest steady-state receptance over frequency) at three force levels; the sweeps'
+    # points near the free resonance against the synthesis
+    module = load("blade_nonlinear_mode")
+    result = module.main(tmp_path, levels=3, frequencies=8)
+    mode = result["mode"]
+    assert mode.converged.all()
+    assert mode.linear_frequency / (2 * np.pi) == pytest.approx(175.035, abs=1e-3)
+    assert mode.free_frequency / (2 * np.pi) == pytest.approx(111.404, abs=1e-3)
+    # measured 3.4e-5, 2.3e-4, 2.4e-5 (0.03, 0.3 and 3 N); frequencies 1e-4, 2e-3, 1e-7
+    np.testing.assert_allclose(result["predicted"][:, 1], result["exact"][:, 1], rtol=2e-3)
+    np.testing.assert_allclose(result["predicted"][:, 0], result["exact"][:, 0], rtol=5e-3)
+    for name in ("nonlinear_mode.csv", "resonance_peaks.csv"):
+        assert len((tmp_path / name).read_text().splitlines()) > 3
+    assert (tmp_path / "blade_nonlinear_mode.png").stat().st_size > 1000

@@ -78,16 +78,21 @@ def test_blade_resonance_from_its_nonlinear_mode_matches_the_exact_steady_state(
             method="bounded",
             options={"xatol": 1e-7 * synthesis.peak_omega},
         )
-        # measured: peaks 4e-4, 5e-3, 3e-3 above the prediction; frequencies 2e-3, 1e-5,
-        # 1e-7 below (F0 = 0.3 N damps hardest: zeta 0.15, the stuck and the free
+        # measured: peaks 1.7e-4, 3e-7, 1.9e-4 off the prediction; frequencies 1.8e-3,
+        # 6e-6, 1e-6 below (F0 = 0.3 N damps hardest: zeta 0.15, the stuck and the free
         # resonances 57 % apart)
-        assert -peak.fun == pytest.approx(synthesis.peak_receptance, rel=1e-2)
+        assert -peak.fun == pytest.approx(synthesis.peak_receptance, rel=2e-3)
         assert peak.x == pytest.approx(synthesis.peak_omega, rel=5e-3)
-        # above the resonance (where the curve is not steep), point by point
-        above = np.flatnonzero(
-            (synthesis.branch == 1)
-            & (np.abs(synthesis.receptance) > 0.5 * synthesis.peak_receptance)
-        )
-        for i in above[:: max(1, above.size // 3)]:
-            exact = exact_receptance(synthesis.omega[i])
-            assert exact == pytest.approx(abs(synthesis.receptance[i]), rel=2e-2)
+        # point by point over the resonance region (above half the peak): measured 3e-3
+        # at 1 N, 4e-4 at 3 N; at 0.3 N, up to 3.2 % above the resonance and 28 % on the
+        # steep flank below it (the forced motion in the transition is not the free mode's)
+        branches = (1,) if force < 1 else (-1, 1)
+        tolerance = 4e-2 if force < 1 else 5e-3
+        for branch in branches:
+            region = np.flatnonzero(
+                (synthesis.branch == branch)
+                & (np.abs(synthesis.receptance) > 0.5 * synthesis.peak_receptance)
+            )
+            for i in region[:: max(1, region.size // 4)]:
+                exact = exact_receptance(synthesis.omega[i])
+                assert exact == pytest.approx(abs(synthesis.receptance[i]), rel=tolerance)

@@ -38,13 +38,13 @@ def describing_function(amplitude):
 
 def test_one_harmonic_is_the_describing_function():
     # omega^2 = (k + Re D) / m; xi m = c + Im D / omega; zeta = xi / (2 omega)
-    d = np.array([describing_function(a) for a in AMPLITUDES])
-    omega = np.sqrt((STIFFNESS + d.real) / MASS)
-    zeta = (PLANT.damping + d.imag / omega) / MASS / (2 * omega)
     errors = []
     for samples in (128, 2048):
         mode = nonlinear_mode(PLANT, DAMPER, NORMAL, AMPLITUDES, harmonics=1, samples=samples)
         assert mode.converged.all()
+        d = np.array([describing_function(a) for a in mode.modal_amplitude])
+        omega = np.sqrt((STIFFNESS + d.real) / MASS)
+        zeta = (PLANT.damping + d.imag / omega) / MASS / (2 * omega)
         errors.append(
             max(
                 np.max(np.abs(mode.frequency / omega - 1)),
@@ -61,18 +61,39 @@ def test_one_harmonic_is_the_describing_function():
     assert mode.stick_fraction[0, 0] == 1.0
     assert mode.stick_fraction[-1, 0] == pytest.approx(beta / np.pi, abs=2 / 2048)
     np.testing.assert_allclose(np.abs(mode.mode_shape[:, 0]), 1.0, rtol=1e-12)
-    np.testing.assert_allclose(mode.amplitude[:, 0], AMPLITUDES, rtol=1e-12)
+    np.testing.assert_allclose(mode.amplitude[:, 0], mode.modal_amplitude, rtol=1e-12)
+    # the amplitudes asked for, and rows between them where the properties change fast
+    np.testing.assert_array_equal(mode.modal_amplitude[mode.requested], AMPLITUDES)
+    assert (~mode.requested).sum() > 50
+    properties = np.stack([mode.frequency, mode.damping_ratio])
+    assert np.max(np.abs(properties[:, 1:] / properties[:, :-1] - 1)) <= 0.02
+
+
+def test_added_rows_resolve_the_resonance_between_coarse_amplitudes():
+    coarse = np.geomspace(1e-6, 1e-2, 9)
+    for force in (1.0, 3.0):
+        peaks = []
+        for max_change in (None, 0.02):
+            mode = nonlinear_mode(
+                PLANT, DAMPER, NORMAL, coarse, harmonics=1, samples=2048, max_change=max_change
+            )
+            synthesis = mode.forced_response(force)
+            refined = np.geomspace(0.97, 1.03, 601) * synthesis.peak_omega
+            peak = max(describing_response(w, force) for w in refined) / force
+            peaks.append(synthesis.peak_receptance / peak - 1)
+        assert abs(peaks[0]) > 1e-2 and abs(peaks[1]) < 1e-3
 
 
 def test_the_negative_damping_puts_in_what_friction_and_viscosity_take_out():
     mode = nonlinear_mode(PLANT, DAMPER, NORMAL, AMPLITUDES, harmonics=5, samples=1024)
     assert mode.converged.all()
+    amplitudes = mode.modal_amplitude
     # a Jenkins loop at amplitude U >= slip: 4 mu N (U - mu N / kt) per cycle (first
     # harmonic dominant, so close to it)
     taken = mode.energy_per_cycle[:, 0] + mode.viscous_energy_per_cycle
     # to the sampled loop's trapezoids against the harmonics (measured 6e-6 at 1024)
     np.testing.assert_allclose(mode.dissipation_per_cycle, taken, rtol=2e-5)
-    slipping = AMPLITUDES > 10 * LIMIT / KT
+    slipping = amplitudes > 10 * LIMIT / KT
     loop = 4 * LIMIT * (mode.amplitude[:, 0] - LIMIT / KT)
     np.testing.assert_allclose(mode.energy_per_cycle[slipping, 0], loop[slipping], rtol=1e-3)
 
