@@ -1,6 +1,7 @@
 """Analysis: periodic steady state (exact, and by harmonic balance), nonlinear modes,
 frequency sweeps, hysteresis loops, law metrics, parameter studies and time-history studies."""
 
+from .exact_mode import exact_nonlinear_mode
 from .harmonic_balance import HarmonicBalance, harmonic_balance
 from .hysteresis import HysteresisLoop, hysteresis_loop
 from .metrics import CycleMetrics, cycle_metrics, peak_reduction
@@ -24,6 +25,7 @@ __all__ = [
     "TimeHistoryStudy",
     "absolute_acceleration",
     "cycle_metrics",
+    "exact_nonlinear_mode",
     "frequency_sweep",
     "grid_combinations",
     "harmonic_balance",

@@ -112,8 +112,12 @@ def _spring_terms(plant) -> list[tuple[np.ndarray, float, float]]:
         return terms
     for matrix, is_stiffness in ((plant.stiffness, True), (plant.damping, False)):
         values, vectors = np.linalg.eigh(matrix)
+        # negative damping terms only where a solver builds them on purpose (the negative
+        # damping of analysis.exact_nonlinear_mode; a Structure's own C is semi-definite,
+        # its rounding-level negative eigenvalues are dropped)
+        floor = 1e-9 * float(np.max(np.abs(values), initial=0.0))
         for value, vector in zip(values, vectors.T, strict=True):
-            if value > 0.0:
+            if value > 0.0 or (not is_stiffness and value < -floor):
                 k, c = (float(value), 0.0) if is_stiffness else (0.0, float(value))
                 terms.append((np.ascontiguousarray(vector), k, c))
     return terms

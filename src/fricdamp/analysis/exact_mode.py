@@ -1,0 +1,452 @@
+"""Nonlinear modes by shooting the exact integrator: the extended periodic motion concept
+of :mod:`fricdamp.analysis.nonlinear_mode` without truncating harmonics, for any contacts
+and any control law (the semi-active laws of cases A-D, a law with memory, an actuator
+lag).
+
+The periodic motion of M x'' + (C - xi M) x' + K x + f = 0 (f the contacts' forces,
+their normal forces set by the laws) is found by Newton's method (MINPACK's
+Levenberg-Marquardt, finite-difference Jacobian) on the exact one-period map, with the
+period T and xi among the unknowns and the same normalisation as the harmonic balance:
+the first harmonic's mass-weighted magnitude sqrt(x1^H M x1) is the modal amplitude q,
+its sine coefficient at one dof zero. The law's memory (its continuous state) is part of
+the state that must come back after one period, as in :func:`fricdamp.steady_state`;
+memory that follows the deformation (a peak detector's running extremum) is tied to it.
+The first amplitude starts from force appropriation (the forced periodic orbit under a
+harmonic force at the stuck mode's frequency, brought to the amplitude), the next ones
+from the previous orbit scaled.
+
+What it has been checked on: passive Jenkins dampers (it meets the harmonic balance with
+15 harmonics to 1e-5), cases A and B (homogeneous: one frequency and damping ratio at
+every amplitude; case A dissipates kt U^2 per cycle). Cases C and D with a boundary layer
+thinner than the velocity amplitude mostly do not converge (on the Coelho-type oscillator
+2 of 7 amplitudes at eta = 0.01 m/s, none at 0.001): their normal force follows the
+sampled velocity steeply, which makes the period map rough, and their modes are damped
+near zeta 0.3-0.5; each row's ``converged`` says which.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from scipy.linalg import eigh
+from scipy.optimize import root
+
+from .. import __version__
+from .._validate import dof_index, positive
+from ..errors import ParameterError, SimulationError
+from ..laws.base import Law
+from ..models import GROUND, Chain, Harmonic, Jenkins, Oscillator, Structure
+from ..sim import prepare
+from .nonlinear_mode import NonlinearMode
+from .steady_state import _end, steady_state
+
+#: |xi| / omega beyond which a trial is refused (zeta = 2: far beyond a mode)
+MAX_XI = 4.0
+
+
+def exact_nonlinear_mode(
+    plant,
+    contact,
+    law,
+    amplitudes,
+    *,
+    steps_per_period: int,
+    mode: int = 0,
+    phase_dof: int | None = None,
+    harmonics: int = 15,
+    tolerance: float = 1e-9,
+    max_evaluations: int = 400,
+) -> NonlinearMode:
+    """A mode's natural frequency and damping ratio at each modal amplitude, by shooting
+    the exact integrator (see the module docstring); returns a :class:`NonlinearMode`
+    (``forced_response``, ``free_decay`` and ``plot`` as for the harmonic balance's).
+
+    Parameters
+    ----------
+    plant : Oscillator, Chain or Structure
+    contact : Jenkins or list of Jenkins
+    law : Law or list of Law
+        One law per contact (or one for all), as for :func:`fricdamp.simulate`:
+        ``fd.laws.Passive(N)`` for a constant normal force.
+    amplitudes : array of float
+        Modal amplitudes q (m kg^0.5), > 0 and ascending, solved in order, each from the
+        previous one's orbit scaled to it; the first from a free decay of the structure
+        started in its mode (the mode with every Jenkins contact stuck).
+    steps_per_period : int
+        Steps (and law samples) per period: the laws' sample rate, as for steady_state.
+    mode : int
+        Which mode, counted from the lowest of the structure with its Jenkins contacts stuck.
+    phase_dof : int, optional
+        The dof whose first-harmonic sine coefficient is zero (default: the largest entry
+        of that mode's shape).
+    harmonics : int
+        Harmonics kept in the reported ``coefficients`` (the solve itself keeps all).
+    tolerance : float
+        Largest residual to count as converged: the period map's change relative to the
+        orbit's scale, and the normalisation's.
+    max_evaluations : int
+        Period-map evaluations per amplitude.
+    """
+    if not isinstance(plant, (Oscillator, Chain, Structure)):
+        raise ParameterError(f"plant must be an Oscillator, a Chain or a Structure, got {plant!r}")
+    contacts = list(contact) if isinstance(contact, (list, tuple)) else [contact]
+    if not contacts or not all(isinstance(c, Jenkins) for c in contacts):
+        raise ParameterError(
+            f"contact must be a Jenkins contact or a list of them, got {contact!r} (a rigid "
+            "Coulomb contact: a Jenkins element with a large kt)"
+        )
+    laws = list(law) if isinstance(law, (list, tuple)) else [law] * len(contacts)
+    if len(laws) != len(contacts) or not all(isinstance(item, Law) for item in laws):
+        raise ParameterError(
+            f"law must be a control law (fricdamp.laws) or one per contact, got {law!r}"
+        )
+    amplitudes = np.atleast_1d(np.asarray(amplitudes, dtype=float))
+    if (
+        amplitudes.ndim != 1
+        or amplitudes.size == 0
+        or not np.all(np.isfinite(amplitudes))
+        or np.any(amplitudes <= 0)
+        or np.any(np.diff(amplitudes) <= 0)
+    ):
+        raise ParameterError(
+            f"amplitudes must be modal amplitudes > 0 (m kg^0.5) in ascending order, got "
+            f"{amplitudes!r}"
+        )
+    if isinstance(steps_per_period, bool) or not isinstance(steps_per_period, (int, np.integer)):
+        raise ParameterError(f"steps_per_period must be an integer >= 8, got {steps_per_period!r}")
+    if steps_per_period < 8:
+        raise ParameterError(f"steps_per_period must be an integer >= 8, got {steps_per_period!r}")
+    if isinstance(harmonics, bool) or not isinstance(harmonics, (int, np.integer)):
+        raise ParameterError(f"harmonics must be an integer >= 1, got {harmonics!r}")
+    if not 1 <= harmonics <= steps_per_period // 2 - 1:
+        raise ParameterError(
+            f"harmonics must be from 1 to steps_per_period / 2 - 1 "
+            f"({steps_per_period // 2 - 1}), got {harmonics!r}"
+        )
+    tolerance = positive("tolerance", tolerance)
+    n = plant.n_dof
+    mode = dof_index("mode", mode)
+    if mode >= n:
+        raise ParameterError(f"mode must be < {n} (the plant's dofs), got {mode}")
+    for index, item in enumerate(contacts):
+        for name in ("dof", "other_dof"):
+            value = getattr(item, name)
+            if value is not None and value != GROUND and value >= n:
+                raise ParameterError(f"contact[{index}].{name} must be < {n}, got {value}")
+
+    mass, stiffness, damping = plant.mass_matrix(), plant.stiffness_matrix(), plant.damping_matrix()
+    connection = np.zeros((len(contacts), n))
+    for c, item in enumerate(contacts):
+        connection[c, item.dof] = 1.0
+        if item.other_dof is not None and item.other_dof != GROUND:
+            connection[c, item.other_dof] = -1.0
+    kt = np.array([c.tangential_stiffness if isinstance(c, Jenkins) else 0.0 for c in contacts])
+    stuck = stiffness + (connection.T * kt) @ connection
+    values, vectors = eigh(stuck, mass)
+    if np.min(values) <= 0:
+        raise ParameterError(
+            "the structure with its Jenkins contacts stuck has a rigid-body motion (a "
+            "singular stiffness): a nonlinear mode needs a restoring structure"
+        )
+    omega0 = float(np.sqrt(values[mode]))
+    free_frequency = float(np.sqrt(max(eigh(stiffness, mass, eigvals_only=True)[mode], 0.0)))
+    shape = vectors[:, mode]
+    if phase_dof is None:
+        phase_dof = int(np.argmax(np.abs(shape)))
+    else:
+        phase_dof = dof_index("phase_dof", phase_dof)
+        if phase_dof >= n:
+            raise ParameterError(f"phase_dof must be < {n} (the plant's dofs), got {phase_dof}")
+    shape = shape * np.sign(shape[phase_dof])
+    steps = int(steps_per_period)
+
+    def problem(period, xi, periods=1.0):
+        """The problem at this period (s) and negative damping xi (1/s), run over
+        ``periods`` periods (a whole number of steps), every step saved."""
+        negative = _unchecked_structure(mass, stiffness, damping - xi * mass, plant)
+        return prepare(
+            negative,
+            contacts,
+            laws,
+            None,
+            dt=period / steps,
+            duration=round(periods * steps) * period / steps,
+        )
+
+    def first_harmonic(result, period):
+        x = result.displacement if result.displacement.ndim == 2 else result.displacement[:, None]
+        t = result.time[:-1]
+        return 2.0 / t.size * (x[:-1] * np.exp(-2j * np.pi * t / period)[:, None]).sum(axis=0)
+
+    # the first amplitude's guess by force appropriation: the forced periodic orbit
+    # (fricdamp.steady_state) under a harmonic force on the phase dof at the stuck mode's
+    # frequency, its level set twice to bring the orbit to q0; that orbit holds the laws'
+    # memory as a motion of the structure sets it. xi from its energy (friction and C over
+    # the integral of x'^T M x'), the state where the phase dof crosses its mean upwards
+    q0 = amplitudes[0]
+    period = 2 * np.pi / omega0
+    force = omega0**2 * q0 / abs(shape[phase_dof])  # a static push of about q0
+    for _ in range(3):
+        excitation = Harmonic(force, omega0, dof=phase_dof)
+        orbit = steady_state(
+            plant, contacts, laws, excitation, steps_per_period=steps, window_periods=0
+        )
+        x1 = orbit.first_harmonic
+        reached = float(np.sqrt(np.real(np.conj(x1) @ mass @ x1)))
+        if not reached > 0:
+            break
+        force *= q0 / reached
+    result = orbit.orbit
+    x = result.displacement if result.displacement.ndim == 2 else result.displacement[:, None]
+    v = result.velocity if result.velocity.ndim == 2 else result.velocity[:, None]
+    dt = period / steps
+    kinetic = np.einsum("ti,ij,tj->", v[:steps], mass, v[:steps]) * dt
+    viscous = np.einsum("ti,ij,tj->", v[:steps], damping, v[:steps]) * dt
+    friction = float(np.sum(np.atleast_2d(result.friction_dissipation.T)[:, steps]))
+    friction -= float(np.sum(np.atleast_2d(result.friction_dissipation.T)[:, 0]))
+    xi_guess = (friction + viscous) / kinetic if kinetic > 0 else np.nan
+    if not np.isfinite(xi_guess):  # no motion to measure: the stuck mode's viscous damping
+        xi_guess = float(shape @ damping @ shape)
+    xi_guess = float(np.clip(xi_guess, 0.0, 0.5 * MAX_XI * omega0))
+    centred = x[:, phase_dof] - x[:steps, phase_dof].mean()
+    upward = np.flatnonzero((centred[:-1] < 0) & (centred[1:] >= 0)) + 1
+    start = orbit.state["state"]
+    if upward.size and upward[0] > 0:
+        start = _end(
+            prepare(plant, contacts, laws, excitation, dt=dt, duration=int(upward[0]) * dt).run(
+                start[0], start[1], slider_position=start[2], law_state=start[3]
+            ),
+            n,
+        )
+    start_state = tuple(np.array(a, dtype=float) for a in start)
+    # the state shooting closes: x, v, the Jenkins sliders, the laws' continuous memory;
+    # a memory entry that equals its contact's deformation at the start (a peak
+    # detector's running extremum, following the deformation) is tied to it rather than
+    # free: perturbed alone it would put a kink into the map right at the orbit
+    jenkins = np.array([c for c, item in enumerate(contacts) if isinstance(item, Jenkins)], int)
+    template = np.asarray(start_state[3], dtype=float)
+    deformation = connection @ start_state[0]
+    memory, tied = [], []
+    for c, item in enumerate(laws):
+        indices = item.continuous_state
+        for i in range(template.shape[1]) if indices is None else indices:
+            if i >= len(item.initial_state()):
+                continue
+            scale = max(abs(deformation[c]), 1e-300)
+            if abs(template[c, i] - deformation[c]) <= 1e-9 * scale and deformation[c] != 0:
+                tied.append((c, i))
+            else:
+                memory.append((c, i))
+    rows_, entries = (np.array([m[0] for m in memory], int), np.array([m[1] for m in memory], int))
+    tied_rows = np.array([t[0] for t in tied], int)
+    tied_entries = np.array([t[1] for t in tied], int)
+    size = 2 * n + jenkins.size + len(memory)
+
+    def pack(x, v, slider, law_state):
+        return np.concatenate((x, v, slider[jenkins], law_state[rows_, entries]))
+
+    def unpack(z, law_state):
+        x, v = z[:n].copy(), z[n : 2 * n].copy()
+        slider = np.zeros(len(contacts))
+        slider[jenkins] = z[2 * n : 2 * n + jenkins.size]
+        law_state = law_state.copy()
+        law_state[rows_, entries] = z[2 * n + jenkins.size :]
+        law_state[tied_rows, tied_entries] = (connection @ x)[tied_rows]
+        return x, v, slider, law_state
+
+    def evaluate(u, q, scales, discrete):
+        """Residual at u = [z / scales, T omega0 / (2 pi), xi / omega0], and the run."""
+        z = u[:size] * scales
+        period = u[size] * 2 * np.pi / omega0
+        xi = u[size + 1] * omega0
+        if not (np.isfinite(period) and period > 0 and abs(xi) <= MAX_XI * omega0):
+            return np.full(size + 2, 1e3), None
+        x0, v0, slider, law_state = unpack(z, discrete)
+        try:
+            result = problem(period, xi).run(x0, v0, slider_position=slider, law_state=law_state)
+        except (SimulationError, ParameterError):
+            return np.full(size + 2, 1e3), None
+        end = _end(result, n)
+        image = pack(*end)
+        if not np.all(np.isfinite(image)):
+            return np.full(size + 2, 1e3), None
+        x1 = first_harmonic(result, period)
+        value = np.empty(size + 2)
+        value[:size] = (image - z) / scales
+        value[size] = np.sqrt(np.real(np.conj(x1) @ mass @ x1)) / q - 1.0
+        # the period starts a quarter period before the phase dof's turning point (its
+        # first harmonic's cosine coefficient zero): at a turning point a Jenkins slider
+        # that slipped up to it sits on its slip limit, a kink of the period map
+        value[size + 1] = np.real(x1[phase_dof]) / q
+        return value, (result, period, xi, x1, end)
+
+    discrete = template.copy()
+    z = pack(*start_state)
+    scale_floor = q0 * np.max(np.abs(shape))
+    rows = []
+    solved = None  # (z, period, xi, q) of the last converged amplitude
+    for q in amplitudes:
+        if solved is None:
+            z_guess, period_guess, xi_value = z, period, xi_guess
+        else:
+            z_guess = solved[0] * (q / solved[3])
+            period_guess, xi_value = solved[1], solved[2]
+        floor = scale_floor * q / q0
+        scales = np.concatenate(
+            (
+                np.full(n, floor),
+                np.full(n, floor * omega0),
+                np.full(jenkins.size, floor),
+                np.maximum(np.abs(z_guess[2 * n + jenkins.size :]), floor),
+            )
+        )
+        u_guess = np.concatenate(
+            (z_guess / scales, [period_guess * omega0 / (2 * np.pi), xi_value / omega0])
+        )
+        solution = root(
+            lambda u_, q=q, scales=scales, discrete=discrete: evaluate(u_, q, scales, discrete)[0],
+            u_guess,
+            method="lm",
+            options={"xtol": 1e-13, "ftol": 1e-14, "maxiter": max_evaluations},
+        )
+        value, details = evaluate(solution.x, q, scales, discrete)
+        if details is not None:
+            # the laws' discrete memory (a detector's direction) must come back too
+            discrete = np.asarray(details[4][3], dtype=float).copy()
+            value, details = evaluate(solution.x, q, scales, discrete)
+        worst = float(np.max(np.abs(value)))
+        rows.append((q, solution.x.copy(), worst, int(solution.nfev), details))
+        if worst <= tolerance or solved is None:
+            solved = (
+                solution.x[:size] * scales,
+                solution.x[size] * 2 * np.pi / omega0,
+                solution.x[size + 1] * omega0,
+                q,
+            )
+    return _record(
+        rows,
+        mass,
+        damping,
+        contacts,
+        laws,
+        plant,
+        harmonics,
+        tolerance,
+        omega0,
+        free_frequency,
+        mode,
+        phase_dof,
+        steps,
+    )
+
+
+def _unchecked_structure(mass, stiffness, damping, plant) -> Structure:
+    """A Structure whose damping may be indefinite (C - xi M): built for the period map
+    only, bypassing the model's check that C is semi-definite."""
+    structure = object.__new__(Structure)
+    for name, value in (
+        ("mass", mass),
+        ("stiffness", stiffness),
+        ("damping", 0.5 * (damping + damping.T)),
+        ("ground_influence", np.asarray(plant.ground_influence, dtype=float)),
+    ):
+        value = np.array(value, dtype=float)
+        value.setflags(write=False)
+        object.__setattr__(structure, name, value)
+    return structure
+
+
+def _record(
+    rows,
+    mass,
+    damping,
+    contacts,
+    laws,
+    plant,
+    harmonics,
+    tolerance,
+    omega0,
+    free_frequency,
+    mode,
+    phase_dof,
+    steps,
+) -> NonlinearMode:
+    """The NonlinearMode of the solved rows."""
+    n = mass.shape[0]
+    width = 2 * harmonics + 1
+    q_values, frequency, xi_values, coefficients, amplitude = [], [], [], [], []
+    energy, dissipation, viscous, stick, residual, iterations = [], [], [], [], [], []
+    for q, _, worst, count, details in rows:
+        q_values.append(q)
+        residual.append(worst)
+        iterations.append(count)
+        if details is None:
+            frequency.append(np.nan)
+            xi_values.append(np.nan)
+            coefficients.append(np.full((n, width), np.nan))
+            amplitude.append(np.full(n, np.nan))
+            energy.append(np.full(len(contacts), np.nan))
+            dissipation.append(np.nan)
+            viscous.append(np.nan)
+            stick.append(np.full(len(contacts), np.nan))
+            continue
+        result, period, xi, _, _ = details
+        omega = 2 * np.pi / period
+        x = result.displacement if result.displacement.ndim == 2 else result.displacement[:, None]
+        v = result.velocity if result.velocity.ndim == 2 else result.velocity[:, None]
+        spectrum = np.fft.rfft(x[:-1], axis=0) / steps  # (steps/2+1, n)
+        row = np.zeros((n, width))
+        row[:, 0] = spectrum[0].real
+        # c_k = a_k - i b_k, shifted a quarter period later (c_k i^k): the phase dof's
+        # turning point at t = 0, its sine coefficient zero, as the harmonic balance has it
+        sign = 1.0 if (2 * spectrum[1][phase_dof] * 1j).real >= 0 else -1.0
+        for k in range(1, harmonics + 1):
+            shifted = 2 * spectrum[k] * (1j**k) * sign**k
+            row[:, 2 * k - 1] = shifted.real
+            row[:, 2 * k] = -shifted.imag
+        coefficients.append(row)
+        amplitude.append(np.max(np.abs(x), axis=0))
+        frequency.append(omega)
+        xi_values.append(xi)
+        dt = period / steps
+        kinetic = float(np.sum(np.einsum("ti,ij,tj->t", v[:-1], mass, v[:-1])) * dt)
+        viscous.append(float(np.sum(np.einsum("ti,ij,tj->t", v[:-1], damping, v[:-1])) * dt))
+        dissipation.append(xi * kinetic)
+        friction = result.friction_dissipation
+        friction = friction[:, None] if friction.ndim == 1 else friction
+        energy.append(friction[-1] - friction[0])
+        stick.append(result.statistics.stuck_fraction.copy())
+    coefficients = np.array(coefficients)
+    q_values = np.array(q_values)
+    frequency = np.array(frequency)
+    first = coefficients[:, :, 1] - 1j * coefficients[:, :, 2]
+    residual = np.array(residual)
+    return NonlinearMode(
+        modal_amplitude=q_values,
+        frequency=frequency,
+        damping_ratio=np.array(xi_values) / (2.0 * frequency),
+        coefficients=coefficients,
+        mode_shape=first / q_values[:, None],
+        amplitude=np.array(amplitude),
+        energy_per_cycle=np.array(energy, dtype=float).reshape(len(rows), len(contacts)),
+        dissipation_per_cycle=np.array(dissipation),
+        viscous_energy_per_cycle=np.array(viscous),
+        stick_fraction=np.array(stick, dtype=float).reshape(len(rows), len(contacts)),
+        converged=residual <= tolerance,
+        residual=residual,
+        iterations=np.array(iterations),
+        requested=np.ones(len(rows), dtype=bool),
+        linear_frequency=omega0,
+        free_frequency=free_frequency,
+        mode=mode,
+        phase_dof=phase_dof,
+        harmonics=harmonics,
+        samples=steps,
+        parameters={
+            "plant": plant,
+            "contacts": tuple(contacts),
+            "laws": tuple(laws),
+            "method": "shooting",
+            "tolerance": tolerance,
+        },
+        version=__version__,
+    )

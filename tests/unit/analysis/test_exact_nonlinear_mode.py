@@ -1,0 +1,110 @@
+"""Exact nonlinear modes (shooting the exact integrator) against results they did not
+produce: the harmonic-balance modes with many harmonics (an independent method that must
+meet it), the homogeneity of case A (its frequency and damping ratio cannot depend on the
+amplitude), case A's energy per cycle kt U^2 (Coelho et al.), Griffin's describing
+function for case A's slip limit kt U / 2, and the exact forced resonance."""
+
+import numpy as np
+import pytest
+
+import fricdamp as fd
+from fricdamp.analysis import exact_nonlinear_mode, nonlinear_mode
+from fricdamp.errors import ParameterError
+
+MASS, STIFFNESS = 1.0, 2.5e4
+PLANT = fd.Oscillator.from_damping_ratio(MASS, STIFFNESS, 0.01)
+WN = np.sqrt(STIFFNESS / MASS)
+KT = 5e4
+DAMPER = fd.Jenkins(0.2, KT)
+
+
+def test_passive_damper_meets_the_harmonic_balance():
+    amplitudes = np.geomspace(1e-6, 1e-2, 12)
+    exact = exact_nonlinear_mode(
+        PLANT, DAMPER, fd.laws.Passive(2.0), amplitudes, steps_per_period=400
+    )
+    assert exact.converged.all() and exact.residual.max() < 1e-11
+    balance = nonlinear_mode(PLANT, DAMPER, 2.0, amplitudes, harmonics=15, max_change=None)
+    # measured 2e-6 (frequency) and 9e-6 (damping ratio): the balance's truncation
+    np.testing.assert_allclose(exact.frequency, balance.frequency, rtol=2e-5)
+    np.testing.assert_allclose(exact.damping_ratio, balance.damping_ratio, rtol=5e-5)
+    np.testing.assert_allclose(
+        np.abs(exact.mode_shape), np.abs(balance.mode_shape), rtol=1e-5, atol=0
+    )
+    # max |x| too where the damper slips; where it sticks throughout, the orbit may sit
+    # anywhere along the family a stuck slider allows (offset by up to 12 % here)
+    slipping = amplitudes > 1e-5
+    np.testing.assert_allclose(exact.amplitude[slipping], balance.amplitude[slipping], rtol=1e-4)
+    # the energy the negative damping puts in is what friction and C take out (exact
+    # friction work from the integrator; the integrals over the saved samples)
+    taken = exact.energy_per_cycle[:, 0] + exact.viscous_energy_per_cycle
+    np.testing.assert_allclose(exact.dissipation_per_cycle, taken, rtol=1e-6)
+
+
+def test_case_a_is_homogeneous_and_dissipates_kt_u_squared():
+    amplitudes = np.geomspace(1e-5, 1e-2, 4)
+    mode = exact_nonlinear_mode(
+        PLANT, DAMPER, fd.laws.PeakOptimal(), amplitudes, steps_per_period=800
+    )
+    assert mode.converged.all()
+    # N = kt |P| / (2 mu): the law scales with the motion, so the mode cannot change
+    np.testing.assert_allclose(mode.frequency, mode.frequency[0], rtol=1e-9)
+    np.testing.assert_allclose(mode.damping_ratio, mode.damping_ratio[0], rtol=1e-9)
+    # kt U^2 per cycle (U the largest deformation; measured 6e-6 off: the motion is
+    # nearly harmonic)
+    deformation = mode.amplitude[:, 0]
+    np.testing.assert_allclose(mode.energy_per_cycle[:, 0], KT * deformation**2, rtol=1e-4)
+    # the describing function of a Jenkins element with slip limit kt U / 2: equivalent
+    # stiffness kt / 2 and damping kt / pi (measured 0.2 % and 0.7 % off)
+    omega = np.sqrt((STIFFNESS + KT / 2) / MASS)
+    zeta = (PLANT.damping + KT / (np.pi * omega)) / (2 * MASS * omega)
+    assert mode.frequency[0] == pytest.approx(omega, rel=1e-2)
+    assert mode.damping_ratio[0] == pytest.approx(zeta, rel=2e-2)
+
+
+def test_case_a_resonance_from_its_mode_matches_the_exact_sweep():
+    mode = exact_nonlinear_mode(
+        PLANT, DAMPER, fd.laws.PeakOptimal(), np.geomspace(1e-6, 1e-2, 9), steps_per_period=800
+    )
+    synthesis = mode.forced_response(1.0)
+    omegas = np.linspace(0.98, 1.02, 21) * synthesis.peak_omega
+    sweep = fd.frequency_sweep(
+        PLANT,
+        DAMPER,
+        fd.laws.PeakOptimal(),
+        omegas,
+        force_amplitude=1.0,
+        steps_per_period=800,
+        progress=False,
+        jobs=1,
+    )
+    assert sweep.converged.all()
+    # measured 0.46 % (the single-mode synthesis of a heavily damped mode, zeta 0.165)
+    assert np.abs(sweep.receptance).max() == pytest.approx(synthesis.peak_receptance, rel=1e-2)
+
+
+def test_case_b_converges_and_is_homogeneous():
+    mode = exact_nonlinear_mode(
+        PLANT, DAMPER, fd.laws.SmartSpring(), [1e-4, 1e-3], steps_per_period=800
+    )
+    assert mode.converged.all()
+    np.testing.assert_allclose(mode.frequency, mode.frequency[0], rtol=1e-9)
+    assert WN < mode.frequency[0] < np.sqrt(3) * WN
+    assert 0.01 < mode.damping_ratio[0] < 0.5
+
+
+def test_bad_arguments_are_refused_naming_them():
+    law = fd.laws.Passive(1.0)
+    options = dict(steps_per_period=100)
+    with pytest.raises(ParameterError, match="Jenkins contact"):
+        exact_nonlinear_mode(PLANT, fd.Coulomb(0.2), law, [1e-4], **options)
+    with pytest.raises(ParameterError, match="law must be a control law"):
+        exact_nonlinear_mode(PLANT, DAMPER, 1.0, [1e-4], **options)
+    with pytest.raises(ParameterError, match="amplitudes must be modal amplitudes"):
+        exact_nonlinear_mode(PLANT, DAMPER, law, [1e-3, 1e-4], **options)
+    with pytest.raises(ParameterError, match="steps_per_period must be an integer >= 8"):
+        exact_nonlinear_mode(PLANT, DAMPER, law, [1e-4], steps_per_period=4)
+    with pytest.raises(ParameterError, match="harmonics must be from 1 to"):
+        exact_nonlinear_mode(PLANT, DAMPER, law, [1e-4], harmonics=60, **options)
+    with pytest.raises(ParameterError, match="mode must be < 1"):
+        exact_nonlinear_mode(PLANT, DAMPER, law, [1e-4], mode=1, **options)
