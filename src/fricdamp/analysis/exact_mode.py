@@ -27,16 +27,16 @@ near zeta 0.3-0.5; each row's ``converged`` says which.
 from __future__ import annotations
 
 import numpy as np
-from scipy.linalg import eigh
 from scipy.optimize import root
 
 from .. import __version__
-from .._validate import dof_index, positive
+from .._validate import positive
 from ..errors import ParameterError, SimulationError
 from ..laws.base import Law
-from ..models import GROUND, Chain, Harmonic, Jenkins, Oscillator, Structure
+from ..models import Harmonic, Jenkins, Structure
 from ..sim import prepare
-from .nonlinear_mode import NonlinearMode
+from .harmonic_balance import _connection, _dampers
+from .nonlinear_mode import NonlinearMode, _check_restoring, _modal_amplitudes, _stuck_mode
 from .steady_state import _end, steady_state
 
 #: |xi| / omega beyond which a trial is refused (zeta = 2: far beyond a mode)
@@ -86,31 +86,13 @@ def exact_nonlinear_mode(
     max_evaluations : int
         Period-map evaluations per amplitude.
     """
-    if not isinstance(plant, (Oscillator, Chain, Structure)):
-        raise ParameterError(f"plant must be an Oscillator, a Chain or a Structure, got {plant!r}")
-    contacts = list(contact) if isinstance(contact, (list, tuple)) else [contact]
-    if not contacts or not all(isinstance(c, Jenkins) for c in contacts):
-        raise ParameterError(
-            f"contact must be a Jenkins contact or a list of them, got {contact!r} (a rigid "
-            "Coulomb contact: a Jenkins element with a large kt)"
-        )
+    contacts, _ = _dampers(plant, contact, 0.0)
     laws = list(law) if isinstance(law, (list, tuple)) else [law] * len(contacts)
     if len(laws) != len(contacts) or not all(isinstance(item, Law) for item in laws):
         raise ParameterError(
             f"law must be a control law (fricdamp.laws) or one per contact, got {law!r}"
         )
-    amplitudes = np.atleast_1d(np.asarray(amplitudes, dtype=float))
-    if (
-        amplitudes.ndim != 1
-        or amplitudes.size == 0
-        or not np.all(np.isfinite(amplitudes))
-        or np.any(amplitudes <= 0)
-        or np.any(np.diff(amplitudes) <= 0)
-    ):
-        raise ParameterError(
-            f"amplitudes must be modal amplitudes > 0 (m kg^0.5) in ascending order, got "
-            f"{amplitudes!r}"
-        )
+    amplitudes = _modal_amplitudes(amplitudes)
     if isinstance(steps_per_period, bool) or not isinstance(steps_per_period, (int, np.integer)):
         raise ParameterError(f"steps_per_period must be an integer >= 8, got {steps_per_period!r}")
     if steps_per_period < 8:
@@ -124,39 +106,12 @@ def exact_nonlinear_mode(
         )
     tolerance = positive("tolerance", tolerance)
     n = plant.n_dof
-    mode = dof_index("mode", mode)
-    if mode >= n:
-        raise ParameterError(f"mode must be < {n} (the plant's dofs), got {mode}")
-    for index, item in enumerate(contacts):
-        for name in ("dof", "other_dof"):
-            value = getattr(item, name)
-            if value is not None and value != GROUND and value >= n:
-                raise ParameterError(f"contact[{index}].{name} must be < {n}, got {value}")
-
     mass, stiffness, damping = plant.mass_matrix(), plant.stiffness_matrix(), plant.damping_matrix()
-    connection = np.zeros((len(contacts), n))
-    for c, item in enumerate(contacts):
-        connection[c, item.dof] = 1.0
-        if item.other_dof is not None and item.other_dof != GROUND:
-            connection[c, item.other_dof] = -1.0
-    kt = np.array([c.tangential_stiffness if isinstance(c, Jenkins) else 0.0 for c in contacts])
-    stuck = stiffness + (connection.T * kt) @ connection
-    values, vectors = eigh(stuck, mass)
-    if np.min(values) <= 0:
-        raise ParameterError(
-            "the structure with its Jenkins contacts stuck has a rigid-body motion (a "
-            "singular stiffness): a nonlinear mode needs a restoring structure"
-        )
-    omega0 = float(np.sqrt(values[mode]))
-    free_frequency = float(np.sqrt(max(eigh(stiffness, mass, eigvals_only=True)[mode], 0.0)))
-    shape = vectors[:, mode]
-    if phase_dof is None:
-        phase_dof = int(np.argmax(np.abs(shape)))
-    else:
-        phase_dof = dof_index("phase_dof", phase_dof)
-        if phase_dof >= n:
-            raise ParameterError(f"phase_dof must be < {n} (the plant's dofs), got {phase_dof}")
-    shape = shape * np.sign(shape[phase_dof])
+    connection, kt, _ = _connection(contacts, np.zeros(len(contacts)), n)
+    _check_restoring(stiffness, connection, kt)
+    omega0, free_frequency, shape, mode, phase_dof = _stuck_mode(
+        mass, stiffness, connection, kt, mode, phase_dof
+    )
     steps = int(steps_per_period)
 
     def problem(period, xi, periods=1.0):

@@ -332,23 +332,9 @@ def nonlinear_mode(
         Residual evaluations per solve.
     """
     contacts, normals = _dampers(plant, contact, normal_force)
-    amplitudes = np.atleast_1d(np.asarray(amplitudes, dtype=float))
-    if (
-        amplitudes.ndim != 1
-        or amplitudes.size == 0
-        or not np.all(np.isfinite(amplitudes))
-        or np.any(amplitudes <= 0)
-        or np.any(np.diff(amplitudes) <= 0)
-    ):
-        raise ParameterError(
-            f"amplitudes must be modal amplitudes > 0 (m kg^0.5) in ascending order, got "
-            f"{amplitudes!r}"
-        )
+    amplitudes = _modal_amplitudes(amplitudes)
     h, samples = _harmonic_settings(harmonics, samples)
     n = plant.n_dof
-    mode = dof_index("mode", mode)
-    if mode >= n:
-        raise ParameterError(f"mode must be < {n} (the plant's dofs), got {mode}")
     tolerance = positive("tolerance", tolerance)
     if max_change is not None:
         max_change = positive("max_change", max_change)
@@ -360,34 +346,10 @@ def nonlinear_mode(
     mass, stiffness, damping = plant.mass_matrix(), plant.stiffness_matrix(), plant.damping_matrix()
     connection, kt, limit = _connection(contacts, normals, n)
     loaded = limit > 0
-    stuck = stiffness + (connection[loaded].T * kt[loaded]) @ connection[loaded]
-    if np.min(np.linalg.eigvalsh(stiffness + (connection.T * kt) @ connection)) <= 0:
-        raise ParameterError(
-            "the structure with its dampers stuck has a rigid-body motion (a singular "
-            "stiffness): a nonlinear mode needs a restoring structure"
-        )
-    values, vectors = eigh(stuck, mass)
-    if values[mode] <= 0:
-        raise ParameterError(
-            f"mode {mode} of the structure with its loaded dampers stuck has frequency^2 "
-            f"{values[mode]!r} rad^2/s^2; pick an elastic mode"
-        )
-    linear_frequency = float(np.sqrt(values[mode]))
-    free_values = eigh(stiffness, mass, eigvals_only=True)
-    free_frequency = float(np.sqrt(max(free_values[mode], 0.0)))
-    shape = vectors[:, mode]  # mass-normalised
-    if phase_dof is None:
-        phase_dof = int(np.argmax(np.abs(shape)))
-    else:
-        phase_dof = dof_index("phase_dof", phase_dof)
-        if phase_dof >= n:
-            raise ParameterError(f"phase_dof must be < {n} (the plant's dofs), got {phase_dof}")
-        if abs(shape[phase_dof]) < 1e-6 * np.max(np.abs(shape)):
-            raise ParameterError(
-                f"phase_dof {phase_dof} does not move in mode {mode} (a node): pick a dof "
-                "the mode moves"
-            )
-    shape = shape * np.sign(shape[phase_dof])
+    _check_restoring(stiffness, connection, kt)
+    linear_frequency, free_frequency, shape, mode, phase_dof = _stuck_mode(
+        mass, stiffness, connection[loaded], kt[loaded], mode, phase_dof
+    )
 
     width = 2 * h + 1
     size = n * width
@@ -548,6 +510,68 @@ def nonlinear_mode(
             "tolerance": tolerance,
         },
         version=__version__,
+    )
+
+
+def _modal_amplitudes(amplitudes) -> np.ndarray:
+    """Modal amplitudes as a validated ascending array (m kg^0.5)."""
+    values = np.atleast_1d(np.asarray(amplitudes, dtype=float))
+    if (
+        values.ndim != 1
+        or values.size == 0
+        or not np.all(np.isfinite(values))
+        or np.any(values <= 0)
+        or np.any(np.diff(values) <= 0)
+    ):
+        raise ParameterError(
+            f"amplitudes must be modal amplitudes > 0 (m kg^0.5) in ascending order, got "
+            f"{amplitudes!r}"
+        )
+    return values
+
+
+def _check_restoring(stiffness, connection, kt) -> None:
+    """Refuse a structure that has a rigid-body motion even with every damper stuck."""
+    if np.min(np.linalg.eigvalsh(stiffness + (connection.T * kt) @ connection)) <= 0:
+        raise ParameterError(
+            "the structure with its dampers stuck has a rigid-body motion (a singular "
+            "stiffness): a nonlinear mode needs a restoring structure"
+        )
+
+
+def _stuck_mode(mass, stiffness, connection, kt, mode, phase_dof):
+    """(omega rad/s, free omega rad/s, mass-normalised shape, mode, phase dof) of mode
+    ``mode`` of the structure with the dampers of ``connection`` (kt N/m) stuck, the
+    shape's phase-dof entry positive (phase_dof None: its largest entry)."""
+    n = mass.shape[0]
+    mode = dof_index("mode", mode)
+    if mode >= n:
+        raise ParameterError(f"mode must be < {n} (the plant's dofs), got {mode}")
+    values, vectors = eigh(stiffness + (connection.T * kt) @ connection, mass)
+    if values[mode] <= 0:
+        raise ParameterError(
+            f"mode {mode} of the structure with its loaded dampers stuck has frequency^2 "
+            f"{values[mode]!r} rad^2/s^2; pick an elastic mode"
+        )
+    free_values = eigh(stiffness, mass, eigvals_only=True)
+    shape = vectors[:, mode]
+    if phase_dof is None:
+        phase_dof = int(np.argmax(np.abs(shape)))
+    else:
+        phase_dof = dof_index("phase_dof", phase_dof)
+        if phase_dof >= n:
+            raise ParameterError(f"phase_dof must be < {n} (the plant's dofs), got {phase_dof}")
+        if abs(shape[phase_dof]) < 1e-6 * np.max(np.abs(shape)):
+            raise ParameterError(
+                f"phase_dof {phase_dof} does not move in mode {mode} (a node): pick a dof "
+                "the mode moves"
+            )
+    return (
+        float(np.sqrt(values[mode])),
+        float(np.sqrt(max(free_values[mode], 0.0))),
+        shape * np.sign(shape[phase_dof]),
+        mode,
+        phase_dof,
     )
 
 

@@ -96,7 +96,7 @@ def test_case_b_converges_and_is_homogeneous():
 def test_bad_arguments_are_refused_naming_them():
     law = fd.laws.Passive(1.0)
     options = dict(steps_per_period=100)
-    with pytest.raises(ParameterError, match="Jenkins contact"):
+    with pytest.raises(ParameterError, match="Jenkins element"):
         exact_nonlinear_mode(PLANT, fd.Coulomb(0.2), law, [1e-4], **options)
     with pytest.raises(ParameterError, match="law must be a control law"):
         exact_nonlinear_mode(PLANT, DAMPER, 1.0, [1e-4], **options)
