@@ -112,3 +112,15 @@ def peer_record(path, values, dt=0.01, units="G", count_line=None):
         lines.append("".join(f"{v:15.7E}" for v in values[start : start + 5]))
     path.write_text("\n".join(lines) + "\n")
     return path
+
+
+def jenkins_describing_function(amplitude, kt, limit):
+    """Griffin's (1980) equivalent stiffness + i damping (N/m) of a Jenkins element (kt N/m,
+    slip limit N) under the deformation u = U cos(theta), U = amplitude (m)."""
+    slip = limit / kt
+    if amplitude <= slip:
+        return kt + 0j
+    beta = np.arccos(1.0 - 2.0 * slip / amplitude)
+    real = kt / np.pi * (beta - np.sin(2.0 * beta) / 2.0)
+    imaginary = 4.0 * limit / (np.pi * amplitude) * (1.0 - slip / amplitude)
+    return real + 1j * imaginary

@@ -5,7 +5,7 @@ state (fricdamp.steady_state), which it must approach as harmonics are added."""
 
 import numpy as np
 import pytest
-from conftest import linear_receptance, two_dof_chain
+from conftest import jenkins_describing_function, linear_receptance, two_dof_chain
 from scipy.optimize import brentq
 
 import fricdamp as fd
@@ -20,15 +20,7 @@ DAMPER = fd.Jenkins(0.2, 5e4)
 NORMAL = 2.0  # N: slip limit 0.4 N against a 1 N force
 
 
-def describing_function(amplitude, kt, limit):
-    """Griffin's equivalent stiffness + i damping of a Jenkins element under u = U cos."""
-    slip = limit / kt
-    if amplitude <= slip:
-        return kt + 0j
-    beta = np.arccos(1.0 - 2.0 * slip / amplitude)
-    real = kt / np.pi * (beta - np.sin(2.0 * beta) / 2.0)
-    imaginary = 4.0 * limit / (np.pi * amplitude) * (1.0 - slip / amplitude)
-    return real + 1j * imaginary
+describing_function = jenkins_describing_function
 
 
 def test_one_harmonic_is_the_describing_function_solution():

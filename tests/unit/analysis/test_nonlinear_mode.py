@@ -7,6 +7,7 @@ dissipate per cycle."""
 import matplotlib
 import numpy as np
 import pytest
+from conftest import jenkins_describing_function
 from scipy.linalg import eigh
 from scipy.optimize import brentq
 
@@ -26,14 +27,8 @@ AMPLITUDES = np.geomspace(1e-6, 1e-2, 30)  # m (unit mass: modal amplitude = dis
 
 
 def describing_function(amplitude):
-    """Griffin's equivalent stiffness + i damping (N/m) of the Jenkins element, u = U cos."""
-    slip = LIMIT / KT
-    if amplitude <= slip:
-        return KT + 0j
-    beta = np.arccos(1.0 - 2.0 * slip / amplitude)
-    real = KT / np.pi * (beta - np.sin(2.0 * beta) / 2.0)
-    imaginary = 4.0 * LIMIT / (np.pi * amplitude) * (1.0 - slip / amplitude)
-    return real + 1j * imaginary
+    """Griffin's describing function of this damper (N/m) at deformation amplitude (m)."""
+    return jenkins_describing_function(amplitude, KT, LIMIT)
 
 
 def test_one_harmonic_is_the_describing_function():
