@@ -211,3 +211,22 @@ def test_blade_nonlinear_mode_example(tmp_path):
     for name in ("nonlinear_mode.csv", "resonance_peaks.csv"):
         assert len((tmp_path / name).read_text().splitlines()) > 3
     assert (tmp_path / "blade_nonlinear_mode.png").stat().st_size > 1000
+
+
+def test_law_modes_example(tmp_path):
+    # the exact modes of the passive dampers meet the harmonic balance's; cases A and B
+    # have one frequency and damping ratio at every amplitude
+    module = load("law_modes")
+    result = module.main(tmp_path, amplitudes=9)
+    modes, balances = result["modes"], result["balances"]
+    assert all(mode.converged.all() for mode in modes.values())
+    for name, balance in balances.items():
+        # measured within 2.2e-5
+        np.testing.assert_allclose(modes[name].damping_ratio, balance.damping_ratio, rtol=1e-4)
+        np.testing.assert_allclose(modes[name].frequency, balance.frequency, rtol=1e-4)
+    for name in ("case A (peak-based)", "case B (smart spring)"):
+        np.testing.assert_allclose(
+            modes[name].damping_ratio, modes[name].damping_ratio[0], rtol=1e-8
+        )
+    assert len((tmp_path / "law_modes.csv").read_text().splitlines()) == 1 + 5 * 9
+    assert (tmp_path / "law_modes.png").stat().st_size > 1000

@@ -132,47 +132,52 @@ def exact_nonlinear_mode(
         t = result.time[:-1]
         return 2.0 / t.size * (x[:-1] * np.exp(-2j * np.pi * t / period)[:, None]).sum(axis=0)
 
-    # the first amplitude's guess by force appropriation: the forced periodic orbit
-    # (fricdamp.steady_state) under a harmonic force on the phase dof at the stuck mode's
-    # frequency, its level set twice to bring the orbit to q0; that orbit holds the laws'
-    # memory as a motion of the structure sets it. xi from its energy (friction and C over
-    # the integral of x'^T M x'), the state where the phase dof crosses its mean upwards
+    def appropriated(q0):
+        """(state, period s, xi 1/s) to start the solve at modal amplitude q0, by force
+        appropriation: the forced periodic orbit (fricdamp.steady_state) under a harmonic
+        force on the phase dof at the stuck mode's frequency, its level set twice to bring
+        the orbit to q0 (that orbit holds the laws' memory as a motion of the structure
+        sets it); xi from its energy (friction and C over the integral of x'^T M x'), the
+        state where the phase dof crosses its mean upwards."""
+        period = 2 * np.pi / omega0
+        force = omega0**2 * q0 / abs(shape[phase_dof])  # a static push of about q0
+        for _ in range(3):
+            excitation = Harmonic(force, omega0, dof=phase_dof)
+            orbit = steady_state(
+                plant, contacts, laws, excitation, steps_per_period=steps, window_periods=0
+            )
+            x1 = orbit.first_harmonic
+            reached = float(np.sqrt(np.real(np.conj(x1) @ mass @ x1)))
+            if not reached > 0:
+                break
+            force *= q0 / reached
+        result = orbit.orbit
+        x = result.displacement if result.displacement.ndim == 2 else result.displacement[:, None]
+        v = result.velocity if result.velocity.ndim == 2 else result.velocity[:, None]
+        dt = period / steps
+        kinetic = np.einsum("ti,ij,tj->", v[:steps], mass, v[:steps]) * dt
+        viscous = np.einsum("ti,ij,tj->", v[:steps], damping, v[:steps]) * dt
+        friction = float(np.sum(np.atleast_2d(result.friction_dissipation.T)[:, steps]))
+        friction -= float(np.sum(np.atleast_2d(result.friction_dissipation.T)[:, 0]))
+        xi_guess = (friction + viscous) / kinetic if kinetic > 0 else np.nan
+        if not np.isfinite(xi_guess):  # no motion to measure: the stuck mode's viscous damping
+            xi_guess = float(shape @ damping @ shape)
+        xi_guess = float(np.clip(xi_guess, 0.0, 0.5 * MAX_XI * omega0))
+        centred = x[:, phase_dof] - x[:steps, phase_dof].mean()
+        upward = np.flatnonzero((centred[:-1] < 0) & (centred[1:] >= 0)) + 1
+        start = orbit.state["state"]
+        if upward.size and upward[0] > 0:
+            start = _end(
+                prepare(plant, contacts, laws, excitation, dt=dt, duration=int(upward[0]) * dt).run(
+                    start[0], start[1], slider_position=start[2], law_state=start[3]
+                ),
+                n,
+            )
+        start_state = tuple(np.array(a, dtype=float) for a in start)
+        return start_state, period, xi_guess
+
     q0 = amplitudes[0]
-    period = 2 * np.pi / omega0
-    force = omega0**2 * q0 / abs(shape[phase_dof])  # a static push of about q0
-    for _ in range(3):
-        excitation = Harmonic(force, omega0, dof=phase_dof)
-        orbit = steady_state(
-            plant, contacts, laws, excitation, steps_per_period=steps, window_periods=0
-        )
-        x1 = orbit.first_harmonic
-        reached = float(np.sqrt(np.real(np.conj(x1) @ mass @ x1)))
-        if not reached > 0:
-            break
-        force *= q0 / reached
-    result = orbit.orbit
-    x = result.displacement if result.displacement.ndim == 2 else result.displacement[:, None]
-    v = result.velocity if result.velocity.ndim == 2 else result.velocity[:, None]
-    dt = period / steps
-    kinetic = np.einsum("ti,ij,tj->", v[:steps], mass, v[:steps]) * dt
-    viscous = np.einsum("ti,ij,tj->", v[:steps], damping, v[:steps]) * dt
-    friction = float(np.sum(np.atleast_2d(result.friction_dissipation.T)[:, steps]))
-    friction -= float(np.sum(np.atleast_2d(result.friction_dissipation.T)[:, 0]))
-    xi_guess = (friction + viscous) / kinetic if kinetic > 0 else np.nan
-    if not np.isfinite(xi_guess):  # no motion to measure: the stuck mode's viscous damping
-        xi_guess = float(shape @ damping @ shape)
-    xi_guess = float(np.clip(xi_guess, 0.0, 0.5 * MAX_XI * omega0))
-    centred = x[:, phase_dof] - x[:steps, phase_dof].mean()
-    upward = np.flatnonzero((centred[:-1] < 0) & (centred[1:] >= 0)) + 1
-    start = orbit.state["state"]
-    if upward.size and upward[0] > 0:
-        start = _end(
-            prepare(plant, contacts, laws, excitation, dt=dt, duration=int(upward[0]) * dt).run(
-                start[0], start[1], slider_position=start[2], law_state=start[3]
-            ),
-            n,
-        )
-    start_state = tuple(np.array(a, dtype=float) for a in start)
+    start_state, period, xi_guess = appropriated(q0)
     # the state shooting closes: x, v, the Jenkins sliders, the laws' continuous memory;
     # a memory entry that equals its contact's deformation at the start (a peak
     # detector's running extremum, following the deformation) is tied to it rather than
@@ -237,6 +242,22 @@ def exact_nonlinear_mode(
     discrete = template.copy()
     z = pack(*start_state)
     scale_floor = q0 * np.max(np.abs(shape))
+
+    def solve(u_guess, q, scales, discrete):
+        """Levenberg-Marquardt from u_guess; (solution, residual, details, discrete), the
+        laws' discrete memory (a detector's direction) taken from the orbit's end."""
+        solution = root(
+            lambda u_: evaluate(u_, q, scales, discrete)[0],
+            u_guess,
+            method="lm",
+            options={"xtol": 1e-13, "ftol": 1e-14, "maxiter": max_evaluations},
+        )
+        value, details = evaluate(solution.x, q, scales, discrete)
+        if details is not None:
+            discrete = np.asarray(details[4][3], dtype=float).copy()
+            value, details = evaluate(solution.x, q, scales, discrete)
+        return solution, value, details, discrete
+
     rows = []
     solved = None  # (z, period, xi, q) of the last converged amplitude
     for q in amplitudes:
@@ -257,19 +278,21 @@ def exact_nonlinear_mode(
         u_guess = np.concatenate(
             (z_guess / scales, [period_guess * omega0 / (2 * np.pi), xi_value / omega0])
         )
-        solution = root(
-            lambda u_, q=q, scales=scales, discrete=discrete: evaluate(u_, q, scales, discrete)[0],
-            u_guess,
-            method="lm",
-            options={"xtol": 1e-13, "ftol": 1e-14, "maxiter": max_evaluations},
-        )
-        value, details = evaluate(solution.x, q, scales, discrete)
-        if details is not None:
-            # the laws' discrete memory (a detector's direction) must come back too
-            discrete = np.asarray(details[4][3], dtype=float).copy()
-            value, details = evaluate(solution.x, q, scales, discrete)
-        worst = float(np.max(np.abs(value)))
-        rows.append((q, solution.x.copy(), worst, int(solution.nfev), details))
+        solution, value, details, discrete = solve(u_guess, q, scales, discrete)
+        worst, count = float(np.max(np.abs(value))), int(solution.nfev)
+        if worst > tolerance and solved is not None:
+            # the neighbour's orbit scaled did not lead here (past a slip onset, say):
+            # start afresh from force appropriation at this amplitude
+            state, period_fresh, xi_fresh = appropriated(q)
+            fresh = np.concatenate(
+                (pack(*state) / scales, [period_fresh * omega0 / (2 * np.pi), xi_fresh / omega0])
+            )
+            retry = solve(fresh, q, scales, np.asarray(state[3], dtype=float).copy())
+            count += int(retry[0].nfev)
+            if np.max(np.abs(retry[1])) < worst:
+                solution, value, details, discrete = retry
+                worst = float(np.max(np.abs(value)))
+        rows.append((q, solution.x.copy(), worst, count, details))
         if worst <= tolerance or solved is None:
             solved = (
                 solution.x[:size] * scales,
