@@ -332,6 +332,121 @@ def _sweep(args) -> int:
     return 0
 
 
+def _mode(args) -> int:
+    """fricdamp mode CONFIG: a nonlinear mode's frequency and damping ratio against
+    amplitude, and the resonance it predicts at the [mode] forces."""
+    import fricdamp as fd
+
+    from . import config as configs
+    from .runs import RunRecord, save_figure, write_config, write_json, write_table
+
+    settings = configs.load(args.config, "mode")
+    plant, contact, law = configs.build(settings, args.config)
+    task = settings.mode
+    amplitudes = task.modal_amplitudes()
+    options = {"mode": task.mode, "phase_dof": task.phase_dof}
+    if task.tolerance is not None:
+        options["tolerance"] = task.tolerance
+    try:
+        if task.method == "harmonic-balance":
+            laws = law if isinstance(law, list) else [law]
+            if not all(isinstance(item, fd.laws.Passive) for item in laws):
+                raise ParameterError(
+                    "[mode] method = 'harmonic-balance' takes passive laws (constant normal "
+                    "forces) only; use method = 'exact' for the control laws"
+                )
+            mode = fd.analysis.nonlinear_mode(
+                plant,
+                contact,
+                [item.normal_force for item in laws],
+                amplitudes,
+                harmonics=task.harmonics,
+                max_change=task.max_change,
+                **options,
+            )
+        else:
+            mode = fd.analysis.exact_nonlinear_mode(
+                plant,
+                contact,
+                law,
+                amplitudes,
+                steps_per_period=task.steps_per_period,
+                **({"harmonics": task.harmonics} if task.harmonics is not None else {}),
+                **options,
+            )
+        syntheses = [
+            mode.forced_response(force, excitation_dof=task.excitation_dof, dof=task.dof)
+            for force in task.forces or []
+        ]
+    except ParameterError as error:
+        raise configs.ConfigError(f"{args.config}: {error}") from None
+    out = _run_folder(args, args.config)
+    record = RunRecord(out, "mode", settings.seed, settings.title)
+    write_config(out / "config.toml", configs.resolved(settings, Path(args.config).parent))
+    tables = {
+        "mode": write_table(
+            out / "mode.csv",
+            [
+                "modal amplitude [m kg^0.5]",
+                "frequency [Hz]",
+                "damping ratio [1]",
+                f"amplitude of dof {mode.phase_dof} [m]",
+                "friction energy per cycle [J]",
+                "converged",
+            ],
+            [
+                [q, w / (2 * np.pi), z, a, float(np.sum(e)), bool(ok)]
+                for q, w, z, a, e, ok in zip(
+                    mode.modal_amplitude,
+                    mode.frequency,
+                    mode.damping_ratio,
+                    mode.amplitude[:, mode.phase_dof],
+                    mode.energy_per_cycle,
+                    mode.converged,
+                    strict=True,
+                )
+            ],
+        )
+    }
+    resonances = [
+        {
+            "force_N": synthesis.force_amplitude,
+            "peak_receptance_m_per_N": _json_value(synthesis.peak_receptance),
+            "peak_frequency_Hz": _json_value(synthesis.peak_omega / (2 * np.pi)),
+        }
+        for synthesis in syntheses
+    ]
+    if resonances:
+        tables["resonance"] = write_table(
+            out / "resonance.csv",
+            ["F0 [N]", "peak receptance [m/N]", "peak frequency [Hz]"],
+            [list(item.values()) for item in resonances],
+        )
+    ok = mode.converged
+    summary = {
+        "method": task.method,
+        "mode": mode.mode,
+        "amplitudes": int(mode.modal_amplitude.size),
+        "converged": int(ok.sum()),
+        "stuck_frequency_Hz": mode.linear_frequency / (2 * np.pi),
+        "free_frequency_Hz": mode.free_frequency / (2 * np.pi),
+        "largest_damping_ratio": float(np.max(mode.damping_ratio[ok])) if ok.any() else None,
+        "at_modal_amplitude": (
+            float(mode.modal_amplitude[ok][np.argmax(mode.damping_ratio[ok])]) if ok.any() else None
+        ),
+        "resonances": resonances,
+    }
+    write_json(out / "summary.json", summary)
+    save_figure(mode.plot(title=settings.title or None), out, "mode")
+    report = record.finish(summary, tables)
+    _say(
+        args,
+        f"mode {mode.mode}: {int(ok.sum())} of {ok.size} amplitudes converged: {out}/  "
+        f"report: {report}",
+    )
+    return 0
+
+
 def _time_history_study(args, settings, model, excitation) -> int:
     """fricdamp simulate with [grid] or [[record]] tables: a time-history study."""
     import dataclasses
@@ -618,6 +733,7 @@ _EXAMPLES = {
     "sweep": "example: fricdamp sweep examples/sweep_case_c.toml --jobs 2  "
     "(interrupted? run it again with --resume)",
     "identify": "example: fricdamp identify examples/identify_free_decay.toml",
+    "mode": "example: fricdamp mode examples/mode_blade_damper.toml",
     "reproduce": "example: fricdamp reproduce laffranchi2010 --out runs/vpda  or  "
     "fricdamp reproduce coelho2014 --config examples/coelho2014.toml",
 }
@@ -652,6 +768,11 @@ def main(argv: list[str] | None = None) -> int:
             "or with [grid] a parameter study (resumable)",
         ),
         ("identify", "fit the model of CONFIG to a measurement file"),
+        (
+            "mode",
+            "a nonlinear mode of the model in CONFIG: frequency and damping ratio against "
+            "amplitude, and the resonance at given forces",
+        ),
     ):
         sub = command(name, text)
         sub.add_argument("config", type=Path, help="TOML config (see examples/)")
@@ -683,6 +804,7 @@ def main(argv: list[str] | None = None) -> int:
         "simulate": _simulate,
         "sweep": _sweep,
         "identify": _identify,
+        "mode": _mode,
         "reproduce": _reproduce,
     }
     try:

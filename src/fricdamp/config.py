@@ -621,6 +621,62 @@ class SweepFile(_Model, _Grid):
     sweep: SweepConfig
 
 
+class ModeConfig(_Section):
+    """[mode]: a nonlinear mode (fricdamp.analysis.nonlinear_mode or exact_nonlinear_mode)
+    at modal amplitudes (m kg^0.5) by start/stop/count (log-spaced by default) or a list;
+    method "exact" (shooting the exact integrator, any law; steps_per_period) or
+    "harmonic-balance" (passive laws only; harmonics); optional resonance predictions at
+    force amplitudes ``forces`` (N) on ``excitation_dof``, read at ``dof``."""
+
+    method: Literal["exact", "harmonic-balance"] = "exact"
+    amplitude_start: Positive | None = None
+    amplitude_stop: Positive | None = None
+    count: Annotated[int, Field(ge=1, le=100_000)] | None = None
+    spacing: Literal["linear", "log"] = "log"
+    amplitudes: list[Positive] | None = None
+    mode: Dof = 0
+    phase_dof: Dof | None = None
+    harmonics: Annotated[int, Field(ge=1, le=200)] | None = None
+    steps_per_period: Annotated[int, Field(ge=8, le=100_000)] = 800
+    max_change: Positive | None = 0.02
+    tolerance: Positive | None = None
+    forces: list[Positive] | None = None
+    excitation_dof: Dof = 0
+    dof: Dof | None = None
+
+    @model_validator(mode="after")
+    def _amplitudes(self):
+        by_range = (self.amplitude_start, self.amplitude_stop, self.count)
+        if self.amplitudes is not None:
+            if any(v is not None for v in by_range):
+                raise ValueError(
+                    "give amplitudes or amplitude_start/amplitude_stop/count, not both"
+                )
+            if any(b <= a for a, b in zip(self.amplitudes, self.amplitudes[1:], strict=False)):
+                raise ValueError("amplitudes must ascend")
+        elif any(v is None for v in by_range):
+            raise ValueError("give amplitudes, or all of amplitude_start, amplitude_stop and count")
+        elif not self.amplitude_start < self.amplitude_stop:
+            raise ValueError("amplitude_start must be below amplitude_stop")
+        if self.method == "harmonic-balance" and self.harmonics is None:
+            raise ValueError("method = 'harmonic-balance' needs harmonics (no default)")
+        return self
+
+    def modal_amplitudes(self) -> np.ndarray:
+        """The modal amplitudes, m kg^0.5."""
+        if self.amplitudes is not None:
+            return np.array(self.amplitudes, dtype=float)
+        if self.spacing == "log":
+            return np.geomspace(self.amplitude_start, self.amplitude_stop, self.count)
+        return np.linspace(self.amplitude_start, self.amplitude_stop, self.count)
+
+
+class ModeFile(_Model):
+    """A ``fricdamp mode`` config: the model and its [mode] table."""
+
+    mode: ModeConfig
+
+
 class RecordConfig(GroundAccelerationConfig):
     """[[record]]: one accelerogram of a suite (name, file relative to the config, scale);
     as [excitation] type = "ground_acceleration" without the type."""
@@ -711,7 +767,12 @@ class IdentifyFile(_Section):
         return _Model.build_model(self, folder)
 
 
-KINDS = {"simulate": SimulateFile, "sweep": SweepFile, "identify": IdentifyFile}
+KINDS = {
+    "simulate": SimulateFile,
+    "sweep": SweepFile,
+    "identify": IdentifyFile,
+    "mode": ModeFile,
+}
 
 
 def _describe(error: dict) -> str:
@@ -749,7 +810,7 @@ _TAGS = {
 
 def load(path: str | Path, kind: str):
     """Read and validate a config file for command ``kind`` ("simulate", "sweep",
-    "identify"); returns the validated config."""
+    "identify", "mode"); returns the validated config."""
     source = Path(path)
     if kind not in KINDS:
         raise ValueError(f"kind must be one of {sorted(KINDS)}")

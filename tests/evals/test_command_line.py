@@ -759,3 +759,87 @@ duration = 2.0
     )
     saved = np.load(out / "timeseries.npz")
     np.testing.assert_array_equal(saved["displacement"], expected.displacement)
+
+
+def test_the_mode_example_is_the_python_apis_nonlinear_mode(tmp_path):
+    text = (EXAMPLES / "mode_blade_damper.toml").read_text().replace("count = 100", "count = 12")
+    config = tmp_path / "mode.toml"
+    config.write_text(text)
+    out = tmp_path / "run"
+    assert main(["mode", str(config), "--out", str(out), "--quiet"]) == 0
+    beam = fd.models.cantilever_beam(0.15, 10, 14.18, 0.7065, 5.7e-6)
+    reduced = fd.craig_bampton(beam, [18], 3).structure
+    mode = fd.analysis.nonlinear_mode(
+        reduced, fd.Jenkins(0.5, 2e4), 1.0, np.geomspace(1e-7, 2e-2, 12), harmonics=5
+    )
+    table = np.genfromtxt(out / "mode.csv", delimiter=",", names=True)
+    np.testing.assert_allclose(table["damping_ratio_1"], mode.damping_ratio, rtol=1e-12)
+    summary = json.loads((out / "summary.json").read_text())
+    assert summary["converged"] == mode.modal_amplitude.size
+    peaks = [item["peak_receptance_m_per_N"] for item in summary["resonances"]]
+    expected = [mode.forced_response(f, dof=0).peak_receptance for f in (0.03, 0.3, 1.0, 3.0)]
+    np.testing.assert_allclose(peaks, expected, rtol=1e-12)
+    for name in ("config.toml", "mode.csv", "resonance.csv", "mode.png", "report.html"):
+        assert (out / name).exists(), name
+    # the run folder's config runs again as it is
+    assert (
+        main(["mode", str(out / "config.toml"), "--out", str(tmp_path / "again"), "--quiet"]) == 0
+    )
+
+
+def test_mode_configs_are_checked(tmp_path, capsys):
+    base = (EXAMPLES / "mode_blade_damper.toml").read_text().replace("count = 100", "count = 4")
+    cases = [
+        (
+            base.replace(
+                'name = "passive"\nparameters = { normal_force = 1.0 }', 'name = "case-a"'
+            ),
+            "harmonic-balance' takes passive laws",
+        ),
+        (base.replace("harmonics = 5\n", ""), "needs harmonics"),
+        (base.replace("count = 4", "count = 4\namplitudes = [1e-6, 1e-5]"), "not both"),
+        (base.replace("amplitude_stop = 2e-2", "amplitude_stop = 1e-8"), "below amplitude_stop"),
+    ]
+    for text, message in cases:
+        config = tmp_path / "bad.toml"
+        config.write_text(text)
+        assert main(["mode", str(config), "--out", str(tmp_path / "bad"), "--quiet"]) == 2
+        assert message in capsys.readouterr().err
+        assert not (tmp_path / "bad").exists()
+    # an exact mode of case A from the command line (on the oscillator of the README: on
+    # the reduced blade the exact shooting does not converge, see exact_nonlinear_mode)
+    config = tmp_path / "exact.toml"
+    config.write_text(
+        """
+[plant]
+type = "oscillator"
+mass = 1.0
+stiffness = 2.5e4
+damping_ratio = 0.01
+
+[contact]
+type = "jenkins"
+friction_coefficient = 0.2
+tangential_stiffness = 5e4
+
+[law]
+name = "case-a"
+
+[mode]
+method = "exact"
+steps_per_period = 800
+amplitudes = [1e-5, 1e-4, 1e-3]
+"""
+    )
+    out = tmp_path / "exact"
+    assert main(["mode", str(config), "--out", str(out), "--quiet"]) == 0
+    summary = json.loads((out / "summary.json").read_text())
+    assert summary["method"] == "exact" and summary["converged"] == 3
+    mode = fd.analysis.exact_nonlinear_mode(
+        fd.Oscillator.from_damping_ratio(1.0, 2.5e4, 0.01),
+        fd.Jenkins(0.2, 5e4),
+        fd.laws.PeakOptimal(),
+        [1e-5, 1e-4, 1e-3],
+        steps_per_period=800,
+    )
+    assert summary["largest_damping_ratio"] == pytest.approx(mode.damping_ratio.max(), rel=1e-12)

@@ -21,7 +21,11 @@ every amplitude; case A dissipates kt U^2 per cycle). Cases C and D with a bound
 thinner than the velocity amplitude mostly do not converge (on the Coelho-type oscillator
 2 of 7 amplitudes at eta = 0.01 m/s, none at 0.001): their normal force follows the
 sampled velocity steeply, which makes the period map rough, and their modes are damped
-near zeta 0.3-0.5; each row's ``converged`` says which.
+near zeta 0.3-0.5; each row's ``converged`` says which. On a multi-dof structure (the
+reduced blade of examples/blade_nonlinear_mode.py, 5 dofs) case A converged at every
+amplitude tried (to 4e-9), the passive damper only at one of four (1e-6 to 1e-3 m kg^0.5;
+where it did, it met the harmonic balance to 3e-6): for passive dampers on such models
+use :func:`fricdamp.analysis.nonlinear_mode`.
 """
 
 from __future__ import annotations
@@ -39,6 +43,8 @@ from .harmonic_balance import _connection, _dampers
 from .nonlinear_mode import NonlinearMode, _check_restoring, _modal_amplitudes, _stuck_mode
 from .steady_state import _end, steady_state
 
+#: forced orbits tried to find the phase resonance of the starting guess
+APPROPRIATION_STEPS = 8
 #: |xi| / omega beyond which a trial is refused (zeta = 2: far beyond a mode)
 MAX_XI = 4.0
 
@@ -53,7 +59,7 @@ def exact_nonlinear_mode(
     mode: int = 0,
     phase_dof: int | None = None,
     harmonics: int = 15,
-    tolerance: float = 1e-9,
+    tolerance: float = 1e-8,
     max_evaluations: int = 400,
 ) -> NonlinearMode:
     """A mode's natural frequency and damping ratio at each modal amplitude, by shooting
@@ -134,15 +140,19 @@ def exact_nonlinear_mode(
 
     def appropriated(q0):
         """(state, period s, xi 1/s) to start the solve at modal amplitude q0, by force
-        appropriation: the forced periodic orbit (fricdamp.steady_state) under a harmonic
-        force on the phase dof at the stuck mode's frequency, its level set twice to bring
-        the orbit to q0 (that orbit holds the laws' memory as a motion of the structure
-        sets it); xi from its energy (friction and C over the integral of x'^T M x'), the
-        state where the phase dof crosses its mean upwards."""
-        period = 2 * np.pi / omega0
+        appropriation (phase-resonance testing): the forced periodic orbit
+        (fricdamp.steady_state) under a harmonic force on the phase dof, its frequency
+        moved by secant steps until the phase dof lags the force by a quarter period and
+        its level until the orbit's modal amplitude is q0 (that orbit holds the laws'
+        memory as a motion of the structure sets it); xi from its energy (friction and C
+        over the integral of x'^T M x'), the state where the phase dof crosses its mean
+        upwards."""
         force = omega0**2 * q0 / abs(shape[phase_dof])  # a static push of about q0
-        for _ in range(3):
-            excitation = Harmonic(force, omega0, dof=phase_dof)
+        # a Jenkins-damped mode lies between the free and the stuck structure's
+        low_limit, high_limit = 0.95 * free_frequency, 1.05 * omega0
+        omega, below, above = omega0, None, None  # (omega, g) either side of quadrature
+        for _ in range(APPROPRIATION_STEPS):
+            excitation = Harmonic(force, omega, dof=phase_dof)
             orbit = steady_state(
                 plant, contacts, laws, excitation, steps_per_period=steps, window_periods=0
             )
@@ -150,7 +160,24 @@ def exact_nonlinear_mode(
             reached = float(np.sqrt(np.real(np.conj(x1) @ mass @ x1)))
             if not reached > 0:
                 break
+            # in phase quadrature the response's cosine part vanishes (x1 = -i |x1|); below
+            # the resonance it is positive
+            g = float(np.real(x1[phase_dof]) / abs(x1[phase_dof]))
+            if abs(g) < 1e-3 and abs(reached / q0 - 1) < 1e-2:
+                break
             force *= q0 / reached
+            if g > 0:
+                below = (omega, g)
+            else:
+                above = (omega, g)
+            if below is None:
+                omega = max(omega / 1.1, low_limit)
+            elif above is None:
+                omega = min(omega * 1.1, high_limit)
+            else:  # regula falsi inside the bracket
+                (w0, g0), (w1, g1) = below, above
+                omega = w0 + g0 * (w1 - w0) / (g0 - g1)
+        period = 2 * np.pi / excitation.omega
         result = orbit.orbit
         x = result.displacement if result.displacement.ndim == 2 else result.displacement[:, None]
         v = result.velocity if result.velocity.ndim == 2 else result.velocity[:, None]
