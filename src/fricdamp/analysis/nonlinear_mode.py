@@ -143,27 +143,31 @@ class NonlinearMode:
         shape = self.mode_shape[keep]
         target = np.abs(shape[:, excitation_dof]) * force / q  # |phi^H F| / q
 
-        def modulus(big, i):
-            """|omega^2 - Omega^2 + i d(Omega)|^2 at Omega = big."""
-            imaginary = xi_viscous[i] * big + xi_friction[i] * omega[i]
-            return (omega[i] ** 2 - big**2) ** 2 + imaginary**2
-
-        rows, least, margin = [], np.empty(q.size), np.empty(q.size)
-        for i in range(q.size):
-            least[i], smallest = _least_modulus(omega[i], xi_viscous[i], xi_friction[i])
-            margin[i] = smallest / target[i] ** 2 - 1.0
-            if margin[i] > 0:
-                continue  # above the resonance amplitude: no forcing frequency reaches q
-
-            def excess(big, i=i):
-                return modulus(big, i) / target[i] ** 2 - 1.0
-
-            if excess(0.0) > 0 and least[i] > 0:
-                rows.append((-1, i, brentq(excess, 0.0, least[i], xtol=1e-15 * omega[i])))
-            high = 2.0 * max(least[i], omega[i])
-            while excess(high) <= 0:
-                high *= 2.0
-            rows.append((1, i, brentq(excess, least[i], high, xtol=1e-15 * omega[i])))
+        least, smallest = _least_modulus(omega, xi_viscous, xi_friction)
+        margin = smallest / target**2 - 1.0  # > 0: no forcing frequency reaches this q
+        # the modulus equals (|phi^H F| / q)^2 where W^4 + (xv^2 - 2 w^2) W^2 + 2 xv xf w W
+        # + w^4 + xf^2 w^2 - g^2 = 0: the roots nearest the least modulus either side
+        quartic = np.column_stack(
+            (
+                np.ones_like(q),
+                np.zeros_like(q),
+                xi_viscous**2 - 2 * omega**2,
+                2 * xi_viscous * xi_friction * omega,
+                omega**4 + xi_friction**2 * omega**2 - target**2,
+            )
+        )
+        roots = _polynomial_roots(quartic)
+        real = np.where(np.abs(roots.imag) <= 1e-7 * omega[:, None], roots.real, np.nan)
+        real = _polished(real, quartic)
+        rows = []
+        for i in np.flatnonzero(margin <= 0):
+            lower = real[i][(real[i] > 0) & (real[i] <= least[i])]
+            upper = real[i][real[i] >= least[i]]
+            static = omega[i] ** 4 + (xi_friction[i] * omega[i]) ** 2 > target[i] ** 2
+            if lower.size and static:
+                rows.append((-1, int(i), float(lower.max())))
+            if upper.size:
+                rows.append((1, int(i), float(upper.min())))
         rows.sort(key=lambda row: (row[0], row[1] if row[0] < 0 else -row[1]))
         branch = np.array([r[0] for r in rows], dtype=int)
         index = np.array([r[1] for r in rows], dtype=int)
@@ -193,7 +197,9 @@ class NonlinearMode:
                 _, smallest = _least_modulus(
                     between(omega, at), between(xi_viscous, at), between(xi_friction, at)
                 )
-                return smallest * np.exp(2 * at) / (between(magnitude, at) * force) ** 2 - 1.0
+                return float(
+                    smallest[0] * np.exp(2 * at) / (between(magnitude, at) * force) ** 2 - 1
+                )
 
             log_peak = brentq(margin_at, log_q[i], log_q[i + 1], xtol=1e-14)
             q_peak = float(np.exp(log_peak))
@@ -203,7 +209,7 @@ class NonlinearMode:
                 between(xi_friction, log_peak),
             )
             shape_peak = between(np.abs(shape[:, dof]), log_peak)
-            resonance = (q_peak, float(omega_peak), q_peak * float(shape_peak) / force)
+            resonance = (q_peak, float(omega_peak[0]), q_peak * float(shape_peak) / force)
         return ModalSynthesis(
             omega=big_omega,
             modal_amplitude=q[index],
@@ -610,20 +616,49 @@ def _refined(rows, solve, tolerance, max_change, size, first, depth=12):
     return out
 
 
-def _least_modulus(omega, xi_viscous, xi_friction) -> tuple[float, float]:
-    """(Omega, value) of the least |omega^2 - Omega^2 + i (xv Omega + xf omega)|^2 over
-    Omega >= 0: at 0 or where the derivative vanishes, 4 W^3 + (2 xv^2 - 4 w^2) W + 2 xv
-    xf w = 0."""
-
-    def modulus(big):
-        return (omega**2 - big**2) ** 2 + (xi_viscous * big + xi_friction * omega) ** 2
-
-    candidates = [0.0] + [
-        float(r.real)
-        for r in np.roots(
-            [4.0, 0.0, 2 * xi_viscous**2 - 4 * omega**2, 2 * xi_viscous * xi_friction * omega]
+def _least_modulus(omega, xi_viscous, xi_friction):
+    """(Omega, value) arrays of the least |omega^2 - Omega^2 + i (xv Omega + xf omega)|^2
+    over Omega >= 0, elementwise: at 0 or where the derivative vanishes, 4 W^3 + (2 xv^2 -
+    4 w^2) W + 2 xv xf w = 0."""
+    omega, xi_viscous, xi_friction = np.broadcast_arrays(
+        *(np.atleast_1d(np.asarray(a, dtype=float)) for a in (omega, xi_viscous, xi_friction))
+    )
+    cubic = np.column_stack(
+        (
+            np.full(omega.shape, 4.0),
+            np.zeros(omega.shape),
+            2 * xi_viscous**2 - 4 * omega**2,
+            2 * xi_viscous * xi_friction * omega,
         )
-        if abs(r.imag) <= 1e-9 * omega and r.real > 0
-    ]
-    best = min(candidates, key=modulus)
-    return best, modulus(best)
+    )
+    roots = _polynomial_roots(cubic)
+    usable = (np.abs(roots.imag) <= 1e-9 * omega[:, None]) & (roots.real > 0)
+    candidates = np.column_stack((np.zeros(omega.shape), np.where(usable, roots.real, 0.0)))
+    values = (omega[:, None] ** 2 - candidates**2) ** 2 + (
+        xi_viscous[:, None] * candidates + xi_friction[:, None] * omega[:, None]
+    ) ** 2
+    best = np.argmin(values, axis=1)
+    rows = np.arange(omega.size)
+    return candidates[rows, best], values[rows, best]
+
+
+def _polynomial_roots(coefficients: np.ndarray) -> np.ndarray:
+    """Roots (m, n) of m polynomials given by rows of n + 1 coefficients, highest power
+    first (leading ones nonzero): the eigenvalues of their companion matrices at once."""
+    coefficients = np.asarray(coefficients, dtype=float)
+    m, degree = coefficients.shape[0], coefficients.shape[1] - 1
+    companion = np.zeros((m, degree, degree))
+    companion[:, 0, :] = -coefficients[:, 1:] / coefficients[:, :1]
+    companion[:, np.arange(1, degree), np.arange(degree - 1)] = 1.0
+    return np.linalg.eigvals(companion)
+
+
+def _polished(roots: np.ndarray, coefficients: np.ndarray) -> np.ndarray:
+    """Real roots (NaN: none) refined by two Newton steps on their rows' polynomials."""
+    powers = coefficients.shape[1] - 1
+    derivative = coefficients[:, :-1] * np.arange(powers, 0, -1)
+    for _ in range(2):
+        value = sum(coefficients[:, k : k + 1] * roots ** (powers - k) for k in range(powers + 1))
+        slope = sum(derivative[:, k : k + 1] * roots ** (powers - 1 - k) for k in range(powers))
+        roots = np.where(slope != 0, roots - value / np.where(slope != 0, slope, 1.0), roots)
+    return roots
