@@ -142,7 +142,8 @@ def exact_nonlinear_mode(
         """(state, period s, xi 1/s) to start the solve at modal amplitude q0, by force
         appropriation (phase-resonance testing): the forced periodic orbit
         (fricdamp.steady_state) under a harmonic force on the phase dof, its frequency
-        moved by secant steps until the phase dof lags the force by a quarter period and
+        bracketed (10 % steps) and moved by regula falsi until the phase dof lags the force
+        by a quarter period (between the free and the stuck structure's frequencies) and
         its level until the orbit's modal amplitude is q0 (that orbit holds the laws'
         memory as a motion of the structure sets it); xi from its energy (friction and C
         over the integral of x'^T M x'), the state where the phase dof crosses its mean
