@@ -1,4 +1,5 @@
-"""Analysis: periodic steady state (exact, and by harmonic balance), nonlinear modes,
+"""Analysis: periodic steady state (exact, and by harmonic balance), response curves by
+continuation, nonlinear modes,
 frequency sweeps, hysteresis loops, law metrics, parameter studies and time-history studies."""
 
 from .exact_mode import exact_nonlinear_mode
@@ -7,6 +8,7 @@ from .hysteresis import HysteresisLoop, hysteresis_loop
 from .metrics import CycleMetrics, cycle_metrics, peak_reduction
 from .nonlinear_mode import ModalSynthesis, NonlinearMode, nonlinear_mode
 from .response import absolute_acceleration
+from .response_curve import ResponseCurve, response_curve
 from .steady_state import SteadyState, steady_state
 from .study import Combination, ParameterStudy, grid_combinations, parameter_study
 from .sweep import FrequencySweep, frequency_sweep
@@ -21,6 +23,7 @@ __all__ = [
     "ModalSynthesis",
     "NonlinearMode",
     "ParameterStudy",
+    "ResponseCurve",
     "SteadyState",
     "TimeHistoryStudy",
     "absolute_acceleration",
@@ -33,6 +36,7 @@ __all__ = [
     "nonlinear_mode",
     "parameter_study",
     "peak_reduction",
+    "response_curve",
     "steady_state",
     "time_history_study",
 ]

@@ -26,7 +26,7 @@ Griffin, J. Appl. Mech. 56 (1989) 149-154; E. P. Petrov and D. J. Ewins, J. Turb
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 from scipy.optimize import root
@@ -142,10 +142,228 @@ def harmonic_balance(
     max_evaluations : int
         Residual evaluations per frequency.
     """
-    contacts, normals = _dampers(plant, contact, normal_force)
     omegas = np.array(array_1d("omegas", omegas, strictly_positive=True))  # rad/s
     if omegas.size == 0:
         raise ParameterError("omegas must hold at least one frequency (rad/s)")
+    problem = _problem(
+        plant,
+        contact,
+        normal_force,
+        force_amplitude=force_amplitude,
+        base_amplitude=base_amplitude,
+        harmonics=harmonics,
+        samples=samples,
+        excitation_dof=excitation_dof,
+        dof=dof,
+        omegas=omegas,
+    )
+    tolerance = positive("tolerance", tolerance)
+    rows = []
+    start = None
+    for omega in omegas:
+        x, evaluations = problem.solve(
+            omega,
+            problem.linear_start(omega) if start is None else start,
+            tolerance,
+            max_evaluations,
+        )
+        rows.append((x, evaluations))
+        start = x
+    return problem.record(omegas, rows, tolerance)
+
+
+@dataclass(frozen=True)
+class _Problem:
+    """One harmonic-balance problem (structure, dampers, excitation, truncation): its
+    residual at any frequency and its results as a HarmonicBalance record."""
+
+    plant: object
+    contacts: list
+    normals: np.ndarray  # N per contact
+    h: int
+    samples: int
+    basis: np.ndarray  # (samples, width): x(theta_j) = basis[j] @ a
+    projection: np.ndarray  # (width, samples)
+    connection: np.ndarray
+    kt: np.ndarray
+    limit: np.ndarray
+    offset: np.ndarray  # (contacts, width): a ground contact's support motion
+    force: float | None  # N
+    base: float | None  # m
+    excitation_dof: int
+    dof: int
+    scale: float  # N: the forcing's force scale of the residual
+
+    @property
+    def width(self) -> int:
+        return 2 * self.h + 1
+
+    def loading(self, omega) -> np.ndarray:
+        """The forcing's harmonics on every dof (n width), N."""
+        plant, width = self.plant, self.width
+        load = np.zeros((plant.n_dof, width))
+        if self.base is None:
+            load[self.excitation_dof, 1] = self.force  # the cos coefficient of harmonic 1
+        else:  # K r y + C r y' with y = Y cos(omega t)
+            influence = np.asarray(plant.ground_influence, dtype=float)
+            load[:, 1] = plant.stiffness_matrix() @ influence * self.base
+            load[:, 2] = -omega * (plant.damping_matrix() @ influence) * self.base
+        return load.reshape(-1)
+
+    def matrix(self, omega) -> np.ndarray:
+        """The linear structure's balance matrix at omega (n width x n width)."""
+        plant = self.plant
+        return _balance_matrix(
+            plant.mass_matrix(), plant.stiffness_matrix(), plant.damping_matrix(), omega, self.h
+        )
+
+    def residual(self, x, omega) -> tuple[np.ndarray, np.ndarray]:
+        """The balance residual (N) at dof coefficients x (m) and its Jacobian (N/m)."""
+        forces, jacobian, *_ = self.friction(x)
+        matrix = self.matrix(omega)
+        return matrix @ x - self.loading(omega) + forces, matrix + jacobian
+
+    def worst(self, x, omega) -> float:
+        """The largest residual at x over the force scale."""
+        value, _ = self.residual(x, omega)
+        return float(np.max(np.abs(value)) / self.scale)
+
+    def solve(self, omega, start, tolerance, max_evaluations=400) -> tuple[np.ndarray, int]:
+        """(coefficients, residual evaluations) at omega from start: MINPACK's hybrj; where
+        it stalls (the friction Jacobian is only piecewise constant), hybrj again from the
+        one-harmonic solution lifted to these harmonics, the describing-function start of
+        multi-harmonic codes (at 0.5 omega_n, a normal force of 2 N and H = 3 on the lightly damped
+        Coelho-type oscillator hybrj alone stalls at 0.32 of F0)."""
+        evaluations = 0
+        best, best_value = None, np.inf
+        starts = [start]
+        for attempt in range(2):
+            solution = root(
+                self.residual,
+                starts[attempt],
+                args=(omega,),
+                jac=True,
+                method="hybr",
+                options={"maxfev": max_evaluations, "xtol": 1e-13},
+            )
+            evaluations += int(solution.nfev)
+            value = self.worst(solution.x, omega)
+            if value < best_value:
+                best, best_value = solution.x, value
+            if best_value <= tolerance or self.h == 1 or attempt == 1:
+                break
+            coarse = self.with_harmonics(1)
+            low, more = coarse.solve(omega, coarse.linear_start(omega), tolerance, max_evaluations)
+            evaluations += more
+            lifted = np.zeros((self.plant.n_dof, self.width))
+            lifted[:, :3] = low.reshape(self.plant.n_dof, 3)
+            starts.append(lifted.reshape(-1))
+        return best, evaluations
+
+    def with_harmonics(self, h: int) -> _Problem:
+        """This problem truncated to h harmonics (the AFT samples kept)."""
+        width = 2 * h + 1
+        basis = _basis(h, 2 * np.pi * np.arange(self.samples) / self.samples)
+        return replace(
+            self, h=h, basis=basis, projection=np.linalg.pinv(basis), offset=self.offset[:, :width]
+        )
+
+    def omega_derivative(self, x, omega) -> np.ndarray:
+        """d residual / d omega at x (N s/rad): the balance matrix and the loading are
+        polynomials of degree 2 in omega, so a central difference is exact to rounding."""
+        step = 1e-3 * omega
+        upper = self.matrix(omega + step) @ x - self.loading(omega + step)
+        lower = self.matrix(omega - step) @ x - self.loading(omega - step)
+        return (upper - lower) / (2 * step)
+
+    def friction(self, x):
+        """_friction of these dampers at dof coefficients x."""
+        return _friction(
+            x, self.connection, self.offset, self.basis, self.projection, self.kt, self.limit
+        )
+
+    def linear_start(self, omega) -> np.ndarray:
+        """The solution with every damper stuck at omega."""
+        return _linear_start(
+            self.matrix(omega),
+            self.loading(omega),
+            self.connection,
+            self.kt,
+            self.width,
+            self.offset,
+        )
+
+    def record(self, omegas, rows, tolerance) -> HarmonicBalance:
+        """The HarmonicBalance of solutions rows ((coefficients, evaluations) per omega)."""
+        n, width = self.plant.n_dof, self.width
+        solved = []
+        for omega, (x, evaluations) in zip(omegas, rows, strict=True):
+            value, _ = self.residual(x, omega)
+            worst = float(np.max(np.abs(value)) / self.scale)
+            _, _, u, forces, stuck = self.friction(x)
+            solved.append((x.reshape(n, width), worst, evaluations, u, forces, stuck))
+        rows = solved
+        dof, force, base = self.dof, self.force, self.base
+        coefficients = np.array([r[0] for r in rows]).reshape(len(rows), n, width)
+        first = coefficients[:, dof, 1] - 1j * coefficients[:, dof, 2]
+        nan = np.full(first.shape, complex(np.nan, np.nan))
+        receptance = first / force if base is None else nan
+        transmissibility = first / base if base is not None else nan
+        response = receptance if base is None else transmissibility
+        fine = _basis(self.h, np.linspace(0.0, 2 * np.pi, 16 * width + 200, endpoint=False))
+        amplitude = [float(np.max(np.abs(fine @ r[0][dof]))) for r in rows]
+        energy = np.array(
+            [[_loop_work(u_c, f_c) for u_c, f_c in zip(r[3], r[4], strict=True)] for r in rows]
+        ).reshape(len(rows), len(self.contacts))
+        contacts = len(self.contacts)
+        return HarmonicBalance(
+            omega=np.asarray(omegas, dtype=float),
+            coefficients=coefficients,
+            receptance=receptance,
+            transmissibility=transmissibility,
+            amplitude=np.array(amplitude),
+            phase=np.angle(response),
+            friction_force_max=np.array([np.max(np.abs(r[4]), axis=1) for r in rows]).reshape(
+                len(rows), contacts
+            ),
+            energy_per_cycle=energy,
+            stick_fraction=np.array([np.mean(r[5], axis=1) for r in rows]).reshape(
+                len(rows), contacts
+            ),
+            converged=np.array([r[1] <= tolerance for r in rows], dtype=bool),
+            residual=np.array([r[1] for r in rows], dtype=float),
+            iterations=np.array([r[2] for r in rows], dtype=int),
+            harmonics=self.h,
+            samples=int(self.samples),
+            force_amplitude=float("nan") if force is None else force,
+            base_amplitude=float("nan") if base is None else base,
+            dof=dof,
+            parameters={
+                "plant": self.plant,
+                "contacts": tuple(self.contacts),
+                "normal_force": self.normals.tolist(),
+                "excitation_dof": self.excitation_dof,
+                "tolerance": tolerance,
+            },
+            version=__version__,
+        )
+
+
+def _problem(
+    plant,
+    contact,
+    normal_force,
+    *,
+    force_amplitude,
+    base_amplitude,
+    harmonics,
+    samples,
+    excitation_dof,
+    dof,
+    omegas,
+) -> _Problem:
+    """The validated _Problem; omegas (rad/s) bound a base motion's force scale."""
+    contacts, normals = _dampers(plant, contact, normal_force)
     if (force_amplitude is None) == (base_amplitude is None):
         raise ParameterError(
             "give exactly one of force_amplitude (N, a harmonic force) and base_amplitude "
@@ -160,13 +378,9 @@ def harmonic_balance(
     for name, value in (("excitation_dof", excitation_dof), ("dof", dof)):
         if value >= n:
             raise ParameterError(f"{name} must be < {n} (the plant's dofs), got {value}")
-    tolerance = positive("tolerance", tolerance)
-
-    mass, stiffness, damping = plant.mass_matrix(), plant.stiffness_matrix(), plant.damping_matrix()
     width = 2 * h + 1
     theta = 2 * np.pi * np.arange(samples) / samples
-    basis = _basis(h, theta)  # (samples, width): x(theta_j) = basis[j] @ a
-    projection = np.linalg.pinv(basis)  # (width, samples): exact for the sampled harmonics
+    basis = _basis(h, theta)
     connection, kt, limit = _connection(contacts, normals, n)
     influence = np.asarray(plant.ground_influence, dtype=float)
     # a contact to ground slides against r_dof y: its deformation's cos-1 harmonic less r Y
@@ -175,86 +389,30 @@ def harmonic_balance(
         for c, item in enumerate(contacts):
             if item.other_dof is None or item.other_dof == GROUND:
                 offset[c, 1] = influence[item.dof] * base
-
-    def loading(omega):
-        """The forcing's harmonics on every dof (n width), N."""
-        load = np.zeros((n, width))
-        if base is None:
-            load[excitation_dof, 1] = force  # the cos coefficient of harmonic 1
-        else:  # K r y + C r y' with y = Y cos(omega t)
-            load[:, 1] = stiffness @ influence * base
-            load[:, 2] = -omega * (damping @ influence) * base
-        return load.reshape(-1)
-
-    scale = (
-        force if base is None else max(float(np.max(np.abs(loading(omega)))) for omega in omegas)
-    )
-
-    rows = []
-    start = None
-    for omega in omegas:
-        matrix = _balance_matrix(mass, stiffness, damping, omega, h)
-        load = loading(omega)
-
-        def residual(x, matrix=matrix, load=load):
-            forces, jac, *_ = _friction(x, connection, offset, basis, projection, kt, limit)
-            return matrix @ x - load + forces, matrix + jac
-
-        if start is None:
-            start = _linear_start(matrix, load, connection, kt, width, offset)
-        solution = root(
-            residual,
-            start,
-            jac=True,
-            method="hybr",
-            options={"maxfev": max_evaluations, "xtol": 1e-13},
-        )
-        x = solution.x
-        value, _ = residual(x)
-        worst = float(np.max(np.abs(value)) / scale)
-        _, _, u, forces, stuck = _friction(x, connection, offset, basis, projection, kt, limit)
-        rows.append((x.reshape(n, width), worst, int(solution.nfev), u, forces, stuck))
-        start = x
-
-    coefficients = np.array([r[0] for r in rows])
-    first = coefficients[:, dof, 1] - 1j * coefficients[:, dof, 2]
-    receptance = first / force if base is None else np.full(first.shape, complex(np.nan, np.nan))
-    transmissibility = (
-        first / base if base is not None else np.full(first.shape, complex(np.nan, np.nan))
-    )
-    response = receptance if base is None else transmissibility
-    fine = _basis(h, np.linspace(0.0, 2 * np.pi, 16 * width + 200, endpoint=False))
-    amplitude = [float(np.max(np.abs(fine @ r[0][dof]))) for r in rows]
-    energy = np.array(
-        [[_loop_work(u_c, f_c) for u_c, f_c in zip(r[3], r[4], strict=True)] for r in rows]
-    )
-    return HarmonicBalance(
-        omega=omegas,
-        coefficients=coefficients,
-        receptance=receptance,
-        transmissibility=transmissibility,
-        amplitude=np.array(amplitude),
-        phase=np.angle(response),
-        friction_force_max=np.array([np.max(np.abs(r[4]), axis=1) for r in rows]),
-        energy_per_cycle=energy,
-        stick_fraction=np.array([np.mean(r[5], axis=1) for r in rows]),
-        converged=np.array([r[1] <= tolerance for r in rows]),
-        residual=np.array([r[1] for r in rows]),
-        iterations=np.array([r[2] for r in rows]),
-        harmonics=h,
-        samples=int(samples),
-        force_amplitude=float("nan") if force is None else force,
-        base_amplitude=float("nan") if base is None else base,
+    problem = _Problem(
+        plant=plant,
+        contacts=contacts,
+        normals=normals,
+        h=h,
+        samples=samples,
+        basis=basis,
+        projection=np.linalg.pinv(basis),  # exact for the sampled harmonics
+        connection=connection,
+        kt=kt,
+        limit=limit,
+        offset=offset,
+        force=force,
+        base=base,
+        excitation_dof=excitation_dof,
         dof=dof,
-        parameters={
-            "plant": plant,
-            "contacts": tuple(contacts),
-            "normal_force": normals.tolist(),
-            "excitation_dof": excitation_dof,
-            "tolerance": tolerance,
-        },
-        version=__version__,
+        scale=1.0,
     )
+    scale = (
+        force
+        if base is None
+        else max(float(np.max(np.abs(problem.loading(omega)))) for omega in omegas)
+    )
+    return replace(problem, scale=scale)
 
 
 def _dampers(plant, contact, normal_force) -> tuple[list, np.ndarray]:

@@ -133,6 +133,53 @@ def plot_harmonic_balance(balance, *, title: str | None = None):
     return figure
 
 
+def plot_response_curve(curve, *, title: str | None = None):
+    """max |x| of a continued response curve against frequency: the harmonic balance,
+    solid where the exact orbit is stable, dashed where unstable, dotted where not solved;
+    the exact orbits' max |x| as dots; folds marked (matplotlib Figure)."""
+    import numpy as np
+
+    plt = _pyplot()
+    figure, axis = plt.subplots(figsize=(8, 5), layout="constrained")
+    f = curve.omega / (2 * np.pi)
+    amplitude = curve.amplitude
+    known = curve.stability_known
+    for mask, style, label in (
+        (known & curve.stable, "-", "stable (exact orbit)"),
+        (known & ~curve.stable, "--", "unstable (exact orbit)"),
+        (~known, ":", "stability not solved"),
+    ):
+        if mask.any():
+            # break the line where the class changes, so each stretch is drawn apart
+            axis.plot(f, np.where(mask, amplitude, np.nan), style, color="C0", label=label)
+    if known.any():
+        axis.plot(
+            f[known],
+            curve.exact_amplitude[known],
+            ".",
+            color="C1",
+            ms=3,
+            label="exact orbit, max |x|",
+        )
+    if curve.fold_omega.size:
+        axis.plot(curve.fold_omega / (2 * np.pi), curve.fold_amplitude, "kx", ms=8, label="fold")
+    axis.set_xlabel("frequency (Hz)")
+    axis.set_ylabel("max |x| (m)")
+    axis.legend()
+    balance = curve.balance
+    drive = (
+        f"F0 = {balance.force_amplitude:g} N"
+        if balance.excitation == "force"
+        else f"Y0 = {balance.base_amplitude:g} m"
+    )
+    axis.set_title(
+        title
+        or f"fricdamp {curve.version}: response curve by continuation, H = {balance.harmonics}, "
+        f"{drive}"
+    )
+    return figure
+
+
 def plot_nonlinear_mode(mode, *, title: str | None = None):
     """A nonlinear mode's natural frequency (Hz) and damping ratio against its modal
     amplitude (log); amplitudes whose residual stayed above the tolerance crossed."""

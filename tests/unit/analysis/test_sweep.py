@@ -85,10 +85,14 @@ def test_sweep_plot_returns_a_figure():
     assert len(figure.axes[0].lines) >= 2
 
 
-def test_up_and_down_sweeps_expose_coexisting_branches():
-    # light damping and a Jenkins damper at N = 8 N: between about 1.2 and 1.3 omega_n a
-    # stuck (stiff, small amplitude) and a slipping orbit coexist; each sweep direction
-    # follows its own branch and both are reported
+def test_up_and_down_sweeps_are_both_reported_and_differ_only_by_a_stuck_offset():
+    # light damping and a Jenkins damper at N = 8 N: below about 1.32 omega_n the damper
+    # is stuck, and a stuck orbit is one of a family (the slider may sit anywhere within
+    # its limit: the mean displacement is set by the history). The up sweep, from rest,
+    # and the down sweep, from slipping orbits, end on different members: max |x| differs
+    # by up to 50 %, the receptance (first harmonic) not at all. Until session 15 this test
+    # read the difference as two coexisting branches and a jump; the continued response
+    # curve (test_response_curve.py) is single-valued here, with no fold.
     plant = fd.Oscillator(MASS, STIFFNESS, 2 * 0.002 * np.sqrt(STIFFNESS * MASS))
     omegas = np.linspace(1.2, 1.4, 9) * WN
     sweep = fd.frequency_sweep(
@@ -101,10 +105,13 @@ def test_up_and_down_sweeps_expose_coexisting_branches():
         jobs=1,
         progress=False,
     )
+    assert sweep.direction == "up" and sweep.down.direction == "down"
     assert sweep.converged.all() and sweep.down.converged.all()
     difference = np.abs(sweep.amplitude - sweep.down.amplitude) / sweep.amplitude
-    assert difference.max() > 0.05  # two stable branches: a jump between them
-    assert difference[-1] < 1e-6  # one branch only above the band
+    assert difference.max() > 0.05
+    assert (sweep.stick_fraction[difference > 1e-6] > 1 - 1e-9).all()  # only stuck orbits
+    np.testing.assert_allclose(sweep.down.receptance, sweep.receptance, rtol=1e-6)
+    assert difference[-1] < 1e-6  # slipping orbits: one orbit
 
 
 def test_a_point_without_periodic_attractor_says_why():

@@ -1,0 +1,472 @@
+"""Forced response curves traced through their folds: arclength continuation of the
+harmonic balance, each point's stability from the exact integrator.
+
+A sweep at fixed frequencies (``harmonic_balance``, ``frequency_sweep``) follows one branch
+and jumps where that branch turns back (a fold), so between two folds it sees one of the
+coexisting stable orbits and never the unstable one that separates them. Here the
+frequency is an unknown too: pseudo-arclength continuation (Keller 1977) of the harmonic
+balance residual R(a, omega) = 0, with the bordering equation t . (y - y_predicted) = 0
+in scaled unknowns y = (a / a_scale, omega / omega_start) (t the unit tangent, from the
+null vector of [dR/da, dR/domega], oriented along the previous one). Folds are where the
+tangent's frequency component changes sign; each is located by cubic Hermite
+interpolation of omega along the arclength between the two points around it.
+
+Stability is not a harmonic-balance result: each point is polished into the exact orbit
+at its frequency (``steady_state`` by shooting, started from the balance's orbit with its
+sliders where the AFT has them) and the largest Floquet multiplier of that orbit, from
+both one-sided finite-difference monodromies (the period map of a stick-slip orbit is
+only piecewise smooth), decides it. A stuck slider's position (a family of orbits,
+multiplier 1) is left out, as steady_state does.
+
+Passive Jenkins dampers (constant normal forces), as ``harmonic_balance``.
+
+Reference: H. B. Keller, in Applications of Bifurcation Theory, Academic Press (1977)
+359-384; for harmonic balance with continuation in friction damping, M. Krack and J.
+Gross, Harmonic Balance for Nonlinear Vibration Problems, Springer (2019), ch. 4.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from .. import __version__
+from .._files import write_table
+from .._records import unit as _unit
+from .._validate import positive
+from ..errors import ParameterError
+from ..models import BaseMotion, Harmonic
+from .harmonic_balance import HarmonicBalance, _basis, _problem
+
+#: Newton iterations of one corrector before the step is halved
+MAX_CORRECTIONS = 12
+#: largest angle between successive tangents (rad) before the step is halved: a larger
+#: turn may have jumped to another branch
+MAX_TURN = 0.35
+#: the smallest step, relative to the first, before the continuation gives up
+MIN_STEP_FACTOR = 1e-5
+
+
+@dataclass(frozen=True)
+class ResponseCurve:
+    """A forced response curve traced by arclength (rows in path order, folds included)."""
+
+    balance: HarmonicBalance = _unit(
+        "", "the harmonic-balance solution at every point, in path order (omega not monotone)"
+    )
+    arclength: np.ndarray = _unit("1", "scaled arclength of each point from the first")
+    omega_slope: np.ndarray = _unit(
+        "1", "the unit tangent's frequency component per point (changes sign at a fold)"
+    )
+    fold_omega: np.ndarray = _unit("rad/s", "the folds' frequencies (turning points)")
+    fold_amplitude: np.ndarray = _unit("m", "max |x| of dof at each fold (interpolated)")
+    fold_index: np.ndarray = _unit("", "the point after which each fold lies")
+    floquet_multiplier: np.ndarray = _unit(
+        "1", "largest |Floquet multiplier| of the exact orbit at each point (NaN: not solved)"
+    )
+    stable: np.ndarray = _unit(
+        "", "the exact orbit is stable (multiplier <= 1 + 1e-6); False where not solved"
+    )
+    exact_amplitude: np.ndarray = _unit(
+        "m", "max |x| of dof over the exact orbit at each point (NaN: not solved)"
+    )
+    exact_response: np.ndarray = _unit(
+        "m/N or 1",
+        "the exact orbit's receptance (force) or transmissibility (base motion) at each "
+        "point (NaN: not solved)",
+    )
+    status: str = _unit("", "why the continuation ended")
+    parameters: dict = _unit("", "what produced the result")
+    version: str = _unit("", "fricdamp version")
+
+    @property
+    def omega(self) -> np.ndarray:
+        """rad/s, in path order"""
+        return self.balance.omega
+
+    @property
+    def amplitude(self) -> np.ndarray:
+        """m, max |x| of dof by harmonic balance, in path order"""
+        return self.balance.amplitude
+
+    @property
+    def stability_known(self) -> np.ndarray:
+        """Points whose exact orbit was solved (their multiplier is finite)."""
+        return np.isfinite(self.floquet_multiplier)
+
+    def plot(self, *, title: str | None = None):
+        """max |x| against frequency, stable parts solid, unstable dashed, folds marked
+        (matplotlib Figure)."""
+        from ..plotting import plot_response_curve
+
+        return plot_response_curve(self, title=title)
+
+    def save(self, path: str | Path) -> Path:
+        """A CSV row per point in path order (units in the header; ``.csv`` added if
+        missing), atomically; returns the path."""
+        path = Path(path)
+        if path.suffix != ".csv":
+            path = path.with_name(path.name + ".csv")
+        response = self.balance.frequency_response
+        header = [
+            "arclength (1)",
+            "omega (rad/s)",
+            "frequency (Hz)",
+            "amplitude (m)",
+            f"|{'receptance' if self.balance.excitation == 'force' else 'transmissibility'}| "
+            f"({'m/N' if self.balance.excitation == 'force' else '1'})",
+            "phase (rad)",
+            "omega_slope (1)",
+            "floquet_multiplier (1)",
+            "stable (bool)",
+            "exact_amplitude (m)",
+            "converged (bool)",
+        ]
+        rows = zip(
+            self.arclength,
+            self.omega,
+            self.omega / (2 * np.pi),
+            self.amplitude,
+            np.abs(response),
+            self.balance.phase,
+            self.omega_slope,
+            self.floquet_multiplier,
+            self.stable.astype(int),
+            self.exact_amplitude,
+            self.balance.converged.astype(int),
+            strict=True,
+        )
+        return write_table(path, header, rows)
+
+
+def response_curve(
+    plant,
+    contact,
+    normal_force,
+    omega_range,
+    *,
+    force_amplitude: float | None = None,
+    base_amplitude: float | None = None,
+    harmonics: int,
+    samples: int | None = None,
+    excitation_dof: int = 0,
+    dof: int = 0,
+    step: float | None = None,
+    max_step: float | None = None,
+    max_points: int = 2000,
+    tolerance: float = 1e-10,
+    stability: bool = True,
+    steps_per_period: int = 200,
+) -> ResponseCurve:
+    """The forced response of a structure with passive Jenkins dampers traced by
+    arclength continuation from ``omega_range[0]`` until it leaves the range, through
+    folds, with each point's stability from the exact orbit.
+
+    Parameters
+    ----------
+    plant, contact, normal_force, force_amplitude, base_amplitude, harmonics, samples,
+    excitation_dof, dof
+        As ``harmonic_balance`` (the truncation sets the accuracy; no default).
+    omega_range : (float, float)
+        Start and end frequency, rad/s (> 0, different; the curve starts at the first and
+        ends where it leaves the interval, at either bound).
+    step : float, optional
+        First arclength step in the scaled unknowns (frequency over the start frequency,
+        coefficients over the start solution's largest); default 1/100 of the range's
+        relative width. Steps grow (x1.5, up to ``max_step``, default 100 ``step``) after
+        corrections of 3 iterations or fewer and are halved after failures or turns of
+        the tangent above 0.35 rad.
+    max_points : int
+        Points at most (the continuation stops there and says so in ``status``).
+    tolerance : float
+        Largest residual relative to the forcing's force scale to accept a point.
+    stability : bool
+        Solve the exact orbit at every point (``steady_state`` by shooting, from the
+        balance's orbit, ``steps_per_period`` steps a period; both one-sided monodromies)
+        for its Floquet multiplier; about 2-5 ms a point. False leaves the multipliers NaN.
+    """
+    lower, upper = _range(omega_range)
+    start_omega, end_omega = float(omega_range[0]), float(omega_range[1])
+    problem = _problem(
+        plant,
+        contact,
+        normal_force,
+        force_amplitude=force_amplitude,
+        base_amplitude=base_amplitude,
+        harmonics=harmonics,
+        samples=samples,
+        excitation_dof=excitation_dof,
+        dof=dof,
+        omegas=np.array([lower, upper]),
+    )
+    tolerance = positive("tolerance", tolerance)
+    if isinstance(max_points, bool) or not isinstance(max_points, (int, np.integer)):
+        raise ParameterError(f"max_points must be an integer >= 2, got {max_points!r}")
+    if max_points < 2:
+        raise ParameterError(f"max_points must be an integer >= 2, got {max_points!r}")
+    if isinstance(steps_per_period, bool) or not isinstance(steps_per_period, (int, np.integer)):
+        raise ParameterError(f"steps_per_period must be an integer >= 8, got {steps_per_period!r}")
+    if steps_per_period < 8:
+        raise ParameterError(f"steps_per_period must be an integer >= 8, got {steps_per_period!r}")
+    width = (upper - lower) / start_omega
+    step = positive("step", 0.01 * width if step is None else step)
+    max_step = positive("max_step", 100 * step if max_step is None else max_step)
+    if max_step < step:
+        raise ParameterError(f"max_step must be >= step ({step:g}), got {max_step:g}")
+
+    # the first point: the natural-parameter solution at the start frequency
+    first, evaluations = problem.solve(start_omega, problem.linear_start(start_omega), tolerance)
+    if problem.worst(first, start_omega) > tolerance:
+        raise ParameterError(
+            f"the harmonic balance did not converge at the start frequency {start_omega:g} "
+            "rad/s; start elsewhere or raise harmonics / samples"
+        )
+    # scaled unknowns y = (a / a_scale, omega / omega_scale)
+    a_scale = max(float(np.max(np.abs(first))), 1e-300)
+    omega_scale = start_omega
+    size = first.size
+
+    def unknowns(x, omega):
+        return np.append(x / a_scale, omega / omega_scale)
+
+    def jacobian(y):
+        """[dR/da, dR/domega] in the scaled unknowns, over the force scale."""
+        x, omega = y[:size] * a_scale, y[size] * omega_scale
+        value, matrix = problem.residual(x, omega)
+        derivative = problem.omega_derivative(x, omega)
+        full = np.column_stack((matrix * a_scale, derivative * omega_scale)) / problem.scale
+        return value / problem.scale, full
+
+    def tangent(full, previous):
+        """The unit null vector of full (size x size + 1) oriented along previous."""
+        bordered = np.vstack((full, previous))
+        right = np.zeros(size + 1)
+        right[-1] = 1.0
+        vector = np.linalg.solve(bordered, right)
+        return vector / np.linalg.norm(vector)
+
+    direction = 1.0 if end_omega > start_omega else -1.0
+    y = unknowns(first, start_omega)
+    _, full = jacobian(y)
+    seed = np.zeros(size + 1)
+    seed[-1] = direction
+    t = tangent(full, seed)
+    points = [(y.copy(), t.copy(), evaluations)]
+    arclength = [0.0]
+    h = step
+    status = f"reached max_points = {max_points}"
+    corners = 0
+    rejected_turn = None  # the turn of the last step rejected from this point
+    while len(points) < max_points:
+        corrected = _correct(jacobian, y + h * t, t, tolerance)
+        accepted = False
+        if corrected is not None:
+            y_new, iterations = corrected
+            _, full = jacobian(y_new)
+            t_new = tangent(full, t)
+            turn = np.arccos(np.clip(t_new @ t, -1.0, 1.0))
+            accepted = turn <= MAX_TURN
+            if not accepted and rejected_turn is not None and turn > 0.7 * rejected_turn:
+                # the turn did not shrink with the step, as a smooth curve's would: a
+                # corner (a damper's onset of slip ends the stuck, linear branch at an
+                # angle), turned in one step
+                accepted = True
+                corners += 1
+            rejected_turn = None if accepted else turn
+        if not accepted:
+            h *= 0.5
+            if h < MIN_STEP_FACTOR * step:
+                omega_here = y[size] * omega_scale
+                status = (
+                    f"stopped at {omega_here:g} rad/s: no step down to {h:.1e} converged "
+                    "(a kink of the stick-slip pattern, or a branch point)"
+                )
+                break
+            continue
+        omega_new = y_new[size] * omega_scale
+        if not lower <= omega_new <= upper:
+            # left the range: the last point on the bound, at fixed frequency
+            bound = upper if omega_new > upper else lower
+            x_bound = _on_bound(problem, y, y_new, size, a_scale, omega_scale, bound, tolerance)
+            if x_bound is not None:
+                y_bound = unknowns(x_bound, bound)
+                _, full = jacobian(y_bound)
+                points.append((y_bound, tangent(full, t), 0))
+                arclength.append(arclength[-1] + float(np.linalg.norm(y_bound - y)))
+            status = f"left the range at {bound:g} rad/s"
+            break
+        arclength.append(arclength[-1] + float(np.linalg.norm(y_new - y)))
+        y, t = y_new, t_new
+        points.append((y.copy(), t.copy(), iterations))
+        h = min(1.5 * h, max_step) if iterations <= 3 else (0.7 * h if iterations > 6 else h)
+
+    ys = np.array([p[0] for p in points])
+    slopes = np.array([p[1][size] for p in points])
+    omegas = ys[:, size] * omega_scale
+    coefficients = ys[:, :size] * a_scale
+    balance = problem.record(
+        omegas, [(x, p[2]) for x, p in zip(coefficients, points, strict=True)], tolerance
+    )
+    fold_index, fold_omega, fold_amplitude = _folds(
+        np.array(arclength), omegas / omega_scale, slopes, balance.amplitude
+    )
+    fold_omega = fold_omega * omega_scale
+    multipliers = np.full(omegas.size, np.nan)
+    exact = np.full(omegas.size, np.nan)
+    exact_response = np.full(omegas.size, complex(np.nan, np.nan))
+    if stability:
+        for index, (omega, x) in enumerate(zip(omegas, coefficients, strict=True)):
+            multipliers[index], exact[index], exact_response[index] = _exact_orbit(
+                problem, x, omega, steps_per_period, tolerance
+            )
+    return ResponseCurve(
+        balance=balance,
+        arclength=np.array(arclength),
+        omega_slope=slopes,
+        fold_omega=fold_omega,
+        fold_amplitude=fold_amplitude,
+        fold_index=fold_index,
+        floquet_multiplier=multipliers,
+        stable=np.isfinite(multipliers) & (multipliers <= 1.0 + 1e-6),
+        exact_amplitude=exact,
+        exact_response=exact_response,
+        status=status,
+        parameters={
+            **balance.parameters,
+            "omega_range": (start_omega, end_omega),
+            "step": step,
+            "max_step": max_step,
+            "max_points": int(max_points),
+            "stability": bool(stability),
+            "steps_per_period": int(steps_per_period),
+            "corners": corners,
+        },
+        version=__version__,
+    )
+
+
+def _range(omega_range) -> tuple[float, float]:
+    """(lower, upper) of a (start, end) pair of distinct positive frequencies (rad/s)."""
+    try:
+        pair = [float(value) for value in omega_range]
+    except (TypeError, ValueError) as error:
+        raise ParameterError(
+            f"omega_range must be (start, end) in rad/s, got {omega_range!r}"
+        ) from error
+    if len(pair) != 2 or not all(np.isfinite(pair)) or min(pair) <= 0 or pair[0] == pair[1]:
+        raise ParameterError(
+            f"omega_range must be two different finite frequencies > 0 (rad/s), got {omega_range!r}"
+        )
+    return min(pair), max(pair)
+
+
+def _correct(jacobian, predicted, t, tolerance):
+    """Newton on [R(y); t . (y - predicted)] = 0 from predicted: (y, iterations) or None."""
+    y = predicted.copy()
+    for iteration in range(1, MAX_CORRECTIONS + 1):
+        value, full = jacobian(y)
+        bordered = np.vstack((full, t))
+        right = np.append(value, t @ (y - predicted))
+        try:
+            change = np.linalg.solve(bordered, right)
+        except np.linalg.LinAlgError:
+            return None
+        y = y - change
+        if not np.all(np.isfinite(y)):
+            return None
+        value, _ = jacobian(y)
+        if np.max(np.abs(value)) <= tolerance and np.max(np.abs(change)) <= 1e-6:
+            return y, iteration
+    return None
+
+
+def _on_bound(problem, y, y_new, size, a_scale, omega_scale, bound, tolerance):
+    """The solution at the bound frequency, started from the chord's point there."""
+    fraction = (bound / omega_scale - y[size]) / (y_new[size] - y[size])
+    guess = (y[:size] + fraction * (y_new[:size] - y[:size])) * a_scale
+    x, _ = problem.solve(bound, guess, tolerance)
+    return x if problem.worst(x, bound) <= tolerance else None
+
+
+def _folds(arclength, omegas, slopes, amplitudes):
+    """Where the tangent's frequency component (slopes: d omegas / d arclength) changes
+    sign: the point before each fold, the fold's frequency (in the unit of omegas: the
+    extremum of the cubic Hermite interpolant of omegas over the arclength, the slopes at
+    both ends) and its max |x| (amplitudes interpolated linearly to that arclength)."""
+    changes = np.flatnonzero(np.sign(slopes[:-1]) * np.sign(slopes[1:]) < 0)
+    fold_omega, fold_amplitude = [], []
+    for i in changes:
+        length = arclength[i + 1] - arclength[i]
+        w0, w1 = omegas[i], omegas[i + 1]
+        d0, d1 = slopes[i] * length, slopes[i + 1] * length  # d omega / d tau, tau in [0, 1]
+        # omega(tau) = h00 w0 + h10 d0 + h01 w1 + h11 d1; its derivative's roots in [0, 1]
+        derivative = np.polynomial.Polynomial(
+            [d0, 6 * (w1 - w0) - 4 * d0 - 2 * d1, 6 * (w0 - w1) + 3 * (d0 + d1)]
+        )
+        # a leading coefficient at rounding level (omega quadratic in tau) would put a
+        # spurious, and badly conditioned, second root: trim it
+        derivative = derivative.trim(1e-12 * float(np.max(np.abs(derivative.coef))))
+        roots = [r.real for r in derivative.roots() if abs(r.imag) < 1e-12 and 0 <= r.real <= 1]
+        tau = roots[0] if roots else d0 / (d0 - d1)
+        value = (
+            (2 * tau**3 - 3 * tau**2 + 1) * w0
+            + (tau**3 - 2 * tau**2 + tau) * d0
+            + (-2 * tau**3 + 3 * tau**2) * w1
+            + (tau**3 - tau**2) * d1
+        )
+        fold_omega.append(value)
+        fold_amplitude.append(amplitudes[i] + tau * (amplitudes[i + 1] - amplitudes[i]))
+    return changes.astype(int), np.array(fold_omega), np.array(fold_amplitude)
+
+
+def _exact_orbit(problem, x, omega, steps_per_period, tolerance) -> tuple[float, float, complex]:
+    """(largest Floquet multiplier, max |x| of dof, receptance or transmissibility) of the
+    exact orbit shot from the balance's orbit x at omega; NaNs where shooting does not
+    converge."""
+    from ..laws import Passive
+    from .steady_state import steady_state
+
+    n, width = problem.plant.n_dof, problem.width
+    coefficients = x.reshape(n, width)
+    at_zero = _basis(problem.h, np.array([0.0]))[0]
+    k = np.arange(1, problem.h + 1)
+    x0 = coefficients @ at_zero
+    v0 = omega * (coefficients[:, 2::2] @ k)  # d/dt of b_k sin(k w t) at t = 0
+    _, _, u, forces, _ = problem.friction(x)
+    # f = kt (u - s): the slider where the AFT has it at theta = 0
+    sliders = u[:, 0] - forces[:, 0] / problem.kt
+    laws = [Passive(float(value)) for value in problem.normals]
+    initial = [np.asarray(law.initial_state(), dtype=float) for law in laws]
+    law_state = np.zeros((len(laws), max([1] + [a.size for a in initial])))  # as prepare's
+    for row, values in zip(law_state, initial, strict=True):
+        row[: values.size] = values
+    if problem.base is None:
+        excitation = Harmonic(problem.force, omega, dof=problem.excitation_dof)
+    else:
+        excitation = BaseMotion(problem.base, omega)
+    contacts = problem.contacts
+    try:
+        orbit = steady_state(
+            problem.plant,
+            contacts if len(contacts) > 1 else contacts[0],
+            laws if len(laws) > 1 else laws[0],
+            excitation,
+            steps_per_period=steps_per_period,
+            tolerance=tolerance,
+            warmup_periods=0,
+            start={"state": (x0, v0, sliders, law_state), "omega": omega, "order": 1},
+            solver="shooting",
+            fresh_monodromy=True,
+        )
+    except (ValueError, RuntimeError, ArithmeticError):
+        return np.nan, np.nan, complex(np.nan, np.nan)
+    if not orbit.converged:
+        return np.nan, np.nan, complex(np.nan, np.nan)
+    response = orbit.receptance if problem.base is None else orbit.transmissibility
+    return (
+        float(orbit.floquet_multiplier),
+        float(orbit.amplitude[problem.dof]),
+        complex(response[problem.dof]),
+    )

@@ -1,0 +1,237 @@
+"""Response curves by arclength continuation, against results they did not produce:
+Griffin's describing function (one harmonic), the linear receptance and the linear
+oscillator's Floquet multipliers, the slip-onset amplitude mu N / kt, exact frequency sweeps
+in both directions, and a curve whose fold is known."""
+
+import numpy as np
+import pytest
+from conftest import jenkins_describing_function, linear_receptance
+
+import fricdamp as fd
+from fricdamp.analysis.response_curve import _folds
+from fricdamp.errors import ParameterError
+
+MASS, STIFFNESS = 1.0, 2.5e4
+WN = np.sqrt(STIFFNESS / MASS)
+KT = 2 * STIFFNESS
+
+
+def plant(zeta):
+    return fd.Oscillator(MASS, STIFFNESS, 2 * zeta * np.sqrt(STIFFNESS * MASS))
+
+
+def test_one_harmonic_curve_satisfies_the_describing_function():
+    # with H = 1 every point solves |k - m w^2 + i c w + D(X)| X = F0, D Griffin's
+    # equivalent stiffness + i damping of the Jenkins element at amplitude X
+    oscillator = plant(0.01)
+    limit = 0.2 * 6.0
+    curve = fd.analysis.response_curve(
+        oscillator,
+        fd.Jenkins(0.2, KT),
+        6.0,
+        (0.6 * WN, 1.9 * WN),
+        force_amplitude=1.0,
+        harmonics=1,
+        samples=2048,
+        stability=False,
+    )
+    assert curve.status.startswith("left the range")
+    assert curve.omega[0] == pytest.approx(0.6 * WN) and curve.omega[-1] == pytest.approx(1.9 * WN)
+    assert curve.balance.converged.all()
+    amplitude = np.abs(curve.balance.receptance)  # X / F0
+    stuck = slipping = 0
+    for omega, x in zip(curve.omega, amplitude, strict=True):
+        describing = jenkins_describing_function(x, KT, limit)
+        dynamic = STIFFNESS - MASS * omega**2 + 1j * oscillator.damping * omega + describing
+        # the sampled loop's kinks: about 5e-6 at 2048 samples (harmonic_balance's docstring)
+        assert abs(dynamic) * x == pytest.approx(1.0, rel=3e-5)
+        stuck += x <= limit / KT
+        slipping += x > limit / KT
+    assert stuck > 3 and slipping > 10
+    # single-valued: the frequency grows along the whole curve, no fold
+    assert (curve.omega_slope > 0).all() and curve.fold_omega.size == 0
+    assert not np.isfinite(curve.floquet_multiplier).any()
+
+
+def test_free_damper_curve_is_the_linear_receptance_with_its_floquet_multipliers():
+    # N = 0: the linear oscillator; its Floquet multipliers are |exp(lambda T)| =
+    # exp(-zeta omega_n 2 pi / omega) (the free slider's direction, multiplier 1, left out)
+    zeta = 0.01
+    oscillator = plant(zeta)
+    curve = fd.analysis.response_curve(
+        oscillator,
+        fd.Jenkins(0.2, KT),
+        0.0,
+        (0.5 * WN, 1.5 * WN),
+        force_amplitude=1.0,
+        harmonics=3,
+    )
+    expected = linear_receptance(MASS, STIFFNESS, oscillator.damping, curve.omega)
+    np.testing.assert_allclose(curve.balance.receptance, expected, rtol=1e-9)
+    np.testing.assert_allclose(curve.exact_response, expected, rtol=1e-8)
+    decay = np.exp(-zeta * WN * 2 * np.pi / curve.omega)
+    np.testing.assert_allclose(curve.floquet_multiplier, decay, rtol=1e-4)
+    assert curve.stable.all()
+    # the steps follow the curve, not the frequency: within 5 % of omega_n (a tenth of
+    # the range) lie most points (72 % measured; a uniform grid would put 10 % there)
+    near = np.abs(curve.omega / WN - 1) < 0.05
+    assert near.mean() > 0.5
+
+
+def test_stuck_branch_ends_in_a_corner_at_the_slip_onset_and_the_exact_orbits_agree():
+    # light damping, N = 8 N: stuck (the linear k + kt system) until the damper's
+    # deformation reaches mu N / kt, where slip begins and the curve turns at an angle
+    zeta = 0.002
+    limit = 0.2 * 8.0
+    curve = fd.analysis.response_curve(
+        plant(zeta),
+        fd.Jenkins(0.2, KT),
+        8.0,
+        (0.8 * WN, 1.6 * WN),
+        force_amplitude=1.0,
+        harmonics=5,
+    )
+    assert curve.parameters["corners"] >= 1
+    stick = curve.balance.stick_fraction[:, 0]
+    stuck = stick == 1.0
+    first_slip = int(np.argmin(stuck))
+    assert stuck[:first_slip].all() and first_slip > 3
+    # stuck while the deformation stays within mu N / kt (the curve's sliders centred),
+    # slipping beyond
+    assert (curve.amplitude[:first_slip] <= limit / KT * (1 + 1e-9)).all()
+    assert curve.amplitude[first_slip] > limit / KT
+    # on the stuck branch: the stuck oscillator's multipliers exp(-zeta omega_n T) (the
+    # mass and dashpot are the same, only the stiffness grows), and its receptance
+    omega = curve.omega[:first_slip]
+    np.testing.assert_allclose(
+        curve.floquet_multiplier[:first_slip], np.exp(-zeta * WN * 2 * np.pi / omega), rtol=1e-4
+    )
+    stuck_receptance = linear_receptance(MASS, STIFFNESS + KT, 2 * zeta * WN * MASS, omega)
+    np.testing.assert_allclose(curve.exact_response[:first_slip], stuck_receptance, rtol=1e-8)
+    # every exact orbit is stable and within the truncation of the balance (H = 5)
+    assert curve.stable.all()
+    np.testing.assert_allclose(curve.exact_amplitude, curve.amplitude, rtol=5e-3)
+    assert (curve.omega_slope > 0).all() and curve.fold_omega.size == 0
+
+
+def test_sweeps_in_both_directions_meet_the_single_valued_curve():
+    # the band where up and down sweeps differ in max |x| (tests/unit/analysis/test_sweep.py):
+    # the continued curve has no fold there, and both sweeps' receptances are the curve's
+    # exact orbits (their max |x| differs: stuck orbits form a family of offsets)
+    oscillator = plant(0.002)
+    contact = fd.Jenkins(0.2, KT)
+    curve = fd.analysis.response_curve(
+        oscillator, contact, 8.0, (1.2 * WN, 1.4 * WN), force_amplitude=1.0, harmonics=5
+    )
+    assert (curve.omega_slope > 0).all()
+    sweep = fd.frequency_sweep(
+        oscillator,
+        contact,
+        fd.laws.Passive(8.0),
+        curve.omega,
+        force_amplitude=1.0,
+        direction="both",
+        jobs=1,
+        progress=False,
+    )
+    assert sweep.converged.all() and sweep.down.converged.all()
+    np.testing.assert_allclose(sweep.receptance, curve.exact_response, rtol=1e-6, atol=1e-12)
+    np.testing.assert_allclose(sweep.down.receptance, curve.exact_response, rtol=1e-6, atol=1e-12)
+
+
+def test_fold_is_located_on_a_curve_that_turns_back():
+    # omega(s) = 1 - (s - 0.37)^2 along the arclength s: a fold at omega = 1 between the
+    # points at s = 0.2 and 0.4; cubic Hermite interpolation is exact for a parabola
+    s = np.array([0.0, 0.2, 0.4, 0.6])
+    omegas = 1 - (s - 0.37) ** 2
+    slopes = -2 * (s - 0.37)
+    amplitudes = 2.0 * s
+    index, omega, amplitude = _folds(s, omegas, slopes, amplitudes)
+    assert index.tolist() == [1]
+    assert omega[0] == pytest.approx(1.0, abs=1e-14)
+    assert amplitude[0] == pytest.approx(0.74, abs=1e-12)  # 2 s at s = 0.37
+
+
+def test_curve_saves_plots_and_refuses_bad_input(tmp_path):
+    oscillator = plant(0.01)
+    contact = fd.Jenkins(0.2, KT)
+    curve = fd.analysis.response_curve(
+        oscillator, contact, 2.0, (1.2 * WN, 0.9 * WN), force_amplitude=1.0, harmonics=1
+    )
+    # continued downwards from the first frequency
+    assert curve.omega[0] == pytest.approx(1.2 * WN) and curve.omega[-1] == pytest.approx(0.9 * WN)
+    assert (curve.omega_slope < 0).all()
+    path = curve.save(tmp_path / "curve")
+    lines = path.read_text().splitlines()
+    assert path.suffix == ".csv" and len(lines) == curve.omega.size + 1
+    assert lines[0].startswith("arclength (1),omega (rad/s)")
+    figure = curve.plot()
+    assert figure.axes[0].get_xlabel() == "frequency (Hz)"
+    for bad in ((1.0, 1.0), (0.0, 100.0), (100.0,), "fast"):
+        with pytest.raises(ParameterError, match="omega_range"):
+            fd.analysis.response_curve(
+                oscillator, contact, 2.0, bad, force_amplitude=1.0, harmonics=1
+            )
+    with pytest.raises(ParameterError, match="max_points"):
+        fd.analysis.response_curve(
+            oscillator, contact, 2.0, (100, 200), force_amplitude=1.0, harmonics=1, max_points=1
+        )
+    with pytest.raises(ParameterError, match="exactly one of force_amplitude"):
+        fd.analysis.response_curve(oscillator, contact, 2.0, (100, 200), harmonics=1)
+    with pytest.raises(ParameterError, match="Jenkins"):
+        fd.analysis.response_curve(
+            oscillator, fd.Coulomb(0.2), 2.0, (100, 200), force_amplitude=1.0, harmonics=1
+        )
+    short = fd.analysis.response_curve(
+        oscillator, contact, 2.0, (100, 200), force_amplitude=1.0, harmonics=1, max_points=3
+    )
+    assert short.omega.size == 3 and "max_points" in short.status
+
+
+def test_harmonic_balance_recovers_where_hybrj_alone_stalls():
+    # 0.5 omega_n, N = 2 N, H = 3, light damping: hybrj from the stuck start stalled at a
+    # residual of 0.32 F0; from the lifted one-harmonic solution it converges, and the
+    # balance meets the exact steady state to its truncation
+    oscillator = plant(0.002)
+    omega = 0.5 * WN
+    balance = fd.analysis.harmonic_balance(
+        oscillator, fd.Jenkins(0.2, KT), 2.0, [omega], force_amplitude=1.0, harmonics=3
+    )
+    assert balance.converged.all()
+    exact = fd.steady_state(
+        oscillator, fd.Jenkins(0.2, KT), fd.laws.Passive(2.0), fd.Harmonic(1.0, omega)
+    )
+    assert exact.converged
+    assert abs(balance.receptance[0] - exact.receptance[0]) < 3e-2 * abs(exact.receptance[0])
+
+
+def test_base_motion_curve_meets_the_transmissibility_of_exact_sweeps():
+    # support motion: with N = 0 the linear transmissibility (k + i c w) / (k - m w^2 +
+    # i c w); with N = 2 N the exact orbits shot from the balance are the sweep's
+    oscillator = plant(0.01)
+    contact = fd.Jenkins(0.2, KT)
+    free = fd.analysis.response_curve(
+        oscillator, contact, 0.0, (0.6 * WN, 1.4 * WN), base_amplitude=4e-5, harmonics=3
+    )
+    w = free.omega
+    c = oscillator.damping
+    expected = (STIFFNESS + 1j * c * w) / (STIFFNESS - MASS * w**2 + 1j * c * w)
+    np.testing.assert_allclose(free.balance.transmissibility, expected, rtol=1e-9)
+    np.testing.assert_allclose(free.exact_response, expected, rtol=1e-8)
+    curve = fd.analysis.response_curve(
+        oscillator, contact, 2.0, (0.6 * WN, 1.6 * WN), base_amplitude=4e-5, harmonics=7
+    )
+    assert curve.stable.all() and curve.fold_omega.size == 0
+    sweep = fd.frequency_sweep(
+        oscillator,
+        contact,
+        fd.laws.Passive(2.0),
+        curve.omega,
+        base_amplitude=4e-5,
+        jobs=1,
+        progress=False,
+    )
+    assert sweep.converged.all()
+    np.testing.assert_allclose(sweep.transmissibility, curve.exact_response, rtol=1e-6)
+    # the balance with 7 harmonics against the exact orbits: its truncation
+    np.testing.assert_allclose(curve.balance.transmissibility, curve.exact_response, rtol=2e-2)
