@@ -42,9 +42,9 @@ from .harmonic_balance import HarmonicBalance, _basis, _problem
 
 #: Newton iterations of one corrector before the step is halved
 MAX_CORRECTIONS = 12
-#: largest angle between successive tangents (rad) before the step is halved: a larger
-#: turn may have jumped to another branch
-MAX_TURN = 0.35
+#: largest angle between successive tangents (rad) before the step is halved (a larger
+#: turn may have jumped to another branch; it also keeps a plotted curve smooth)
+MAX_TURN = 0.15
 #: the smallest step, relative to the first, before the continuation gives up
 MIN_STEP_FACTOR = 1e-5
 
@@ -177,7 +177,7 @@ def response_curve(
         coefficients over the start solution's largest); default 1/100 of the range's
         relative width. Steps grow (x1.5, up to ``max_step``, default 100 ``step``) after
         corrections of 3 iterations or fewer and are halved after failures or turns of
-        the tangent above 0.35 rad.
+        the tangent above 0.15 rad.
     max_points : int
         Points at most (the continuation stops there and says so in ``status``).
     tolerance : float

@@ -106,12 +106,17 @@ def expm_into(out, a, tau, work):
                 out[i, j] *= d[i] / d[j]
 
 
+#: bounds of the balancing factors of _balance
+BALANCE_LIMIT_LOW, BALANCE_LIMIT_HIGH = 2.0**-64, 2.0**64
+
+
 @jit_plain
 def _balance(x, d):
     """Balance x in place by x <- D^-1 x D, D = diag(d) of powers of 2 (d multiplied by
     the factors): rows and columns of comparable 1-norms (Parlett and Reinsch 1969,
     Numerische Mathematik 13: 293-304; the iteration of LAPACK's dgebal without its
-    permutations). At most 64 sweeps (it converges in a few)."""
+    permutations). At most 64 sweeps (it converges in a few); each factor within
+    [2^-64, 2^64]."""
     n = x.shape[0]
     for _ in range(64):
         done = True
@@ -135,6 +140,11 @@ def _balance(x, d):
                 f /= 2.0
                 c /= 4.0
             if (c + r) / f < 0.95 * s:
+                if not BALANCE_LIMIT_LOW <= d[i] * f <= BALANCE_LIMIT_HIGH:
+                    # a bounded similarity (as dgebal's guard against over- and underflow):
+                    # a row of entries near 1e-300 (a support motion of 1e-300 m) would
+                    # otherwise be scaled by 2^1000, overflowing its neighbours to inf
+                    continue
                 done = False
                 d[i] *= f
                 for j in range(n):

@@ -67,3 +67,18 @@ def test_van_loan_is_the_integral_of_the_quadratic_form():
     expected, _ = scipy.integrate.quad(integrand, 0.0, tau, epsabs=1e-14, epsrel=1e-13)
     w = linalg.van_loan(a, q, tau)
     assert abs(y0 @ w @ y0 - expected) <= 1e-11 * abs(expected)
+
+
+def test_a_vanishing_support_motion_keeps_every_energy_finite():
+    # found by hypothesis (tests/property): a support motion of 2.2e-311 m put entries of
+    # that size into the state matrix, and unbounded balancing scaled their row by 2^1000,
+    # overflowing the energies to NaN; the factors are now bounded (as dgebal's are)
+    plant = fd.Chain([1.0, 1.0], coupling_stiffness=[1.0], ground_stiffness=[1.0, 0.0])
+    contacts = [fd.Coulomb(1.0, dof=0), fd.Coulomb(1.0, dof=1, other_dof=0)]
+    laws = [fd.laws.Passive(1.0), fd.laws.Passive(0.0)]
+    for amplitude in (2.225073858507e-311, 1e-300):
+        excitation = [fd.Harmonic(0.0, 1.0, dof=1), fd.BaseMotion(amplitude, 1.0)]
+        result = fd.simulate(plant, contacts, laws, excitation, dt=0.02, duration=3.0)
+        for energy in (result.input_work, result.viscous_dissipation, result.stored_energy):
+            assert np.isfinite(energy).all() and np.abs(energy).max() < 1e-250
+        assert np.isfinite(result.energy_balance_residual).all()
