@@ -268,10 +268,15 @@ def response_curve(
             t_new = tangent(full, t)
             turn = np.arccos(np.clip(t_new @ t, -1.0, 1.0))
             accepted = turn <= MAX_TURN
-            if not accepted and rejected_turn is not None and turn > 0.7 * rejected_turn:
+            if (
+                not accepted
+                and rejected_turn is not None
+                and 0.7 * rejected_turn < turn < 0.5 * np.pi
+            ):
                 # the turn did not shrink with the step, as a smooth curve's would: a
                 # corner (a damper's onset of slip ends the stuck, linear branch at an
-                # angle), turned in one step
+                # angle), turned in one step; a turn of 90 degrees or more would run back
+                # along the curve, and is refused
                 accepted = True
                 corners += 1
             rejected_turn = None if accepted else turn
@@ -418,7 +423,17 @@ def _folds(arclength, omegas, slopes, amplitudes):
         )
         fold_omega.append(value)
         fold_amplitude.append(amplitudes[i] + tau * (amplitudes[i + 1] - amplitudes[i]))
-    return changes.astype(int), np.array(fold_omega), np.array(fold_amplitude)
+    # two neighbouring folds at the same frequency (to 1e-6) are an S of no width: the
+    # balance's sampled stick-slip pattern changing by one sample, not two folds
+    keep = np.ones(len(fold_omega), dtype=bool)
+    for k in range(len(fold_omega) - 1):
+        if keep[k] and abs(fold_omega[k + 1] - fold_omega[k]) <= 1e-6 * abs(fold_omega[k]):
+            keep[k] = keep[k + 1] = False
+    return (
+        changes[keep].astype(int),
+        np.array(fold_omega)[keep],
+        np.array(fold_amplitude)[keep],
+    )
 
 
 def _exact_orbit(problem, x, omega, steps_per_period, tolerance) -> tuple[float, float, complex]:

@@ -150,6 +150,12 @@ def test_fold_is_located_on_a_curve_that_turns_back():
     assert index.tolist() == [1]
     assert omega[0] == pytest.approx(1.0, abs=1e-14)
     assert amplitude[0] == pytest.approx(0.74, abs=1e-12)  # 2 s at s = 0.37
+    # an S of no width (the frequency turns back and forth within 1e-9): no fold
+    s = np.array([0.0, 1.0, 1.0 + 1e-6, 1.0 + 2e-6, 2.0])
+    omegas = np.array([1.0, 2.0, 2.0 - 1e-9, 2.0, 3.0])
+    slopes = np.array([1.0, 0.01, -0.01, 0.01, 1.0])
+    index, omega, _ = _folds(s, omegas, slopes, s)
+    assert index.size == 0 and omega.size == 0
 
 
 def test_curve_saves_plots_and_refuses_bad_input(tmp_path):
