@@ -185,7 +185,8 @@ def response_curve(
     stability : bool
         Solve the exact orbit at every point (``steady_state`` by shooting, from the
         balance's orbit, ``steps_per_period`` steps a period; both one-sided monodromies)
-        for its Floquet multiplier (most of the 7-11 ms a point of examples/response_curves.py).
+        for its Floquet multiplier (7-11 ms a point in examples/response_curves.py, the
+        balance included).
         False leaves the multipliers NaN.
     """
     lower, upper = _range(omega_range)
