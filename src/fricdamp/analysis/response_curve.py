@@ -8,12 +8,18 @@ frequency is an unknown too: pseudo-arclength continuation (Keller 1977) of the 
 balance residual R(a, omega) = 0, with the bordering equation t . (y - y_predicted) = 0
 in scaled unknowns y = (a / a_scale, omega / omega_start) (t the unit tangent, from the
 null vector of [dR/da, dR/domega], oriented along the previous one). Folds are where the
-tangent's frequency component changes sign; each is located by cubic Hermite
-interpolation of omega along the arclength between the two points around it.
+frequency turns back from point to point, each located at the extremum of the parabola
+through the three points around it (over the arclength). Where the sampled stick-slip
+pattern of the AFT changes, the balance's Jacobian jumps: the curve has a corner there
+(at a damper's onset of slip, the stuck branch ends at an angle). A turn of the tangent
+that does not shrink over three halvings of the step is such a corner: it is turned in
+one step, and the way on is oriented along the chord (away from the corner), not by the
+old tangent, which beyond a corner says nothing of it.
 
 Stability is not a harmonic-balance result: each point is polished into the exact orbit
 at its frequency (``steady_state`` by shooting, started from the balance's orbit with its
-sliders where the AFT has them) and the largest Floquet multiplier of that orbit, from
+sliders where the AFT has them; where Newton does not converge from there, marched from
+it and shot from the orbit reached) and the largest Floquet multiplier of that orbit, from
 both one-sided finite-difference monodromies (the period map of a stick-slip orbit is
 only piecewise smooth), decides it. A stuck slider's position (a family of orbits,
 multiplier 1) is left out, as steady_state does.
@@ -45,6 +51,8 @@ MAX_CORRECTIONS = 12
 #: largest angle between successive tangents (rad) before the step is halved (a larger
 #: turn may have jumped to another branch; it also keeps a plotted curve smooth)
 MAX_TURN = 0.15
+#: halvings in a row with a turn that does not shrink before a corner is turned
+CORNER_HALVINGS = 3
 #: the smallest step, relative to the first, before the continuation gives up
 MIN_STEP_FACTOR = 1e-5
 
@@ -58,7 +66,9 @@ class ResponseCurve:
     )
     arclength: np.ndarray = _unit("1", "scaled arclength of each point from the first")
     omega_slope: np.ndarray = _unit(
-        "1", "the unit tangent's frequency component per point (changes sign at a fold)"
+        "1",
+        "the unit tangent's frequency component per point (changes sign at a fold, and may "
+        "at a kink of the sampled stick-slip pattern)",
     )
     fold_omega: np.ndarray = _unit("rad/s", "the folds' frequencies (turning points)")
     fold_amplitude: np.ndarray = _unit("m", "max |x| of dof at each fold (interpolated)")
@@ -184,8 +194,10 @@ def response_curve(
         Largest residual relative to the forcing's force scale to accept a point.
     stability : bool
         Solve the exact orbit at every point (``steady_state`` by shooting, from the
-        balance's orbit, ``steps_per_period`` steps a period; both one-sided monodromies)
-        for its Floquet multiplier (7-11 ms a point in examples/response_curves.py, the
+        balance's orbit, ``steps_per_period`` steps a period; both one-sided monodromies;
+        where Newton does not converge, marching from the balance's orbit and shooting
+        from the orbit reached)
+        for its Floquet multiplier (8-10 ms a point in examples/response_curves.py, the
         balance included).
         False leaves the multipliers NaN.
     """
@@ -260,28 +272,44 @@ def response_curve(
     h = step
     status = f"reached max_points = {max_points}"
     corners = 0
-    rejected_turn = None  # the turn of the last step rejected from this point
+    # the turn and length of the last rejected step, and how many rejections in a row had
+    # a turn that did not shrink with the step (kept across the shorter steps accepted on
+    # the way to a corner: those land before it, and the next longer step meets it again)
+    rejected_turn, rejected_step = None, np.inf
+    steady_turns = 0
     while len(points) < max_points:
-        corrected = _correct(jacobian, y + h * t, t, tolerance)
+        predicted = y + h * t
+        corrected = _correct(jacobian, predicted, t, tolerance)
+        if corrected is not None and np.linalg.norm(corrected[0] - predicted) > 60 * h:
+            # corrected further than even a corner of 89 degrees needs (tan 89 = 57):
+            # another branch, maybe
+            corrected = None
         accepted = False
         if corrected is not None:
             y_new, iterations = corrected
             _, full = jacobian(y_new)
             t_new = tangent(full, t)
             turn = np.arccos(np.clip(t_new @ t, -1.0, 1.0))
-            accepted = turn <= MAX_TURN
-            if (
-                not accepted
-                and rejected_turn is not None
-                and 0.7 * rejected_turn < turn < 0.5 * np.pi
-            ):
-                # the turn did not shrink with the step, as a smooth curve's would: a
-                # corner (a damper's onset of slip ends the stuck, linear branch at an
-                # angle), turned in one step; a turn of 90 degrees or more would run back
-                # along the curve, and is refused
+            # a smooth step lands near its prediction (a far correction with a small turn
+            # would have crossed to a parallel branch)
+            accepted = turn <= MAX_TURN and np.linalg.norm(y_new - predicted) <= h
+            if not accepted:
+                steady = rejected_turn is not None and turn > 0.7 * rejected_turn
+                steady_turns = steady_turns + 1 if steady else 0
+                rejected_turn, rejected_step = turn, h
+            elif h > rejected_step:
+                # past the place of the last rejection on a longer step: forget it
+                rejected_turn, rejected_step, steady_turns = None, np.inf, 0
+            if not accepted and steady_turns >= CORNER_HALVINGS:
+                # the turn did not shrink as the step was halved, as a smooth curve's
+                # would: a corner (a damper's onset of slip ends the stuck, linear branch
+                # at an angle), turned in one step. Beyond a corner the old tangent says
+                # nothing of the way on: go on away from the corner, along the chord
                 accepted = True
                 corners += 1
-            rejected_turn = None if accepted else turn
+                rejected_turn, rejected_step, steady_turns = None, np.inf, 0
+                if t_new @ (y_new - y) < 0:
+                    t_new = -t_new
         if not accepted:
             h *= 0.5
             if h < MIN_STEP_FACTOR * step:
@@ -316,10 +344,7 @@ def response_curve(
     balance = problem.record(
         omegas, [(x, p[2]) for x, p in zip(coefficients, points, strict=True)], tolerance
     )
-    fold_index, fold_omega, fold_amplitude = _folds(
-        np.array(arclength), omegas / omega_scale, slopes, balance.amplitude
-    )
-    fold_omega = fold_omega * omega_scale
+    fold_index, fold_omega, fold_amplitude = _folds(np.array(arclength), omegas, balance.amplitude)
     multipliers = np.full(omegas.size, np.nan)
     exact = np.full(omegas.size, np.nan)
     exact_response = np.full(omegas.size, complex(np.nan, np.nan))
@@ -397,34 +422,28 @@ def _on_bound(problem, y, y_new, size, a_scale, omega_scale, bound, tolerance):
     return x if problem.worst(x, bound) <= tolerance else None
 
 
-def _folds(arclength, omegas, slopes, amplitudes):
-    """Where the tangent's frequency component (slopes: d omegas / d arclength) changes
-    sign: the point before each fold, the fold's frequency (in the unit of omegas: the
-    extremum of the cubic Hermite interpolant of omegas over the arclength, the slopes at
-    both ends) and its max |x| (amplitudes interpolated linearly to that arclength)."""
-    changes = np.flatnonzero(np.sign(slopes[:-1]) * np.sign(slopes[1:]) < 0)
-    fold_omega, fold_amplitude = [], []
-    for i in changes:
-        length = arclength[i + 1] - arclength[i]
-        w0, w1 = omegas[i], omegas[i + 1]
-        d0, d1 = slopes[i] * length, slopes[i + 1] * length  # d omega / d tau, tau in [0, 1]
-        # omega(tau) = h00 w0 + h10 d0 + h01 w1 + h11 d1; its derivative's roots in [0, 1]
-        derivative = np.polynomial.Polynomial(
-            [d0, 6 * (w1 - w0) - 4 * d0 - 2 * d1, 6 * (w0 - w1) + 3 * (d0 + d1)]
+def _folds(arclength, omegas, amplitudes):
+    """Where the frequency turns back along the curve (successive differences of omegas
+    change sign): the point before each fold, the fold's frequency (in the unit of
+    omegas: the extremum of the parabola through the three points around it, over the
+    arclength) and its max |x| (amplitudes interpolated linearly to that arclength). The
+    tangent's frequency component alone is not used: at a point where the sampled
+    stick-slip pattern changes it can change sign while the frequency goes on."""
+    steps = np.diff(omegas)
+    turns = np.flatnonzero(np.sign(steps[:-1]) * np.sign(steps[1:]) < 0) + 1  # middle point
+    index, fold_omega, fold_amplitude = [], [], []
+    for k in turns:
+        s3, w3 = arclength[k - 1 : k + 2], omegas[k - 1 : k + 2]
+        a, b, c = np.polyfit(s3 - s3[1], w3, 2)
+        at = -b / (2 * a) if a != 0 else 0.0
+        at = float(np.clip(at, s3[0] - s3[1], s3[2] - s3[1]))
+        fold_omega.append(c + b * at + a * at**2)
+        before = k - 1 if at < 0 else k
+        fraction = (s3[1] + at - arclength[before]) / (arclength[before + 1] - arclength[before])
+        fold_amplitude.append(
+            amplitudes[before] + fraction * (amplitudes[before + 1] - amplitudes[before])
         )
-        # a leading coefficient at rounding level (omega quadratic in tau) would put a
-        # spurious, and badly conditioned, second root: trim it
-        derivative = derivative.trim(1e-12 * float(np.max(np.abs(derivative.coef))))
-        roots = [r.real for r in derivative.roots() if abs(r.imag) < 1e-12 and 0 <= r.real <= 1]
-        tau = roots[0] if roots else d0 / (d0 - d1)
-        value = (
-            (2 * tau**3 - 3 * tau**2 + 1) * w0
-            + (tau**3 - 2 * tau**2 + tau) * d0
-            + (-2 * tau**3 + 3 * tau**2) * w1
-            + (tau**3 - tau**2) * d1
-        )
-        fold_omega.append(value)
-        fold_amplitude.append(amplitudes[i] + tau * (amplitudes[i + 1] - amplitudes[i]))
+        index.append(before)
     # two neighbouring folds at the same frequency (to 1e-6) are an S of no width: the
     # balance's sampled stick-slip pattern changing by one sample, not two folds
     keep = np.ones(len(fold_omega), dtype=bool)
@@ -432,9 +451,9 @@ def _folds(arclength, omegas, slopes, amplitudes):
         if keep[k] and abs(fold_omega[k + 1] - fold_omega[k]) <= 1e-6 * abs(fold_omega[k]):
             keep[k] = keep[k + 1] = False
     return (
-        changes[keep].astype(int),
-        np.array(fold_omega)[keep],
-        np.array(fold_amplitude)[keep],
+        np.array(index, dtype=int)[keep],
+        np.array(fold_omega, dtype=float)[keep],
+        np.array(fold_amplitude, dtype=float)[keep],
     )
 
 
@@ -464,23 +483,36 @@ def _exact_orbit(problem, x, omega, steps_per_period, tolerance) -> tuple[float,
     else:
         excitation = BaseMotion(problem.base, omega)
     contacts = problem.contacts
-    try:
-        orbit = steady_state(
-            problem.plant,
-            contacts if len(contacts) > 1 else contacts[0],
-            laws if len(laws) > 1 else laws[0],
-            excitation,
-            steps_per_period=steps_per_period,
-            tolerance=tolerance,
-            warmup_periods=0,
-            start={"state": (x0, v0, sliders, law_state), "omega": omega, "order": 1},
-            solver="shooting",
-            fresh_monodromy=True,
-        )
-    except (ValueError, RuntimeError, ArithmeticError):
-        return np.nan, np.nan, complex(np.nan, np.nan)
-    if not orbit.converged:
-        return np.nan, np.nan, complex(np.nan, np.nan)
+
+    def solve(start, solver):
+        try:
+            return steady_state(
+                problem.plant,
+                contacts if len(contacts) > 1 else contacts[0],
+                laws if len(laws) > 1 else laws[0],
+                excitation,
+                steps_per_period=steps_per_period,
+                tolerance=tolerance,
+                warmup_periods=0,
+                start=start,
+                solver=solver,
+                fresh_monodromy=True,
+            )
+        except (ValueError, RuntimeError, ArithmeticError):
+            return None
+
+    start = {"state": (x0, v0, sliders, law_state), "omega": omega, "order": 1}
+    orbit = solve(start, "shooting")
+    if orbit is None or not orbit.converged:
+        # Newton did not converge from the balance's orbit: march from it, and where that
+        # reaches a one-period orbit (an attracting one), shoot from there for its
+        # multiplier (an orbit marching cannot reach stays unsolved: NaN)
+        marched = solve(start, "marching")
+        if marched is None or not marched.converged or marched.order != 1:
+            return np.nan, np.nan, complex(np.nan, np.nan)
+        orbit = solve(dict(marched.state, order=1), "shooting")
+        if orbit is None or not orbit.converged:
+            return np.nan, np.nan, complex(np.nan, np.nan)
     response = orbit.receptance if problem.base is None else orbit.transmissibility
     return (
         float(orbit.floquet_multiplier),

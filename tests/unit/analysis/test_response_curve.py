@@ -73,7 +73,7 @@ def test_free_damper_curve_is_the_linear_receptance_with_its_floquet_multipliers
     np.testing.assert_allclose(curve.floquet_multiplier, decay, rtol=1e-4)
     assert curve.stable.all()
     # the steps follow the curve, not the frequency: within 5 % of omega_n (a tenth of
-    # the range) lie most points (72 % measured; a uniform grid would put 10 % there)
+    # the range) lie most points (65 % measured; a uniform grid would put 10 % there)
     near = np.abs(curve.omega / WN - 1) < 0.05
     assert near.mean() > 0.5
 
@@ -141,21 +141,22 @@ def test_sweeps_in_both_directions_meet_the_single_valued_curve():
 
 def test_fold_is_located_on_a_curve_that_turns_back():
     # omega(s) = 1 - (s - 0.37)^2 along the arclength s: a fold at omega = 1 between the
-    # points at s = 0.2 and 0.4; cubic Hermite interpolation is exact for a parabola
+    # points at s = 0.2 and 0.4; the parabola through three points is exact for it
     s = np.array([0.0, 0.2, 0.4, 0.6])
     omegas = 1 - (s - 0.37) ** 2
-    slopes = -2 * (s - 0.37)
     amplitudes = 2.0 * s
-    index, omega, amplitude = _folds(s, omegas, slopes, amplitudes)
+    index, omega, amplitude = _folds(s, omegas, amplitudes)
     assert index.tolist() == [1]
     assert omega[0] == pytest.approx(1.0, abs=1e-14)
     assert amplitude[0] == pytest.approx(0.74, abs=1e-12)  # 2 s at s = 0.37
     # an S of no width (the frequency turns back and forth within 1e-9): no fold
     s = np.array([0.0, 1.0, 1.0 + 1e-6, 1.0 + 2e-6, 2.0])
     omegas = np.array([1.0, 2.0, 2.0 - 1e-9, 2.0, 3.0])
-    slopes = np.array([1.0, 0.01, -0.01, 0.01, 1.0])
-    index, omega, _ = _folds(s, omegas, slopes, s)
+    index, omega, _ = _folds(s, omegas, s)
     assert index.size == 0 and omega.size == 0
+    # the frequency going on through a kink: no fold, whatever a tangent there says
+    index, _, _ = _folds(s, np.array([1.0, 2.0, 2.1, 2.2, 3.0]), s)
+    assert index.size == 0
 
 
 def test_curve_saves_plots_and_refuses_bad_input(tmp_path):
@@ -241,3 +242,46 @@ def test_base_motion_curve_meets_the_transmissibility_of_exact_sweeps():
     np.testing.assert_allclose(sweep.transmissibility, curve.exact_response, rtol=1e-6)
     # the balance with 7 harmonics against the exact orbits: its truncation
     np.testing.assert_allclose(curve.balance.transmissibility, curve.exact_response, rtol=2e-2)
+
+
+def test_curve_goes_on_past_a_corner_instead_of_back_along_itself():
+    # a tuned mass (5 % of the primary) held to ground by the damper: at the slip onset
+    # near 0.904 omega_n the curve turns a corner. Oriented by the old tangent the path
+    # ran back down the stuck branch to the start frequency (session 15, before the
+    # chord orientation); it goes on to the end frequency, single-valued
+    ratio = 0.05
+    tuned = ratio * STIFFNESS / (1 + ratio) ** 2
+    chain = fd.Chain(
+        [MASS, ratio * MASS],
+        coupling_stiffness=[tuned],
+        coupling_damping=[2 * 0.002 * np.sqrt(tuned * ratio * MASS)],
+        ground_stiffness=[STIFFNESS, 0.0],
+        ground_damping=[2 * 0.002 * np.sqrt(STIFFNESS * MASS), 0.0],
+    )
+    curve = fd.analysis.response_curve(
+        chain,
+        fd.Jenkins(0.2, 0.5 * STIFFNESS, dof=1),
+        1.0,
+        (0.5 * WN, 2.5 * WN),
+        force_amplitude=1.0,
+        harmonics=3,
+        stability=False,
+    )
+    assert curve.status.startswith("left the range at 395.")
+    assert curve.omega[-1] == pytest.approx(2.5 * WN)
+    assert curve.parameters["corners"] >= 1 and curve.fold_omega.size == 0
+    assert curve.balance.converged.all()
+    # the primary's receptance against exact steady states at points on both sides of
+    # the onset, to the balance's truncation (the worst, at 0.932 omega_n: 3.7e-2 with
+    # H = 3, 1.2e-2 with 5, 2.2e-4 with 9)
+    for index in np.linspace(0, curve.omega.size - 1, 6).astype(int):
+        omega = curve.omega[index]
+        exact = fd.steady_state(
+            chain,
+            fd.Jenkins(0.2, 0.5 * STIFFNESS, dof=1),
+            fd.laws.Passive(1.0),
+            fd.Harmonic(1.0, omega),
+        )
+        assert exact.converged
+        expected = exact.receptance[0]
+        assert abs(curve.balance.receptance[index] - expected) < 5e-2 * abs(expected)
