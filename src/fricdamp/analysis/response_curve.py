@@ -193,13 +193,11 @@ def response_curve(
     tolerance : float
         Largest residual relative to the forcing's force scale to accept a point.
     stability : bool
-        Solve the exact orbit at every point (``steady_state`` by shooting, from the
-        balance's orbit, ``steps_per_period`` steps a period; both one-sided monodromies;
-        where Newton does not converge, marching from the balance's orbit and shooting
-        from the orbit reached)
-        for its Floquet multiplier (8-10 ms a point in examples/response_curves.py, the
-        balance included).
-        False leaves the multipliers NaN.
+        Solve the exact orbit at every point for its Floquet multiplier (``steady_state``
+        by shooting from the balance's orbit, ``steps_per_period`` steps a period, both
+        one-sided monodromies; where Newton does not converge, marching from the
+        balance's orbit and shooting from the orbit reached): 8-10 ms a point in
+        examples/response_curves.py, the balance included. False leaves them NaN.
     """
     lower, upper = _range(omega_range)
     start_omega, end_omega = float(omega_range[0]), float(omega_range[1])
