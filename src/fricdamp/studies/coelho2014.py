@@ -8,7 +8,8 @@ parameters here (defaults below) and recorded in summary.json.
 
 Outputs in out_dir: fig2_hysteresis.png, fig6_receptance.png, fig8_constant_normal_force.png,
 receptance_cases.csv, receptance_constant_normal_force.csv, hysteresis_loops.csv,
-metrics.csv and summary.json (metrics per law and the paper's qualitative claims checked).
+metrics.csv and summary.json (metrics per law, the paper's qualitative claims checked, and
+the frequency bands where a law's up and down sweeps follow different responses).
 """
 
 from __future__ import annotations
@@ -29,6 +30,9 @@ from ..runs import write_json, write_table
 
 PLACEHOLDER = "placeholder rig (spec 3.2), not the paper's numbers"
 FIGURE8_READINGS = ("F0/N", "muN/F0")
+SWEEP_DIRECTIONS = ("up", "both")
+#: up and down responses differ where their receptances differ by more than this (relative)
+DIFFERENT = 0.01
 
 
 @dataclass(frozen=True)
@@ -81,6 +85,7 @@ def run(
     gain_factor: float = 4.0,
     eta: float = 1e-3,
     figure8_ratio: str = "F0/N",
+    directions: str = "both",
 ) -> dict:
     """Re-create Figs. 2, 6, 8 and the metrics table; returns the summary dictionary.
 
@@ -95,9 +100,16 @@ def run(
     ``figure8_ratio`` is how Fig. 8's ratios 0.1, 0.5 and 2.0 are read (the paper's text
     lost the definition): "F0/N" (excitation over normal force, N = F0 / ratio) or "muN/F0"
     (slip force over excitation, N = ratio F0 / mu).
+
+    ``directions``: "both" (default) sweeps each law's Fig. 6 curve up and down, draws the
+    down sweep where it differs and lists those frequency bands in summary.json
+    (``coexisting_responses``); "up" sweeps up only (half the time). The metrics come from
+    the up sweeps either way.
     """
     if figure8_ratio not in FIGURE8_READINGS:
         raise ValueError(f"figure8_ratio must be one of {FIGURE8_READINGS}, got {figure8_ratio!r}")
+    if directions not in SWEEP_DIRECTIONS:
+        raise ValueError(f"directions must be one of {SWEEP_DIRECTIONS}, got {directions!r}")
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
     rig = rig or Rig()
@@ -111,19 +123,31 @@ def run(
     )
 
     # Fig. 6: receptance of each case (and the passive damper), and the stuck damper
+    # (the passive N = 0 damper is the linear oscillator: one response, swept up only)
     sweeps = {
-        name: frequency_sweep(plant, contact, law, omegas, **options) for name, law in cases.items()
+        name: frequency_sweep(
+            plant,
+            contact,
+            law,
+            omegas,
+            direction="up" if name == "passive N=0" else directions,
+            **options,
+        )
+        for name, law in cases.items()
     }
     stuck = frequency_sweep(plant, contact, Passive(1e6), omegas, **options)
+    downs = {n: s.down for n, s in sweeps.items() if s.down is not None}
     write_table(
         out / "receptance_cases.csv",
         ["omega_rad_s", "omega_over_wn"]
         + [f"|H| {n} (m/N)" for n in sweeps]
+        + [f"|H| {n} down (m/N)" for n in downs]
         + ["|H| stuck damper (m/N)"],
         zip(
             omegas,
             omegas / wn,
             *[np.abs(s.receptance) for s in sweeps.values()],
+            *[np.abs(s.receptance) for s in downs.values()],
             np.abs(stuck.receptance),
             strict=True,
         ),
@@ -216,7 +240,10 @@ def run(
         "n_frequencies": n_frequencies,
         "figure8_ratio": figure8_ratio,
         "steps_per_period": steps_per_period,
+        "sweep_directions": directions,
         "sweep_convergence": {n: int(np.sum(s.converged)) for n, s in sweeps.items()},
+        "sweep_convergence_down": {n: int(np.sum(s.converged)) for n, s in downs.items()},
+        "coexisting_responses": {n: coexisting_responses(sweeps[n], wn) for n in downs},
         "metrics": metrics,
         "paper_claims": {text: bool(value) for text, value in claims.items()},
     }
@@ -224,6 +251,50 @@ def run(
     irregular = {name for name, values in metrics.items() if not values["steady_state_converged"]}
     _figures(out, rig, omegas, sweeps, stuck, constant, loops, figure8_ratio, irregular)
     return summary
+
+
+def _differs(sweep) -> np.ndarray:
+    """Where a sweep's up and down responses are not the same: at least one of the two is a
+    periodic orbit and their receptances differ by more than DIFFERENT (relative)."""
+    down = sweep.down
+    gap = np.abs(sweep.receptance - down.receptance) / np.abs(down.receptance)
+    return (sweep.converged | down.converged) & (gap > DIFFERENT)
+
+
+def coexisting_responses(sweep, natural_frequency: float) -> list[dict]:
+    """Frequency bands where a "both" sweep's up and down responses differ (see _differs):
+    from and to (omega / omega_n, inclusive), which sweep has a periodic orbit there at
+    each point ("up", "down" or "both"), the largest relative receptance difference."""
+    differs = _differs(sweep)
+    down = sweep.down
+    bands = []
+    index = 0
+    while index < differs.size:
+        if not differs[index]:
+            index += 1
+            continue
+        end = index
+        while end + 1 < differs.size and differs[end + 1]:
+            end += 1
+        span = slice(index, end + 1)
+        periodic = sorted(
+            {
+                "both" if up and dn else ("up" if up else "down")
+                for up, dn in zip(sweep.converged[span], down.converged[span], strict=True)
+            }
+        )
+        gap = np.abs(sweep.receptance[span] - down.receptance[span]) / np.abs(down.receptance[span])
+        bands.append(
+            {
+                "from_omega_over_wn": float(sweep.omega[index] / natural_frequency),
+                "to_omega_over_wn": float(sweep.omega[end] / natural_frequency),
+                "points": end - index + 1,
+                "periodic_orbit_in": periodic,
+                "largest_receptance_difference": float(np.nanmax(gap)),
+            }
+        )
+        index = end + 1
+    return bands
 
 
 def _figures(out, rig, omegas, sweeps, stuck, constant, loops, figure8_ratio, irregular) -> None:
@@ -234,7 +305,7 @@ def _figures(out, rig, omegas, sweeps, stuck, constant, loops, figure8_ratio, ir
     wn = rig.natural_frequency
     k = rig.stiffness
     figure, axis = plt.subplots(figsize=(7, 5), layout="constrained")
-    marked = False
+    marked = circled = False
     for name, sweep in sweeps.items():
         style = "k--" if name.startswith("passive") else "-"
         (line,) = axis.semilogy(omegas / wn, k * np.abs(sweep.receptance), style, label=name)
@@ -251,6 +322,19 @@ def _figures(out, rig, omegas, sweeps, stuck, constant, loops, figure8_ratio, ir
                 else f"x: no periodic orbit (mean over {WINDOW_PERIODS} periods)",
             )
             marked = True
+        if sweep.down is not None and _differs(sweep).any():
+            # the down sweep where it is on another response (a jump between the two)
+            shown = np.where(_differs(sweep), k * np.abs(sweep.down.receptance), np.nan)
+            axis.semilogy(
+                omegas / wn,
+                shown,
+                "o",
+                markerfacecolor="none",
+                color=line.get_color(),
+                markersize=4,
+                label=None if circled else "o: the down sweep, where it differs",
+            )
+            circled = True
     axis.semilogy(omegas / wn, k * np.abs(stuck.receptance), ":", color="0.5", label="stuck damper")
     _finish_receptance(
         plt,

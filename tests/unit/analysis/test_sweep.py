@@ -114,6 +114,79 @@ def test_up_and_down_sweeps_are_both_reported_and_differ_only_by_a_stuck_offset(
     assert difference[-1] < 1e-6  # slipping orbits: one orbit
 
 
+def test_case_c_sweeps_up_and_down_jump_between_coexisting_responses():
+    # the Coelho study's case C (gain 4 kt / (2 mu), eta 1 mm/s, F0 = 1 N, 800 samples a
+    # period) below resonance: a stable one-period orbit coexists with an irregular
+    # response (no periodic orbit; max |x| 2-5 times the orbit's, a wandering mean). The
+    # up sweep, from rest, is on the irregular response and jumps to the orbit between
+    # 0.73 and 0.74 omega_n; the down sweep stays on the orbit down to 0.62 at least
+    from fricdamp.studies.coelho2014 import Rig, laws
+
+    rig = Rig()
+    law = laws(rig)["case C"]
+    omegas = np.linspace(0.62, 0.80, 19) * rig.natural_frequency
+    sweep = fd.frequency_sweep(
+        rig.plant,
+        rig.contact,
+        law,
+        omegas,
+        force_amplitude=1.0,
+        direction="both",
+        jobs=1,
+        progress=False,
+        steps_per_period=800,
+    )
+    down = sweep.down
+    assert down.converged.all() and (down.order == 1).all()
+    assert (down.floquet_multiplier[np.isfinite(down.floquet_multiplier)] < 1).all()
+    below, above = omegas < 0.735 * rig.natural_frequency, omegas > 0.735 * rig.natural_frequency
+    # below the jump the up sweep is not on the orbit: larger peaks and first harmonics
+    assert (sweep.amplitude[below] > 2 * down.amplitude[below]).all()
+    assert (np.abs(sweep.receptance[below]) > 1.03 * np.abs(down.receptance[below])).all()
+    assert sweep.converged[below].sum() <= 2  # irregular, bar an occasional long orbit
+    # above it both sweeps are on the one orbit
+    assert sweep.converged[above].all()
+    np.testing.assert_allclose(sweep.receptance[above], down.receptance[above], rtol=1e-8)
+
+    # both responses are there without the sweeps: at 0.65 omega_n the orbit (continued
+    # down from 0.80) draws back perturbations of +-1 % and +-10 % when marched, and the
+    # response from rest (either integrator, 400 periods) is far from it and not periodic
+    omega = 0.65 * rig.natural_frequency
+
+    def solve(frequency, start, **options):
+        excitation = fd.Harmonic(1.0, frequency)
+        return fd.steady_state(
+            rig.plant, rig.contact, law, excitation, steps_per_period=800, start=start, **options
+        )
+
+    state = None
+    for step in np.linspace(0.80, 0.65, 16) * rig.natural_frequency:
+        orbit = solve(step, state, warmup_periods=0 if state else 3)
+        state = orbit.state
+    assert orbit.converged and orbit.order == 1
+    x, v, slider, memory = state["state"]
+    for scale in (1.01, 0.99, 1.1, 0.9):
+        perturbed = {"state": (x * scale, v * scale, slider, memory)}
+        back = solve(omega, perturbed, solver="marching", warmup_periods=0)
+        assert back.converged
+        np.testing.assert_allclose(back.receptance, orbit.receptance, rtol=1e-8)
+    period = 2 * np.pi / omega
+    for method in ("exact", "lu2006"):
+        response = fd.simulate(
+            rig.plant,
+            rig.contact,
+            law,
+            fd.Harmonic(1.0, omega),
+            dt=period / 800,
+            duration=400 * period,
+            method=method,
+        )
+        displacement = response.displacement.ravel()
+        last, before = displacement[-801:], displacement[-1601:-800]
+        assert np.abs(last).max() > 1.5 * orbit.amplitude[0]
+        assert np.abs(last - before).max() > 0.5 * orbit.amplitude[0]
+
+
 def test_a_point_without_periodic_attractor_says_why():
     # case B (on/off) at resonance: the switching and the peak memory keep the response
     # wandering (cycle-to-cycle changes of a few per cent for hundreds of periods), while
