@@ -54,15 +54,19 @@ def fig6_set(n_frequencies: int, steps_per_period: int = STUDY_STEPS) -> None:
         f"1. Fig. 6 set, {n_frequencies} frequencies per law, {steps_per_period} steps (law "
         "samples) per period, jobs = 1"
     )
-    # compile (or load from numba's cache) everything both solvers call before timing
-    for solver in ("auto", "marching"):
-        fd.steady_state(
-            rig.plant,
-            rig.contact,
-            fd.laws.PeakOptimal(),
-            fd.Harmonic(1.0, omegas[0]),
-            solver=solver,
-        )
+    # compile (or load from numba's cache) everything both solvers call, for every law of
+    # the set (each law kind has its own compiled loops), before timing: with a cold cache
+    # the passive sweep once timed 16 s of compilation
+    for law in laws(rig).values():
+        for solver in ("auto", "marching"):
+            fd.steady_state(
+                rig.plant,
+                rig.contact,
+                law,
+                fd.Harmonic(1.0, omegas[0]),
+                solver=solver,
+                steps_per_period=steps_per_period,
+            )
     priced = {"auto": 0.0, "marching": 0.0}  # periods on the points both converge, priced
     # marching's periods, priced, on the points both converge where auto marched too (its
     # Newton failed or found an unstable orbit; NaN multiplier): what those points cost any
