@@ -42,7 +42,7 @@ from .. import __version__
 from .._files import write_table
 from .._records import unit as _unit
 from .._validate import positive
-from ..errors import ParameterError
+from ..errors import ParameterError, SimulationError
 from ..models import BaseMotion, Harmonic
 from .harmonic_balance import HarmonicBalance, _basis, _problem
 
@@ -196,7 +196,7 @@ def response_curve(
         Solve the exact orbit at every point for its Floquet multiplier (``steady_state``
         by shooting from the balance's orbit, ``steps_per_period`` steps a period, both
         one-sided monodromies; where Newton does not converge, marching from the
-        balance's orbit and shooting from the orbit reached): 8-10 ms a point in
+        balance's orbit and shooting from where marching ends): 8-10 ms a point in
         examples/response_curves.py, the balance included. False leaves them NaN.
     """
     lower, upper = _range(omega_range)
@@ -222,6 +222,8 @@ def response_curve(
         raise ParameterError(f"steps_per_period must be an integer >= 8, got {steps_per_period!r}")
     if steps_per_period < 8:
         raise ParameterError(f"steps_per_period must be an integer >= 8, got {steps_per_period!r}")
+    if not isinstance(stability, (bool, np.bool_)):
+        raise ParameterError(f"stability must be True or False, got {stability!r}")
     width = (upper - lower) / start_omega
     step = positive("step", 0.01 * width if step is None else step)
     max_step = positive("max_step", 100 * step if max_step is None else max_step)
@@ -230,10 +232,12 @@ def response_curve(
 
     # the first point: the natural-parameter solution at the start frequency
     first, evaluations = problem.solve(start_omega, problem.linear_start(start_omega), tolerance)
-    if problem.worst(first, start_omega) > tolerance:
-        raise ParameterError(
+    residual = problem.worst(first, start_omega)
+    if not residual <= tolerance:
+        raise SimulationError(
             f"the harmonic balance did not converge at the start frequency {start_omega:g} "
-            "rad/s; start elsewhere or raise harmonics / samples"
+            f"rad/s (residual {residual:.3g} of the force scale, tolerance {tolerance:g}); "
+            "start elsewhere, loosen the tolerance or raise harmonics / samples"
         )
     # scaled unknowns y = (a / a_scale, omega / omega_scale)
     a_scale = max(float(np.max(np.abs(first))), 1e-300)
@@ -502,11 +506,13 @@ def _exact_orbit(problem, x, omega, steps_per_period, tolerance) -> tuple[float,
     start = {"state": (x0, v0, sliders, law_state), "omega": omega, "order": 1}
     orbit = solve(start, "shooting")
     if orbit is None or not orbit.converged:
-        # Newton did not converge from the balance's orbit: march from it, and where that
-        # reaches a one-period orbit (an attracting one), shoot from there for its
-        # multiplier (an orbit marching cannot reach stays unsolved: NaN)
+        # Newton did not converge from the balance's orbit: march from it, and shoot from
+        # where marching ends on a one-period response, converged or not (at 1.0001
+        # omega_n, N = 2 N in examples/response_curves.py, marching stalled 1.3e-9 from an
+        # orbit that Newton then reached in 12 periods); an orbit neither reaches stays
+        # unsolved: NaN
         marched = solve(start, "marching")
-        if marched is None or not marched.converged or marched.order != 1:
+        if marched is None or marched.order != 1:
             return np.nan, np.nan, complex(np.nan, np.nan)
         orbit = solve(dict(marched.state, order=1), "shooting")
         if orbit is None or not orbit.converged:

@@ -8,8 +8,9 @@ import pytest
 from conftest import jenkins_describing_function, linear_receptance
 
 import fricdamp as fd
-from fricdamp.analysis.response_curve import _folds
-from fricdamp.errors import ParameterError
+from fricdamp.analysis.harmonic_balance import _problem
+from fricdamp.analysis.response_curve import _exact_orbit, _folds
+from fricdamp.errors import ParameterError, SimulationError
 
 MASS, STIFFNESS = 1.0, 2.5e4
 WN = np.sqrt(STIFFNESS / MASS)
@@ -189,6 +190,15 @@ def test_curve_saves_plots_and_refuses_bad_input(tmp_path):
         fd.analysis.response_curve(
             oscillator, fd.Coulomb(0.2), 2.0, (100, 200), force_amplitude=1.0, harmonics=1
         )
+    with pytest.raises(ParameterError, match="stability must be True or False"):
+        fd.analysis.response_curve(
+            oscillator, contact, 2.0, (100, 200), force_amplitude=1.0, harmonics=1, stability=1
+        )
+    # a tolerance no solve can meet: the start frequency fails, saying by how much
+    with pytest.raises(SimulationError, match="start frequency 100 rad/s .residual .* 1e-300"):
+        fd.analysis.response_curve(
+            oscillator, contact, 2.0, (100, 200), force_amplitude=1.0, harmonics=1, tolerance=1e-300
+        )
     short = fd.analysis.response_curve(
         oscillator, contact, 2.0, (100, 200), force_amplitude=1.0, harmonics=1, max_points=3
     )
@@ -285,3 +295,39 @@ def test_curve_goes_on_past_a_corner_instead_of_back_along_itself():
         assert exact.converged
         expected = exact.receptance[0]
         assert abs(curve.balance.receptance[index] - expected) < 5e-2 * abs(expected)
+
+
+def test_exact_orbit_is_polished_where_marching_from_the_balance_stalls():
+    # at the resonance of examples/response_curves.py's N = 2 N curve (0.2 % damping, H = 7)
+    # Newton from the balance's orbit stalls (1.4e-5) and marching from it stops 1e-9 short
+    # of the orbit (multiplier 0.987): until session 16 the point was left NaN. Shooting
+    # from where marching ends reaches the orbit that steady_state finds from rest
+    oscillator = fd.Oscillator.from_damping_ratio(MASS, STIFFNESS, 0.002)
+    contact = fd.Jenkins(0.2, KT)
+    omega = 1.00011 * WN
+    problem = _problem(
+        oscillator,
+        contact,
+        2.0,
+        force_amplitude=1.0,
+        base_amplitude=None,
+        harmonics=7,
+        samples=None,
+        excitation_dof=0,
+        dof=0,
+        omegas=np.array([0.6 * WN, 1.9 * WN]),
+    )
+    balance, _ = problem.solve(omega, problem.linear_start(omega), 1e-10)
+    multiplier, amplitude, receptance = _exact_orbit(problem, balance, omega, 200, 1e-10)
+    from_rest = fd.steady_state(
+        oscillator,
+        contact,
+        fd.laws.Passive(2.0),
+        fd.Harmonic(1.0, omega),
+        steps_per_period=200,
+        fresh_monodromy=True,
+    )
+    assert from_rest.converged
+    assert receptance == pytest.approx(from_rest.receptance[0], rel=1e-8)
+    assert amplitude == pytest.approx(from_rest.amplitude[0], rel=1e-8)
+    assert multiplier == pytest.approx(from_rest.floquet_multiplier, rel=1e-6)
