@@ -55,15 +55,19 @@ def fig6_set(n_frequencies: int, steps_per_period: int = STUDY_STEPS) -> None:
         "samples) per period, jobs = 1"
     )
     # compile (or load from numba's cache) everything both solvers call, for every law of
-    # the set (each law kind has its own compiled loops), before timing: with a cold cache
-    # the passive sweep once timed 16 s of compilation
+    # the set, before timing: a short sweep each, so that the continuation's paths (a
+    # neighbour's Jacobian, the secant predictor) compile too (with a cold cache the
+    # passive sweep, the first timed, once included 10-16 s of compilation)
     for law in laws(rig).values():
         for solver in ("auto", "marching"):
-            fd.steady_state(
+            fd.frequency_sweep(
                 rig.plant,
                 rig.contact,
                 law,
-                fd.Harmonic(1.0, omegas[0]),
+                omegas[:4],
+                force_amplitude=rig.force_amplitude,
+                jobs=1,
+                progress=False,
                 solver=solver,
                 steps_per_period=steps_per_period,
             )
