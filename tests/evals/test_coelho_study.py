@@ -41,44 +41,6 @@ def test_study_writes_everything_and_reports_the_claims(tmp_path):
     assert "|H| passive N=0 down" not in header
 
 
-def test_coexisting_responses_are_the_bands_where_up_and_down_differ():
-    from types import SimpleNamespace
-
-    import numpy as np
-
-    omega = np.arange(1.0, 9.0)
-    down = SimpleNamespace(
-        receptance=np.ones(8, complex),
-        converged=np.array([1, 1, 1, 1, 0, 1, 1, 1], bool),
-    )
-    up = SimpleNamespace(
-        omega=omega,
-        receptance=np.array([1, 1.5, 1.2, 1, 1.3, 1.005, 2, 2], complex),
-        converged=np.array([1, 0, 1, 1, 0, 1, 1, 0], bool),
-        down=down,
-    )
-    bands = coelho2014.coexisting_responses(up, natural_frequency=2.0)
-    # points 1-2 differ (up irregular at 1, both periodic at 2); 4 differs but neither is
-    # periodic there (two irregular windows: not two responses); 5 differs by 0.5 % only;
-    # 6-7 differ (both periodic, then down only)
-    assert bands == [
-        {
-            "from_omega_over_wn": 1.0,
-            "to_omega_over_wn": 1.5,
-            "points": 2,
-            "periodic_orbit_in": ["both", "down"],
-            "largest_receptance_difference": pytest.approx(0.5),
-        },
-        {
-            "from_omega_over_wn": 3.5,
-            "to_omega_over_wn": 4.0,
-            "points": 2,
-            "periodic_orbit_in": ["both", "down"],
-            "largest_receptance_difference": pytest.approx(1.0),
-        },
-    ]
-
-
 @pytest.mark.slow
 def test_study_can_sweep_up_only(tmp_path):
     with pytest.raises(ValueError, match="directions"):

@@ -119,6 +119,38 @@ class FrequencySweep:
         """'m/N' or '1' (frequency_response's unit)."""
         return "m/N" if self.excitation == "force" else "1"
 
+    def coexisting_responses(self, tolerance: float = 0.01) -> list[dict]:
+        """Frequency bands where a "both" sweep's up and down responses differ: at least
+        one of the two is a periodic orbit there and their frequency responses differ by
+        more than ``tolerance`` (relative to the down sweep's; two irregular windows are
+        not counted). Per band: ``from_omega``, ``to_omega`` (rad/s, inclusive),
+        ``points``, ``periodic_orbit_in`` (the sorted set of "up", "down", "both" over its
+        points) and ``largest_difference`` (relative)."""
+        if self.down is None:
+            raise ParameterError("coexisting_responses needs a sweep with direction='both'")
+        tolerance = positive("tolerance", tolerance)
+        up, down = self.frequency_response, self.down.frequency_response
+        gap = np.abs(up - down) / np.abs(down)
+        differs = (self.converged | self.down.converged) & (gap > tolerance)
+        bands = []
+        edges = np.flatnonzero(np.diff(np.concatenate(([0], differs.astype(int), [0]))))
+        for first, after in zip(edges[::2], edges[1::2], strict=True):
+            span = slice(first, after)
+            periodic = {
+                "both" if a and b else ("up" if a else "down")
+                for a, b in zip(self.converged[span], self.down.converged[span], strict=True)
+            }
+            bands.append(
+                {
+                    "from_omega": float(self.omega[first]),
+                    "to_omega": float(self.omega[after - 1]),
+                    "points": int(after - first),
+                    "periodic_orbit_in": sorted(periodic),
+                    "largest_difference": float(np.max(gap[span])),
+                }
+            )
+        return bands
+
     def plot(self, **kwargs):
         """Frequency response magnitude and phase against frequency (matplotlib Figure)."""
         from ..plotting import plot_sweep

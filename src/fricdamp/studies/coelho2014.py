@@ -253,48 +253,27 @@ def run(
     return summary
 
 
-def _differs(sweep) -> np.ndarray:
-    """Where a sweep's up and down responses are not the same: at least one of the two is a
-    periodic orbit and their receptances differ by more than DIFFERENT (relative)."""
-    down = sweep.down
-    gap = np.abs(sweep.receptance - down.receptance) / np.abs(down.receptance)
-    return (sweep.converged | down.converged) & (gap > DIFFERENT)
-
-
 def coexisting_responses(sweep, natural_frequency: float) -> list[dict]:
-    """Frequency bands where a "both" sweep's up and down responses differ (see _differs):
-    from and to (omega / omega_n, inclusive), which sweep has a periodic orbit there at
-    each point ("up", "down" or "both"), the largest relative receptance difference."""
-    differs = _differs(sweep)
-    down = sweep.down
-    bands = []
-    index = 0
-    while index < differs.size:
-        if not differs[index]:
-            index += 1
-            continue
-        end = index
-        while end + 1 < differs.size and differs[end + 1]:
-            end += 1
-        span = slice(index, end + 1)
-        periodic = sorted(
-            {
-                "both" if up and dn else ("up" if up else "down")
-                for up, dn in zip(sweep.converged[span], down.converged[span], strict=True)
-            }
-        )
-        gap = np.abs(sweep.receptance[span] - down.receptance[span]) / np.abs(down.receptance[span])
-        bands.append(
-            {
-                "from_omega_over_wn": float(sweep.omega[index] / natural_frequency),
-                "to_omega_over_wn": float(sweep.omega[end] / natural_frequency),
-                "points": end - index + 1,
-                "periodic_orbit_in": periodic,
-                "largest_receptance_difference": float(np.nanmax(gap)),
-            }
-        )
-        index = end + 1
-    return bands
+    """FrequencySweep.coexisting_responses of a "both" sweep (differences above DIFFERENT)
+    with the band's ends as omega / omega_n, as summary.json lists them."""
+    return [
+        {
+            "from_omega_over_wn": band["from_omega"] / natural_frequency,
+            "to_omega_over_wn": band["to_omega"] / natural_frequency,
+            "points": band["points"],
+            "periodic_orbit_in": band["periodic_orbit_in"],
+            "largest_receptance_difference": band["largest_difference"],
+        }
+        for band in sweep.coexisting_responses(DIFFERENT)
+    ]
+
+
+def _differs(sweep) -> np.ndarray:
+    """Where a "both" sweep's up and down responses differ (the bands above), per point."""
+    differs = np.zeros(sweep.omega.size, dtype=bool)
+    for band in sweep.coexisting_responses(DIFFERENT):
+        differs |= (sweep.omega >= band["from_omega"]) & (sweep.omega <= band["to_omega"])
+    return differs
 
 
 def _figures(out, rig, omegas, sweeps, stuck, constant, loops, figure8_ratio, irregular) -> None:

@@ -114,6 +114,50 @@ def test_up_and_down_sweeps_are_both_reported_and_differ_only_by_a_stuck_offset(
     assert difference[-1] < 1e-6  # slipping orbits: one orbit
 
 
+def test_coexisting_responses_are_the_bands_where_up_and_down_differ():
+    from dataclasses import replace
+
+    omegas = np.linspace(0.6, 1.6, 8) * WN
+    sweep = fd.frequency_sweep(
+        PLANT, None, [], omegas, force_amplitude=1.0, jobs=1, progress=False, direction="both"
+    )
+    with pytest.raises(ParameterError, match="direction='both'"):
+        replace(sweep, down=None).coexisting_responses()
+    down = replace(
+        sweep.down,
+        receptance=np.ones(8, complex),
+        converged=np.array([1, 1, 1, 1, 0, 1, 1, 1], bool),
+    )
+    both = replace(
+        sweep,
+        receptance=np.array([1, 1.5, 1.2, 1, 1.3, 1.005, 2, 2], complex),
+        converged=np.array([1, 0, 1, 1, 0, 1, 1, 0], bool),
+        down=down,
+    )
+    # points 1-2 differ (up irregular at 1, both periodic at 2); 4 differs but neither is
+    # periodic there (two irregular windows: not two responses); 5 differs by 0.5 % only;
+    # 6-7 differ (both periodic, then down only)
+    assert both.coexisting_responses() == [
+        {
+            "from_omega": omegas[1],
+            "to_omega": omegas[2],
+            "points": 2,
+            "periodic_orbit_in": ["both", "down"],
+            "largest_difference": pytest.approx(0.5),
+        },
+        {
+            "from_omega": omegas[6],
+            "to_omega": omegas[7],
+            "points": 2,
+            "periodic_orbit_in": ["both", "down"],
+            "largest_difference": pytest.approx(1.0),
+        },
+    ]
+    assert len(both.coexisting_responses(tolerance=0.001)) == 2  # 5 joins: 1-2, 5-7
+    assert both.coexisting_responses(tolerance=0.001)[1]["from_omega"] == omegas[5]
+    assert sweep.coexisting_responses() == []  # the linear oscillator: one response
+
+
 def test_case_c_sweeps_up_and_down_jump_between_coexisting_responses():
     # the Coelho study's case C (gain 4 kt / (2 mu), eta 1 mm/s, F0 = 1 N, 800 samples a
     # period) below resonance: a stable one-period orbit coexists with an irregular
@@ -147,6 +191,9 @@ def test_case_c_sweeps_up_and_down_jump_between_coexisting_responses():
     # above it both sweeps are on the one orbit
     assert sweep.converged[above].all()
     np.testing.assert_allclose(sweep.receptance[above], down.receptance[above], rtol=1e-8)
+    (band,) = sweep.coexisting_responses()
+    assert band["from_omega"] == omegas[0] and band["to_omega"] == omegas[below][-1]
+    assert "down" in band["periodic_orbit_in"]  # the orbit; up: irregular (bar one)
 
     # both responses are there without the sweeps: at 0.65 omega_n the orbit (continued
     # down from 0.80) draws back perturbations of +-1 % and +-10 % when marched, and the
