@@ -45,7 +45,9 @@ def two_dof_chain():
 
 
 def peak_memory(parameters, state, observation):
-    """A compiled user law with memory: N = gain |last extremum of the deformation|.
+    """A compiled user law with memory: N = gain |last extremum of the deformation|; with
+    a second parameter > 0, switched off (N = 0) while the deformation moves towards zero
+    (u du/dt <= 0), as case B.
 
     One function object for every test: the engine compiles a kernel variant per user
     function (about half a minute), so tests share this one.
@@ -53,14 +55,16 @@ def peak_memory(parameters, state, observation):
     if observation[2] * state[1] <= 0.0:
         state[0] = observation[1]
     state[1] = observation[2]
+    if parameters.shape[0] > 1 and parameters[1] > 0.0 and observation[1] * observation[2] <= 0.0:
+        return 0.0
     return parameters[0] * abs(state[0])
 
 
 class PeakMemoryLaw(fd.laws.Law):
-    """peak_memory as a plain-Python law (gain, sample period s)."""
+    """peak_memory as a plain-Python law (gain, sample period s, switched or not)."""
 
-    def __init__(self, gain: float, sample_period: float) -> None:
-        self.gain, self.sample_period = gain, sample_period
+    def __init__(self, gain: float, sample_period: float, switched: bool = False) -> None:
+        self.gain, self.sample_period, self.switched = gain, sample_period, switched
 
     def initial_state(self):
         return np.array([0.0, 0.0])  # last extremum, previous rate
@@ -69,12 +73,16 @@ class PeakMemoryLaw(fd.laws.Law):
         peak, previous = state
         if observation.deformation_rate * previous <= 0.0:
             peak = observation.deformation
-        return self.gain * abs(peak), np.array([peak, observation.deformation_rate])
+        state = np.array([peak, observation.deformation_rate])
+        if self.switched and observation.deformation * observation.deformation_rate <= 0.0:
+            return 0.0, state
+        return self.gain * abs(peak), state
 
 
-def peak_memory_compiled(gain: float, sample_period: float):
+def peak_memory_compiled(gain: float, sample_period: float, switched: bool = False):
     """peak_memory as a CompiledLaw."""
-    return fd.laws.CompiledLaw(peak_memory, [gain], [0.0, 0.0], sample_period=sample_period)
+    parameters = [gain, 1.0 if switched else 0.0]
+    return fd.laws.CompiledLaw(peak_memory, parameters, [0.0, 0.0], sample_period=sample_period)
 
 
 def run_from_steady_state(

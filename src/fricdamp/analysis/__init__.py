@@ -1,7 +1,8 @@
-"""Analysis: periodic steady state (exact, and by harmonic balance), response curves by
-continuation, nonlinear modes,
+"""Analysis: periodic steady state (exact, and by harmonic balance) and how far it attracts,
+response curves by continuation, nonlinear modes,
 frequency sweeps, hysteresis loops, law metrics, parameter studies and time-history studies."""
 
+from .basin import BasinCheck, basin_check
 from .exact_mode import exact_nonlinear_mode
 from .harmonic_balance import HarmonicBalance, harmonic_balance
 from .hysteresis import HysteresisLoop, hysteresis_loop
@@ -15,6 +16,7 @@ from .sweep import FrequencySweep, frequency_sweep
 from .time_history import TimeHistoryStudy, time_history_study
 
 __all__ = [
+    "BasinCheck",
     "Combination",
     "CycleMetrics",
     "FrequencySweep",
@@ -27,6 +29,7 @@ __all__ = [
     "SteadyState",
     "TimeHistoryStudy",
     "absolute_acceleration",
+    "basin_check",
     "cycle_metrics",
     "exact_nonlinear_mode",
     "frequency_sweep",

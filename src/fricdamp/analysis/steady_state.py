@@ -29,7 +29,13 @@ from .._validate import positive
 from ..errors import ParameterError, SimulationError
 from ..models import Jenkins
 from ..sim.engine import prepare
-from ..sim.kernel import MARCH_FAILED, MARCH_RETURNS, MARCH_SAMPLE, NEWTON_MAP_FAILED
+from ..sim.kernel import (
+    MARCH_FAILED,
+    MARCH_RETURNS,
+    MARCH_SAMPLE,
+    NEWTON_MAP_FAILED,
+    RETURN_STEADINESS,
+)
 from ..sim.linalg import largest_moving_eigenvalue, newton_step
 from ..sim.packing import split_excitation
 
@@ -715,9 +721,12 @@ def steady_state(
             recent[0] = z
             filled = min(filled + 1, MAX_ORDER)
             if filled > 2:
-                # z against z 2, 3, ... periods back, all at once
+                # z against z 2, 3, ... periods back, all at once; a return counts where the
+                # step z -> P(z) is also the one that many periods back (RETURN_STEADINESS)
                 back = np.max(np.abs(recent[2:filled] - z) / scales, axis=1)
-                returns = back <= tolerance
+                steps = recent[1 : filled - 1] - recent[2:filled]
+                change = np.max(np.abs(residual_vector - steps) / scales, axis=1)
+                returns = (back <= tolerance) & (change <= RETURN_STEADINESS * residual)
                 if returns.any():
                     first = int(returns.argmax())
                     order, residual = first + 2, float(back[first])

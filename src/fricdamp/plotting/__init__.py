@@ -180,6 +180,46 @@ def plot_response_curve(curve, *, title: str | None = None):
     return figure
 
 
+def plot_basin_check(check, *, title: str | None = None):
+    """A basin check: per perturbation size (log axis) and direction, a marker per outcome
+    (filled: returned; half: nearby, a neighbour in the orbit's family; open: another
+    orbit; x: irregular or failed) (matplotlib Figure)."""
+    import numpy as np
+
+    plt = _pyplot()
+    figure, axis = plt.subplots(figsize=(7, 3.5), layout="constrained")
+    styles = {
+        "returned": dict(marker="o", fillstyle="full"),
+        "nearby": dict(marker="o", fillstyle="left"),
+        "elsewhere": dict(marker="o", fillstyle="none"),
+        "irregular": dict(marker="x"),
+        "failed": dict(marker="x"),
+    }
+    for outcome, style in styles.items():
+        rows, columns = np.nonzero(check.outcome == outcome)
+        if rows.size:
+            axis.semilogx(
+                check.sizes[rows],
+                columns,
+                linestyle="none",
+                color="C0" if outcome in ("returned", "nearby") else "C3",
+                ms=9,
+                label=outcome,
+                **style,
+            )
+    axis.set_yticks(range(len(check.directions)), check.directions)
+    axis.set_ylim(-0.7, len(check.directions) - 0.3)
+    axis.set_xlabel("perturbation size (relative to max |x|)")
+    axis.set_ylabel("perturbed")
+    axis.legend(loc="upper left", fontsize=8)
+    axis.set_title(
+        title
+        or f"basin check at {check.omega / (2 * np.pi):.4g} Hz: returned up to "
+        f"{check.largest_returning_size:g}, stayed up to {check.largest_staying_size:g}"
+    )
+    return figure
+
+
 def plot_nonlinear_mode(mode, *, title: str | None = None):
     """A nonlinear mode's natural frequency (Hz) and damping ratio against its modal
     amplitude (log); amplitudes whose residual stayed above the tolerance crossed."""

@@ -2073,6 +2073,11 @@ MARCH_MAX_PERIODS = 2
 MARCH_STAGNATED = 3  # the change has not halved in stagnation_periods
 MARCH_RETURNS = 4  # z came back after counts[3] periods (a subharmonic)
 MARCH_FAILED = 5  # the run from `current` failed (status in counts[4])
+#: a return of z after k periods is a subharmonic only if the one-period step is the one k
+#: periods back to within this (relative): a transient that rotates by about a whole turn
+#: in k periods (a lightly damped linear oscillator near omega_n / omega = p / k) also
+#: brings z back within the tolerance while it still shrinks towards a one-period orbit
+RETURN_STEADINESS = 1e-3
 
 
 @jit
@@ -2153,9 +2158,16 @@ def march(
             for k in range(z.shape[0]):
                 distance = max(distance, abs(recent[back, k] - z[k]) / scales[k])
             if distance <= tolerance:
-                counts[3] = back
-                numbers[0] = distance
-                return MARCH_RETURNS
+                # the step z -> P(z) against the step `back` periods earlier
+                change = 0.0
+                for k in range(z.shape[0]):
+                    now = mapped_z[k] - z[k]
+                    then = recent[back - 1, k] - recent[back, k]
+                    change = max(change, abs(now - then) / scales[k])
+                if change <= RETURN_STEADINESS * residual:
+                    counts[3] = back
+                    numbers[0] = distance
+                    return MARCH_RETURNS
     return MARCH_CONVERGED if numbers[0] <= tolerance else MARCH_MAX_PERIODS
 
 

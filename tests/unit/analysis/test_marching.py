@@ -17,10 +17,13 @@ GAIN = 5e4 / 0.4  # kt / (2 mu): case A's optimum
 
 
 @pytest.mark.parametrize(
-    "ratio, outcome",
-    [(1.0, "orbit"), (1.3, "subharmonic"), (0.6, "stagnation")],
+    "ratio, switched, outcome",
+    # the switched law (off while u du/dt <= 0, as case B) has a three-period orbit at
+    # 1.45 omega_n: simulate's period ends over 2000 periods change by 3 % of the amplitude
+    # from one period to the next and return to 1e-12 after three
+    [(1.0, False, "orbit"), (1.45, True, "subharmonic"), (0.6, False, "stagnation")],
 )
-def test_compiled_marching_takes_the_python_loops_steps(ratio, outcome):
+def test_compiled_marching_takes_the_python_loops_steps(ratio, switched, outcome):
     omega = ratio * WN
     sample_period = 2 * np.pi / omega / 100
     results = [
@@ -33,14 +36,14 @@ def test_compiled_marching_takes_the_python_loops_steps(ratio, outcome):
             stagnation_periods=60,
         )
         for law in (
-            PeakMemoryLaw(GAIN, sample_period),
-            peak_memory_compiled(GAIN, sample_period),
+            PeakMemoryLaw(GAIN, sample_period, switched),
+            peak_memory_compiled(GAIN, sample_period, switched),
         )
     ]
     python, compiled = results
     assert {
         "orbit": python.converged and python.order == 1,
-        "subharmonic": python.converged and python.order > 1,
+        "subharmonic": python.converged and python.order == 3,
         "stagnation": not python.converged and python.periods_integrated < 2000,
     }[outcome]
     assert compiled.periods_integrated == python.periods_integrated
@@ -84,10 +87,11 @@ def test_a_sweep_of_a_plain_python_law_takes_the_compiled_laws_steps():
 
 @pytest.mark.parametrize("ratio", [1.301, 1.306])
 def test_subharmonic_shooting_takes_the_same_steps_for_python_and_compiled_laws(ratio):
-    # marching finds a four-period orbit at 1.3 omega_n that lies within 1e-6 of a stable
-    # one-period orbit (the sampled peak memory's kinks); from it, shooting on the
+    # the one-period orbit at 1.3 omega_n handed on as if it were a four-period branch
+    # (until session 16 marching itself reported it so: its transient came back after
+    # four periods within the tolerance while it still shrank): shooting on the
     # four-period map, then checked (and if need be solved) on the one-period map, ends on
-    # that orbit, by the same steps
+    # the one-period orbit, by the same steps
     results = []
     for make in (PeakMemoryLaw, peak_memory_compiled):
         omega = 1.3 * WN
@@ -99,8 +103,8 @@ def test_subharmonic_shooting_takes_the_same_steps_for_python_and_compiled_laws(
             solver="marching",
             stagnation_periods=60,
         )
-        assert marched.converged and marched.order == 4
-        start = dict(marched.state, order=4, previous=dict(marched.state))
+        assert marched.converged and marched.order == 1
+        start = dict(marched.state, order=4, previous=dict(marched.state, order=4))
         omega = ratio * WN
         law = make(GAIN, 2 * np.pi / omega / 100)
         results.append(fd.steady_state(PLANT, CONTACT, law, fd.Harmonic(1.0, omega), start=start))

@@ -2,7 +2,7 @@
 
 Case B (the smart spring) on the study's placeholder rig has a stable orbit of three
 forcing periods near 0.81 omega_n and a one-period orbit near 0.83 omega_n; time marching
-from rest finds both (order 3), and the checks below do not use the shooting code: the
+from rest finds both, and the checks below do not use the shooting code: the
 engine's period map returns to the orbit after three periods and not before, marching
 reaches the same orbit, and a perturbation decays as the reported multiplier says.
 """
@@ -90,9 +90,14 @@ def test_three_period_multiplier_matches_the_decay_of_a_perturbation(three_perio
 
 
 def test_an_orbit_of_fewer_periods_is_reported_with_its_order():
+    # the one-period orbit at 0.828 omega_n handed on as a three-period branch (until
+    # session 16 marching reported it so: its transient came back after three periods
+    # within the tolerance while still shrinking; simulate's period ends over 3000
+    # periods change by 8e-12 of the amplitude from one to the next)
     marched = _solve(0.828, solver="marching")
-    assert marched.converged and marched.order == 3
-    reduced = _solve(0.830, start=_branch(marched), fresh_monodromy=True)
+    assert marched.converged and marched.order == 1
+    branch = dict(marched.state, order=3, previous=dict(marched.state, order=3))
+    reduced = _solve(0.830, start=branch, fresh_monodromy=True)
     assert reduced.solver == "shooting" and reduced.converged and reduced.order == 1
     assert reduced.orbit.time.size == 101  # one period, sampled
     assert reduced.state["jacobian"] is None  # a three-period monodromy must not start P
@@ -145,11 +150,12 @@ def test_sweep_continues_the_branch_by_shooting():
     np.testing.assert_allclose(auto.receptance, marched.receptance, rtol=1e-8)
 
 
-def test_a_loose_fixed_point_of_the_longer_map_is_solved_as_the_shorter_orbit():
-    # the study's case B sweep, 120 points over 0.5-2 omega_n: points 25 and 26 are orbits
-    # of three periods; at point 27 Newton on the three-period map stops within the
-    # tolerance of a one-period orbit that it does not meet on the one-period map (checked
-    # and solved on it); the answer is that orbit, labelled with one period
+def test_a_fixed_point_of_the_longer_map_is_solved_as_the_shorter_orbit():
+    # the study's case B sweep, 120 points over 0.5-2 omega_n: point 25 is an orbit of
+    # three periods, point 26 of one (until session 16 marching reported three); handed
+    # on as a three-period branch, Newton at point 27 solves the three-period map and
+    # lands on (or within the tolerance of) a one-period orbit, checked and if need be
+    # solved on the one-period map; the answer is that orbit, labelled with one period
     omegas = np.linspace(0.5, 2.0, 120)[:28] * WN
     start, solutions = None, []
     for omega in omegas:
@@ -164,7 +170,10 @@ def test_a_loose_fixed_point_of_the_longer_map_is_solved_as_the_shorter_orbit():
         solutions.append(solution)
         point = {"converged": solution.converged, "order": solution.order}
         start = _next_start(start, solution.state, point)
-    assert [s.order for s in solutions[25:27]] == [3, 3]
+        if len(solutions) == 27:
+            # points 25 and 26 as a three-period branch
+            start = dict(solution.state, order=3, previous=dict(solutions[25].state, order=3))
+    assert [s.order for s in solutions[25:27]] == [3, 1]
     assert all(s.converged for s in solutions[25:27])
     assert solution.converged and solution.order == 1 and solution.solver == "shooting"
     assert np.isfinite(solution.floquet_multiplier)
