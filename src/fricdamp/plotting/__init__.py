@@ -70,6 +70,8 @@ def plot_sweep(sweep, *, title: str | None = None):
     Points without a periodic orbit are crossed (their values: a window of the irregular
     response, see steady_state's window_periods); subharmonic orbits (of n > 1 forcing
     periods, receptance of their first harmonic at the forcing frequency) are ringed.
+    Where the up and down branches follow different responses
+    (``FrequencySweep.coexisting_responses``) the band is shaded.
     """
     import numpy as np
 
@@ -96,6 +98,16 @@ def plot_sweep(sweep, *, title: str | None = None):
                 color="tab:orange",
                 label="subharmonic (orbit of n > 1 periods)",
             )
+    if sweep.down is not None:
+        for number, band in enumerate(sweep.coexisting_responses()):
+            for axis in axes:
+                axis.axvspan(
+                    band["from_omega"] / (2 * np.pi),
+                    band["to_omega"] / (2 * np.pi),
+                    color="0.85",
+                    zorder=0,
+                    label="up and down differ" if number == 0 and axis is axes[0] else None,
+                )
     axes[0].set_ylabel(f"|{sweep.frequency_response_name}| ({sweep.frequency_response_unit})")
     axes[1].set_ylabel("phase (deg)")
     axes[1].set_xlabel("frequency (Hz)")

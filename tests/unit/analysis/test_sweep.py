@@ -194,6 +194,12 @@ def test_case_c_sweeps_up_and_down_jump_between_coexisting_responses():
     (band,) = sweep.coexisting_responses()
     assert band["from_omega"] == omegas[0] and band["to_omega"] == omegas[below][-1]
     assert "down" in band["periodic_orbit_in"]  # the orbit; up: irregular (bar one)
+    import matplotlib
+
+    matplotlib.use("Agg")
+    figure = sweep.plot()  # the band shaded
+    (shade,) = figure.axes[0].patches
+    assert shade.get_label() == "up and down differ"
 
     # both responses are there without the sweeps: at 0.65 omega_n the orbit (continued
     # down from 0.80) draws back perturbations of +-1 % and +-10 % when marched, and the
