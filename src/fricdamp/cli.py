@@ -87,7 +87,12 @@ def _demo(out: Path, quiet: bool) -> int:
     )
     for law, values in coelho["metrics"].items():
         if law.startswith("case"):
-            say(f"  {law}: peak {values['peak_reduction_vs_passive_dB']:.1f} dB below passive N=0")
+            bands = coelho["coexisting_responses"].get(law, [])
+            where = ", ".join(_band_text(band) for band in bands)
+            say(
+                f"  {law}: peak {values['peak_reduction_vs_passive_dB']:.1f} dB below passive N=0"
+                + (f"; up and down sweeps differ at omega/omega_n {where}" if bands else "")
+            )
     start = time.perf_counter()
     laffranchi = laffranchi2010.run(out / "laffranchi2010", **DEMO_LAFFRANCHI)
     say(
@@ -820,3 +825,9 @@ def main(argv: list[str] | None = None) -> int:
 
 if __name__ == "__main__":  # pragma: no cover
     sys.exit(main())
+
+
+def _band_text(band: dict) -> str:
+    """A coexisting-responses band as omega / omega_n: "0.51-0.58", or "0.50" for a point."""
+    low, high = f"{band['from_omega_over_wn']:.2f}", f"{band['to_omega_over_wn']:.2f}"
+    return low if band["points"] == 1 else f"{low}-{high}"

@@ -31,6 +31,16 @@ def test_demo_compares_with_den_hartog_and_writes_its_figure(tmp_path, capsys):
     # both papers' key figures, each from its study
     assert (tmp_path / "coelho2014" / "fig6_receptance.png").stat().st_size > 1000
     assert (tmp_path / "laffranchi2010" / "fig10_free_response_damping_ratio.png").exists()
+    # each law's peak reduction, and where its up and down sweeps differ (from the summary)
+    import json
+
+    summary = json.loads((tmp_path / "coelho2014" / "summary.json").read_text())
+    for law, bands in summary["coexisting_responses"].items():
+        (line,) = [text for text in out.splitlines() if text.startswith(f"  {law}: peak")]
+        assert ("up and down sweeps differ" in line) == bool(bands), line
+        for band in bands:
+            assert f"{band['from_omega_over_wn']:.2f}" in line
+            assert f"{band['to_omega_over_wn']:.2f}" in line
     achieved = [line for line in out.splitlines() if "zeta desired" in line]
     for line in achieved:  # the issue's target: within 10 % of the desired damping ratio
         desired = float(line.split("desired")[1].split("->")[0])
