@@ -295,14 +295,23 @@ def response_curve(
             # a smooth step lands near its prediction (a far correction with a small turn
             # would have crossed to a parallel branch)
             accepted = turn <= MAX_TURN and np.linalg.norm(y_new - predicted) <= h
-            if not accepted:
+            if not accepted and turn <= MAX_TURN:
+                # far with a small turn: crossed to another part of the curve (past a sharp
+                # resonance the corrector once landed below it, 360 -> 349 rad/s); no corner
+                rejected_turn, rejected_step, steady_turns = None, np.inf, 0
+            elif not accepted:
                 steady = rejected_turn is not None and turn > 0.7 * rejected_turn
                 steady_turns = steady_turns + 1 if steady else 0
                 rejected_turn, rejected_step = turn, h
             elif h > rejected_step:
                 # past the place of the last rejection on a longer step: forget it
                 rejected_turn, rejected_step, steady_turns = None, np.inf, 0
-            if not accepted and steady_turns >= CORNER_HALVINGS:
+            # a corner does not send the frequency back further than the tangent would have
+            # carried it on (past a sharp resonance a steady turn of 0.5 rad, landed below
+            # the peak, 360 -> 349 rad/s, once read as a corner)
+            chord_omega = y_new[size] - y[size]
+            reverses = chord_omega * t[size] < 0 and abs(chord_omega) > h * abs(t[size])
+            if not accepted and steady_turns >= CORNER_HALVINGS and not reverses:
                 # the turn did not shrink as the step was halved, as a smooth curve's
                 # would: a corner (a damper's onset of slip ends the stuck, linear branch
                 # at an angle), turned in one step. Beyond a corner the old tangent says

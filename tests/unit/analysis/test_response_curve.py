@@ -331,3 +331,64 @@ def test_exact_orbit_is_polished_where_marching_from_the_balance_stalls():
     assert receptance == pytest.approx(from_rest.receptance[0], rel=1e-8)
     assert amplitude == pytest.approx(from_rest.amplitude[0], rel=1e-8)
     assert multiplier == pytest.approx(from_rest.floquet_multiplier, rel=1e-6)
+
+
+@pytest.mark.parametrize(
+    "mass, coupling, tangential, zeta, normal_force, between, around",
+    [
+        # past the sharp second resonance (357 rad/s) the path landed below it (360 -> 349
+        # rad/s: a steady turn of 0.5 rad read as a corner) and climbed the peak again
+        (0.47101707768969175, 39738.50358253846, 65491.362511822335, 0.0014945465368931062,
+         0.8303265487616529, False, (345.0, 365.0)),
+        # past the first (97 rad/s) a step grown on the peak's amplitudes spanned hundreds
+        # of rad/s along the frequency and the corrector landed back at 75 rad/s
+        (0.06249482720134072, 35405.17927573914, 51076.0454801528, 0.005287203471590184,
+         10.137022322289518, True, (90.0, 110.0)),
+    ],
+)  # fmt: skip
+def test_curve_does_not_jump_back_below_a_sharp_resonance(
+    mass, coupling, tangential, zeta, normal_force, between, around
+):
+    # two-mass chains (damping on the first mass only) from a random scan (parameters in
+    # full), the damper grounding the first mass or between the two, driven through both
+    # modes: each jump read as two folds that are not there. Exact sweeps up and down agree
+    # there, and the curve's frequencies only rise
+    chain = fd.Chain(
+        masses=[1.0, mass],
+        coupling_stiffness=[coupling],
+        coupling_damping=[0.0],
+        ground_stiffness=[1e4, 0.0],
+        ground_damping=[2 * zeta * np.sqrt(1e4), 0.0],
+    )
+    contact = (
+        fd.Jenkins(0.2, tangential, dof=1, other_dof=0)
+        if between
+        else fd.Jenkins(0.2, tangential, dof=0)
+    )
+    stiffness = np.array([[1e4 + coupling, -coupling], [-coupling, coupling]])
+    modes = np.sqrt(np.linalg.eigvals(stiffness / np.array([[1.0], [mass]])).real)
+    top = 1.5 * np.sqrt((1e4 + coupling + tangential) / mass)
+    curve = fd.analysis.response_curve(
+        chain,
+        contact,
+        normal_force,
+        (0.5 * modes.min(), top),
+        force_amplitude=1.0,
+        harmonics=9,
+        stability=False,
+    )
+    assert curve.status.startswith(f"left the range at {top:g}")
+    assert curve.fold_omega.size == 0 and (np.diff(curve.omega) > 0).all()
+    sweep = fd.frequency_sweep(
+        chain,
+        contact,
+        fd.laws.Passive(normal_force),
+        np.linspace(*around, 11),
+        force_amplitude=1.0,
+        direction="both",
+        jobs=1,
+        progress=False,
+    )
+    # (one exact point of the second chain, 100 rad/s, does not converge either way)
+    assert sweep.converged.sum() >= 10 and sweep.down.converged.sum() >= 10
+    assert sweep.coexisting_responses(tolerance=1e-6) == []
