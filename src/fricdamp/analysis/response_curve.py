@@ -55,6 +55,9 @@ MAX_TURN = 0.15
 CORNER_HALVINGS = 3
 #: the smallest step, relative to the first, before the continuation gives up
 MIN_STEP_FACTOR = 1e-5
+#: a step's frequency change (scaled by the start frequency) below which its direction is
+#: not checked against the tangents' (rounding on a vertical branch)
+REVERSAL_FLOOR = 1e-9
 
 
 @dataclass(frozen=True)
@@ -292,12 +295,27 @@ def response_curve(
             _, full = jacobian(y_new)
             t_new = tangent(full, t)
             turn = np.arccos(np.clip(t_new @ t, -1.0, 1.0))
+            # a step goes the way its tangents say: where both ends' tangents carry the
+            # frequency one way and the step moved it the other, the corrector landed on
+            # another part of the curve (past a sharp resonance, below the peak: 110.7 -> 96
+            # rad/s on a two-mass chain, with both tangents rising and a small turn; 360 ->
+            # 349 rad/s as a "corner")
+            # (backwards: further than the old tangent would have carried it on; at a fold
+            # the new tangent turns with the step, and a corner has no new tangent to ask)
+            chord_omega = y_new[size] - y[size]
+            backwards = chord_omega * t[size] < 0 and abs(chord_omega) > max(
+                h * abs(t[size]), REVERSAL_FLOOR
+            )
+            reverses = (
+                chord_omega * t[size] < 0
+                and chord_omega * t_new[size] < 0
+                and abs(chord_omega) > REVERSAL_FLOOR
+            )
             # a smooth step lands near its prediction (a far correction with a small turn
             # would have crossed to a parallel branch)
-            accepted = turn <= MAX_TURN and np.linalg.norm(y_new - predicted) <= h
-            if not accepted and turn <= MAX_TURN:
-                # far with a small turn: crossed to another part of the curve (past a sharp
-                # resonance the corrector once landed below it, 360 -> 349 rad/s); no corner
+            accepted = turn <= MAX_TURN and np.linalg.norm(y_new - predicted) <= h and not reverses
+            if not accepted and (turn <= MAX_TURN or reverses or backwards):
+                # far with a small turn, or backwards: no evidence of a corner
                 rejected_turn, rejected_step, steady_turns = None, np.inf, 0
             elif not accepted:
                 steady = rejected_turn is not None and turn > 0.7 * rejected_turn
@@ -306,12 +324,7 @@ def response_curve(
             elif h > rejected_step:
                 # past the place of the last rejection on a longer step: forget it
                 rejected_turn, rejected_step, steady_turns = None, np.inf, 0
-            # a corner does not send the frequency back further than the tangent would have
-            # carried it on (past a sharp resonance a steady turn of 0.5 rad, landed below
-            # the peak, 360 -> 349 rad/s, once read as a corner)
-            chord_omega = y_new[size] - y[size]
-            reverses = chord_omega * t[size] < 0 and abs(chord_omega) > h * abs(t[size])
-            if not accepted and steady_turns >= CORNER_HALVINGS and not reverses:
+            if not accepted and steady_turns >= CORNER_HALVINGS and not backwards:
                 # the turn did not shrink as the step was halved, as a smooth curve's
                 # would: a corner (a damper's onset of slip ends the stuck, linear branch
                 # at an angle), turned in one step. Beyond a corner the old tangent says

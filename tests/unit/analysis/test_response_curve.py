@@ -344,15 +344,18 @@ def test_exact_orbit_is_polished_where_marching_from_the_balance_stalls():
         # of rad/s along the frequency and the corrector landed back at 75 rad/s
         (0.06249482720134072, 35405.17927573914, 51076.0454801528, 0.005287203471590184,
          10.137022322289518, True, (90.0, 110.0)),
+        # a smooth step (small turn, both tangents rising) from 110.7 back to 96 rad/s
+        (0.763262754934961, 883.9540611529475, 9786.79306464592, 0.0005100021108915251,
+         1.1297231689202476, None, (95.0, 112.0)),
     ],
 )  # fmt: skip
 def test_curve_does_not_jump_back_below_a_sharp_resonance(
     mass, coupling, tangential, zeta, normal_force, between, around
 ):
     # two-mass chains (damping on the first mass only) from a random scan (parameters in
-    # full), the damper grounding the first mass or between the two, driven through both
-    # modes: each jump read as two folds that are not there. Exact sweeps up and down agree
-    # there, and the curve's frequencies only rise
+    # full), driven on the first mass through both modes: each jump read as two folds
+    # that are not there. Exact sweeps up and down agree there, and the curve's
+    # frequencies only rise
     chain = fd.Chain(
         masses=[1.0, mass],
         coupling_stiffness=[coupling],
@@ -360,14 +363,15 @@ def test_curve_does_not_jump_back_below_a_sharp_resonance(
         ground_stiffness=[1e4, 0.0],
         ground_damping=[2 * zeta * np.sqrt(1e4), 0.0],
     )
-    contact = (
-        fd.Jenkins(0.2, tangential, dof=1, other_dof=0)
-        if between
-        else fd.Jenkins(0.2, tangential, dof=0)
-    )
+    # between the masses (True), grounding the first (False) or the second (None)
+    contact = {
+        True: fd.Jenkins(0.2, tangential, dof=1, other_dof=0),
+        False: fd.Jenkins(0.2, tangential, dof=0),
+        None: fd.Jenkins(0.2, tangential, dof=1),
+    }[between]
     stiffness = np.array([[1e4 + coupling, -coupling], [-coupling, coupling]])
     modes = np.sqrt(np.linalg.eigvals(stiffness / np.array([[1.0], [mass]])).real)
-    top = 1.5 * np.sqrt((1e4 + coupling + tangential) / mass)
+    top = min(1.5 * np.sqrt((1e4 + coupling + tangential) / min(mass, 1.0)), 6 * modes.max())
     curve = fd.analysis.response_curve(
         chain,
         contact,
