@@ -3,12 +3,13 @@
 A largest Floquet multiplier below 1 says that perturbations small enough die out. With the
 peak-based laws of cases A-D the period map has kinks and discrete decisions (a peak
 detected, a switch at a sample), and "small enough" can be very small: in the Coelho
-study's case A at 0.55 omega_n an orbit with multiplier 0.6 takes back perturbations of
-1e-4 of its amplitude but goes to another orbit, 2.3 times larger, after 1e-3; an
-experiment's noise would not keep it. ``basin_check`` measures this: it displaces the
-orbit's start in displacement or velocity by a ladder of relative sizes, marches each
-perturbed start (``steady_state(..., solver="marching")``, the sliders and the laws'
-memory left as on the orbit) and says what each reached (see OUTCOMES).
+study's case A at 0.55 omega_n an orbit with multiplier 0.6 keeps perturbations of 1e-6
+to 1e-5 of its amplitude within its family but goes to another orbit, about twice as
+large, after some of 1e-4; an experiment's noise would not keep it. ``basin_check``
+measures this: it displaces the orbit's start in displacement or velocity by a ladder of
+relative sizes, marches each perturbed start (``steady_state(..., solver="marching")``,
+the sliders and the laws' memory left as on the orbit) and says what each reached (see
+OUTCOMES).
 """
 
 from __future__ import annotations
