@@ -247,9 +247,14 @@ def test_law_modes_example(tmp_path):
     modes, balances = result["modes"], result["balances"]
     case_c = modes.pop("case C (boundary layer)")
     assert all(mode.converged.all() for mode in modes.values())
-    # case C's thin boundary layer: most amplitudes (measured 24 of 25), damped up to
-    # zeta 0.45 where the velocity amplitude exceeds the layer's eta, lightly below it
-    assert case_c.converged[case_c.requested].sum() >= 7
+    # case C's thin boundary layer: damped up to zeta 0.45 where the velocity amplitude
+    # exceeds the layer's eta, lightly below it. Every amplitude up to 1e-4 m kg^0.5 (the
+    # layer's transition) converges; above it, which do depends on the start (the
+    # appropriated forced orbit is often irregular there): 0-3 of the 4 above it on this
+    # grid shifted by -5 to +5 % (measured: seven grids with steady_state's Anderson
+    # stage, five without it; 3 on this one either way)
+    requested = case_c.modal_amplitude[case_c.requested]
+    assert case_c.converged[case_c.requested][requested <= 1.0001e-4].all()
     ok = case_c.converged
     assert case_c.damping_ratio[ok].max() > 0.4 and case_c.damping_ratio[ok][0] < 0.05
     for name, balance in balances.items():

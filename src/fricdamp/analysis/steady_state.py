@@ -11,7 +11,11 @@ largest multiplier of the monodromy classifies the orbit's stability (from a
 finite-difference monodromy when the updated one is near 1 or old: taken at the predicted
 orbit, where it also gives Newton its exact first step, and taken again at the orbit unless
 the map was linear on the way and z holds no law memory). If Newton does not converge,
-or finds an unstable orbit, the map is iterated (time marching) until the cycle-to-cycle
+the map is iterated with Anderson's acceleration from Newton's best iterate (one map an
+iterate and no derivatives, so the kinks of the peak-based laws' maps, a law decision
+moving to the next sample, cost it a restart rather than a misleading Jacobian), and the
+orbit it finds is differentiated afresh. If that does not converge either, or the orbit
+found is unstable, the map is iterated (time marching) until the cycle-to-cycle
 change is below the tolerance. Newton's loop and marching's each run in one
 compiled call (kernel.newton, kernel.march); for plain-Python laws they run in Python, with
 the same steps.
@@ -79,6 +83,14 @@ NEAR_RETURN = 1e-6
 #: periods of an irregular response (no periodic orbit found by marching) that its record
 #: describes, by default
 WINDOW_PERIODS = 20
+#: where Newton fails, Anderson-accelerated iteration of the shooting map (_anderson): the
+#: maps it may spend, the earlier images it combines, the maps without a new best residual
+#: after which it gives up, and the growth of the residual in one map that clears its
+#: history (the map's kinks: a combination that crossed one)
+ANDERSON_MAPS = 120
+ANDERSON_DEPTH = 6
+ANDERSON_STALL = 30
+ANDERSON_RESTART = 3.0
 
 
 @dataclass(frozen=True)
@@ -93,7 +105,11 @@ class SteadyState:
 
     omega: float = _unit("rad/s")
     converged: bool = _unit("", "the periodicity residual is below the tolerance")
-    solver: str = _unit("", "'shooting' or 'marching'")
+    solver: str = _unit(
+        "",
+        "'shooting' (Newton on the period map, or where it failed Anderson-accelerated "
+        "iteration of it) or 'marching'",
+    )
     order: int = _unit(
         "1",
         "periods of forcing in one period of the orbit (1, or n for a "
@@ -247,9 +263,12 @@ def steady_state(
         tolerance (kept as found if that orbit is unstable), and reported with order k,
         the multiplier then that map's.
     solver : {"auto", "shooting", "marching"}
-        "auto": shooting; if Newton fails, or finds an unstable orbit (largest Floquet
-        multiplier > 1, one an experiment would not see), march from the warm-up state
-        instead. "shooting" never marches; "marching" never shoots.
+        "auto": shooting: Newton, and where it fails Anderson-accelerated iteration of the
+        map from its best iterate (its orbit's multiplier from a finite-difference
+        monodromy); if neither converges, march from the best iterate; if the orbit is
+        unstable (largest Floquet multiplier > 1, one an experiment would not see), march
+        from the warm-up state instead. "shooting" never marches; "marching" never
+        shoots.
     fresh_monodromy : bool
         True: the Floquet multiplier always comes from a finite-difference monodromy at the
         orbit (one period more per entry of z). False (default): when Newton ends with a
@@ -600,6 +619,16 @@ def steady_state(
             if fresh:
                 break
             jacobian = None  # the reused or updated Jacobian misled: differentiate afresh
+    # where Newton failed (the peak-based laws' period maps are piecewise smooth, with a
+    # kink wherever a law decision moves to the next sample: Newton's finite-difference
+    # steps then land on other pieces), iterate the map with Anderson's acceleration from
+    # Newton's best iterate; its orbit is differentiated afresh below (stability)
+    if residual > tolerance and requested != "marching":
+        found = _anderson(shooting_map, z, current, mapped, scales, pack_z, unpack_z, tolerance)
+        if found[4] < residual:
+            z, current, mapped, residual_vector, residual = found
+        if residual <= tolerance:
+            jacobian, fresh = None, False
     # z holds the law memory shooting perturbs; the discrete memory (the peak detector's
     # direction, start flags) rides along from the first iterate. An orbit needs
     # it periodic too: where the image's differs, start from the image's and map again (a
@@ -802,6 +831,59 @@ def steady_state(
         },
         version=__version__,
     )
+
+
+def _anderson(period_map, z, current, mapped, scales, pack_z, unpack_z, tolerance):
+    """Anderson-accelerated iteration of period_map from z (current's packed state, mapped
+    its image): each new iterate is the image less the least-squares combination of the last
+    ANDERSON_DEPTH changes of image and residual that best cancels the residual (in scaled
+    units; Walker & Ni 2011, SIAM J. Numer. Anal. 49(4), "Anderson acceleration for
+    fixed-point iterations", their type II with mixing 1). One map per iterate and no
+    derivatives, so a kink between iterates costs a restart, not a misleading Jacobian.
+    Returns the best iterate's (z, state, image, residual vector, residual): at most
+    ANDERSON_MAPS maps, fewer where the residual falls below the tolerance or has not set a
+    new best for ANDERSON_STALL maps. A SimulationError of a trial ends it."""
+    image = pack_z(mapped)
+    change = (image - z) / scales
+    residual = float(np.max(np.abs(change)))
+    best = (z, current, mapped, image - z, residual)
+    changes, images = [], []  # differences of scaled residuals and of scaled images
+    previous = None
+    stalled = 0
+    for _ in range(ANDERSON_MAPS):
+        if residual <= tolerance or stalled >= ANDERSON_STALL:
+            break
+        scaled_image = image / scales
+        if previous is not None:
+            changes.append(change - previous[0])
+            images.append(scaled_image - previous[1])
+            del changes[:-ANDERSON_DEPTH], images[:-ANDERSON_DEPTH]
+        previous = (change, scaled_image)
+        if changes:
+            weights = np.linalg.lstsq(np.array(changes).T, change, rcond=None)[0]
+            trial_z = (scaled_image - np.array(images).T @ weights) * scales
+        else:
+            trial_z = image
+        # the discrete law memory rides along from the latest image, as in marching
+        trial = unpack_z(trial_z, mapped)
+        try:
+            trial_mapped = period_map(trial)
+        except SimulationError:
+            break
+        trial_image = pack_z(trial_mapped)
+        trial_change = (trial_image - trial_z) / scales
+        trial_residual = float(np.max(np.abs(trial_change)))
+        if not np.isfinite(trial_residual):
+            break
+        if trial_residual > ANDERSON_RESTART * residual:
+            changes, images, previous = [], [], None
+        z, current, mapped = trial_z, trial, trial_mapped
+        image, change, residual = trial_image, trial_change, trial_residual
+        if residual < best[4]:
+            best, stalled = (z, current, mapped, image - z, residual), 0
+        else:
+            stalled += 1
+    return best
 
 
 def _ratio(first: np.ndarray, phasor: complex) -> np.ndarray:

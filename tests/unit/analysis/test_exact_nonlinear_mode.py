@@ -128,8 +128,12 @@ def test_passive_damper_on_the_reduced_blade_meets_the_harmonic_balance():
         plant, damper, fd.laws.Passive(1.0), amplitudes, steps_per_period=400
     )
     assert exact.converged.all()
+    assert exact.requested.sum() == amplitudes.size
+    # every row, those the continuation added on the way included (since the forced
+    # orbits of the appropriation near the stuck resonance, multiplier 0.9915, are solved
+    # rather than left unconverged by marching, 1e-6 -> 1e-5 takes two on the way)
     balance = nonlinear_mode(
-        plant, damper, 1.0, amplitudes, harmonics=15, max_change=None, samples=1024
+        plant, damper, 1.0, exact.modal_amplitude, harmonics=15, max_change=None, samples=1024
     )
     # measured 2e-6 (frequency) and 3e-5 (damping ratio) with 15 harmonics
     np.testing.assert_allclose(exact.frequency, balance.frequency, rtol=2e-5)

@@ -1,0 +1,123 @@
+"""Anderson-accelerated iteration of the shooting map, where Newton fails.
+
+The peak-based laws' period maps are piecewise smooth: a kink wherever a law decision
+moves to the next of its samples. Newton's finite-difference Jacobians then describe the
+piece they were taken on and its steps land on others; steady_state iterates the map with
+Anderson's acceleration instead (one map per iterate, no derivatives) before it marches.
+"""
+
+import sys
+
+import numpy as np
+import pytest
+
+import fricdamp as fd
+from fricdamp.studies.coelho2014 import Rig, laws
+
+STEADY = sys.modules["fricdamp.analysis.steady_state"]
+
+
+def _linear_map(size, seed):
+    """A contractive, non-normal linear map z -> A z + b with slowly decaying iterates
+    (spectral radius 0.99), its fixed point from the closed form (I - A)^-1 b."""
+    rng = np.random.default_rng(seed)
+    basis = rng.normal(size=(size, size))
+    eigenvalues = np.linspace(-0.99, 0.99, size)
+    matrix = basis @ np.diag(eigenvalues) @ np.linalg.inv(basis)
+    offset = rng.normal(size=size)
+    return matrix, offset, np.linalg.solve(np.eye(size) - matrix, offset)
+
+
+@pytest.mark.parametrize("seed", [0, 1, 2])
+def test_a_linear_map_is_solved_in_at_most_its_size_plus_one_maps(seed):
+    # with full memory Anderson's type II iteration is GMRES on (I - A) z = b (Walker & Ni
+    # 2011, SIAM J. Numer. Anal. 49(4), theorem 2.2): at most size + 1 maps past the first;
+    # plain iteration needs about ln(1e-10) / ln(0.99) = 2300
+    size = STEADY.ANDERSON_DEPTH - 1
+    matrix, offset, fixed_point = _linear_map(size, seed)
+    maps = []
+
+    def period_map(state):
+        maps.append(state)
+        return matrix @ state + offset
+
+    start = np.zeros(size)
+    scales = np.ones(size)
+    z, state, image, residual_vector, residual = STEADY._anderson(
+        period_map,
+        start,
+        start,
+        period_map(start),
+        scales,
+        np.copy,
+        lambda values, template: np.array(values),
+        1e-10,
+    )
+    assert residual <= 1e-10
+    assert len(maps) - 1 <= size + 1
+    np.testing.assert_allclose(z, fixed_point, rtol=0, atol=1e-9 * np.max(np.abs(fixed_point)))
+    np.testing.assert_allclose(residual_vector, image - z)
+
+
+def test_a_failing_map_ends_the_iteration_with_the_best_iterate():
+    # a trial the engine refuses (SimulationError) stops it; what comes back is the best
+    # iterate so far, its residual measured
+    calls = []
+
+    def period_map(state):
+        calls.append(state)
+        if len(calls) > 3:
+            raise fd.errors.SimulationError("refused")
+        return 0.5 * state + 1.0
+
+    start = np.zeros(2)
+    z, _, image, _, residual = STEADY._anderson(
+        period_map,
+        start,
+        start,
+        period_map(start),
+        np.ones(2),
+        np.copy,
+        lambda values, template: np.array(values),
+        1e-10,
+    )
+    assert residual == pytest.approx(np.max(np.abs(image - z)))
+    assert residual < 1.0  # better than the start's (1.0)
+
+
+def test_case_c_above_resonance_is_shot_where_newton_alone_fails(monkeypatch):
+    # the study's case C (800 law samples a period) at 1.45-1.55 omega_n: Newton from the
+    # neighbour's orbit failed at three of these six points (measured, below); with the
+    # Anderson stage every point is an orbit, stable by its finite-difference monodromy,
+    # and the same orbit time marching reaches from the same start
+    rig = Rig()
+    law = laws(rig)["case C"]
+    omegas = np.linspace(1.45, 1.55, 6) * rig.natural_frequency
+
+    def sweep(solver, **options):
+        return fd.frequency_sweep(
+            rig.plant,
+            rig.contact,
+            law,
+            omegas,
+            force_amplitude=rig.force_amplitude,
+            jobs=1,
+            progress=False,
+            solver=solver,
+            steps_per_period=800,
+            **options,
+        )
+
+    shot = sweep("shooting")
+    assert shot.converged.all()
+    assert np.all(shot.floquet_multiplier < 1.0)
+    assert all(source == "finite-difference" or source == "broyden" for source in shot.monodromy)
+    marched = sweep("marching")
+    assert marched.converged.all()
+    np.testing.assert_allclose(shot.amplitude, marched.amplitude, rtol=1e-7)
+    np.testing.assert_allclose(shot.receptance, marched.receptance, rtol=1e-7)
+    # and fewer periods than marching, the Newton attempts included
+    assert shot.periods_integrated.sum() < marched.periods_integrated.sum()
+    monkeypatch.setattr(STEADY, "ANDERSON_MAPS", 0)
+    newton_alone = sweep("shooting")
+    assert not newton_alone.converged.all()
