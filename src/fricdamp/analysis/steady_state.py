@@ -14,7 +14,8 @@ the map was linear on the way and z holds no law memory). If Newton does not con
 the map is iterated with Anderson's acceleration from Newton's best iterate (one map an
 iterate and no derivatives, so the kinks of the peak-based laws' maps, a law decision
 moving to the next sample, cost it a restart rather than a misleading Jacobian), and the
-orbit it finds is differentiated afresh. If that does not converge either, or the orbit
+orbit it finds is differentiated afresh; where the neighbour's orbit came from it, it goes
+first (Newton only where it fails). If that does not converge either, or the orbit
 found is unstable, the map is iterated (time marching) until the cycle-to-cycle
 change is below the tolerance. Newton's loop and marching's each run in one
 compiled call (kernel.newton, kernel.march); for plain-Python laws they run in Python, with
@@ -261,7 +262,8 @@ def steady_state(
         continued); an orbit it finds whose x and v come back to within 1e-6 after fewer
         periods k is checked on the k-period map, solved on it if not yet periodic to the
         tolerance (kept as found if that orbit is unstable), and reported with order k,
-        the multiplier then that map's.
+        the multiplier then that map's. Where the neighbour's orbit was found by
+        Anderson's iteration (``state["anderson"]``), that iteration goes first.
     solver : {"auto", "shooting", "marching"}
         "auto": shooting: Newton, and where it fails Anderson-accelerated iteration of the
         map from its best iterate (its orbit's multiplier from a finite-difference
@@ -523,6 +525,31 @@ def steady_state(
     # whether the Jacobian descends from finite differences at an iterate of this solve
     # (from rest, or after a failed step) rather than at or near an orbit
     from_iterate = False
+    accelerated = False  # whether Anderson's iteration found the orbit
+    anderson_tried = False
+
+    def accelerate():
+        """Anderson's iteration of the shooting map from the current iterate (see below)."""
+        nonlocal z, current, mapped, residual_vector, residual, jacobian, fresh
+        nonlocal accelerated, anderson_tried
+        anderson_tried = True
+        found = _anderson(shooting_map, z, current, mapped, scales, pack_z, unpack_z, tolerance)
+        if found[4] < residual:
+            z, current, mapped, residual_vector, residual = found
+        if residual <= tolerance:
+            jacobian, fresh, accelerated = None, False, True
+
+    if (
+        start is not None
+        and start.get("anderson") is True
+        and residual > tolerance
+        and requested != "marching"
+        and start.get("order", 1) == shoot_order
+    ):
+        # the neighbour's orbit took Anderson's iteration (Newton failed there: the
+        # kinked maps come in stretches of frequency), so it goes first here, Newton only
+        # where it fails
+        accelerate()
     if jacobian is not None and residual > tolerance and requested != "marching":
         estimate = _largest_multiplier(jacobian)
         if not fresh_monodromy and needs_check(estimate):
@@ -622,13 +649,11 @@ def steady_state(
     # where Newton failed (the peak-based laws' period maps are piecewise smooth, with a
     # kink wherever a law decision moves to the next sample: Newton's finite-difference
     # steps then land on other pieces), iterate the map with Anderson's acceleration from
-    # Newton's best iterate; its orbit is differentiated afresh below (stability)
-    if residual > tolerance and requested != "marching":
-        found = _anderson(shooting_map, z, current, mapped, scales, pack_z, unpack_z, tolerance)
-        if found[4] < residual:
-            z, current, mapped, residual_vector, residual = found
-        if residual <= tolerance:
-            jacobian, fresh = None, False
+    # Newton's best iterate; its orbit is differentiated afresh below (stability). After a
+    # subharmonic neighbour too: skipping it there saved case B 2 % of its periods and cost
+    # case C two of its 120 orbits (one-period orbits after four-period neighbours)
+    if residual > tolerance and requested != "marching" and not anderson_tried:
+        accelerate()
     # z holds the law memory shooting perturbs; the discrete memory (the peak detector's
     # direction, start flags) rides along from the first iterate. An orbit needs
     # it periodic too: where the image's differs, start from the image's and map again (a
@@ -825,6 +850,8 @@ def steady_state(
             "order": order,
             "monodromy_age": age,
             "multiplier_error": estimate_error,
+            # Anderson's iteration found this orbit (it goes first at the next frequency)
+            "anderson": accelerated and solver == "shooting",
             # where the record ends (an irregular response's window: where a stepped-sine
             # experiment would go on from)
             "end": _end(result, n),

@@ -15,6 +15,7 @@ import fricdamp as fd
 from fricdamp.studies.coelho2014 import Rig, laws
 
 STEADY = sys.modules["fricdamp.analysis.steady_state"]
+SWEEP = sys.modules["fricdamp.analysis.sweep"]
 
 
 def _linear_map(size, seed):
@@ -118,6 +119,22 @@ def test_case_c_above_resonance_is_shot_where_newton_alone_fails(monkeypatch):
     np.testing.assert_allclose(shot.receptance, marched.receptance, rtol=1e-7)
     # and fewer periods than marching, the Newton attempts included
     assert shot.periods_integrated.sum() < marched.periods_integrated.sum()
+    # a point after one that Anderson's iteration solved starts with it (Newton failing
+    # first cost 238 periods over these six points instead of 170, measured): the same
+    # orbits without that hint, in more periods
+    original = SWEEP._next_start
+
+    def without_hint(*args, **kwargs):
+        start = original(*args, **kwargs)
+        if start is not None:
+            start.pop("anderson", None)
+        return start
+
+    monkeypatch.setattr(SWEEP, "_next_start", without_hint)
+    unhinted = sweep("shooting")
+    assert unhinted.converged.all()
+    np.testing.assert_allclose(unhinted.amplitude, shot.amplitude, rtol=1e-9)
+    assert shot.periods_integrated.sum() < unhinted.periods_integrated.sum()
     monkeypatch.setattr(STEADY, "ANDERSON_MAPS", 0)
     newton_alone = sweep("shooting")
     assert not newton_alone.converged.all()
