@@ -16,8 +16,9 @@ Run:  python benchmarks/sweep.py [--frequencies 400] [--points 6] [--steps-per-p
    periods each solver integrated on the points both converge, priced at each law's
    compiled cost per period (kernel.final_states, measured here): the ratio those periods
    would allow with no per-point work at all; and the ceiling of any solver that marches
-   where Newton fails: the points auto solved by shooting free (then at one period each, the
-   orbit itself), those where it marched at marching's own priced periods.
+   where shooting (Newton, then Anderson's iteration) fails: the points auto solved by
+   shooting free (then at one period each, the orbit itself), those where it marched at
+   marching's own priced periods.
 2. Per frequency point against a stepped-sine sweep built on the scipy events reference of
    benchmarks/scipy_reference.py (Coulomb contact, which that reference supports): at each of
    --points frequencies scipy integrates from rest for 10, 20, 40, ... periods until the
@@ -73,8 +74,8 @@ def fig6_set(n_frequencies: int, steps_per_period: int = STUDY_STEPS) -> None:
             )
     priced = {"auto": 0.0, "marching": 0.0}  # periods on the points both converge, priced
     # marching's periods, priced, on the points both converge where auto marched too (its
-    # Newton failed or found an unstable orbit; NaN multiplier): what those points cost any
-    # solver that marches where Newton fails, if its shooting points cost nothing at all
+    # shooting failed or found an unstable orbit; NaN multiplier): what those points cost any
+    # solver that marches where shooting fails, if its shooting points cost nothing at all
     fallback_priced = 0.0
     shot_points = 0.0  # one period, priced, per point auto solved by shooting
     for name, law in laws(rig).items():
@@ -132,7 +133,7 @@ def fig6_set(n_frequencies: int, steps_per_period: int = STUDY_STEPS) -> None:
         "ratio these periods allow)"
     )
     print(
-        f"   ceiling for shooting that marches where Newton fails: the points auto shot free, "
+        f"   ceiling for shooting that marches where it fails: the points auto shot free, "
         f"those it marched at marching's own priced periods ({fallback_priced:.2f} s): "
         f"ratio {priced['marching'] / fallback_priced:.1f}x; with one period for each shot "
         f"point (the orbit itself, {shot_points:.2f} s): "
