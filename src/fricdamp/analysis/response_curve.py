@@ -6,7 +6,10 @@ and jumps where that branch turns back (a fold), so between two folds it sees on
 coexisting stable orbits and never the unstable one that separates them. Here the
 frequency is an unknown too: pseudo-arclength continuation (Keller 1977) of the harmonic
 balance residual R(a, omega) = 0, with the bordering equation t . (y - y_predicted) = 0
-in scaled unknowns y = (a / a_scale, omega / omega_start) (t the unit tangent, from the
+in scaled unknowns y = (a / a_scale, omega / omega_start) (a_scale the start's largest
+coefficient, reset to the current point's wherever that has grown or shrunk by a factor of
+4, so a resonance far above the start is climbed in as many steps as any other stretch;
+t the unit tangent, from the
 null vector of [dR/da, dR/domega], oriented along the previous one). Folds are where the
 frequency turns back from point to point, each located at the extremum of the parabola
 through the three points around it (over the arclength). Where the sampled stick-slip
@@ -55,6 +58,9 @@ MAX_TURN = 0.15
 CORNER_HALVINGS = 3
 #: the smallest step, relative to the first, before the continuation gives up
 MIN_STEP_FACTOR = 1e-5
+#: the amplitude scale of the unknowns follows the curve: it is reset to the current
+#: point's largest coefficient when that has grown or shrunk by more than this factor
+RESCALE = 4.0
 #: a step's frequency change (scaled by the start frequency) below which its direction is
 #: not checked against the tangents' (rounding on a vertical branch)
 REVERSAL_FLOOR = 1e-9
@@ -67,11 +73,16 @@ class ResponseCurve:
     balance: HarmonicBalance = _unit(
         "", "the harmonic-balance solution at every point, in path order (omega not monotone)"
     )
-    arclength: np.ndarray = _unit("1", "scaled arclength of each point from the first")
+    arclength: np.ndarray = _unit(
+        "1",
+        "scaled arclength of each point from the first (frequency over the start's; "
+        "coefficients over the amplitude scale of each step, which follows the curve)",
+    )
     omega_slope: np.ndarray = _unit(
         "1",
-        "the unit tangent's frequency component per point (changes sign at a fold, and may "
-        "at a kink of the sampled stick-slip pattern)",
+        "the unit tangent's frequency component per point, in the scaled unknowns of its "
+        "step (changes sign at a fold, and may at a kink of the sampled stick-slip "
+        "pattern)",
     )
     fold_omega: np.ndarray = _unit("rad/s", "the folds' frequencies (turning points)")
     fold_amplitude: np.ndarray = _unit("m", "max |x| of dof at each fold (interpolated)")
@@ -187,7 +198,8 @@ def response_curve(
         ends where it leaves the interval, at either bound).
     step : float, optional
         First arclength step in the scaled unknowns (frequency over the start frequency,
-        coefficients over the start solution's largest); default 1/100 of the range's
+        coefficients over the amplitude scale: the start solution's largest, then the
+        current point's wherever that has changed by a factor of 4); default 1/100 of the range's
         relative width. Steps grow (x1.5, up to ``max_step``, default 100 ``step``) after
         corrections of 3 iterations or fewer and are halved after failures or turns of
         the tangent above 0.15 rad.
@@ -242,7 +254,8 @@ def response_curve(
             f"rad/s (residual {residual:.3g} of the force scale, tolerance {tolerance:g}); "
             "start elsewhere, loosen the tolerance or raise harmonics / samples"
         )
-    # scaled unknowns y = (a / a_scale, omega / omega_scale)
+    # scaled unknowns y = (a / a_scale, omega / omega_scale); a_scale follows the curve
+    # (RESCALE)
     a_scale = max(float(np.max(np.abs(first))), 1e-300)
     omega_scale = start_omega
     size = first.size
@@ -272,7 +285,12 @@ def response_curve(
     seed = np.zeros(size + 1)
     seed[-1] = direction
     t = tangent(full, seed)
-    points = [(y.copy(), t.copy(), evaluations)]
+
+    def unscaled(y):
+        return np.append(y[:size] * a_scale, y[size] * omega_scale)
+
+    # (coefficients and frequency, unscaled; the tangent's frequency component; iterations)
+    points = [(unscaled(y), t[size], evaluations)]
     arclength = [0.0]
     h = step
     status = f"reached max_points = {max_points}"
@@ -352,19 +370,31 @@ def response_curve(
             if x_bound is not None:
                 y_bound = unknowns(x_bound, bound)
                 _, full = jacobian(y_bound)
-                points.append((y_bound, tangent(full, t), 0))
+                points.append((unscaled(y_bound), tangent(full, t)[size], 0))
                 arclength.append(arclength[-1] + float(np.linalg.norm(y_bound - y)))
             status = f"left the range at {bound:g} rad/s"
             break
         arclength.append(arclength[-1] + float(np.linalg.norm(y_new - y)))
         y, t = y_new, t_new
-        points.append((y.copy(), t.copy(), iterations))
+        points.append((unscaled(y), t[size], iterations))
         h = min(1.5 * h, max_step) if iterations <= 3 else (0.7 * h if iterations > 6 else h)
+        largest = float(np.max(np.abs(y[:size])))
+        if largest > RESCALE or 0.0 < largest < 1.0 / RESCALE:
+            # a resonance far above the start's amplitude (or a tail far below it): in
+            # units of the start's amplitude its climb would take thousands of steps and
+            # the corrector's 1e-6 would be far below rounding of its coefficients
+            # (zeta 1e-4: 3000 points did not reach the peak's far side); in units of the
+            # current amplitude the curve is traced as the start was
+            y[:size] /= largest
+            t[:size] /= largest
+            t /= np.linalg.norm(t)
+            a_scale *= largest
+            rejected_turn, rejected_step, steady_turns = None, np.inf, 0
 
     ys = np.array([p[0] for p in points])
-    slopes = np.array([p[1][size] for p in points])
-    omegas = ys[:, size] * omega_scale
-    coefficients = ys[:, :size] * a_scale
+    slopes = np.array([p[1] for p in points])
+    omegas = ys[:, size]
+    coefficients = ys[:, :size]
     balance = problem.record(
         omegas, [(x, p[2]) for x, p in zip(coefficients, points, strict=True)], tolerance
     )

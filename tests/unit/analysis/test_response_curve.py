@@ -54,6 +54,40 @@ def test_one_harmonic_curve_satisfies_the_describing_function():
     assert not np.isfinite(curve.floquet_multiplier).any()
 
 
+def test_a_resonance_thousands_of_times_the_start_amplitude_is_traced_in_few_points():
+    # zeta 1e-4 and a damper slipping from the start (mu N = 0.015 N of F0 = 1 N): the peak
+    # is about 2500 times the start's amplitude. With the amplitude scale fixed at the
+    # start's, 3000 points did not reach the peak's far side; it follows the curve now.
+    # Every point still satisfies Griffin's describing function, and the peak is the
+    # first-harmonic closed form X = (F0 - 4 mu N / pi) / (c omega_n) of a slipping damper
+    zeta, normal_force = 1e-4, 0.05
+    oscillator = plant(zeta)
+    limit = 0.3 * normal_force
+    curve = fd.analysis.response_curve(
+        oscillator,
+        fd.Jenkins(0.3, KT),
+        normal_force,
+        (0.5 * WN, 1.5 * WN),
+        force_amplitude=1.0,
+        harmonics=1,
+        samples=2048,
+        stability=False,
+        max_points=400,
+    )
+    assert curve.status.startswith("left the range at")
+    assert curve.omega[-1] == pytest.approx(1.5 * WN)
+    amplitude = np.abs(curve.balance.receptance)
+    assert amplitude.max() / amplitude[0] > 2000
+    for omega, x in zip(curve.omega, amplitude, strict=True):
+        describing = jenkins_describing_function(x, KT, limit)
+        dynamic = STIFFNESS - MASS * omega**2 + 1j * oscillator.damping * omega + describing
+        assert abs(dynamic) * x == pytest.approx(1.0, rel=3e-5)
+    peak = (1.0 - 4 * limit / np.pi) / (oscillator.damping * WN)
+    # the curve's points straddle the peak: the largest within 0.1 % of it
+    assert amplitude.max() == pytest.approx(peak, rel=1e-3)
+    assert amplitude.max() <= peak * (1 + 1e-4)
+
+
 def test_free_damper_curve_is_the_linear_receptance_with_its_floquet_multipliers():
     # N = 0: the linear oscillator; its Floquet multipliers are |exp(lambda T)| =
     # exp(-zeta omega_n 2 pi / omega) (the free slider's direction, multiplier 1, left out)
