@@ -17,7 +17,11 @@ pattern of the AFT changes, the balance's Jacobian jumps: the curve has a corner
 (at a damper's onset of slip, the stuck branch ends at an angle). A turn of the tangent
 that does not shrink over three halvings of the step is such a corner: it is turned in
 one step, and the way on is oriented along the chord (away from the corner), not by the
-old tangent, which beyond a corner says nothing of it.
+old tangent, which beyond a corner says nothing of it. A corner sharper than a right angle
+stops every corrector along the old tangent (the hyperplane ahead never meets the way
+on): where no step converges, the path goes on along the tangent beyond the kink if that
+carries the frequency on towards the end of the range and the corrector lands further
+from the path (forward only: a fold at a corner is not followed).
 
 Stability is not a harmonic-balance result: each point is polished into the exact orbit
 at its frequency (``steady_state`` by shooting, started from the balance's orbit with its
@@ -354,6 +358,25 @@ def response_curve(
                     t_new = -t_new
         if not accepted:
             h *= 0.5
+            if h < MIN_STEP_FACTOR * step and len(points) > 1 and t[size] * direction > 0:
+                # a corner sharper than a right angle: the hyperplane across the old tangent
+                # ahead of the point never meets the way on, so no corrector along it
+                # converges at any step (on a two-mass chain the corrector cycled between
+                # the kink's two sides, the tangent beyond it 99 degrees from the old one).
+                # Go on along the tangent beyond the kink, forward in frequency (towards the
+                # end of the range: past a fold, running back, a path once ran on to its
+                # start)
+                before = points[-2][0]  # the point before y, unscaled
+                sharp = _sharp_corner(
+                    jacobian, tangent, y, t, unknowns(before[:size], before[size]), 2 * h, tolerance
+                )
+                if sharp is not None:
+                    y_new, t_new, iterations = sharp
+                    corners += 1
+                    rejected_turn, rejected_step, steady_turns = None, np.inf, 0
+                    h = 2 * h
+                    accepted = True
+        if not accepted:
             if h < MIN_STEP_FACTOR * step:
                 omega_here = y[size] * omega_scale
                 status = (
@@ -466,6 +489,34 @@ def _correct(jacobian, predicted, t, tolerance):
         if np.max(np.abs(value)) <= tolerance and np.max(np.abs(change)) <= 1e-6:
             return y, iteration
     return None
+
+
+def _sharp_corner(jacobian, tangent, y, t, previous, h, tolerance):
+    """A step of h past a corner the corrector along t cannot turn: along the unit tangent
+    t2 of the residual beyond it (at y + h t), oriented to carry the frequency on the way t
+    does; (y_new, t2, iterations) if the corrector converges there to a point further from
+    the point before y (previous, in y's scaled unknowns) than y is, else None. Only
+    forward in frequency: turned the other way (a fold at the corner), a two-mass chain's
+    path ran back to its start frequency, which no forced response curve of these
+    dampers was seen to do."""
+    size = y.size - 1
+    _, full = jacobian(y + h * t)
+    direction = tangent(full, t)
+    if direction[size] * t[size] <= 0:
+        direction = -direction
+    if direction[size] * t[size] <= 0:
+        return None
+    corrected = _correct(jacobian, y + h * direction, direction, tolerance)
+    if corrected is None or np.linalg.norm(corrected[0] - previous) <= np.linalg.norm(y - previous):
+        return None
+    y_new = corrected[0]
+    _, full = jacobian(y_new)
+    t_new = tangent(full, direction)
+    # on beyond the corner: the frequency carried on by the step and by the tangent there
+    # (a corrector that fell back onto the way in, its tangent reversed, is no way on)
+    if (y_new[size] - y[size]) * t[size] <= 0 or t_new[size] * t[size] <= 0:
+        return None
+    return y_new, t_new, corrected[1]
 
 
 def _on_bound(problem, y, y_new, size, a_scale, omega_scale, bound, tolerance):

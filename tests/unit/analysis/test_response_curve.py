@@ -430,3 +430,49 @@ def test_curve_does_not_jump_back_below_a_sharp_resonance(
     # (one exact point of the second chain, 100 rad/s, does not converge either way)
     assert sweep.converged.sum() >= 10 and sweep.down.converged.sum() >= 10
     assert sweep.coexisting_responses(tolerance=1e-6) == []
+
+
+def test_a_corner_sharper_than_a_right_angle_is_turned_and_the_way_on_is_the_curve():
+    # a two-mass chain of the session-17 scan (damper grounding the first mass): at
+    # 46.398 rad/s the tangent beyond a kink is 99 degrees from the one before it, so no
+    # corrector along the old tangent converges at any step (the curve stopped there; the
+    # corrector cycled between the kink's two sides). Now the path goes on along the
+    # tangent beyond, to the end of the range, frequencies rising; exact steady states
+    # stepped up through the same frequencies meet it to the truncation's 1e-3
+    chain = fd.Chain(
+        masses=[1.0, 0.13818350023307038],
+        coupling_stiffness=[1802.1811008130055],
+        coupling_damping=[0.0],
+        ground_stiffness=[1e4, 0.0],
+        ground_damping=[2 * 0.002418588014425911 * np.sqrt(1e4), 0.0],
+    )
+    contact = fd.Jenkins(0.2, 9366.98162342633, dof=0)
+    normal_force = 2.3005099785237286
+    top = 587.1039537181993
+    curve = fd.analysis.response_curve(
+        chain,
+        contact,
+        normal_force,
+        (43.40076742123066, top),
+        force_amplitude=1.0,
+        harmonics=9,
+        stability=False,
+    )
+    assert curve.status.startswith(f"left the range at {top:g}")
+    assert (np.diff(curve.omega) > 0).all() and curve.fold_omega.size == 0
+    past = np.flatnonzero(curve.omega > 46.3981)
+    chosen = np.r_[past[:12:3], past[np.searchsorted(curve.omega[past], [48.0, 59.0])]]
+    sweep = fd.frequency_sweep(
+        chain,
+        contact,
+        fd.laws.Passive(normal_force),
+        curve.omega[chosen],
+        force_amplitude=1.0,
+        jobs=1,
+        progress=False,
+        steps_per_period=400,
+    )
+    assert sweep.converged.all()
+    np.testing.assert_allclose(
+        np.abs(sweep.receptance / curve.balance.receptance[chosen] - 1), 0.0, atol=1e-3
+    )
