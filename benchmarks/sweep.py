@@ -17,8 +17,9 @@ Run:  python benchmarks/sweep.py [--frequencies 400] [--points 6] [--steps-per-p
    compiled cost per period (kernel.final_states, measured here): the ratio those periods
    would allow with no per-point work at all; and the ceiling of any solver that marches
    where shooting (Newton, then Anderson's iteration) fails: the points auto solved by
-   shooting free (then at one period each, the orbit itself), those where it marched at
-   marching's own priced periods.
+   shooting free (then at one period each, the orbit itself; then at 2 + z.size each, the
+   fewest periods of a point whose orbit gets a finite-difference monodromy), those where
+   it marched at marching's own priced periods.
 2. Per frequency point against a stepped-sine sweep built on the scipy events reference of
    benchmarks/scipy_reference.py (Coulomb contact, which that reference supports): at each of
    --points frequencies scipy integrates from rest for 10, 20, 40, ... periods until the
@@ -78,6 +79,10 @@ def fig6_set(n_frequencies: int, steps_per_period: int = STUDY_STEPS) -> None:
     # solver that marches where shooting fails, if its shooting points cost nothing at all
     fallback_priced = 0.0
     shot_points = 0.0  # one period, priced, per point auto solved by shooting
+    # 2 + z.size periods, priced, per point auto solved by shooting: the fewest a shot point
+    # costs where its orbit's monodromy is a finite-difference one (one map to see the
+    # residual at the orbit, z.size perturbed maps, the orbit's record)
+    differentiated_points = 0.0
     for name, law in laws(rig).items():
         cost = _period_cost(rig, law, steps_per_period)
         line = [f"   {name:12s}"]
@@ -111,6 +116,7 @@ def fig6_set(n_frequencies: int, steps_per_period: int = STUDY_STEPS) -> None:
         marched = both & np.isnan(runs["auto"][0].floquet_multiplier)
         fallback_priced += cost * int(runs["marching"][0].periods_integrated[marched].sum())
         shot_points += cost * int((both & ~marched).sum())
+        differentiated_points += cost * (2 + _z_size(law)) * int((both & ~marched).sum())
         line.append(
             f"| both converged ({int(both.sum())}): auto {spent['auto']:5.2f} s, marching "
             f"{spent['marching']:5.2f} s, {spent['marching'] / spent['auto']:4.1f}x"
@@ -137,7 +143,10 @@ def fig6_set(n_frequencies: int, steps_per_period: int = STUDY_STEPS) -> None:
         f"those it marched at marching's own priced periods ({fallback_priced:.2f} s): "
         f"ratio {priced['marching'] / fallback_priced:.1f}x; with one period for each shot "
         f"point (the orbit itself, {shot_points:.2f} s): "
-        f"{priced['marching'] / (fallback_priced + shot_points):.1f}x"
+        f"{priced['marching'] / (fallback_priced + shot_points):.1f}x; with 2 + z.size "
+        f"periods for each (a finite-difference monodromy at every orbit and no other map, "
+        f"{differentiated_points:.2f} s): "
+        f"{priced['marching'] / (fallback_priced + differentiated_points):.1f}x"
     )
 
 
@@ -166,6 +175,14 @@ def _period_cost(rig, law, steps_per_period) -> float:
         problem.final_states(*copies)
         best = min(best, time.perf_counter() - start)
     return best / 200
+
+
+def _z_size(law) -> int:
+    """Size of shooting's state z on the study's rig (one dof, one Jenkins contact): x, v,
+    the slider, and the law's continuous memory."""
+    size = len(law.initial_state())
+    memory = law.continuous_state
+    return 3 + (size if memory is None else sum(1 for i in memory if i < size))
 
 
 def _timed_points() -> list:

@@ -300,8 +300,8 @@ def exact_nonlinear_mode(
         )
         if np.max(np.abs(solution.fun)) > tolerance:
             # LM can stop in a local minimum of |residual|^2 where a damped Newton step
-            # still gets through (a peak-based law's rough map: case C converged at 6 of 7
-            # amplitudes with this fallback, 3 without)
+            # still gets through (a peak-based law's rough map; on seeded kinked test
+            # maps LM alone reached 74 of 200 roots, the two together 87)
             x, fun, count = _damped_newton(function, u_guess, max_evaluations, tolerance)
             if np.max(np.abs(fun)) < np.max(np.abs(solution.fun)):
                 solution.x, solution.fun = x, fun

@@ -17,9 +17,9 @@ moving to the next sample, cost it a restart rather than a misleading Jacobian),
 orbit it finds is differentiated afresh; where the neighbour's orbit came from it, it goes
 first (Newton only where it fails). If that does not converge either, or the orbit
 found is unstable, the map is iterated (time marching) until the cycle-to-cycle
-change is below the tolerance. Newton's loop and marching's each run in one
-compiled call (kernel.newton, kernel.march); for plain-Python laws they run in Python, with
-the same steps.
+change is below the tolerance. Newton's loop, Anderson's and marching's each run in one
+compiled call (kernel.newton, kernel.anderson, kernel.march); for plain-Python laws they run
+in Python, with the same steps.
 """
 
 from __future__ import annotations
@@ -41,7 +41,12 @@ from ..sim.kernel import (
     NEWTON_MAP_FAILED,
     RETURN_STEADINESS,
 )
-from ..sim.linalg import largest_moving_eigenvalue, newton_step
+from ..sim.linalg import (
+    anderson_iterate,
+    anderson_push,
+    largest_moving_eigenvalue,
+    newton_step,
+)
 from ..sim.packing import split_excitation
 
 MAX_ORDER = 12
@@ -531,9 +536,17 @@ def steady_state(
     def accelerate():
         """Anderson's iteration of the shooting map from the current iterate (see below)."""
         nonlocal z, current, mapped, residual_vector, residual, jacobian, fresh
-        nonlocal accelerated, anderson_tried
+        nonlocal accelerated, anderson_tried, periods
         anderson_tried = True
-        found = _anderson(shooting_map, z, current, mapped, scales, pack_z, unpack_z, tolerance)
+        compiled = shooting_problem.compiled_loops
+        if compiled is None:
+            found = _anderson(shooting_map, z, current, mapped, scales, pack_z, unpack_z, tolerance)
+        else:
+            found, maps, _ = _compiled_anderson(
+                compiled, z, current, mapped, scales, (sliders, *memory), tolerance
+            )
+            periods += shoot_order * maps  # the kernel counts maps
+            found = (*found[:3], pack_z(found[2]) - found[0], found[4])
         if found[4] < residual:
             z, current, mapped, residual_vector, residual = found
         if residual <= tolerance:
@@ -874,7 +887,11 @@ def _anderson(period_map, z, current, mapped, scales, pack_z, unpack_z, toleranc
     change = (image - z) / scales
     residual = float(np.max(np.abs(change)))
     best = (z, current, mapped, image - z, residual)
-    changes, images = [], []  # differences of scaled residuals and of scaled images
+    # differences of scaled residuals and of scaled images, oldest first (the arithmetic
+    # shared with kernel.anderson: linalg.anderson_push, anderson_iterate)
+    changes = np.empty((ANDERSON_DEPTH, z.size))
+    images = np.empty((ANDERSON_DEPTH, z.size))
+    count = 0
     previous = None
     stalled = 0
     for _ in range(ANDERSON_MAPS):
@@ -882,13 +899,11 @@ def _anderson(period_map, z, current, mapped, scales, pack_z, unpack_z, toleranc
             break
         scaled_image = image / scales
         if previous is not None:
-            changes.append(change - previous[0])
-            images.append(scaled_image - previous[1])
-            del changes[:-ANDERSON_DEPTH], images[:-ANDERSON_DEPTH]
+            count = anderson_push(changes, images, count, change, scaled_image, *previous)
         previous = (change, scaled_image)
-        if changes:
-            weights = np.linalg.lstsq(np.array(changes).T, change, rcond=None)[0]
-            trial_z = (scaled_image - np.array(images).T @ weights) * scales
+        if count:
+            trial_z = np.empty(z.size)
+            anderson_iterate(changes, images, count, change, scaled_image, scales, trial_z)
         else:
             trial_z = image
         # the discrete law memory rides along from the latest image, as in marching
@@ -903,7 +918,7 @@ def _anderson(period_map, z, current, mapped, scales, pack_z, unpack_z, toleranc
         if not np.isfinite(trial_residual):
             break
         if trial_residual > ANDERSON_RESTART * residual:
-            changes, images, previous = [], [], None
+            count, previous = 0, None
         z, current, mapped = trial_z, trial, trial_mapped
         image, change, residual = trial_image, trial_change, trial_residual
         if residual < best[4]:
@@ -911,6 +926,27 @@ def _anderson(period_map, z, current, mapped, scales, pack_z, unpack_z, toleranc
         else:
             stalled += 1
     return best
+
+
+def _compiled_anderson(loops, z, current, mapped, scales, indices, tolerance):
+    """_anderson in one compiled call (kernel.anderson, the same steps; loops: the prepared
+    problem's compiled_loops): (the best iterate's z, state, image, residual vector,
+    residual), the maps taken and the status of a failed one (0: none)."""
+    kernel, problem = loops
+    z = np.array(z, dtype=float)
+    current = tuple(np.array(a, dtype=float) for a in current)
+    mapped = tuple(np.array(a, dtype=float) for a in mapped)
+    numbers = np.array([np.inf])
+    counts = np.zeros(2, dtype=np.int64)
+    limits = (
+        float(tolerance),
+        float(ANDERSON_MAPS),
+        float(ANDERSON_DEPTH),
+        float(ANDERSON_STALL),
+        float(ANDERSON_RESTART),
+    )
+    kernel.anderson(problem, z, current, mapped, scales, indices, limits, numbers, counts)
+    return (z, current, mapped, None, float(numbers[0])), int(counts[0]), int(counts[1])
 
 
 def _ratio(first: np.ndarray, phasor: complex) -> np.ndarray:

@@ -60,6 +60,7 @@ copy_into, dot_at, dot_at2, matvec_at, quadratic_at = (
 )
 rounding_scale_at, rounding_scale_at2 = _linalg.rounding_scale_at, _linalg.rounding_scale_at2
 newton_step = _linalg.newton_step
+anderson_push, anderson_iterate = _linalg.anderson_push, _linalg.anderson_iterate
 build_series, series_state, series_energy_pairs = (
     _linalg.build_series,
     _linalg.series_state,
@@ -2064,6 +2065,117 @@ def newton(
                 return NEWTON_FAILED
             counts[5] = 0  # the reused or updated Jacobian misled: differentiate afresh
     return NEWTON_CONVERGED if numbers[0] <= tolerance else NEWTON_MAX_ITERATIONS
+
+
+@jit
+def _copy_state(source, target):
+    """target's (x, v, slider, law_state) arrays = source's, in place."""
+    target[0][:] = source[0]
+    target[1][:] = source[1]
+    target[2][:] = source[2]
+    target[3][:] = source[3]
+
+
+@jit
+def anderson(problem, z, current, mapped, scales, indices, limits, numbers, counts):
+    """Anderson-accelerated iteration of the period map (analysis.steady_state._anderson,
+    step for step, there in Python for plain-Python laws).
+
+    z, current, mapped: the start (packed), its state (x, v, slider, law_state) and its
+    state after one map; on return the best iterate's, in place. limits = (tolerance,
+    maps, depth, stall, restart); numbers = (residual,): the best iterate's, out;
+    counts = (maps, status): the maps taken and the status of a failed one (0: none).
+    Stops at the tolerance, after `maps` maps, after `stall` maps without a new best, at a
+    failed or non-finite map; the history is cleared where the residual grew by more than
+    `restart` in one map.
+    """
+    tolerance, maps, depth, stall, restart = limits
+    sliders, memory_contact, memory_index = indices
+    nz = z.shape[0]
+    changes = np.empty((int(depth), nz))
+    images = np.empty((int(depth), nz))
+    count = 0
+    image = np.empty(nz)
+    _pack_z(
+        mapped[0], mapped[1], mapped[2], mapped[3], sliders, memory_contact, memory_index, image
+    )
+    change = (image - z) / scales
+    residual = 0.0
+    for k in range(nz):
+        residual = max(residual, abs(change[k]))
+    best = residual
+    latest = (mapped[0].copy(), mapped[1].copy(), mapped[2].copy(), mapped[3].copy())
+    trial = (mapped[0].copy(), mapped[1].copy(), mapped[2].copy(), mapped[3].copy())
+    trial_mapped = (mapped[0].copy(), mapped[1].copy(), mapped[2].copy(), mapped[3].copy())
+    trial_z = np.empty(nz)
+    trial_image = np.empty(nz)
+    last_change = np.empty(nz)
+    last_image = np.empty(nz)
+    has_last = False
+    stalled = 0
+    for _ in range(int(maps)):
+        if residual <= tolerance or stalled >= stall:
+            break
+        scaled_image = image / scales
+        if has_last:
+            count = anderson_push(
+                changes, images, count, change, scaled_image, last_change, last_image
+            )
+        last_change[:] = change
+        last_image[:] = scaled_image
+        has_last = True
+        if count > 0:
+            anderson_iterate(changes, images, count, change, scaled_image, scales, trial_z)
+        else:
+            trial_z[:] = image
+        # the discrete law memory rides along from the latest image, as in marching
+        _copy_state(latest, trial)
+        _unpack_z(
+            trial_z, trial[0], trial[1], trial[2], trial[3], sliders, memory_contact, memory_index
+        )
+        _copy_state(trial, trial_mapped)
+        counts[0] += 1
+        status = _final_state_row(
+            problem, trial_mapped[0], trial_mapped[1], trial_mapped[2], trial_mapped[3]
+        )
+        if status != 0:
+            counts[1] = status
+            break
+        _pack_z(
+            trial_mapped[0],
+            trial_mapped[1],
+            trial_mapped[2],
+            trial_mapped[3],
+            sliders,
+            memory_contact,
+            memory_index,
+            trial_image,
+        )
+        trial_change = (trial_image - trial_z) / scales
+        trial_residual = 0.0
+        finite = True
+        for k in range(nz):
+            trial_residual = max(trial_residual, abs(trial_change[k]))
+            finite = finite and np.isfinite(trial_change[k])
+        if not finite:
+            break
+        if trial_residual > restart * residual:
+            count = 0
+            has_last = False
+        _copy_state(trial_mapped, latest)
+        image[:] = trial_image
+        change[:] = trial_change
+        residual = trial_residual
+        if residual < best:
+            best = residual
+            stalled = 0
+            z[:] = trial_z
+            _copy_state(trial, current)
+            _copy_state(trial_mapped, mapped)
+        else:
+            stalled += 1
+    numbers[0] = best
+    return 0
 
 
 # time marching of the steady state (analysis.steady_state): what ended a call of march

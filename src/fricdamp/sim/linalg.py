@@ -279,6 +279,43 @@ def newton_step(a, b, rcond):
 
 
 @jit
+def anderson_push(changes, images, count, change, scaled_image, last_change, last_image):
+    """Append (change - last_change, scaled_image - last_image) to Anderson's history
+    (rows oldest first, at most changes.shape[0] of them, the oldest dropped); the new
+    count."""
+    depth = changes.shape[0]
+    if count == depth:
+        for row in range(depth - 1):
+            changes[row] = changes[row + 1]
+            images[row] = images[row + 1]
+        count -= 1
+    for k in range(change.shape[0]):
+        changes[count, k] = change[k] - last_change[k]
+        images[count, k] = scaled_image[k] - last_image[k]
+    return count + 1
+
+
+@jit
+def anderson_iterate(changes, images, count, change, scaled_image, scales, out):
+    """Anderson's type II iterate (Walker & Ni 2011, SIAM J. Numer. Anal. 49(4), mixing 1)
+    into out: (g - G w) * scales, w the least-squares weights of the count history rows of
+    changes (F) against change (F w ~ f, LAPACK gelsd with numpy.linalg.lstsq's default
+    cut-off), G the rows of images; all in scaled units. The one arithmetic of both the
+    compiled loop (kernel.anderson) and steady_state's Python one."""
+    n = change.shape[0]
+    matrix = np.empty((n, count))
+    for i in range(n):
+        for j in range(count):
+            matrix[i, j] = changes[j, i]
+    weights = np.linalg.lstsq(matrix, change, 2.220446049250313e-16 * max(n, count))[0]
+    for k in range(n):
+        combined = scaled_image[k]
+        for j in range(count):
+            combined -= images[j, k] * weights[j]
+        out[k] = combined * scales[k]
+
+
+@jit
 def step_matrices(a_modes, q_input, q_viscous, h, phi, w_input, w_viscous):
     """Per mode: phi = exp(a h) and the Van Loan integrals of q_input[mode] and q_viscous
     over one step h (one compiled call for all modes)."""

@@ -138,3 +138,61 @@ def test_case_c_above_resonance_is_shot_where_newton_alone_fails(monkeypatch):
     monkeypatch.setattr(STEADY, "ANDERSON_MAPS", 0)
     newton_alone = sweep("shooting")
     assert not newton_alone.converged.all()
+
+
+def test_the_compiled_iteration_takes_the_python_loops_steps():
+    # kernel.anderson (compiled laws) and _anderson (plain-Python laws, one map per Python
+    # call) on the study's case C period map at 1.5 omega_n, from rest's first period: the
+    # same iterates to the last bit, the same maps, the same best residual
+    rig = Rig()
+    law = laws(rig)["case C"]
+    omega = 1.5 * rig.natural_frequency
+    period = 2 * np.pi / omega
+    problem = fd.sim.prepare(
+        rig.plant,
+        rig.contact,
+        law,
+        fd.Harmonic(rig.force_amplitude, omega),
+        dt=period / 800,
+        duration=period,
+    )
+    memory = (np.array([0, 0]), np.array([0, 1]))
+    sliders = np.array([0])
+
+    def pack_z(state):
+        x, v, slider, law_state = state
+        return np.concatenate((x, v, slider[sliders], law_state[memory]))
+
+    def unpack_z(values, template):
+        x, v, slider, law_state = (np.array(a, dtype=float) for a in template)
+        x[:], v[:], slider[sliders], law_state[memory] = (
+            values[:1],
+            values[1:2],
+            values[2:3],
+            values[3:],
+        )
+        return x, v, slider, law_state
+
+    maps = []
+
+    def period_map(state):
+        maps.append(1)
+        return problem.final_state(*state)
+
+    state = (np.zeros(1), np.zeros(1), np.zeros(1), problem.initial_law_state.copy())
+    for _ in range(3):
+        state = problem.final_state(*state)
+    mapped = problem.final_state(*state)
+    z = pack_z(state)
+    scales = np.maximum(np.abs(z), 1e-6 * np.max(np.abs(z)))
+    scales[3:] = np.max(np.abs(z[:1]))
+    python = STEADY._anderson(period_map, z, state, mapped, scales, pack_z, unpack_z, 1e-10)
+    compiled, compiled_maps, status = STEADY._compiled_anderson(
+        problem.compiled_loops, z, state, mapped, scales, (sliders, *memory), 1e-10
+    )
+    assert status == 0 and compiled_maps == len(maps) > 5
+    start_residual = np.max(np.abs(pack_z(mapped) - z) / scales)
+    assert compiled[4] == python[4] <= 1e-10 < start_residual
+    np.testing.assert_array_equal(compiled[0], python[0])
+    for ours, theirs in zip(compiled[1] + compiled[2], python[1] + python[2], strict=True):
+        np.testing.assert_array_equal(ours, theirs)

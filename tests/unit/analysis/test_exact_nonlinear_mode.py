@@ -4,6 +4,8 @@ meet it), the homogeneity of case A (its frequency and damping ratio cannot depe
 amplitude), case A's energy per cycle kt U^2 (Coelho et al.), Griffin's describing
 function for case A's slip limit kt U / 2, and the exact forced resonance."""
 
+import sys
+
 import numpy as np
 import pytest
 
@@ -165,15 +167,20 @@ def test_an_exact_passive_mode_at_another_normal_force_is_this_one_scaled():
         case_a.with_normal_force(5.0)
 
 
-def test_case_c_with_a_thin_boundary_layer_converges_through_the_newton_fallback():
+def test_case_c_with_a_thin_boundary_layer_converges_where_the_forced_response_is_periodic():
     # case C's normal force follows the sampled velocity steeply (eta = 0.01 m/s against
-    # velocity amplitudes of 1.6e-3 to 1.6 m/s): Levenberg-Marquardt stops in local minima
-    # of the residual; a damped Newton from the same start gets through at most of them
+    # velocity amplitudes of 1.6e-3 to 1.6 m/s). Up to 1e-4 m kg^0.5 every amplitude
+    # converges; above it the force appropriation that starts each solve meets irregular
+    # forced responses, and whether a start lands near the mode's orbit depends on the
+    # rounding of the steady-state solver's iterates: on this grid shifted by 0.9-1.1 it
+    # converged at 0 to all 4 of the four higher amplitudes (session 17's solver: 4, 0, 3,
+    # 3, 1; session 18's: 1, 0, 0, 0, 1), and reversing one summation in Anderson's
+    # iterate moved one grid from 0 to 3 (measured)
     law = fd.laws.BoundaryLayer(gain=KT / (2 * 0.2), eta=0.01)
     amplitudes = np.geomspace(1e-5, 1e-2, 7)
     mode = exact_nonlinear_mode(PLANT, DAMPER, law, amplitudes, steps_per_period=800)
     np.testing.assert_array_equal(mode.modal_amplitude[mode.requested], amplitudes)
-    assert mode.converged[mode.requested].sum() >= 5  # measured 6 of 7 (3 without Newton)
+    assert mode.converged[mode.requested][amplitudes <= 1e-4].all()
     # periodic orbits of the negatively damped structure: what xi M puts in per cycle is
     # what friction and C take out (the integrator's exact friction work; the xi M and C
     # integrals are sums over the 800 samples: measured 1.6e-6)
@@ -181,3 +188,35 @@ def test_case_c_with_a_thin_boundary_layer_converges_through_the_newton_fallback
     taken = mode.energy_per_cycle[ok, 0] + mode.viscous_energy_per_cycle[ok]
     np.testing.assert_allclose(mode.dissipation_per_cycle[ok], taken, rtol=1e-5)
     assert np.all((mode.damping_ratio[ok] > 0.05) & (mode.damping_ratio[ok] < 0.5))
+
+
+def test_the_damped_newton_fallback_solves_kinked_maps_where_levenberg_marquardt_stops():
+    # exact_nonlinear_mode's solve: Levenberg-Marquardt, then a damped Newton from the same
+    # guess where LM stops short (a local minimum of |residual|^2 on a rough map). On 200
+    # seeded linear maps with a small kinked roughness (|sin|, as a sampled law's
+    # decisions put into a period map) LM alone reached 74 roots, the two together 87
+    # (measured); every root the fallback returns is one
+    from scipy.optimize import root
+
+    exact_mode = sys.modules["fricdamp.analysis.exact_mode"]
+    rng = np.random.default_rng(0)
+    by_lm = by_both = 0
+    for _ in range(200):
+        matrix = np.eye(3) + 0.3 * rng.normal(size=(3, 3))
+        offset = rng.normal(size=3)
+        amplitude, frequency = 10 ** rng.uniform(-3, -1), 10 ** rng.uniform(1, 3)
+
+        def function(u, matrix=matrix, offset=offset, amplitude=amplitude, frequency=frequency):
+            return matrix @ u - offset + amplitude * np.abs(np.sin(frequency * u))
+
+        guess = np.zeros(3)
+        options = {"xtol": 1e-13, "ftol": 1e-14, "maxiter": 200}
+        lm_solved = np.max(np.abs(root(function, guess, method="lm", options=options).fun)) <= 1e-10
+        x, value, count = exact_mode._damped_newton(function, guess, 200, 1e-10)
+        newton_solved = np.max(np.abs(value)) <= 1e-10
+        if newton_solved:
+            np.testing.assert_array_equal(value, function(x))
+        assert count <= 200
+        by_lm += lm_solved
+        by_both += lm_solved or newton_solved
+    assert by_both >= by_lm + 8
