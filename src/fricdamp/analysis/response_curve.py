@@ -17,11 +17,16 @@ pattern of the AFT changes, the balance's Jacobian jumps: the curve has a corner
 (at a damper's onset of slip, the stuck branch ends at an angle). A turn of the tangent
 that does not shrink over three halvings of the step is such a corner: it is turned in
 one step, and the way on is oriented along the chord (away from the corner), not by the
-old tangent, which beyond a corner says nothing of it. A corner sharper than a right angle
-stops every corrector along the old tangent (the hyperplane ahead never meets the way
-on): where no step converges, the path goes on along the tangent beyond the kink if that
-carries the frequency on towards the end of the range and the corrector lands further
-from the path (forward only: a fold at a corner is not followed).
+old tangent, which beyond a corner says nothing of it; a corner whose way on would carry
+the frequency back is not turned (a fold of these curves is a smooth turn). A corner
+sharper than a right angle stops every corrector along the old tangent (the hyperplane
+ahead never meets the way on): where no step converges, the path goes on along the
+tangent beyond the kink if that carries the frequency on towards the end of the range and
+the corrector lands further from the path (forward only: a fold at a corner is not
+followed). Where even that fails, the balance is solved at fixed frequencies 1e-5, 1e-4
+and 1e-3 further on and the path goes on from the first that converges near the point
+(``parameters["hops"]`` counts these): at a damper's onset of slip, with one AFT sample
+slipping, the Jacobian can be singular to rounding.
 
 Stability is not a harmonic-balance result: each point is polished into the exact orbit
 at its frequency (``steady_state`` by shooting, started from the balance's orbit with its
@@ -65,6 +70,12 @@ MIN_STEP_FACTOR = 1e-5
 #: the amplitude scale of the unknowns follows the curve: it is reset to the current
 #: point's largest coefficient when that has grown or shrunk by more than this factor
 RESCALE = 4.0
+#: where no step converges but the path runs on in frequency, the balance is solved at these
+#: relative frequency steps ahead (_hop), and accepted within HOP_REACH times the
+#: tangent's arclength to there of the tangent's prediction (as a corrector must land
+#: within 60 steps of its prediction: a corner of up to 89 degrees)
+HOP_STEPS = (1e-5, 1e-4, 1e-3)
+HOP_REACH = 60.0
 #: a step's frequency change (scaled by the start frequency) below which its direction is
 #: not checked against the tangents' (rounding on a vertical branch)
 REVERSAL_FLOOR = 1e-9
@@ -299,6 +310,7 @@ def response_curve(
     h = step
     status = f"reached max_points = {max_points}"
     corners = 0
+    hops = 0  # fixed-frequency solves past a point no step got beyond (_hop)
     # the turn and length of the last rejected step, and how many rejections in a row had
     # a turn that did not shrink with the step (kept across the shorter steps accepted on
     # the way to a corner: those land before it, and the next longer step meets it again)
@@ -346,16 +358,25 @@ def response_curve(
             elif h > rejected_step:
                 # past the place of the last rejection on a longer step: forget it
                 rejected_turn, rejected_step, steady_turns = None, np.inf, 0
-            if not accepted and steady_turns >= CORNER_HALVINGS and not backwards:
+            # beyond a corner the old tangent says nothing of the way on: away from the
+            # corner, along the chord
+            onward = t_new if t_new @ (y_new - y) >= 0 else -t_new
+            if (
+                not accepted
+                and steady_turns >= CORNER_HALVINGS
+                and not backwards
+                and onward[size] * t[size] > 0
+            ):
                 # the turn did not shrink as the step was halved, as a smooth curve's
                 # would: a corner (a damper's onset of slip ends the stuck, linear branch
-                # at an angle), turned in one step. Beyond a corner the old tangent says
-                # nothing of the way on: go on away from the corner, along the chord
+                # at an angle), turned in one step, the frequency going on the way it went
+                # (a corner that turned it back, at a kink of the sampled stick pattern,
+                # sent a two-mass chain's path back down its own curve to the start; a
+                # fold of these curves is a smooth turn, not a corner)
                 accepted = True
                 corners += 1
                 rejected_turn, rejected_step, steady_turns = None, np.inf, 0
-                if t_new @ (y_new - y) < 0:
-                    t_new = -t_new
+                t_new = onward
         if not accepted:
             h *= 0.5
             if h < MIN_STEP_FACTOR * step and len(points) > 1 and t[size] * direction > 0:
@@ -376,6 +397,16 @@ def response_curve(
                     rejected_turn, rejected_step, steady_turns = None, np.inf, 0
                     h = 2 * h
                     accepted = True
+        if not accepted and h < MIN_STEP_FACTOR * step:
+            hop = _hop(
+                problem, jacobian, tangent, y, size, a_scale, omega_scale, direction, tolerance
+            )
+            if hop is not None:
+                y_new, t_new, iterations = hop
+                hops += 1
+                rejected_turn, rejected_step, steady_turns = None, np.inf, 0
+                h = step
+                accepted = True
         if not accepted:
             if h < MIN_STEP_FACTOR * step:
                 omega_here = y[size] * omega_scale
@@ -451,6 +482,7 @@ def response_curve(
             "stability": bool(stability),
             "steps_per_period": int(steps_per_period),
             "corners": corners,
+            "hops": hops,
         },
         version=__version__,
     )
@@ -517,6 +549,33 @@ def _sharp_corner(jacobian, tangent, y, t, previous, h, tolerance):
     if (y_new[size] - y[size]) * t[size] <= 0 or t_new[size] * t[size] <= 0:
         return None
     return y_new, t_new, corrected[1]
+
+
+def _hop(problem, jacobian, tangent, y, size, a_scale, omega_scale, direction, tolerance):
+    """Past a point no arclength step gets beyond: the balance solved at fixed frequencies
+    HOP_STEPS ahead (relative, towards the end of the range; nearest first) from the
+    point's coefficients; (y_new, its tangent carrying the frequency on, evaluations) for
+    the first that converges and moved the scaled coefficients at most HOP_REACH times the
+    scaled frequency step (a slope of under 89 degrees: the same branch, not the far side
+    of a fold), else None. At a damper's onset of slip the balance's sampled stick pattern
+    changes one sample at a time: on a two-mass chain the Jacobian with one slipping sample
+    of 288 was singular to 6e-7, the tangent turned back there and no corrector converged,
+    while fixed-frequency solves 1e-4 further on (on the stuck branch) did."""
+    x = y[:size] * a_scale
+    omega = y[size] * omega_scale
+    for relative in HOP_STEPS:
+        target = omega * (1.0 + direction * relative)
+        solution, evaluations = problem.solve(target, x, tolerance)
+        if not problem.worst(solution, target) <= tolerance:
+            continue
+        y_new = np.append(solution / a_scale, target / omega_scale)
+        if np.max(np.abs(y_new[:size] - y[:size])) > HOP_REACH * abs(y_new[size] - y[size]):
+            continue
+        _, full = jacobian(y_new)
+        seed = np.zeros(size + 1)
+        seed[size] = direction
+        return y_new, tangent(full, seed), evaluations
+    return None
 
 
 def _on_bound(problem, y, y_new, size, a_scale, omega_scale, bound, tolerance):

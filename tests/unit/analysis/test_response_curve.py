@@ -476,3 +476,106 @@ def test_a_corner_sharper_than_a_right_angle_is_turned_and_the_way_on_is_the_cur
     np.testing.assert_allclose(
         np.abs(sweep.receptance / curve.balance.receptance[chosen] - 1), 0.0, atol=1e-3
     )
+
+
+def test_a_point_no_step_gets_beyond_is_passed_by_a_fixed_frequency_solve():
+    # a two-mass chain of the session-18 scan (benchmarks/response_curve_scan.py, seed
+    # 2026, chain 6; the damper grounding the second mass): going up at 131.106 rad/s the
+    # damper stops slipping; with one of the balance's 288 samples slipping its Jacobian
+    # was singular to 6e-7, the tangent turned back and no step down to 1e-5 of the first
+    # converged (the curve stopped there). A fixed-frequency solve 1e-5 further on lands on
+    # the stuck branch; the curve goes on to the end of its range, and exact steady states
+    # meet it on both sides of the hop: past it (stuck, linear) to rounding, before it
+    # (slipping) to the truncation's 5e-3 (measured 3.5e-3 and 4.3e-3 at 125-127 rad/s,
+    # 1.2e-4 and 1.8e-5 nearer the onset)
+    chain = fd.Chain(
+        masses=[1.0, 0.40167611113586005],
+        coupling_stiffness=[3706.202735393912],
+        coupling_damping=[0.0],
+        ground_stiffness=[1e4, 0.0],
+        ground_damping=[2 * 0.001301497295786887 * np.sqrt(1e4), 0.0],
+    )
+    contact = fd.Jenkins(0.2, 170028.9373229776, dof=1)
+    normal_force = 5.297411207043983
+    top = 798.8911377026084
+    curve = fd.analysis.response_curve(
+        chain,
+        contact,
+        normal_force,
+        (36.071170520561765, top),
+        force_amplitude=1.0,
+        harmonics=9,
+        stability=False,
+    )
+    assert curve.status.startswith(f"left the range at {top:g}")
+    assert curve.parameters["hops"] >= 1 and curve.fold_omega.size == 0
+    # the hop lands 1e-5 on, stuck; before it the damper slips at a few samples
+    hop = int(np.flatnonzero(curve.omega > 131.1065)[0])
+    assert curve.balance.stick_fraction[hop, 0] == 1.0 > curve.balance.stick_fraction[hop - 1, 0]
+    before = np.flatnonzero((curve.omega > 125.0) & (curve.omega < 131.09))
+    around = np.r_[before[:: max(before.size // 4, 1)], hop : hop + 5]
+    sweep = fd.frequency_sweep(
+        chain,
+        contact,
+        fd.laws.Passive(normal_force),
+        curve.omega[around],
+        force_amplitude=1.0,
+        jobs=1,
+        progress=False,
+        steps_per_period=400,
+    )
+    assert sweep.converged.all()
+    error = np.abs(sweep.receptance / curve.balance.receptance[around] - 1)
+    stuck = curve.balance.stick_fraction[around, 0] == 1.0
+    assert stuck.sum() == 5 and np.all(error[stuck] < 1e-9) and np.all(error[~stuck] < 5e-3)
+
+
+def test_a_corner_does_not_turn_the_path_back_down_its_own_curve():
+    # chain 9 of the session-18 scan (damper grounding the first mass, N = 0.1 N, driven on
+    # the second): at 55.2 rad/s a kink of the sampled stick pattern (one sample) was
+    # turned as a corner whose tangent beyond, oriented along the chord, carried the
+    # frequency back; the path retraced its own curve down to the start frequency (a fold
+    # marked at 55.21 rad/s; exact sweeps up and down there agree: no fold). A corner now
+    # keeps the frequency going the way it went: the curve reaches the end, its frequencies
+    # rising, and meets exact steady states around the old turn to the truncation's 1e-3
+    chain = fd.Chain(
+        masses=[1.0, 0.26125407879162577],
+        coupling_stiffness=[15194.173789831266],
+        coupling_damping=[0.0],
+        ground_stiffness=[1e4, 0.0],
+        ground_damping=[2 * 0.0017400054043774362 * np.sqrt(1e4), 0.0],
+    )
+    contact = fd.Jenkins(0.2, 26899.15665258245, dof=0)
+    normal_force = 0.10103332560510722
+    top = 669.8086953087741
+    curve = fd.analysis.response_curve(
+        chain,
+        contact,
+        normal_force,
+        (43.83538728028629, top),
+        force_amplitude=1.0,
+        excitation_dof=1,
+        harmonics=9,
+        stability=False,
+    )
+    assert curve.status.startswith(f"left the range at {top:g}")
+    assert (np.diff(curve.omega) > 0).all() and curve.fold_omega.size == 0
+    around = np.flatnonzero((curve.omega > 50.0) & (curve.omega < 60.0))
+    assert around.size >= 4
+    sweep = fd.frequency_sweep(
+        chain,
+        contact,
+        fd.laws.Passive(normal_force),
+        curve.omega[around],
+        force_amplitude=1.0,
+        excitation_dof=1,
+        direction="both",
+        jobs=1,
+        progress=False,
+        steps_per_period=400,
+    )
+    assert sweep.converged.all() and sweep.down.converged.all()
+    assert sweep.coexisting_responses(tolerance=1e-6) == []
+    np.testing.assert_allclose(
+        np.abs(sweep.receptance / curve.balance.receptance[around] - 1), 0.0, atol=1e-3
+    )
