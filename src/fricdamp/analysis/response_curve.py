@@ -70,10 +70,10 @@ MIN_STEP_FACTOR = 1e-5
 #: the amplitude scale of the unknowns follows the curve: it is reset to the current
 #: point's largest coefficient when that has grown or shrunk by more than this factor
 RESCALE = 4.0
-#: where no step converges but the path runs on in frequency, the balance is solved at these
-#: relative frequency steps ahead (_hop), and accepted within HOP_REACH times the
-#: tangent's arclength to there of the tangent's prediction (as a corrector must land
-#: within 60 steps of its prediction: a corner of up to 89 degrees)
+#: where no step converges, the balance is solved at these relative frequency steps ahead
+#: (_hop), a solution accepted where its scaled coefficients moved at most HOP_REACH times
+#: the scaled frequency step (a slope under 89 degrees, as a corrector must land within
+#: 60 steps of its prediction)
 HOP_STEPS = (1e-5, 1e-4, 1e-3)
 HOP_REACH = 60.0
 #: a step's frequency change (scaled by the start frequency) below which its direction is
@@ -560,7 +560,7 @@ def _hop(problem, jacobian, tangent, y, size, a_scale, omega_scale, direction, t
     of a fold), else None. At a damper's onset of slip the balance's sampled stick pattern
     changes one sample at a time: on a two-mass chain the Jacobian with one slipping sample
     of 288 was singular to 6e-7, the tangent turned back there and no corrector converged,
-    while fixed-frequency solves 1e-4 further on (on the stuck branch) did."""
+    while a fixed-frequency solve 1e-5 further on landed on the stuck branch."""
     x = y[:size] * a_scale
     omega = y[size] * omega_scale
     for relative in HOP_STEPS:
