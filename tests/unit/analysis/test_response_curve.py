@@ -21,6 +21,48 @@ def plant(zeta):
     return fd.Oscillator(MASS, STIFFNESS, 2 * zeta * np.sqrt(STIFFNESS * MASS))
 
 
+def _two_mass_chain(mass, coupling, zeta):
+    """The scans' chain: 1 kg on a 1e4 N/m ground spring damped at zeta, a second mass
+    coupled to it (benchmarks/response_curve_scan.py)."""
+    return fd.Chain(
+        masses=[1.0, mass],
+        coupling_stiffness=[coupling],
+        coupling_damping=[0.0],
+        ground_stiffness=[1e4, 0.0],
+        ground_damping=[2 * zeta * np.sqrt(1e4), 0.0],
+    )
+
+
+def _scanned_curve(chain, contact, normal_force, omega_range, excitation_dof=0):
+    """A scan's response curve: H = 9, a 1 N force, no stability."""
+    return fd.analysis.response_curve(
+        chain,
+        contact,
+        normal_force,
+        omega_range,
+        force_amplitude=1.0,
+        excitation_dof=excitation_dof,
+        harmonics=9,
+        stability=False,
+    )
+
+
+def _exact_sweep(chain, contact, normal_force, omegas, excitation_dof=0, direction="up"):
+    """Exact steady states stepped through omegas (400 steps a period, jobs = 1)."""
+    return fd.frequency_sweep(
+        chain,
+        contact,
+        fd.laws.Passive(normal_force),
+        omegas,
+        force_amplitude=1.0,
+        excitation_dof=excitation_dof,
+        direction=direction,
+        jobs=1,
+        progress=False,
+        steps_per_period=400,
+    )
+
+
 def test_one_harmonic_curve_satisfies_the_describing_function():
     # with H = 1 every point solves |k - m w^2 + i c w + D(X)| X = F0, D Griffin's
     # equivalent stiffness + i damping of the Jenkins element at amplitude X
@@ -390,13 +432,7 @@ def test_curve_does_not_jump_back_below_a_sharp_resonance(
     # full), driven on the first mass through both modes: each jump read as two folds
     # that are not there. Exact sweeps up and down agree there, and the curve's
     # frequencies only rise
-    chain = fd.Chain(
-        masses=[1.0, mass],
-        coupling_stiffness=[coupling],
-        coupling_damping=[0.0],
-        ground_stiffness=[1e4, 0.0],
-        ground_damping=[2 * zeta * np.sqrt(1e4), 0.0],
-    )
+    chain = _two_mass_chain(mass, coupling, zeta)
     # between the masses (True), grounding the first (False) or the second (None)
     contact = {
         True: fd.Jenkins(0.2, tangential, dof=1, other_dof=0),
@@ -406,15 +442,7 @@ def test_curve_does_not_jump_back_below_a_sharp_resonance(
     stiffness = np.array([[1e4 + coupling, -coupling], [-coupling, coupling]])
     modes = np.sqrt(np.linalg.eigvals(stiffness / np.array([[1.0], [mass]])).real)
     top = min(1.5 * np.sqrt((1e4 + coupling + tangential) / min(mass, 1.0)), 6 * modes.max())
-    curve = fd.analysis.response_curve(
-        chain,
-        contact,
-        normal_force,
-        (0.5 * modes.min(), top),
-        force_amplitude=1.0,
-        harmonics=9,
-        stability=False,
-    )
+    curve = _scanned_curve(chain, contact, normal_force, (0.5 * modes.min(), top))
     assert curve.status.startswith(f"left the range at {top:g}")
     assert curve.fold_omega.size == 0 and (np.diff(curve.omega) > 0).all()
     sweep = fd.frequency_sweep(
@@ -439,39 +467,16 @@ def test_a_corner_sharper_than_a_right_angle_is_turned_and_the_way_on_is_the_cur
     # corrector cycled between the kink's two sides). Now the path goes on along the
     # tangent beyond, to the end of the range, frequencies rising; exact steady states
     # stepped up through the same frequencies meet it to the truncation's 1e-3
-    chain = fd.Chain(
-        masses=[1.0, 0.13818350023307038],
-        coupling_stiffness=[1802.1811008130055],
-        coupling_damping=[0.0],
-        ground_stiffness=[1e4, 0.0],
-        ground_damping=[2 * 0.002418588014425911 * np.sqrt(1e4), 0.0],
-    )
+    chain = _two_mass_chain(0.13818350023307038, 1802.1811008130055, 0.002418588014425911)
     contact = fd.Jenkins(0.2, 9366.98162342633, dof=0)
     normal_force = 2.3005099785237286
     top = 587.1039537181993
-    curve = fd.analysis.response_curve(
-        chain,
-        contact,
-        normal_force,
-        (43.40076742123066, top),
-        force_amplitude=1.0,
-        harmonics=9,
-        stability=False,
-    )
+    curve = _scanned_curve(chain, contact, normal_force, (43.40076742123066, top))
     assert curve.status.startswith(f"left the range at {top:g}")
     assert (np.diff(curve.omega) > 0).all() and curve.fold_omega.size == 0
     past = np.flatnonzero(curve.omega > 46.3981)
     chosen = np.r_[past[:12:3], past[np.searchsorted(curve.omega[past], [48.0, 59.0])]]
-    sweep = fd.frequency_sweep(
-        chain,
-        contact,
-        fd.laws.Passive(normal_force),
-        curve.omega[chosen],
-        force_amplitude=1.0,
-        jobs=1,
-        progress=False,
-        steps_per_period=400,
-    )
+    sweep = _exact_sweep(chain, contact, normal_force, curve.omega[chosen])
     assert sweep.converged.all()
     np.testing.assert_allclose(
         np.abs(sweep.receptance / curve.balance.receptance[chosen] - 1), 0.0, atol=1e-3
@@ -488,25 +493,11 @@ def test_a_point_no_step_gets_beyond_is_passed_by_a_fixed_frequency_solve():
     # meet it on both sides of the hop: past it (stuck, linear) to rounding, before it
     # (slipping) to the truncation's 5e-3 (measured 3.5e-3 and 4.3e-3 at 125-127 rad/s,
     # 1.2e-4 and 1.8e-5 nearer the onset)
-    chain = fd.Chain(
-        masses=[1.0, 0.40167611113586005],
-        coupling_stiffness=[3706.202735393912],
-        coupling_damping=[0.0],
-        ground_stiffness=[1e4, 0.0],
-        ground_damping=[2 * 0.001301497295786887 * np.sqrt(1e4), 0.0],
-    )
+    chain = _two_mass_chain(0.40167611113586005, 3706.202735393912, 0.001301497295786887)
     contact = fd.Jenkins(0.2, 170028.9373229776, dof=1)
     normal_force = 5.297411207043983
     top = 798.8911377026084
-    curve = fd.analysis.response_curve(
-        chain,
-        contact,
-        normal_force,
-        (36.071170520561765, top),
-        force_amplitude=1.0,
-        harmonics=9,
-        stability=False,
-    )
+    curve = _scanned_curve(chain, contact, normal_force, (36.071170520561765, top))
     assert curve.status.startswith(f"left the range at {top:g}")
     assert curve.parameters["hops"] >= 1 and curve.fold_omega.size == 0
     # the hop lands 1e-5 on, stuck; before it the damper slips at a few samples
@@ -514,16 +505,7 @@ def test_a_point_no_step_gets_beyond_is_passed_by_a_fixed_frequency_solve():
     assert curve.balance.stick_fraction[hop, 0] == 1.0 > curve.balance.stick_fraction[hop - 1, 0]
     before = np.flatnonzero((curve.omega > 125.0) & (curve.omega < 131.09))
     around = np.r_[before[:: max(before.size // 4, 1)], hop : hop + 5]
-    sweep = fd.frequency_sweep(
-        chain,
-        contact,
-        fd.laws.Passive(normal_force),
-        curve.omega[around],
-        force_amplitude=1.0,
-        jobs=1,
-        progress=False,
-        steps_per_period=400,
-    )
+    sweep = _exact_sweep(chain, contact, normal_force, curve.omega[around])
     assert sweep.converged.all()
     error = np.abs(sweep.receptance / curve.balance.receptance[around] - 1)
     stuck = curve.balance.stick_fraction[around, 0] == 1.0
@@ -538,42 +520,16 @@ def test_a_corner_does_not_turn_the_path_back_down_its_own_curve():
     # marked at 55.21 rad/s; exact sweeps up and down there agree: no fold). A corner now
     # keeps the frequency going the way it went: the curve reaches the end, its frequencies
     # rising, and meets exact steady states around the old turn to the truncation's 1e-3
-    chain = fd.Chain(
-        masses=[1.0, 0.26125407879162577],
-        coupling_stiffness=[15194.173789831266],
-        coupling_damping=[0.0],
-        ground_stiffness=[1e4, 0.0],
-        ground_damping=[2 * 0.0017400054043774362 * np.sqrt(1e4), 0.0],
-    )
+    chain = _two_mass_chain(0.26125407879162577, 15194.173789831266, 0.0017400054043774362)
     contact = fd.Jenkins(0.2, 26899.15665258245, dof=0)
     normal_force = 0.10103332560510722
     top = 669.8086953087741
-    curve = fd.analysis.response_curve(
-        chain,
-        contact,
-        normal_force,
-        (43.83538728028629, top),
-        force_amplitude=1.0,
-        excitation_dof=1,
-        harmonics=9,
-        stability=False,
-    )
+    curve = _scanned_curve(chain, contact, normal_force, (43.83538728028629, top), 1)
     assert curve.status.startswith(f"left the range at {top:g}")
     assert (np.diff(curve.omega) > 0).all() and curve.fold_omega.size == 0
     around = np.flatnonzero((curve.omega > 50.0) & (curve.omega < 60.0))
     assert around.size >= 4
-    sweep = fd.frequency_sweep(
-        chain,
-        contact,
-        fd.laws.Passive(normal_force),
-        curve.omega[around],
-        force_amplitude=1.0,
-        excitation_dof=1,
-        direction="both",
-        jobs=1,
-        progress=False,
-        steps_per_period=400,
-    )
+    sweep = _exact_sweep(chain, contact, normal_force, curve.omega[around], 1, "both")
     assert sweep.converged.all() and sweep.down.converged.all()
     assert sweep.coexisting_responses(tolerance=1e-6) == []
     np.testing.assert_allclose(
