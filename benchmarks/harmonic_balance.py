@@ -6,8 +6,8 @@ The placeholder rig of the Coelho study (m = 1 kg, k = 2.5e4 N/m, zeta = 0.01, J
 damper mu = 0.2, kt = 5e4 N/m) with a constant normal force, swept over 0.5-2 omega_n at
 F0 = 1 N, in this process: fricdamp.frequency_sweep (exact shooting, jobs = 1, 400 steps a
 period) is the baseline; fricdamp.analysis.harmonic_balance with H = 1, 3, 7 and 15
-harmonics (default AFT samples) is timed against it, and its receptance compared with the
-exact one (largest relative difference over the sweep).
+harmonics (the default grid bracketing the loop's transitions) is timed against it, and
+its receptance compared with the exact one (largest relative difference over the sweep).
 """
 
 from __future__ import annotations
@@ -53,7 +53,7 @@ def main():
         elapsed = time.perf_counter() - start
         error = np.max(np.abs(balance.receptance / exact.receptance - 1))
         print(
-            f"   harmonic balance H = {harmonics:2d} ({balance.samples} samples): {elapsed:.2f} s "
+            f"   harmonic balance H = {harmonics:2d} (grid {balance.samples}): {elapsed:.2f} s "
             f"(exact / balance time {baseline / elapsed:4.2f}), receptance within {error:.1e} "
             f"of the exact ({int(balance.converged.sum())} converged)"
         )

@@ -3,14 +3,16 @@ turbomachinery friction-damping literature, beside the exact time-domain steady 
 
 The response is sought as a truncated Fourier series x(t) = a_0 + sum_k (a_k cos k w t +
 b_k sin k w t), k = 1..H. The linear structure is balanced harmonic by harmonic; the
-contacts' friction forces are computed in the time domain from the series (alternating
-frequency-time, AFT: Cameron and Griffin 1989): each Jenkins element's force history is
-marched exactly over the sampled deformation (two periods, the second kept), then
-projected back onto the harmonics. Newton's method (MINPACK's hybrj through
-scipy.optimize.root) uses the exact Jacobian of that sampled map: a stuck sample's force
-is the slip limit at the sample where it stuck plus kt times the deformation since, so its
-derivative is kt times the difference of the two samples' Fourier rows (Petrov and Ewins
-2003); a slipping sample's is zero.
+contacts' friction forces are computed in the time domain from the series and projected
+back onto the harmonics (alternating frequency-time, AFT: Cameron and Griffin 1989), here
+without sampling error: each Jenkins element's hysteresis loop under the truncated
+series is resolved exactly (its stick-slip transitions located on the series) and the
+force's Fourier coefficients are integrated in closed form, with their exact Jacobian (the
+analytical friction elements of Petrov and Ewins 2003; sim.aft). So the balance is the
+Galerkin solution of the H harmonics to rounding, and its residual is smooth except where
+the loop's pattern of stick and slip phases changes (a slip phase appearing or vanishing:
+there the Jacobian jumps, a corner of a response curve). Newton's method is MINPACK's
+hybrj through scipy.optimize.root.
 
 It approximates what :func:`fricdamp.steady_state` solves exactly: with one harmonic it is
 the describing-function (equivalent stiffness and damping) solution of Griffin (1980); the
@@ -36,7 +38,7 @@ from .._records import unit as _unit
 from .._validate import array_1d, dof_index, positive
 from ..errors import ParameterError
 from ..models import GROUND, Chain, Jenkins, Oscillator, Structure
-from ..sim.aft import jenkins_histories
+from ..sim.aft import jenkins_loops
 
 
 @dataclass(frozen=True)
@@ -57,12 +59,12 @@ class HarmonicBalance:
     phase: np.ndarray = _unit("rad", "angle of the receptance or transmissibility")
     friction_force_max: np.ndarray = _unit("N", "largest |friction force|, per contact")
     energy_per_cycle: np.ndarray = _unit("J", "friction work per period, per contact")
-    stick_fraction: np.ndarray = _unit("1", "fraction of the samples stuck, per contact")
+    stick_fraction: np.ndarray = _unit("1", "fraction of the period stuck, per contact")
     converged: np.ndarray = _unit("", "the balance residual is below the tolerance")
     residual: np.ndarray = _unit("1", "largest residual over the forcing's force scale")
     iterations: np.ndarray = _unit("1", "residual evaluations")
     harmonics: int = _unit("1", "harmonics H kept")
-    samples: int = _unit("1", "time samples per period of the AFT")
+    samples: int = _unit("1", "grid angles per period that bracket the loop's transitions")
     force_amplitude: float = _unit("N", "NaN under base motion")
     base_amplitude: float = _unit("m", "NaN under a force")
     dof: int = _unit("", "the response dof of receptance and amplitude")
@@ -131,10 +133,12 @@ def harmonic_balance(
         Harmonics H kept (>= 1; 1 is the describing-function solution). No default: the
         truncation sets the accuracy.
     samples : int, optional
-        Time samples per period for the AFT (default 64 H, at least 128; at least 4 H). The
-        sampled hysteresis loop's kinks put an error of about 1 / samples^2 on the
-        harmonics (one harmonic of the Coelho-type oscillator: 6e-4 at 128 samples, 3e-5
-        at 512, 5e-6 at 2048 against the describing function).
+        Grid angles per period on which the loop's stick-slip transitions are bracketed
+        before they are located on the series (default 64 H, at least 128; at least 4 H);
+        the forces are integrated exactly whatever it is. Only a stick or slip phase
+        shorter than one grid interval can be missed (as a sampled AFT misses it). Until
+        session 19 the loop was sampled here, which put an error of about 1 / samples^2 on
+        the harmonics (6e-4 at 128 samples on the Coelho-type oscillator).
     dof : int
         Response dof of ``receptance`` and ``amplitude``.
     tolerance : float
@@ -183,7 +187,6 @@ class _Problem:
     h: int
     samples: int
     basis: np.ndarray  # (samples, width): x(theta_j) = basis[j] @ a
-    projection: np.ndarray  # (width, samples)
     connection: np.ndarray
     kt: np.ndarray
     limit: np.ndarray
@@ -264,9 +267,7 @@ class _Problem:
         """This problem truncated to h harmonics (the AFT samples kept)."""
         width = 2 * h + 1
         basis = _basis(h, 2 * np.pi * np.arange(self.samples) / self.samples)
-        return replace(
-            self, h=h, basis=basis, projection=np.linalg.pinv(basis), offset=self.offset[:, :width]
-        )
+        return replace(self, h=h, basis=basis, offset=self.offset[:, :width])
 
     def omega_derivative(self, x, omega) -> np.ndarray:
         """d residual / d omega at x (N s/rad): the balance matrix and the loading are
@@ -278,9 +279,7 @@ class _Problem:
 
     def friction(self, x):
         """_friction of these dampers at dof coefficients x."""
-        return _friction(
-            x, self.connection, self.offset, self.basis, self.projection, self.kt, self.limit
-        )
+        return _friction(x, self.connection, self.offset, self.basis, self.kt, self.limit)
 
     def linear_start(self, omega) -> np.ndarray:
         """The solution with every damper stuck at omega."""
@@ -300,8 +299,8 @@ class _Problem:
         for omega, (x, evaluations) in zip(omegas, rows, strict=True):
             value, _ = self.residual(x, omega)
             worst = float(np.max(np.abs(value)) / self.scale)
-            _, _, u, forces, stuck = self.friction(x)
-            solved.append((x.reshape(n, width), worst, evaluations, u, forces, stuck))
+            loops = self.friction(x)[5:]  # work, stuck fraction, largest force per contact
+            solved.append((x.reshape(n, width), worst, evaluations, *loops))
         rows = solved
         dof, force, base = self.dof, self.force, self.base
         coefficients = np.array([r[0] for r in rows]).reshape(len(rows), n, width)
@@ -312,9 +311,6 @@ class _Problem:
         response = receptance if base is None else transmissibility
         fine = _basis(self.h, np.linspace(0.0, 2 * np.pi, 16 * width + 200, endpoint=False))
         amplitude = [float(np.max(np.abs(fine @ r[0][dof]))) for r in rows]
-        energy = np.array(
-            [[_loop_work(u_c, f_c) for u_c, f_c in zip(r[3], r[4], strict=True)] for r in rows]
-        ).reshape(len(rows), len(self.contacts))
         contacts = len(self.contacts)
         return HarmonicBalance(
             omega=np.asarray(omegas, dtype=float),
@@ -323,13 +319,9 @@ class _Problem:
             transmissibility=transmissibility,
             amplitude=np.array(amplitude),
             phase=np.angle(response),
-            friction_force_max=np.array([np.max(np.abs(r[4]), axis=1) for r in rows]).reshape(
-                len(rows), contacts
-            ),
-            energy_per_cycle=energy,
-            stick_fraction=np.array([np.mean(r[5], axis=1) for r in rows]).reshape(
-                len(rows), contacts
-            ),
+            friction_force_max=np.array([r[5] for r in rows]).reshape(len(rows), contacts),
+            energy_per_cycle=np.array([r[3] for r in rows]).reshape(len(rows), contacts),
+            stick_fraction=np.array([r[4] for r in rows]).reshape(len(rows), contacts),
             converged=np.array([r[1] <= tolerance for r in rows], dtype=bool),
             residual=np.array([r[1] for r in rows], dtype=float),
             iterations=np.array([r[2] for r in rows], dtype=int),
@@ -396,7 +388,6 @@ def _problem(
         h=h,
         samples=samples,
         basis=basis,
-        projection=np.linalg.pinv(basis),  # exact for the sampled harmonics
         connection=connection,
         kt=kt,
         limit=limit,
@@ -488,22 +479,21 @@ def _rotation(k, omega, width) -> np.ndarray:
     return rotation
 
 
-def _friction(coefficients, connection, offset, basis, projection, kt, limit):
+def _friction(coefficients, connection, offset, basis, kt, limit):
     """The dampers' force harmonics on the dofs (n width), their Jacobian on the dof
-    harmonics (n width x n width), and per damper the sampled deformations, forces and
-    stuck flags, for dof coefficients (n width) and each damper's deformation offset
-    (contacts, width)."""
+    harmonics (n width x n width), and per damper the deformations and forces at the grid
+    angles of ``basis`` (contacts, samples), the stuck flags there, the friction work per
+    cycle (J), the stuck fraction of the cycle and the largest |force| (N), for dof
+    coefficients (n width) and each damper's deformation offset (contacts, width)."""
     width = basis.shape[1]
     deformation = connection @ coefficients.reshape(-1, width) - offset  # (contacts, width)
-    u = deformation @ basis.T  # (contacts, samples)
-    forces, jacobian, stuck = _jenkins(u, kt, limit, basis)
-    harmonics = forces @ projection.T  # (contacts, width)
-    derivative = np.einsum("ws,csv->cwv", projection, jacobian)  # (contacts, width, width)
+    loops = _jenkins(deformation, kt, limit, basis)
+    harmonics, derivative = loops[0], loops[1]
     # each damper's force enters its dofs' balance with its connection row's signs
     vector = (connection.T @ harmonics).reshape(-1)
     matrix = np.einsum("ci,cj,cwv->iwjv", connection, connection, derivative)
     size = vector.size
-    return vector, matrix.reshape(size, size), u, forces, stuck
+    return (vector, matrix.reshape(size, size), deformation @ basis.T, *loops[2:])
 
 
 def _basis(h: int, theta: np.ndarray) -> np.ndarray:
@@ -514,35 +504,35 @@ def _basis(h: int, theta: np.ndarray) -> np.ndarray:
     return np.column_stack(columns)
 
 
-def _jenkins(u, kt, limit, basis):
-    """Periodic force histories of Jenkins elements under sampled periodic deformations u
-    (contacts, samples), marched from the sample of the largest deformation, where an
-    element that slips at all is on its slip limit (a play operator at a global maximum
-    after a global minimum), so one period is already periodic. Returns forces
-    (contacts, samples), d force / d deformation harmonics (contacts, samples, width) and
-    stuck flags. A stuck sample's force is its stick-onset force plus kt (u - u_onset):
-    derivative kt (basis[j] - basis[onset]); slipping: zero. An element that never slips
-    holds kt (u - mean u) (its slider at the mean deformation). Compiled (sim.aft)."""
-    contacts, count = u.shape
+def _jenkins(deformation, kt, limit, basis):
+    """Exact periodic force of Jenkins elements under deformation series (contacts, width):
+    (harmonics (contacts, width), their derivative on the deformation's (contacts, width,
+    width), forces and stuck flags at the grid angles of basis (contacts, samples), work per
+    cycle J, stuck fraction, largest |force| N, per contact). The hysteresis loop of the
+    truncated series is resolved exactly (transitions located on the series, the force's
+    Fourier integrals in closed form; Petrov and Ewins 2003); the grid only brackets the
+    transitions. Compiled (sim.aft.jenkins_loops)."""
+    contacts, width = deformation.shape
+    count = basis.shape[0]
+    harmonics = np.empty((contacts, width))
+    derivative = np.empty((contacts, width, width))
     forces = np.empty((contacts, count))
-    jacobian = np.empty((contacts, count, basis.shape[1]))
     stuck = np.empty((contacts, count), dtype=np.bool_)
-    jenkins_histories(
-        np.ascontiguousarray(u, dtype=float),
+    work, fraction, largest = np.empty(contacts), np.empty(contacts), np.empty(contacts)
+    jenkins_loops(
+        np.ascontiguousarray(deformation, dtype=float),
         np.ascontiguousarray(kt, dtype=float),
         np.ascontiguousarray(limit, dtype=float),
         np.ascontiguousarray(basis),
+        harmonics,
+        derivative,
         forces,
-        jacobian,
         stuck,
+        work,
+        fraction,
+        largest,
     )
-    return forces, jacobian, stuck
-
-
-def _loop_work(u, f) -> float:
-    """Friction work over the sampled period: the loop integral of f du (trapezoids)."""
-    du = np.roll(u, -1) - u
-    return float(np.sum(0.5 * (f + np.roll(f, -1)) * du))
+    return harmonics, derivative, forces, stuck, work, fraction, largest
 
 
 def _linear_start(matrix, load, connection, kt, width, offset):

@@ -46,7 +46,6 @@ from .harmonic_balance import (
     _dampers,
     _friction,
     _harmonic_settings,
-    _loop_work,
     _rotation,
 )
 
@@ -78,7 +77,7 @@ class NonlinearMode:
         "J", "energy the negative damping xi M puts in per cycle (= friction + viscous)"
     )
     viscous_energy_per_cycle: np.ndarray = _unit("J", "work of the structure's damping C per cycle")
-    stick_fraction: np.ndarray = _unit("1", "fraction of the samples stuck, per contact")
+    stick_fraction: np.ndarray = _unit("1", "fraction of the period stuck, per contact")
     converged: np.ndarray = _unit("", "the balance residual is below the tolerance")
     residual: np.ndarray = _unit("1", "largest relative residual")
     iterations: np.ndarray = _unit("1", "residual evaluations (steps to this amplitude)")
@@ -88,7 +87,7 @@ class NonlinearMode:
     mode: int = _unit("", "mode number (0: lowest) of the structure with dampers stuck")
     phase_dof: int = _unit("", "dof whose first-harmonic sine coefficient is zero")
     harmonics: int = _unit("1", "harmonics H kept")
-    samples: int = _unit("1", "time samples per period of the AFT")
+    samples: int = _unit("1", "grid angles per period that bracket the loop's transitions")
     parameters: dict = _unit("", "what produced the result")
     version: str = _unit("", "fricdamp version")
 
@@ -376,7 +375,8 @@ def nonlinear_mode(
     mode : int
         Which mode, counted from the lowest of the structure with its loaded dampers stuck.
     samples : int, optional
-        AFT samples per period (default 64 H, at least 128).
+        Grid angles per period that bracket the hysteresis loop's transitions (default
+        64 H, at least 128); the loop itself is integrated exactly (as harmonic_balance).
     phase_dof : int, optional
         The dof whose first-harmonic sine coefficient is held at zero (default: the
         largest entry of the stuck mode shape).
@@ -418,7 +418,6 @@ def nonlinear_mode(
     size = n * width
     theta = 2 * np.pi * np.arange(samples) / samples
     basis = _basis(h, theta)
-    projection = np.linalg.pinv(basis)
     offset = np.zeros((len(contacts), width))
     omega0 = linear_frequency
     force_scale = omega0**2 * float(np.max(np.diag(mass)))
@@ -437,7 +436,7 @@ def nonlinear_mode(
         x = y[:size] * q
         omega, xi = y[size] * omega0, y[size + 1] * omega0
         matrix = _balance_matrix(mass, stiffness, damping - xi * mass, omega, h)
-        forces, jacobian, *_ = _friction(x, connection, offset, basis, projection, kt, limit)
+        forces, jacobian, *_ = _friction(x, connection, offset, basis, kt, limit)
         value = np.empty(size + 2)
         jac = np.zeros((size + 2, size + 2))
         value[:size] = (matrix @ x + forces) / (q * force_scale)
@@ -537,11 +536,11 @@ def nonlinear_mode(
         )
 
     for c_row, omega, xi_value in zip(coefficients, frequency, xi, strict=True):
-        _, _, u, forces, stuck_flags = _friction(
-            c_row.reshape(-1), connection, offset, basis, projection, kt, limit
-        )
-        energy.append([_loop_work(u_c, f_c) for u_c, f_c in zip(u, forces, strict=True)])
-        stick.append(np.mean(stuck_flags, axis=1))
+        work, stuck_fraction = _friction(c_row.reshape(-1), connection, offset, basis, kt, limit)[
+            5:7
+        ]
+        energy.append(work)
+        stick.append(stuck_fraction)
         dissipation.append(xi_value * rate_integral(mass, c_row, omega))
         viscous.append(rate_integral(damping, c_row, omega))
     first = coefficients[:, :, 1] - 1j * coefficients[:, :, 2]

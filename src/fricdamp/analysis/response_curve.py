@@ -12,8 +12,9 @@ coefficient, reset to the current point's wherever that has grown or shrunk by a
 t the unit tangent, from the
 null vector of [dR/da, dR/domega], oriented along the previous one). Folds are where the
 frequency turns back from point to point, each located at the extremum of the parabola
-through the three points around it (over the arclength). Where the sampled stick-slip
-pattern of the AFT changes, the balance's Jacobian jumps: the curve has a corner there
+through the three points around it (over the arclength). Where the stick-slip pattern of
+a damper's loop changes (a slip phase appears or vanishes; the loops are integrated
+exactly, see harmonic_balance), the balance's Jacobian jumps: the curve has a corner there
 (at a damper's onset of slip, the stuck branch ends at an angle). A turn of the tangent
 that does not shrink over three halvings of the step is such a corner: it is turned in
 one step, and the way on is oriented along the chord (away from the corner), not by the
@@ -21,12 +22,13 @@ old tangent, which beyond a corner says nothing of it; a corner whose way on wou
 the frequency back is not turned (a fold of these curves is a smooth turn). A corner
 sharper than a right angle stops every corrector along the old tangent (the hyperplane
 ahead never meets the way on): where no step converges, the path goes on along the
-tangent beyond the kink if that carries the frequency on towards the end of the range and
-the corrector lands further from the path (forward only: a fold at a corner is not
-followed). Where even that fails, the balance is solved at fixed frequencies 1e-5, 1e-4
-and 1e-3 further on and the path goes on from the first that converges near the point
-(``parameters["hops"]`` counts these): at a damper's onset of slip, with one AFT sample
-slipping, the Jacobian can be singular to rounding.
+tangent beyond the kink if that carries the frequency on towards the end of the range
+(steps of 1, 4, ... 4^6 times the smallest along it, the corrector at the predicted
+frequency, kept where it lands within half the step of the prediction, further from the
+path; forward only: a fold at a corner is not followed). Where even that fails, the
+balance is solved at fixed frequencies 1e-5, 1e-4 and 1e-3 further on and the path goes
+on from the first that converges near the point (``parameters["hops"]`` counts these; a
+damper that stops slipping on a two-mass chain, where no step converges).
 
 Stability is not a harmonic-balance result: each point is polished into the exact orbit
 at its frequency (``steady_state`` by shooting, started from the balance's orbit with its
@@ -67,6 +69,9 @@ MAX_TURN = 0.15
 CORNER_HALVINGS = 3
 #: the smallest step, relative to the first, before the continuation gives up
 MIN_STEP_FACTOR = 1e-5
+#: past a corner sharper than a right angle (_sharp_corner), steps of 4^k times the
+#: smallest, k = 0 .. SHARP_TRIES, are tried along the way on
+SHARP_TRIES = 6
 #: the amplitude scale of the unknowns follows the curve: it is reset to the current
 #: point's largest coefficient when that has grown or shrunk by more than this factor
 RESCALE = 4.0
@@ -96,8 +101,7 @@ class ResponseCurve:
     omega_slope: np.ndarray = _unit(
         "1",
         "the unit tangent's frequency component per point, in the scaled unknowns of its "
-        "step (changes sign at a fold, and may at a kink of the sampled stick-slip "
-        "pattern)",
+        "step (changes sign at a fold, and may at a corner of the stick-slip pattern)",
     )
     fold_omega: np.ndarray = _unit("rad/s", "the folds' frequencies (turning points)")
     fold_amplitude: np.ndarray = _unit("m", "max |x| of dof at each fold (interpolated)")
@@ -370,9 +374,9 @@ def response_curve(
                 # the turn did not shrink as the step was halved, as a smooth curve's
                 # would: a corner (a damper's onset of slip ends the stuck, linear branch
                 # at an angle), turned in one step, the frequency going on the way it went
-                # (a corner that turned it back, at a kink of the sampled stick pattern,
-                # sent a two-mass chain's path back down its own curve to the start; a
-                # fold of these curves is a smooth turn, not a corner)
+                # (a corner that turned it back, at a kink of the sampled AFT's stick
+                # pattern, sent a two-mass chain's path back down its own curve to the
+                # start; a fold of these curves is a smooth turn, not a corner)
                 accepted = True
                 corners += 1
                 rejected_turn, rejected_step, steady_turns = None, np.inf, 0
@@ -524,13 +528,15 @@ def _correct(jacobian, predicted, t, tolerance):
 
 
 def _sharp_corner(jacobian, tangent, y, t, previous, h, tolerance):
-    """A step of h past a corner the corrector along t cannot turn: along the unit tangent
-    t2 of the residual beyond it (at y + h t), oriented to carry the frequency on the way t
-    does; (y_new, t2, iterations) if the corrector converges there to a point further from
-    the point before y (previous, in y's scaled unknowns) than y is, else None. Only
-    forward in frequency: turned the other way (a fold at the corner), a two-mass chain's
-    path ran back to its start frequency, which no forced response curve of these
-    dampers was seen to do."""
+    """A step past a corner the corrector along t cannot turn: along the unit tangent t2 of
+    the residual beyond it (at y + h t), oriented to carry the frequency on the way t does;
+    (y_new, its tangent, iterations) for the first step of h, 4 h, ... 4^SHARP_TRIES h
+    whose corrector at the predicted frequency converges within half the step of the
+    prediction, with a tangent there within 60 degrees of t2 and further from the point
+    before y (previous, in y's scaled unknowns) than y is; else None. Only forward in
+    frequency: turned the other way (a fold at the corner), a two-mass chain's path ran back
+    to its start frequency, which no forced response curve of these dampers was seen to do.
+    """
     size = y.size - 1
     _, full = jacobian(y + h * t)
     direction = tangent(full, t)
@@ -538,17 +544,32 @@ def _sharp_corner(jacobian, tangent, y, t, previous, h, tolerance):
         direction = -direction
     if direction[size] * t[size] <= 0:
         return None
-    corrected = _correct(jacobian, y + h * direction, direction, tolerance)
-    if corrected is None or np.linalg.norm(corrected[0] - previous) <= np.linalg.norm(y - previous):
-        return None
-    y_new = corrected[0]
-    _, full = jacobian(y_new)
-    t_new = tangent(full, direction)
-    # on beyond the corner: the frequency carried on by the step and by the tangent there
-    # (a corrector that fell back onto the way in, its tangent reversed, is no way on)
-    if (y_new[size] - y[size]) * t[size] <= 0 or t_new[size] * t[size] <= 0:
-        return None
-    return y_new, t_new, corrected[1]
+    # at the predicted frequency (the way on carries it forward, so the curve is a graph
+    # over it there); a hyperplane across the way on also cuts the way in a few steps
+    # back, where the corrector landed (a two-mass chain, a turn of 98 degrees), and so
+    # may the frequency's plane near the corner (landing on the way in, tangent reversed):
+    # the step grows until the corrector meets the prediction
+    frequency = np.zeros(size + 1)
+    frequency[size] = 1.0
+    for tries in range(SHARP_TRIES + 1):
+        length = h * 4.0**tries
+        predicted = y + length * direction
+        corrected = _correct(jacobian, predicted, frequency, tolerance)
+        if corrected is None or np.linalg.norm(corrected[0] - predicted) > 0.5 * length:
+            continue
+        y_new = corrected[0]
+        if np.linalg.norm(y_new - previous) <= np.linalg.norm(y - previous):
+            continue
+        _, full = jacobian(y_new)
+        t_new = tangent(full, direction)
+        # on beyond the corner: the frequency carried on by the step and by the tangent
+        # there, the tangent the way on's
+        if (y_new[size] - y[size]) * t[size] <= 0 or t_new[size] * t[size] <= 0:
+            continue
+        if t_new @ direction < 0.5:
+            continue
+        return y_new, t_new, corrected[1]
+    return None
 
 
 def _hop(problem, jacobian, tangent, y, size, a_scale, omega_scale, direction, tolerance):
@@ -557,10 +578,11 @@ def _hop(problem, jacobian, tangent, y, size, a_scale, omega_scale, direction, t
     point's coefficients; (y_new, its tangent carrying the frequency on, evaluations) for
     the first that converges and moved the scaled coefficients at most HOP_REACH times the
     scaled frequency step (a slope of under 89 degrees: the same branch, not the far side
-    of a fold), else None. At a damper's onset of slip the balance's sampled stick pattern
-    changes one sample at a time: on a two-mass chain the Jacobian with one slipping sample
-    of 288 was singular to 6e-7, the tangent turned back there and no corrector converged,
-    while a fixed-frequency solve 1e-5 further on landed on the stuck branch."""
+    of a fold), else None. On a two-mass chain whose damper stops slipping at 131.1 rad/s
+    no corrector converged past that point (with the sampled AFT of session 18 one of 288
+    samples slipped there and the Jacobian was singular to 6e-7; with exact loops still no
+    step converges), while a fixed-frequency solve 1e-5 further on lands on the stuck
+    branch."""
     x = y[:size] * a_scale
     omega = y[size] * omega_scale
     for relative in HOP_STEPS:
@@ -591,8 +613,8 @@ def _folds(arclength, omegas, amplitudes):
     change sign): the point before each fold, the fold's frequency (in the unit of
     omegas: the extremum of the parabola through the three points around it, over the
     arclength) and its max |x| (amplitudes interpolated linearly to that arclength). The
-    tangent's frequency component alone is not used: at a point where the sampled
-    stick-slip pattern changes it can change sign while the frequency goes on."""
+    tangent's frequency component alone is not used: at a corner of the stick-slip
+    pattern it can change sign while the frequency goes on."""
     steps = np.diff(omegas)
     turns = np.flatnonzero(np.sign(steps[:-1]) * np.sign(steps[1:]) < 0) + 1  # middle point
     index, fold_omega, fold_amplitude = [], [], []
@@ -608,8 +630,9 @@ def _folds(arclength, omegas, amplitudes):
             amplitudes[before] + fraction * (amplitudes[before + 1] - amplitudes[before])
         )
         index.append(before)
-    # two neighbouring folds at the same frequency (to 1e-6) are an S of no width: the
-    # balance's sampled stick-slip pattern changing by one sample, not two folds
+    # two neighbouring folds at the same frequency (to 1e-6) are an S of no width: a
+    # corner of the stick-slip pattern (with the sampled AFT, one sample's stick flag
+    # changing), not two folds
     keep = np.ones(len(fold_omega), dtype=bool)
     for k in range(len(fold_omega) - 1):
         if keep[k] and abs(fold_omega[k + 1] - fold_omega[k]) <= 1e-6 * abs(fold_omega[k]):
@@ -634,7 +657,7 @@ def _exact_orbit(problem, x, omega, steps_per_period, tolerance) -> tuple[float,
     k = np.arange(1, problem.h + 1)
     x0 = coefficients @ at_zero
     v0 = omega * (coefficients[:, 2::2] @ k)  # d/dt of b_k sin(k w t) at t = 0
-    _, _, u, forces, _ = problem.friction(x)
+    _, _, u, forces, *_ = problem.friction(x)
     # f = kt (u - s): the slider where the AFT has it at theta = 0
     sliders = u[:, 0] - forces[:, 0] / problem.kt
     laws = [Passive(float(value)) for value in problem.normals]

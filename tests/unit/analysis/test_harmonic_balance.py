@@ -24,8 +24,10 @@ describing_function = jenkins_describing_function
 
 
 def test_one_harmonic_is_the_describing_function_solution():
-    # the AFT samples the hysteresis loop: its kinks put an error of about 1 / samples^2 on
-    # the first harmonic (measured 5.8e-4 at 128 samples, 3.1e-5 at 512, 4.7e-6 at 2048)
+    # the hysteresis loop is integrated exactly (transitions located on the series), so
+    # one harmonic is Griffin's closed form to rounding whatever the grid that brackets the
+    # transitions (the sampled AFT of sessions 12-18 measured 5.8e-4, 3.1e-5 and 4.7e-6 at
+    # 128, 512 and 2048 samples)
     kt, limit = DAMPER.tangential_stiffness, DAMPER.friction_coefficient * NORMAL
     omegas = np.linspace(0.8, 1.8, 9) * WN
     expected = []
@@ -37,15 +39,95 @@ def test_one_harmonic_is_the_describing_function_solution():
 
         amplitude = brentq(mismatch, 1e-9, 1.0, xtol=1e-15)  # one root on this grid
         expected.append(1.0 / (dynamic + describing_function(amplitude, kt, limit)))
-    errors = []
-    for samples in (128, 512, 2048):
+    for samples in (4, 16, 128, 2048):
         balance = harmonic_balance(
             PLANT, DAMPER, NORMAL, omegas, force_amplitude=1.0, harmonics=1, samples=samples
         )
         assert balance.converged.all()
-        errors.append(np.max(np.abs(balance.receptance / np.array(expected) - 1)))
-    assert errors[0] > 5 * errors[1] > 25 * errors[2]
-    assert errors[2] < 1e-5
+        np.testing.assert_allclose(balance.receptance, expected, rtol=1e-9)
+        # the friction work is the loop's: pi times the describing function's damping part
+        # times the amplitude squared
+        amplitudes = np.abs(balance.receptance)
+        damping = np.array([describing_function(a, kt, limit).imag for a in amplitudes])
+        np.testing.assert_allclose(
+            balance.energy_per_cycle[:, 0], np.pi * damping * amplitudes**2, rtol=1e-9
+        )
+
+
+def _play_operator(coefficients, kt, limit, samples=2**18):
+    """Fourier coefficients, work per cycle and stuck fraction of a Jenkins element's force
+    under the series' deformation, by marching the play operator over a fine uniform grid
+    (each sample's force the previous plus kt du, clipped to the limit; started at the
+    global maximum, where the force is the upper limit); trapezoid sums. Independent of the
+    exact integration (no transitions located), accurate to about 1 / samples^2."""
+    h = (coefficients.size - 1) // 2
+    theta = 2 * np.pi * np.arange(samples) / samples
+    basis = _basis(h, theta)
+    u = basis @ coefficients
+    first = int(np.argmax(u))
+    force, forces, stuck = limit, np.empty(samples), np.empty(samples, dtype=bool)
+    for step in range(1, samples + 1):
+        j = (first + step) % samples
+        trial = force + kt * (u[j] - u[j - 1])
+        force = min(max(trial, -limit), limit)
+        forces[j], stuck[j] = force, abs(trial) < limit
+    harmonics = 2 * basis.T @ forces / samples
+    harmonics[0] /= 2
+    work = np.sum(0.5 * (forces + np.roll(forces, -1)) * (np.roll(u, -1) - u))
+    return harmonics, work, stuck.mean()
+
+
+@pytest.mark.parametrize("seed", range(4))
+def test_the_force_harmonics_are_the_play_operators(seed):
+    """Random multi-harmonic deformations (several stick-slip phases a cycle): the exact
+    integration against a fine-grid play operator, and the Jacobian against central
+    differences of the exact harmonics."""
+    rng = np.random.default_rng(seed)
+    h = (1, 3, 5, 9)[seed]
+    coefficients = np.zeros(2 * h + 1)
+    coefficients[0], coefficients[1] = 1e-6, 1e-4
+    coefficients[2] = 3e-5 * rng.standard_normal()
+    if h > 1:
+        orders = np.repeat(np.arange(2, h + 1), 2)
+        coefficients[3:] = 2e-5 * rng.standard_normal(2 * h - 2) / orders**1.5
+    kt, limit = np.array([5e4]), np.array([0.4 * rng.uniform(0.3, 1.5)])
+    basis = _basis(h, 2 * np.pi * np.arange(64 * h + 64) / (64 * h + 64))
+    harmonics, jacobian, _, _, work, stuck, largest = _jenkins(coefficients[None], kt, limit, basis)
+    assert 0.1 < stuck[0] < 0.9 and largest[0] == limit[0]  # both stick and slip
+    expected, expected_work, expected_stuck = _play_operator(coefficients, kt[0], limit[0])
+    np.testing.assert_allclose(harmonics[0], expected, atol=1e-8 * limit[0])
+    np.testing.assert_allclose(work[0], expected_work, rtol=1e-8)
+    assert abs(stuck[0] - expected_stuck) < 1e-4
+    for column in range(coefficients.size):
+        step = np.zeros(coefficients.size)
+        step[column] = 1e-10
+        upper = _jenkins((coefficients + step)[None], kt, limit, basis)[0]
+        lower = _jenkins((coefficients - step)[None], kt, limit, basis)[0]
+        numeric = (upper - lower)[0] / 2e-10
+        np.testing.assert_allclose(numeric, jacobian[0, :, column], atol=1e-8 * kt[0])
+
+
+def test_two_transitions_inside_one_grid_interval_are_both_found():
+    # the deformation of a scanned two-mass chain's balance (gross slip, odd harmonics):
+    # near 1.625 rad of the cycle u has two minima within one interval of the 576-angle
+    # grid, so a slip ends and starts again there; a bisection over the whole interval
+    # cycled between the two forever (the scan hung). Found by sub-intervals, the loop is
+    # the play operator's on the default grid and on grids 7.6 and 14 times coarser
+    coefficients = np.zeros(19)
+    coefficients[[1, 2, 5, 6, 9, 10, 13, 14, 17, 18]] = [
+        3.25386e-4, 1.05528e-2, 9.73632e-6, -7.64937e-6, -1.68217e-5, -5.4363e-4,
+        3.91928e-6, 4.24248e-6, -2.45794e-6, -1.4048e-6,
+    ]  # fmt: skip
+    kt, limit = np.array([6.85220866e4]), np.array([0.409236675])
+    expected, expected_work, expected_stuck = _play_operator(
+        coefficients, kt[0], limit[0], samples=2**20
+    )
+    for samples in (576, 76, 40):
+        basis = _basis(9, 2 * np.pi * np.arange(samples) / samples)
+        harmonics, _, _, _, work, stuck, _ = _jenkins(coefficients[None], kt, limit, basis)
+        np.testing.assert_allclose(harmonics[0], expected, atol=1e-8 * limit[0])
+        np.testing.assert_allclose(work[0], expected_work, rtol=1e-8)
+        assert abs(stuck[0] - expected_stuck) < 1e-4
 
 
 def test_the_free_and_the_stuck_damper_are_linear():
@@ -60,21 +142,6 @@ def test_the_free_and_the_stuck_damper_are_linear():
         stuck.receptance, linear_receptance(MASS, stiff, PLANT.damping, omegas), rtol=1e-10
     )
     assert stuck.stick_fraction.min() == 1.0 and free.friction_force_max.max() == 0.0
-
-
-def test_the_force_jacobian_is_the_derivative_of_the_sampled_forces():
-    h, samples = 5, 256
-    basis = _basis(h, 2 * np.pi * np.arange(samples) / samples)
-    coefficients = np.array([0.0, 1e-4, -3e-5, 2e-5, 1e-5, 0.0, 4e-6, 0.0, 0.0, 1e-6, 0.0])
-    kt, limit = np.array([5e4]), np.array([0.4])
-    forces, jacobian, stuck = _jenkins((basis @ coefficients)[None], kt, limit, basis)
-    assert 0.1 < stuck.mean() < 0.9  # both stick and slip
-    for column in range(coefficients.size):
-        step = np.zeros(coefficients.size)
-        step[column] = 1e-10
-        shifted, *_ = _jenkins((basis @ (coefficients + step))[None], kt, limit, basis)
-        numeric = (shifted - forces)[0] / 1e-10
-        np.testing.assert_allclose(numeric, jacobian[0, :, column], atol=1e-6 * kt[0])
 
 
 def test_harmonics_converge_to_the_exact_steady_state():
@@ -97,7 +164,8 @@ def test_harmonics_converge_to_the_exact_steady_state():
         )
         assert balance.converged.all()
         errors.append(np.max(np.abs(balance.receptance / exact.receptance - 1)))
-    # measured: 2.3e-2, 2.4e-3, 4.4e-4, 3.9e-5
+    # measured: 2.6e-2, 2.7e-3, 4.9e-4, 2.1e-5 (the sampled AFT before session 19: 2.3e-2,
+    # 2.4e-3, 4.4e-4, 3.9e-5)
     assert errors[0] > errors[1] > errors[2] > errors[3]
     assert errors[0] > 1e-2 and errors[3] < 1e-4
     np.testing.assert_allclose(balance.energy_per_cycle[:, 0], exact.energy_per_cycle, rtol=1e-3)
@@ -160,7 +228,7 @@ def test_support_motion_gives_the_transmissibility():
             PLANT, DAMPER, NORMAL, omegas, base_amplitude=1e-3, harmonics=harmonics
         )
         errors.append(np.max(np.abs(balance.transmissibility / exact.transmissibility - 1)))
-    # measured: 1.2e-3 with one harmonic, 3.9e-6 with fifteen
+    # measured: 1.2e-3 with one harmonic, 4.5e-6 with fifteen
     assert errors[0] > 5e-4 and errors[1] < 1e-5
     balance.plot()
 

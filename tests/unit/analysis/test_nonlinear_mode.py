@@ -33,8 +33,10 @@ def describing_function(amplitude):
 
 def test_one_harmonic_is_the_describing_function():
     # omega^2 = (k + Re D) / m; xi m = c + Im D / omega; zeta = xi / (2 omega)
+    # the loop integrated exactly: to rounding whatever the grid that brackets its
+    # transitions (the sampled AFT of sessions 13-18: 1.3e-6 at 2048 samples)
     errors = []
-    for samples in (128, 2048):
+    for samples in (4, 128, 2048):
         mode = nonlinear_mode(PLANT, DAMPER, NORMAL, AMPLITUDES, harmonics=1, samples=samples)
         assert mode.converged.all()
         d = np.array([describing_function(a) for a in mode.modal_amplitude])
@@ -46,8 +48,7 @@ def test_one_harmonic_is_the_describing_function():
                 np.max(np.abs(mode.damping_ratio / zeta - 1)),
             )
         )
-    # measured 1.3e-6 at 2048 samples (the AFT's sampled loop, as for harmonic_balance)
-    assert errors[1] < 1e-5 and errors[0] > 10 * errors[1]
+    assert max(errors) < 1e-11
     # from the stuck oscillator (sqrt 3 omega_n) towards the free one
     assert mode.frequency[0] == pytest.approx(np.sqrt(3) * WN, rel=1e-12)
     assert mode.frequency[-1] == pytest.approx(WN, rel=1e-4)
@@ -86,8 +87,10 @@ def test_the_negative_damping_puts_in_what_friction_and_viscosity_take_out():
     # a Jenkins loop at amplitude U >= slip: 4 mu N (U - mu N / kt) per cycle (first
     # harmonic dominant, so close to it)
     taken = mode.energy_per_cycle[:, 0] + mode.viscous_energy_per_cycle
-    # to the sampled loop's trapezoids against the harmonics (measured 6e-6 at 1024)
-    np.testing.assert_allclose(mode.dissipation_per_cycle, taken, rtol=2e-5)
+    # the loop's work integrated exactly, as the balance's harmonics are: the energy
+    # balance closes to the solver's tolerance (the sampled loop's trapezoids before
+    # session 19: 6e-6 at 1024 samples)
+    np.testing.assert_allclose(mode.dissipation_per_cycle, taken, rtol=1e-9)
     slipping = amplitudes > 10 * LIMIT / KT
     loop = 4 * LIMIT * (mode.amplitude[:, 0] - LIMIT / KT)
     np.testing.assert_allclose(mode.energy_per_cycle[slipping, 0], loop[slipping], rtol=1e-3)

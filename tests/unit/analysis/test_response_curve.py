@@ -86,8 +86,9 @@ def test_one_harmonic_curve_satisfies_the_describing_function():
     for omega, x in zip(curve.omega, amplitude, strict=True):
         describing = jenkins_describing_function(x, KT, limit)
         dynamic = STIFFNESS - MASS * omega**2 + 1j * oscillator.damping * omega + describing
-        # the sampled loop's kinks: about 5e-6 at 2048 samples (harmonic_balance's docstring)
-        assert abs(dynamic) * x == pytest.approx(1.0, rel=3e-5)
+        # the loop integrated exactly: to the corrector's tolerance (the sampled AFT before
+        # session 19: about 5e-6 at 2048 samples)
+        assert abs(dynamic) * x == pytest.approx(1.0, rel=1e-9)
         stuck += x <= limit / KT
         slipping += x > limit / KT
     assert stuck > 3 and slipping > 10
@@ -358,8 +359,9 @@ def test_curve_goes_on_past_a_corner_instead_of_back_along_itself():
     assert curve.parameters["corners"] >= 1 and curve.fold_omega.size == 0
     assert curve.balance.converged.all()
     # the primary's receptance against exact steady states at points on both sides of
-    # the onset, to the balance's truncation (the worst, at 0.932 omega_n: 3.7e-2 with
-    # H = 3, 1.2e-2 with 5, 2.2e-4 with 9)
+    # the onset, to the balance's truncation (the worst, at 0.927 omega_n: 5.8e-2 with
+    # H = 3, 5.2e-3 with 5, 1.8e-4 with 9; the sampled AFT before session 19 read 3.7e-2
+    # with H = 3 at 0.932)
     for index in np.linspace(0, curve.omega.size - 1, 6).astype(int):
         omega = curve.omega[index]
         exact = fd.steady_state(
@@ -370,7 +372,7 @@ def test_curve_goes_on_past_a_corner_instead_of_back_along_itself():
         )
         assert exact.converged
         expected = exact.receptance[0]
-        assert abs(curve.balance.receptance[index] - expected) < 5e-2 * abs(expected)
+        assert abs(curve.balance.receptance[index] - expected) < 8e-2 * abs(expected)
 
 
 def test_exact_orbit_is_polished_where_marching_from_the_balance_stalls():
@@ -486,13 +488,14 @@ def test_a_corner_sharper_than_a_right_angle_is_turned_and_the_way_on_is_the_cur
 def test_a_point_no_step_gets_beyond_is_passed_by_a_fixed_frequency_solve():
     # a two-mass chain of the session-18 scan (benchmarks/response_curve_scan.py, seed
     # 2026, chain 6; the damper grounding the second mass): going up at 131.106 rad/s the
-    # damper stops slipping; with one of the balance's 288 samples slipping its Jacobian
-    # was singular to 6e-7, the tangent turned back and no step down to 1e-5 of the first
-    # converged (the curve stopped there). A fixed-frequency solve 1e-5 further on lands on
-    # the stuck branch; the curve goes on to the end of its range, and exact steady states
-    # meet it on both sides of the hop: past it (stuck, linear) to rounding, before it
-    # (slipping) to the truncation's 5e-3 (measured 3.5e-3 and 4.3e-3 at 125-127 rad/s,
-    # 1.2e-4 and 1.8e-5 nearer the onset)
+    # damper stops slipping and no step down to 1e-5 of the first converged (the curve
+    # stopped there; with the sampled AFT of session 18 one of 288 samples slipped and the
+    # Jacobian was singular to 6e-7; with the exact loops no step converges either). A
+    # fixed-frequency solve 1e-5 further on lands on the stuck branch; the curve goes on to
+    # the end of its range, and exact steady states meet it on both sides of the hop: past
+    # it (stuck, linear) to rounding, before it (slipping) to the truncation's 1e-2
+    # (measured 3.6e-3, 4.3e-3 and 6.3e-3 at 125-129 rad/s, 4.7e-5 and 1.2e-7 nearer the
+    # onset)
     chain = _two_mass_chain(0.40167611113586005, 3706.202735393912, 0.001301497295786887)
     contact = fd.Jenkins(0.2, 170028.9373229776, dof=1)
     normal_force = 5.297411207043983
@@ -509,7 +512,7 @@ def test_a_point_no_step_gets_beyond_is_passed_by_a_fixed_frequency_solve():
     assert sweep.converged.all()
     error = np.abs(sweep.receptance / curve.balance.receptance[around] - 1)
     stuck = curve.balance.stick_fraction[around, 0] == 1.0
-    assert stuck.sum() == 5 and np.all(error[stuck] < 1e-9) and np.all(error[~stuck] < 5e-3)
+    assert stuck.sum() == 5 and np.all(error[stuck] < 1e-9) and np.all(error[~stuck] < 1e-2)
 
 
 def test_a_corner_does_not_turn_the_path_back_down_its_own_curve():
@@ -535,3 +538,28 @@ def test_a_corner_does_not_turn_the_path_back_down_its_own_curve():
     np.testing.assert_allclose(
         np.abs(sweep.receptance / curve.balance.receptance[around] - 1), 0.0, atol=1e-3
     )
+
+
+def test_a_steep_climb_is_traced_without_sample_kinks():
+    # chain 38 of the session-18 scan (damper grounding the second mass, driven there): near
+    # 437.6 rad/s the response climbs steeply (the curve's slope d ln|x| / d ln omega
+    # reaches 4 000), which with the sampled AFT crossed a kink at every sample whose stick
+    # flag changed (about 77 of them) and stopped the curve there. With the loops
+    # integrated exactly the climb is smooth between a few real pattern changes: the curve
+    # reaches the end of its range, frequencies rising, and meets exact steady states on
+    # the lower part of the climb to 1e-5 (at its top the exact solver, stepped up through
+    # the curve's frequencies at 400 steps a period, finds no periodic orbit)
+    chain = _two_mass_chain(0.3829086554797175, 51873.475496871615, 0.0009187679086397126)
+    contact = fd.Jenkins(0.2, 1091.0173920913471, dof=1)
+    normal_force = 13.871874210306748
+    top = 608.2631718356591
+    curve = _scanned_curve(chain, contact, normal_force, (42.195145672892544, top), 1)
+    assert curve.status.startswith(f"left the range at {top:g}")
+    assert (np.diff(curve.omega) > 0).all() and curve.fold_omega.size == 0
+    climb = np.flatnonzero((curve.omega > 437.0) & (curve.omega < 438.3))
+    assert curve.amplitude[climb[-1]] > 1.5 * curve.amplitude[climb[0]]
+    assert curve.omega[climb[-1]] < 1.003 * curve.omega[climb[0]]
+    lower = climb[: climb.size // 2][::3]
+    sweep = _exact_sweep(chain, contact, normal_force, curve.omega[lower], 1)
+    assert sweep.converged.all()
+    np.testing.assert_allclose(sweep.receptance, curve.balance.receptance[lower], rtol=1e-5)
