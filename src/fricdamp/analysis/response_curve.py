@@ -349,9 +349,24 @@ def response_curve(
                 and chord_omega * t_new[size] < 0
                 and abs(chord_omega) > REVERSAL_FLOOR
             )
+            # a step whose tangents carry the frequency opposite ways (a fold between its
+            # ends) moves it less than the old tangent would: moving it further, it crossed
+            # a sharp peak to the far flank, whose tangent, nearly parallel to the near
+            # one's in scaled units, went on back up the peak (the 0.2 %-damped rig at N =
+            # 4 N, H = 7: 1.001 -> 1.047 omega_n, then back down to 1.029, a fold marked
+            # that exact sweeps up and down do not have)
+            overshoots = t_new[size] * t[size] < 0 and abs(chord_omega) > max(
+                h * abs(t[size]), REVERSAL_FLOOR
+            )
+            backwards = backwards or overshoots
             # a smooth step lands near its prediction (a far correction with a small turn
             # would have crossed to a parallel branch)
-            accepted = turn <= MAX_TURN and np.linalg.norm(y_new - predicted) <= h and not reverses
+            accepted = (
+                turn <= MAX_TURN
+                and np.linalg.norm(y_new - predicted) <= h
+                and not reverses
+                and not overshoots
+            )
             if not accepted and (turn <= MAX_TURN or reverses or backwards):
                 # far with a small turn, or backwards: no evidence of a corner
                 rejected_turn, rejected_step, steady_turns = None, np.inf, 0

@@ -563,3 +563,27 @@ def test_a_steep_climb_is_traced_without_sample_kinks():
     sweep = _exact_sweep(chain, contact, normal_force, curve.omega[lower], 1)
     assert sweep.converged.all()
     np.testing.assert_allclose(sweep.receptance, curve.balance.receptance[lower], rtol=1e-5)
+
+
+def test_a_step_over_a_sharp_peak_to_its_far_flank_is_refused():
+    # the 0.2 %-damped rig at N = 4 N, H = 7 (examples/response_curves.py): with the loops
+    # integrated exactly Newton converges in few iterations, the steps grow, and one went
+    # from 1.001 to 1.047 omega_n, over the peak to its far flank, whose tangent (nearly
+    # parallel to the near flank's in scaled units) carried the path back up the peak to
+    # 1.029: a fold marked where exact sweeps up and down agree. A step whose tangents carry
+    # the frequency opposite ways may not move it further than the old tangent would: the
+    # curve is single-valued, its frequencies rising, over its peak
+    wn = np.sqrt(STIFFNESS / MASS)
+    curve = fd.analysis.response_curve(
+        plant(0.002),
+        fd.Jenkins(0.2, KT),
+        4.0,
+        (0.6 * wn, 1.9 * wn),
+        force_amplitude=1.0,
+        harmonics=7,
+        stability=False,
+    )
+    assert curve.status.startswith("left the range")
+    assert curve.fold_omega.size == 0 and (np.diff(curve.omega) > 0).all()
+    peak = int(np.argmax(curve.amplitude))
+    assert 1.0 < curve.omega[peak] / wn < 1.05 and 0 < peak < curve.omega.size - 1
