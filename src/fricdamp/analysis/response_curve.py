@@ -355,10 +355,10 @@ def response_curve(
             # one's in scaled units, went on back up the peak (the 0.2 %-damped rig at N =
             # 4 N, H = 7: 1.001 -> 1.047 omega_n, then back down to 1.029, a fold marked
             # that exact sweeps up and down do not have)
+            # (not a smooth step; a corner may still turn the frequency's way)
             overshoots = t_new[size] * t[size] < 0 and abs(chord_omega) > max(
                 h * abs(t[size]), REVERSAL_FLOOR
             )
-            backwards = backwards or overshoots
             # a smooth step lands near its prediction (a far correction with a small turn
             # would have crossed to a parallel branch)
             accepted = (
