@@ -13,8 +13,11 @@ at the transitions, the coefficients' derivatives take no terms from the moving
 transition angles: kt times the integral of (B(theta) - B(theta_onset)) B(theta) over each
 stuck piece.
 
-What the grid does not resolve: two transitions inside one grid interval (a slip or stick
-phase shorter than 2 pi / samples); then both are missed, as a sampled method misses them.
+What the grid does not resolve: a phase that ends and begins again inside one grid
+interval while the interval's ends show the same phase (a stick phase shorter than
+2 pi / samples inside a slip, say) is missed, as a sampled method misses it. Transitions
+that the ends do show are found however many the interval holds (the first crossing of
+each event function is sought over sub-intervals).
 
 Reference: E. P. Petrov and D. J. Ewins, "Analytical formulation of friction interface
 elements for analysis of nonlinear multi-harmonic vibrations of bladed disks", J.
