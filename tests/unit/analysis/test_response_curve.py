@@ -567,7 +567,7 @@ def test_a_steep_climb_is_traced_without_sample_kinks():
 
 def test_a_step_over_a_sharp_peak_to_its_far_flank_is_refused():
     # the 0.2 %-damped rig at N = 4 N, H = 7 (examples/response_curves.py): with the loops
-    # integrated exactly no step is refused at a sample's kink, the steps grow, and one went
+    # integrated exactly the curve takes longer steps (63 points, 82 before), and one went
     # from 1.001 to 1.047 omega_n, over the peak to its far flank, whose tangent (nearly
     # parallel to the near flank's in scaled units) carried the path back up the peak to
     # 1.029: a fold marked where exact sweeps up and down agree. A step whose tangents carry
