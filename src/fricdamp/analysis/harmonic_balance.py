@@ -135,8 +135,9 @@ def harmonic_balance(
     samples : int, optional
         Grid angles per period on which the loop's stick-slip transitions are bracketed
         before they are located on the series (default 64 H, at least 128; at least 4 H);
-        the forces are integrated exactly whatever it is. Only a stick or slip phase
-        shorter than one grid interval can be missed (as a sampled AFT misses it). Until
+        the forces are integrated exactly whatever it is. Only a phase that ends and
+        begins again inside one grid interval, unseen at its ends (a stick phase shorter
+        than the interval inside a slip, say), can be missed, as a sampled AFT misses it. Until
         session 19 the loop was sampled here, which put an error of about 1 / samples^2 on
         the harmonics (6e-4 at 128 samples on the Coelho-type oscillator).
     dof : int
