@@ -99,9 +99,10 @@ def _root(d, order, level, lo, hi, f_lo):
 def _first_crossing(d, order, level, sign, lo, hi):
     """The first angle in (lo, hi] where G = sign (u^(order) - level), >= 0 in the current
     phase and < 0 at hi, crosses zero: the first of SUBDIVISIONS sub-intervals where G
-    falls below zero, refined by _root (two crossings inside one grid interval, a phase
-    that ends and starts again, are both found; bisection over the whole interval would
-    converge to either, and once cycled between them)."""
+    falls below zero, refined by _root. G is evaluated where the search starts (a bisection
+    over the whole interval that took G there from the previous event, zero at a slip's
+    end, returned that event again and again: a scanned chain's balance hung), and several
+    crossings inside one interval are found in order."""
     width = (hi - lo) / SUBDIVISIONS
     before, value = lo, sign * (_series(d, lo, order) - level)
     for i in range(1, SUBDIVISIONS + 1):
@@ -253,7 +254,12 @@ def jenkins_loops(
         start = top
         sticking = True
         direction = 1.0
-        constant = limit[c] - kt[c] * top_value
+        # stuck: f = onset_force + kt (u - onset_u), evaluated as that difference (the
+        # constant onset_force - kt onset_u, for the integrals only, cancels: kt |u| can be
+        # thousands of times the limit, and its rounding once read a just-stuck element as
+        # beyond it)
+        onset_force, onset_u = limit[c], top_value
+        constant = onset_force - kt[c] * onset_u
         _basis_at(top, onset)
         piece = start  # where the current piece began
         previous = start
@@ -269,12 +275,12 @@ def jenkins_loops(
                 node, node_u, node_du = start + TWO_PI, top_value, 0.0
             for _ in range(MAX_EVENTS_PER_INTERVAL):
                 if sticking:
-                    force = constant + kt[c] * node_u
+                    force = onset_force + kt[c] * (node_u - onset_u)
                     bound = limit[c] * (1.0 + LIMIT_TOLERANCE)
                     if -bound <= force <= bound:
                         break
                     side = 1.0 if force > 0.0 else -1.0
-                    level = (side * limit[c] - constant) / kt[c]
+                    level = onset_u + (side * limit[c] - onset_force) / kt[c]
                     event = _first_crossing(d, 0, level, -side, previous, node)
                     _add_piece(
                         piece, event, True, constant, kt[c], d, onset,
@@ -297,7 +303,8 @@ def jenkins_loops(
                     )  # fmt: skip
                     work[c] += direction * limit[c] * (event_u - _series(d, piece, 0))
                     sticking = True
-                    constant = direction * limit[c] - kt[c] * event_u
+                    onset_force, onset_u = direction * limit[c], event_u
+                    constant = onset_force - kt[c] * onset_u
                     _basis_at(event, onset)
                     piece = event
                     previous = event
@@ -305,7 +312,10 @@ def jenkins_loops(
                         break
             if j >= 0:
                 stuck[c, j] = sticking
-                forces[c, j] = constant + kt[c] * node_u if sticking else direction * limit[c]
+                if sticking:
+                    forces[c, j] = onset_force + kt[c] * (node_u - onset_u)
+                else:
+                    forces[c, j] = direction * limit[c]
             previous = node
         if sticking and piece < start + TWO_PI:
             _add_piece(

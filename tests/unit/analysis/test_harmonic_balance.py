@@ -107,18 +107,24 @@ def test_the_force_harmonics_are_the_play_operators(seed):
         np.testing.assert_allclose(numeric, jacobian[0, :, column], atol=1e-8 * kt[0])
 
 
-def test_two_transitions_inside_one_grid_interval_are_both_found():
-    # the deformation of a scanned two-mass chain's balance (gross slip, odd harmonics):
-    # near 1.625 rad of the cycle u has two minima within one interval of the 576-angle
-    # grid, so a slip ends and starts again there; a bisection over the whole interval
-    # cycled between the two forever (the scan hung). Found by sub-intervals, the loop is
-    # the play operator's on the default grid and on grids 7.6 and 14 times coarser
-    coefficients = np.zeros(19)
-    coefficients[[1, 2, 5, 6, 9, 10, 13, 14, 17, 18]] = [
-        3.25386e-4, 1.05528e-2, 9.73632e-6, -7.64937e-6, -1.68217e-5, -5.4363e-4,
-        3.91928e-6, 4.24248e-6, -2.45794e-6, -1.4048e-6,
-    ]  # fmt: skip
-    kt, limit = np.array([6.85220866e4]), np.array([0.409236675])
+def test_a_slip_ending_at_a_grid_angle_is_found_once():
+    # the deformation of a scanned two-mass chain's balance (gross slip, kt |u| about 1 700
+    # times the slip limit), in full: u's minimum near 1.6253 rad lies 4e-8 rad before an
+    # angle of the 576-angle grid. The first version searched the slip's end by bisection
+    # from the previous event with u' taken as zero there, returned the grid angle, and
+    # alternated zero-length stick and slip pieces there forever (the scan hung); with that
+    # search and the loop's guard the harmonics are 1.5e-3 of the limit off. Now the loop
+    # is the play operator's on the default grid and on grids 7.6 and 14 times coarser
+    coefficients = np.array([
+        -1.2653012078033790e-17, 3.2538640791695471e-04, 1.0552756351501305e-02,
+        5.7110430029565980e-18, 5.7562452079571538e-19, 9.7363231058409611e-06,
+        -7.6493693806030708e-06, -1.4736774936653777e-17, -1.2660315407135434e-17,
+        -1.6821724994253000e-05, -5.4362959269781293e-04, -1.2698296150125945e-17,
+        -4.5802451560596573e-17, 3.9192813380874449e-06, 4.2424772890208359e-06,
+        1.8505927199742003e-18, 5.1212516156275611e-18, -2.4579373279131530e-06,
+        -1.4048014378633315e-06,
+    ])  # fmt: skip
+    kt, limit = np.array([6.8522086601494724e04]), np.array([4.0923667526050206e-01])
     expected, expected_work, expected_stuck = _play_operator(
         coefficients, kt[0], limit[0], samples=2**20
     )
