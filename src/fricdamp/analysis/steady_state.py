@@ -55,7 +55,8 @@ SOLVERS = ("auto", "shooting", "marching")
 MAX_STEP = 4.0
 #: multipliers within this of 1 are neutral directions (a family of orbits, memory a law
 #: never changes; a finite-difference monodromy gives them as 1 +- 1e-7): Newton leaves
-#: the quantities they conserve alone (linalg.newton_step, with this relative cut-off) and
+#: the quantities they conserve alone (linalg.newton_step, with this relative cut-off),
+#: Anderson's iteration does not extrapolate along them (linalg.anderson_iterate) and
 #: stability ignores them
 NEUTRAL = 1e-5
 #: a Broyden-updated monodromy classifies stability only if its largest multiplier is below
@@ -903,7 +904,7 @@ def _anderson(period_map, z, current, mapped, scales, pack_z, unpack_z, toleranc
         previous = (change, scaled_image)
         if count:
             trial_z = np.empty(z.size)
-            anderson_iterate(changes, images, count, change, scaled_image, scales, trial_z)
+            anderson_iterate(changes, images, count, change, scaled_image, scales, NEUTRAL, trial_z)
         else:
             trial_z = image
         # the discrete law memory rides along from the latest image, as in marching
@@ -944,6 +945,7 @@ def _compiled_anderson(loops, z, current, mapped, scales, indices, tolerance):
         float(ANDERSON_DEPTH),
         float(ANDERSON_STALL),
         float(ANDERSON_RESTART),
+        float(NEUTRAL),
     )
     kernel.anderson(problem, z, current, mapped, scales, indices, limits, numbers, counts)
     return (z, current, mapped, None, float(numbers[0])), int(counts[0]), int(counts[1])

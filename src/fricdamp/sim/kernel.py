@@ -2083,13 +2083,13 @@ def anderson(problem, z, current, mapped, scales, indices, limits, numbers, coun
 
     z, current, mapped: the start (packed), its state (x, v, slider, law_state) and its
     state after one map; on return the best iterate's, in place. limits = (tolerance,
-    maps, depth, stall, restart); numbers = (residual,): the best iterate's, out;
+    maps, depth, stall, restart, neutral); numbers = (residual,): the best iterate's, out;
     counts = (maps, status): the maps taken and the status of a failed one (0: none).
     Stops at the tolerance, after `maps` maps, after `stall` maps without a new best, at a
     failed or non-finite map; the history is cleared where the residual grew by more than
     `restart` in one map.
     """
-    tolerance, maps, depth, stall, restart = limits
+    tolerance, maps, depth, stall, restart, neutral = limits
     sliders, memory_contact, memory_index = indices
     nz = z.shape[0]
     changes = np.empty((int(depth), nz))
@@ -2125,7 +2125,7 @@ def anderson(problem, z, current, mapped, scales, indices, limits, numbers, coun
         last_image[:] = scaled_image
         has_last = True
         if count > 0:
-            anderson_iterate(changes, images, count, change, scaled_image, scales, trial_z)
+            anderson_iterate(changes, images, count, change, scaled_image, scales, neutral, trial_z)
         else:
             trial_z[:] = image
         # the discrete law memory rides along from the latest image, as in marching

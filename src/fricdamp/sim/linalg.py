@@ -296,23 +296,36 @@ def anderson_push(changes, images, count, change, scaled_image, last_change, las
 
 
 @jit
-def anderson_iterate(changes, images, count, change, scaled_image, scales, out):
+def anderson_iterate(changes, images, count, change, scaled_image, scales, neutral, out):
     """Anderson's type II iterate (Walker & Ni 2011, SIAM J. Numer. Anal. 49(4), mixing 1)
     into out: (g - G w) * scales, w the least-squares weights of the count history rows of
     changes (F) against change (F w ~ f, LAPACK gelsd with numpy.linalg.lstsq's default
     cut-off), G the rows of images; all in scaled units. The one arithmetic of both the
-    compiled loop (kernel.anderson) and steady_state's Python one."""
+    compiled loop (kernel.anderson) and steady_state's Python one.
+
+    An iterate that moves z more than 1 / neutral times the largest step between the
+    history's iterates is the plain image g instead: so far an extrapolation needs a
+    multiplier within about neutral of 1, a direction the map neither contracts nor
+    expands (an undamped resonance, where every period adds the same growth and the
+    rounded map's fixed point lies some 1e15 steps away)."""
     n = change.shape[0]
     matrix = np.empty((n, count))
+    moved = 0.0  # the largest step between history iterates (scaled, max norm)
     for i in range(n):
         for j in range(count):
             matrix[i, j] = changes[j, i]
+            moved = max(moved, abs(images[j, i] - changes[j, i]))
     weights = np.linalg.lstsq(matrix, change, 2.220446049250313e-16 * max(n, count))[0]
+    step = 0.0  # this iterate's move from z = g - f (scaled, max norm)
     for k in range(n):
         combined = scaled_image[k]
         for j in range(count):
             combined -= images[j, k] * weights[j]
         out[k] = combined * scales[k]
+        step = max(step, abs(combined - scaled_image[k] + change[k]))
+    if not step * neutral <= moved:
+        for k in range(n):
+            out[k] = scaled_image[k] * scales[k]
 
 
 @jit

@@ -196,3 +196,58 @@ def test_the_compiled_iteration_takes_the_python_loops_steps():
     np.testing.assert_array_equal(compiled[0], python[0])
     for ours, theirs in zip(compiled[1] + compiled[2], python[1] + python[2], strict=True):
         np.testing.assert_array_equal(ours, theirs)
+
+
+def test_a_neutral_direction_with_a_residual_along_it_is_not_extrapolated():
+    # z -> R z + b with R a rotation by 1e-15 rad: a multiplier 1 (an undamped resonance,
+    # where the map adds the same growth b every period) and no fixed point in exact
+    # arithmetic; the rounded map has one near |b| / 1e-15. Anderson's least squares on
+    # residual changes that are rounding alone must not extrapolate to it: every iterate
+    # stays within the plain iteration's reach (|b| a map) and none is called an orbit
+    angle = 1e-15
+    rotation = np.array([[np.cos(angle), -np.sin(angle)], [np.sin(angle), np.cos(angle)]])
+    offset = np.array([1.0, 0.5])
+    maps = []
+
+    def period_map(state):
+        maps.append(state)
+        return rotation @ state + offset
+
+    start = np.zeros(2)
+    z, _, image, _, residual = STEADY._anderson(
+        period_map,
+        start,
+        start,
+        period_map(start),
+        np.ones(2),
+        np.copy,
+        lambda values, template: np.array(values),
+        1e-10,
+    )
+    reach = len(maps) * np.linalg.norm(offset)
+    assert max(np.linalg.norm(state) for state in maps) <= 1.01 * reach
+    assert residual == pytest.approx(np.max(np.abs(offset)), rel=1e-6)
+
+
+@pytest.mark.parametrize("solver", ["auto", "shooting", "marching"])
+def test_an_undamped_resonance_has_no_orbit(solver):
+    # the free damper (N = 0) on an undamped oscillator driven at its natural frequency:
+    # x grows as F0 t sin(omega t) / (2 m omega), pi F0 / k a period, without end. Every
+    # solver reports no periodic orbit, and the response it describes is within that
+    # growth over the periods it integrated (before the fix, auto's Anderson stage
+    # extrapolated to a fixed point of the rounded map at 3e13 m, which marching then
+    # accepted as converged)
+    stiffness = (2 * np.pi) ** 2
+    plant = fd.Oscillator(mass=1.0, stiffness=stiffness, damping=0.0)
+    damper = fd.Jenkins(friction_coefficient=0.2, tangential_stiffness=80.0)
+    result = fd.steady_state(
+        plant,
+        damper,
+        fd.laws.Passive(0.0),
+        fd.Harmonic(1.0, np.sqrt(stiffness)),
+        steps_per_period=100,
+        solver=solver,
+    )
+    assert not result.converged
+    growth = np.pi * 1.0 / stiffness
+    assert result.amplitude[0] <= 1.01 * growth * (result.periods_integrated + 1)
