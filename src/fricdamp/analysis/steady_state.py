@@ -209,6 +209,32 @@ def _forcing(excitation) -> tuple[float, complex, complex]:
     return omega, complex(force or np.nan), complex(motion or np.nan)
 
 
+def check_options(**options) -> None:
+    """Raise ParameterError for a bad value among the given keyword options of
+    :func:`steady_state` (a sweep checks its options once, before its first point)."""
+    if "solver" in options and options["solver"] not in SOLVERS:
+        raise ParameterError(f"solver must be one of {SOLVERS}, got {options['solver']!r}")
+    steps = options.get("steps_per_period", 4)
+    if isinstance(steps, bool) or not isinstance(steps, (int, np.integer)) or steps < 4:
+        raise ParameterError(f"steps_per_period must be an integer >= 4, got {steps!r}")
+    if "tolerance" in options:
+        positive("tolerance", options["tolerance"])
+    for name in (
+        "max_newton",
+        "max_periods",
+        "stagnation_periods",
+        "warmup_periods",
+        "window_periods",
+    ):
+        value = options.get(name, 0)
+        if isinstance(value, bool) or not isinstance(value, (int, np.integer)) or value < 0:
+            raise ParameterError(f"{name} must be an integer >= 0, got {value!r}")
+    if not isinstance(options.get("fresh_monodromy", False), (bool, np.bool_)):
+        raise ParameterError(
+            f"fresh_monodromy must be True or False, got {options['fresh_monodromy']!r}"
+        )
+
+
 def steady_state(
     plant,
     contact,
@@ -301,22 +327,20 @@ def steady_state(
         (and auto marches); without, the forward one alone (on random Coelho laws about
         one orbit in a hundred was such, reported stable).
     """
-    if solver not in SOLVERS:
-        raise ParameterError(f"solver must be one of {SOLVERS}, got {solver!r}")
+    check_options(
+        solver=solver,
+        steps_per_period=steps_per_period,
+        tolerance=tolerance,
+        max_newton=max_newton,
+        max_periods=max_periods,
+        stagnation_periods=stagnation_periods,
+        warmup_periods=warmup_periods,
+        window_periods=window_periods,
+        fresh_monodromy=fresh_monodromy,
+    )
     requested = solver
     omega, force_phasor, base_phasor = _forcing(excitation)
-    if not isinstance(steps_per_period, int) or steps_per_period < 4:
-        raise ParameterError(f"steps_per_period must be an integer >= 4, got {steps_per_period!r}")
-    tolerance = positive("tolerance", tolerance)
-    for name, value in (
-        ("max_newton", max_newton),
-        ("max_periods", max_periods),
-        ("stagnation_periods", stagnation_periods),
-        ("warmup_periods", warmup_periods),
-        ("window_periods", window_periods),
-    ):
-        if isinstance(value, bool) or not isinstance(value, (int, np.integer)) or value < 0:
-            raise ParameterError(f"{name} must be an integer >= 0, got {value!r}")
+    tolerance = float(tolerance)
     period = 2 * np.pi / omega
     dt = period / steps_per_period
     contacts = (

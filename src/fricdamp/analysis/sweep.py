@@ -24,7 +24,7 @@ from ..errors import ParameterError
 from ..models import BaseMotion, Harmonic
 from .metrics import cycle_metrics
 from .response import absolute_acceleration
-from .steady_state import steady_state
+from .steady_state import check_options, steady_state
 
 DIRECTIONS = ("up", "down", "both")
 #: where a sweep goes on after a frequency without a periodic orbit: from rest, or from the
@@ -606,6 +606,11 @@ def frequency_sweep(
     **options
         Passed to :func:`fricdamp.steady_state` (steps_per_period, tolerance, ...).
     """
+    if np.ndim(omegas) > 1:
+        raise ParameterError(
+            f"omegas must be a scalar or a 1-D sequence of frequencies (rad/s), got an array "
+            f"of shape {np.shape(omegas)}"
+        )
     omegas = np.sort(array_1d("omegas", omegas, strictly_positive=True))
     if omegas.size == 0 or np.any(np.diff(omegas) == 0.0):
         raise ParameterError("omegas must hold at least one frequency, without repeats")
@@ -639,6 +644,7 @@ def frequency_sweep(
     }
     if unknown:
         raise ParameterError(f"unknown options for frequency_sweep: {sorted(unknown)}")
+    check_options(**options)
     if dof >= plant.n_dof or excitation_dof >= plant.n_dof:
         raise ParameterError(f"dof and excitation_dof must be < {plant.n_dof}")
     jobs = os.cpu_count() or 1 if jobs is None else int(jobs)

@@ -1,11 +1,15 @@
 """Frequency sweeps: linear limit, both directions, failures recorded, parallel == serial."""
 
+import sys
+
 import numpy as np
 import pytest
 from conftest import linear_receptance
 
 import fricdamp as fd
 from fricdamp.errors import ParameterError
+
+SWEEP = sys.modules["fricdamp.analysis.sweep"]
 
 MASS, STIFFNESS = 1.0, 2.5e4
 DAMPING = 2 * 0.01 * np.sqrt(STIFFNESS * MASS)
@@ -71,6 +75,30 @@ def test_sweep_rejects_bad_arguments():
         fd.frequency_sweep(PLANT, None, [], [1.0, 1.0], force_amplitude=1.0)
     with pytest.raises(ParameterError, match="unknown options"):
         fd.frequency_sweep(PLANT, None, [], OMEGAS, force_amplitude=1.0, steps=10)
+    with pytest.raises(ParameterError, match="1-D"):
+        fd.frequency_sweep(PLANT, None, [], np.ones((2, 2)), force_amplitude=1.0)
+
+
+@pytest.mark.parametrize(
+    "name, value",
+    [
+        ("steps_per_period", 3),
+        ("tolerance", -1e-9),
+        ("max_periods", -1),
+        ("solver", "newton"),
+        ("fresh_monodromy", "yes"),
+    ],
+)
+def test_sweep_refuses_a_bad_option_value_before_its_first_point(name, value, monkeypatch):
+    # a value steady_state would refuse at every point is refused once, up front (it was
+    # recorded as the same failure at every frequency of the sweep)
+    calls = []
+    monkeypatch.setattr(SWEEP, "steady_state", lambda *a, **k: calls.append(1))
+    with pytest.raises(ParameterError, match=name):
+        fd.frequency_sweep(
+            PLANT, None, [], OMEGAS, force_amplitude=1.0, jobs=1, progress=False, **{name: value}
+        )
+    assert not calls
 
 
 def test_sweep_plot_returns_a_figure():
