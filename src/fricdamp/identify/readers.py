@@ -193,7 +193,7 @@ def _finish(
         if bad.size:
             raise ParameterError(
                 f"{source}: column {name!r} has a non-finite value at row {int(bad[0])} "
-                f"({values[bad[0]]!r}); remove or fill it"
+                f"({float(values[bad[0]])!r}); remove or fill it"
             )
         dimension, factor = UNITS[units[name]]
         columns[name] = values * factor if factor != 1.0 else values.copy()
@@ -207,8 +207,8 @@ def _finish(
                 what = "repeated" if steps[i] == 0.0 else "not increasing (unsorted)"
                 raise ParameterError(
                     f"{source}: {name} is {what} at rows {i} and {i + 1} "
-                    f"({columns[name][i]!r}, {columns[name][i + 1]!r}); {name} must be "
-                    "strictly increasing"
+                    f"({float(columns[name][i])!r}, {float(columns[name][i + 1])!r}); "
+                    f"{name} must be strictly increasing"
                 )
     for name in COMPLEX_COLUMNS:
         real, imag = f"{name}_real", f"{name}_imag"

@@ -227,19 +227,24 @@ def prepare(
                 f"save_at time {bad!r} s is not a step time in [0, duration]; times must be "
                 f"multiples of dt = {dt!r} s"
             )
+        samples = np.unique(steps).size
+    else:
+        samples = n_steps // int(save_every) + 1
+    nc = len(contacts)
+    # the samples' rows, and the saved steps' indices (checked before either is allocated)
+    row_bytes = 8 * (1 + 2 * n + 4 * nc + 2 + nc + 1) + 8
+    limit = float(max_output_bytes)
+    if samples * row_bytes > limit:
+        raise ParameterError(
+            f"saving {samples} samples would need {samples * row_bytes / 2**30:.1f}"
+            f" GiB (max_output_bytes = {limit / 2**30:.1f} GiB); raise save_every (for example "
+            f"save_every={math.ceil(samples * row_bytes / limit) * int(save_every)}) or "
+            "pass save_at"
+        )
+    if save_at is not None:
         save_steps = np.unique(steps.astype(np.int64))
     else:
         save_steps = np.arange(0, n_steps + 1, int(save_every), dtype=np.int64)
-    nc = len(contacts)
-    row_bytes = 8 * (1 + 2 * n + 4 * nc + 2 + nc + 1)
-    limit = float(max_output_bytes)
-    if save_steps.size * row_bytes > limit:
-        raise ParameterError(
-            f"saving {save_steps.size} samples would need {save_steps.size * row_bytes / 2**30:.1f}"
-            f" GiB (max_output_bytes = {limit / 2**30:.1f} GiB); raise save_every (for example "
-            f"save_every={math.ceil(save_steps.size * row_bytes / limit) * int(save_every)}) or "
-            "pass save_at"
-        )
 
     # laws
     every = np.ones(nc, dtype=np.int64)

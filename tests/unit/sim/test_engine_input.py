@@ -56,6 +56,10 @@ def test_dof_out_of_range():
 def test_output_that_would_not_fit_is_refused_before_running():
     with pytest.raises(ParameterError, match="save_every"):
         _simulate(dt=1e-6, duration=1000.0, max_output_bytes=1e6)
+    # 1e10 steps at the default limit: refused by arithmetic, before even the saved steps'
+    # index (75 GiB) is allocated (it raised numpy's MemoryError)
+    with pytest.raises(ParameterError, match="10000000001 samples"):
+        _simulate(dt=1e-6, duration=1e4)
 
 
 def test_wrong_types_are_named():
