@@ -10,10 +10,24 @@ from pathlib import Path
 import numpy as np
 
 
+def partial_path(path: Path, suffix: str = "") -> Path:
+    """The temporary file an atomic write of ``path`` goes through (``<name>.partial``, or
+    ``<stem>.partial<suffix>`` where a writer appends ``suffix`` itself); a missing folder
+    is an error that names it (not one about the temporary file)."""
+    path = Path(path)
+    if not path.parent.is_dir():
+        raise FileNotFoundError(
+            f"cannot write {path}: the folder {path.parent} does not exist; create it first"
+        )
+    if suffix:
+        return path.with_name(path.name[: -len(suffix)] + ".partial" + suffix)
+    return path.with_name(path.name + ".partial")
+
+
 def atomic_write(path: Path, data: bytes | str) -> Path:
     """Write ``data`` to ``path`` through a temporary file and a rename."""
     path = Path(path)
-    partial = path.with_name(path.name + ".partial")
+    partial = partial_path(path)
     mode = "wb" if isinstance(data, bytes) else "w"
     with open(partial, mode) as handle:
         handle.write(data)

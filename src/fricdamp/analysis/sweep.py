@@ -17,7 +17,7 @@ from pathlib import Path
 import numpy as np
 
 from .. import __version__
-from .._files import write_table
+from .._files import partial_path, write_table
 from .._records import unit as _unit
 from .._validate import array_1d, finite, positive
 from ..errors import ParameterError
@@ -225,7 +225,7 @@ def _save_uff(sweep: FrequencySweep, path: Path) -> Path:
                 data=np.asarray(response[kept], dtype=complex),
             )
         )
-    partial = path.with_name(path.name + ".partial")
+    partial = partial_path(path)
     partial.unlink(missing_ok=True)
     writer = pyuff.UFF(str(partial))
     for record in records:

@@ -26,6 +26,7 @@ from pathlib import Path
 
 import numpy as np
 
+from .._files import partial_path
 from ..errors import ParameterError
 
 #: unit -> (dimension, factor to SI)
@@ -497,7 +498,7 @@ def write_csv(path: str | os.PathLike, columns: dict, units: dict, comments=()) 
             names.append(name)
             arrays.append(values)
             labels.append(f"{name} [{units[name]}]" if units.get(name) else name)
-    partial = target.with_name(target.name + ".partial")
+    partial = partial_path(target)
     with open(partial, "w", newline="") as handle:
         for line in comments:
             handle.write(f"# {line}\n")

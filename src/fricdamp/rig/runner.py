@@ -10,6 +10,7 @@ from pathlib import Path
 
 import numpy as np
 
+from .._files import partial_path
 from .._records import unit
 from ..errors import ParameterError
 from .interface import Rig
@@ -97,7 +98,7 @@ def run_loop(
     partial = None
     if log_path is not None:
         path = Path(log_path)
-        partial = path.with_name(path.name + ".partial")
+        partial = partial_path(path)
         handle = open(partial, "w", newline="")
         writer = csv.writer(handle)
         writer.writerow([f"{name} [{units[name]}]" if units[name] else name for name in names])

@@ -7,6 +7,7 @@ from pathlib import Path
 
 import numpy as np
 
+from .._files import partial_path
 from .._records import unit as _unit
 
 
@@ -96,7 +97,7 @@ class SimulationResult:
         path = Path(path)
         if not path.name.endswith(".npz"):
             path = path.with_name(path.name + ".npz")
-        partial = path.with_name(path.name[:-4] + ".partial.npz")
+        partial = partial_path(path, ".npz")
         arrays = {
             name: getattr(self, name)
             for name in (

@@ -121,3 +121,26 @@ def test_result_saves_to_npz(tmp_path):
     path = result.save(tmp_path / "run")
     loaded = np.load(path)
     np.testing.assert_array_equal(loaded["displacement"], result.displacement)
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["run.npz"]  # no temporary left
+
+
+@pytest.mark.parametrize("name", ["run", "sweep.csv", "sweep.uff"])
+def test_saving_into_a_missing_folder_names_the_folder(tmp_path, name):
+    # the error is about the folder the user named, not the temporary file an atomic
+    # write goes through (it said "No such file or directory: '.../sweep.csv.partial'")
+    missing = tmp_path / "not_there"
+    if name == "run":
+        record = _simulate()
+    else:
+        record = fd.frequency_sweep(
+            fd.Oscillator(1.0, 100.0, 0.1),
+            None,
+            [],
+            [9.0, 10.0],
+            force_amplitude=1.0,
+            progress=False,
+            jobs=1,
+        )
+    with pytest.raises(FileNotFoundError, match="not_there does not exist"):
+        record.save(missing / name)
+    assert not missing.exists()
