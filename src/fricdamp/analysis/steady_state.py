@@ -83,6 +83,9 @@ REST_SCALE = 1e-6
 #: times the law state outside z is taken from the orbit's image and the orbit solved again
 #: before auto marches (see steady_state's discrete-state check)
 MAX_DISCRETE_FIXES = 2
+#: where shooting fails from the secant predictor's start, solve again from the neighbour's
+#: orbit before marching
+RETRY_UNEXTRAPOLATED = True
 #: an orbit shot on the n-period map whose x and v come back to within this (relative, as
 #: the residual) after a divisor k of n periods is checked, and if need be solved, as an
 #: orbit of k periods
@@ -299,10 +302,11 @@ def steady_state(
     solver : {"auto", "shooting", "marching"}
         "auto": shooting: Newton, and where it fails Anderson-accelerated iteration of the
         map from its best iterate (its orbit's multiplier from a finite-difference
-        monodromy); if neither converges, march from the best iterate; if the orbit is
-        unstable (largest Floquet multiplier > 1, one an experiment would not see), march
-        from the warm-up state instead. "shooting" never marches; "marching" never
-        shoots.
+        monodromy); where both fail from the secant predictor's start, Newton once more
+        from the neighbour's orbit itself; if none converges, march from the best
+        iterate; if the orbit is unstable (largest Floquet multiplier > 1, one an
+        experiment would not see), march from the warm-up state instead. "shooting" never
+        marches; "marching" never shoots.
     fresh_monodromy : bool
         True: the Floquet multiplier always comes from a finite-difference monodromy at the
         orbit (one period more per entry of z). False (default): when Newton ends with a
@@ -449,6 +453,7 @@ def steady_state(
         law_state[memory] = z[2 * n + sliders.size :]
         return x0, v0, slider, law_state
 
+    extrapolated = False  # whether the start is the secant predictor's (not a neighbour's)
     if start is not None:
         current = tuple(np.array(a, dtype=float).copy() for a in start["state"])
         previous = start.get("previous")
@@ -460,7 +465,9 @@ def steady_state(
             and "omega" in previous
             and start.get("order", 1) == 1
         ):
+            neighbour = current
             current = _secant(current, previous, start["omega"], omega, pack_z, unpack_z, discrete)
+            extrapolated = current is not neighbour
     else:
         zeros = np.zeros(n)
         law_state = one_period.initial_law_state.copy()
@@ -556,7 +563,8 @@ def steady_state(
     # (from rest, or after a failed step) rather than at or near an orbit
     from_iterate = False
     accelerated = False  # whether Anderson's iteration found the orbit
-    anderson_tried = False
+    # a retry from the neighbour's orbit (below) is Newton's alone
+    anderson_tried = bool((start or {}).get("retry", False))
 
     def accelerate():
         """Anderson's iteration of the shooting map from the current iterate (see below)."""
@@ -580,6 +588,7 @@ def steady_state(
     if (
         start is not None
         and start.get("anderson") is True
+        and not anderson_tried
         and residual > tolerance
         and requested != "marching"
         and start.get("order", 1) == shoot_order
@@ -711,6 +720,21 @@ def steady_state(
                 fixes = (start or {}).get("discrete_fixes", 0) + 1
                 again = solve_from({"state": current, "discrete_fixes": fixes}, requested)
                 return replace(again, periods_integrated=periods + again.periods_integrated)
+    if residual > tolerance and requested != "marching" and extrapolated and RETRY_UNEXTRAPOLATED:
+        # where the orbit changes fast between the neighbours (a stick pattern turning over)
+        # the secant predictor's start can lie where Newton and Anderson stall: try again
+        # from the neighbour's orbit itself before marching (a two-mass chain's Jenkins
+        # orbit with multiplier 0.996: from the prediction shooting stalled at 1e-5 and
+        # marching ran out of periods; from the neighbour Newton converged in 45 periods)
+        # (shooting only: if that fails too, marching goes on from this solve's best iterate)
+        unextrapolated = {key: value for key, value in start.items() if key != "previous"}
+        unextrapolated["retry"] = True
+        again = solve_from(unextrapolated, "shooting")
+        periods += again.periods_integrated
+        if again.converged and (
+            requested == "shooting" or not again.floquet_multiplier > 1.0 + 1e-6
+        ):
+            return replace(again, periods_integrated=periods)
     monodromy = "none"
     if jacobian is None and residual <= tolerance and requested != "marching":
         # the first period closed the orbit and no neighbour's monodromy came with it (from

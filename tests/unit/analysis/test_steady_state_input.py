@@ -1,5 +1,7 @@
 """steady_state refuses non-periodic or ambiguous excitation."""
 
+import sys
+
 import numpy as np
 import pytest
 
@@ -72,3 +74,50 @@ def test_marching_gives_up_after_the_stagnation_budget():
     for budget, ss in runs.items():
         assert ss.orbit_periods == 20
         assert budget < ss.periods_integrated - ss.orbit_periods <= budget + 10
+
+
+def test_where_shooting_fails_from_the_secant_prediction_it_tries_the_neighbours_orbit(
+    monkeypatch,
+):
+    # the two-mass chain of the response-curve scan (chain 6) at 130.16 rad/s, continued
+    # from its orbit at 128.35 rad/s: its stick pattern turns over between the two (stuck
+    # 16 % and 58 % of the period), and with numpy 2.4 / scipy 1.17 Newton and Anderson
+    # stalled at 9.5e-6 from the secant predictor's start, then marching (multiplier 0.996)
+    # ran out of its 2000 periods. Here the prediction is made hopeless for Newton alone
+    # (Anderson off): 100 times the neighbour's orbit. Newton fails from it, and the retry
+    # from the neighbour's orbit reaches the orbit a solve from the neighbour reaches
+    steady = sys.modules["fricdamp.analysis.steady_state"]
+    chain = fd.Chain(
+        masses=[1.0, 0.40167611113586005],
+        coupling_stiffness=[3706.202735393912],
+        coupling_damping=[0.0],
+        ground_stiffness=[1e4, 0.0],
+        ground_damping=[2 * 0.001301497295786887 * 100.0, 0.0],
+    )
+    contact = fd.Jenkins(0.2, 170028.9373229776, dof=1)
+    law = fd.laws.Passive(5.297411207043983)
+
+    def solve(omega, **options):
+        return fd.steady_state(
+            chain, contact, law, fd.Harmonic(1.0, omega), steps_per_period=400, **options
+        )
+
+    neighbour = solve(128.3483378012233)
+    direct = solve(130.16298958578017, start=neighbour.state, warmup_periods=0)
+    assert neighbour.converged and direct.converged
+    monkeypatch.setattr(steady, "ANDERSON_MAPS", 0)
+    monkeypatch.setattr(
+        steady,
+        "_secant",
+        lambda current, *args: tuple(
+            np.array(a, dtype=float) * (100.0 if i < 3 else 1.0) for i, a in enumerate(current)
+        ),
+    )
+    start = dict(neighbour.state, previous={"state": neighbour.state["state"], "omega": 127.0})
+    options = dict(start=start, warmup_periods=0, solver="shooting")
+    monkeypatch.setattr(steady, "RETRY_UNEXTRAPOLATED", False)
+    assert not solve(130.16298958578017, **options).converged
+    monkeypatch.setattr(steady, "RETRY_UNEXTRAPOLATED", True)
+    retried = solve(130.16298958578017, **options)
+    assert retried.converged
+    np.testing.assert_allclose(retried.receptance, direct.receptance, rtol=1e-6)
