@@ -81,9 +81,10 @@ def test_where_shooting_fails_from_the_secant_prediction_it_tries_the_neighbours
 ):
     # the two-mass chain of the response-curve scan (chain 6) at 130.16 rad/s, continued
     # from its orbit at 128.35 rad/s: its stick pattern turns over between the two (stuck
-    # 16 % and 58 % of the period), and with numpy 2.4 / scipy 1.17 Newton and Anderson
-    # stalled at 9.5e-6 from the secant predictor's start, then marching (multiplier 0.996)
-    # ran out of its 2000 periods. Here the prediction is made hopeless for Newton alone
+    # 16 % and 58 % of the period), and on session 20's machine (the same libraries as
+    # before, another CPU: OpenBLAS's kernels, the last bits) Newton and Anderson stalled at
+    # 9.5e-6 from the secant predictor's start, then marching (multiplier 0.996) ran out of
+    # its 2000 periods. Here the prediction is made hopeless for Newton alone
     # (Anderson off): 100 times the neighbour's orbit. Newton fails from it, and the retry
     # from the neighbour's orbit reaches the orbit a solve from the neighbour reaches
     steady = sys.modules["fricdamp.analysis.steady_state"]

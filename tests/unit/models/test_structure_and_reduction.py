@@ -191,9 +191,10 @@ def test_a_large_sparse_beam_reduces_to_euler_bernoullis_frequencies():
     # exact for cubic elements but for rounding: the stiffness matrix's condition number is
     # 1.4e14 (a solve K x = e_tip: dense Cholesky 5.5e-5 off, the sparse path's symmetric
     # ordering 4.5e-6), and the reduced stiffness T' K T cancels about ten digits at the tip
-    # (K's tip entry 3.6e11 N/m against the 11.25 N/m left): 2.2e-5 off with numpy 2.4 and
-    # scipy 1.17 (session 20), below 2e-5 with the builds before, so the bound is a build's
-    # rounding away from either
+    # (K's tip entry 3.6e11 N/m against the 11.25 N/m left): 2.2e-5 off on session 20's
+    # machine (an AMD EPYC; the same numpy 2.4.6 and scipy 1.17.1 as before, but OpenBLAS
+    # picks its kernels by CPU), below 2e-5 on the machines before, so the bound is a
+    # machine's rounding away from either
     assert tip_flexibility == pytest.approx(length**3 / (3 * ei), rel=1e-4)
 
 
