@@ -201,6 +201,15 @@ def free_decay(
     # second differences of a smooth, well-sampled record are noise: std(d2) = sqrt(6) sigma
     noise = float(np.std(np.diff(record, 2))) / math.sqrt(6.0)
     band = max(0.005 * abs(float(relative[0])), 4.0 * noise)
+    largest_after = float(np.max(np.abs(relative[1:]))) if relative.size > 1 else 0.0
+    if largest_after > 1.05 * abs(float(relative[0])) + band:
+        raise ParameterError(
+            f"the response grows after the release (taken as the largest |x| in the "
+            f"record's first half, at t = {float(time_fit[0]):g} s): later it reaches "
+            f"{largest_after / max(abs(float(relative[0])), 1e-300):.3g} times that; a free "
+            "decay must decay: start the record shortly before the release, and check that "
+            "the structure is neither driven nor unstable"
+        )
     extrema = _lobe_peaks(relative, band)
     if extrema.size < 1 and natural_frequency is None:
         raise ParameterError(

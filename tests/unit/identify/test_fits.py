@@ -60,6 +60,19 @@ def test_free_decay_refuses_records_without_a_turning_point():
         free_decay(time, time[:-1])
 
 
+def test_free_decay_refuses_a_growing_response():
+    # a negatively damped oscillation (an unstable loop, or a driven record): the fit used
+    # to clamp the damping ratio at 0 and report it (3.9e-19) with the decrement at -0.02
+    time = np.linspace(0.0, 5.0, 5001)
+    omega = 4 * np.pi
+    growing = np.exp(0.02 * omega * time) * np.cos(omega * time)
+    with pytest.raises(ParameterError, match="grows after the release"):
+        free_decay(time, growing, mass=1.0)
+    # the same record decaying is fitted (damping ratio 0.02)
+    fit = free_decay(time, growing[::-1], mass=1.0)
+    assert fit.damping_ratio == pytest.approx(0.02, rel=1e-3)
+
+
 def test_friction_line_recovers_coefficient_and_intercept():
     generator = np.random.default_rng(0)
     normal = np.repeat([30.0, 60.0, 90.0, 120.0], 5)
