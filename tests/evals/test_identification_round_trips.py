@@ -9,6 +9,7 @@ import pytest
 
 import fricdamp as fd
 from fricdamp import identify
+from fricdamp.errors import ParameterError
 
 M, K, C = 1.0, 2.5e4, 3.0  # zeta ~ 0.95 %
 
@@ -136,3 +137,22 @@ def test_comparison_reports_zero_error_for_identical_curves_and_the_offset_other
     shifted = identify.compare_receptance(omega, model, omega, 2.0 * model, label="double")
     assert shifted.rms_error_db == pytest.approx(20 * math.log10(2.0), rel=1e-9)
     assert shifted.peak_amplitude_error_db == pytest.approx(20 * math.log10(2.0), rel=1e-9)
+
+
+def test_a_loop_that_never_slips_is_refused_naming_its_stiffness():
+    # the same damper driven ten times more gently stays stuck: the force follows the
+    # line kt u and the slip force is bounded from below only (the fit reported the
+    # largest force as the slip force); the message gives kt from the line
+    kt, mu, normal = 5e4, 0.3, 20.0
+    w = 0.3 * math.sqrt(K / M)
+    result = fd.simulate(
+        fd.Oscillator(M, K, C),
+        fd.Jenkins(mu, kt),
+        fd.laws.Passive(normal),
+        fd.Harmonic(0.5, w),
+        dt=2 * math.pi / w / 400,
+        duration=6 * 2 * math.pi / w,
+    )
+    assert result.sticking[-800:].all()
+    with pytest.raises(ParameterError, match=r"does not slip: .*kt = 5e\+04 N/m"):
+        identify.jenkins_loop(result.displacement[-800:], result.friction_force[-800:])

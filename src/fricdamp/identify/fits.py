@@ -484,6 +484,16 @@ def jenkins_loop(displacement, force, normal_force: float | None = None) -> Jenk
             best = solution
     slip, stiffness = best.x[0] * scale_f, best.x[1] * scale_k
     fitted = jenkins_response(x, slip, stiffness, f[0])
+    # a loop that never slips leaves the slip force bounded from below only (any value
+    # above the largest force fits): the model must sit on its limit for a few samples
+    on_limit = np.count_nonzero(np.abs(fitted) >= slip * (1.0 - 1e-9))
+    if on_limit < max(3, 0.002 * x.size):
+        line = float(np.polyfit(x, f, 1)[0])
+        raise ParameterError(
+            f"the loop does not slip: the force follows a line (kt = {line:.4g} N/m from it) "
+            f"and stays below {float(np.max(np.abs(f))):.4g} N, which bounds the slip force "
+            "from below only; drive the contact to larger displacements to see it slip"
+        )
     errors = _standard_errors(best.jac, (fitted - f) / scale_f)
     coefficient = None
     if normal_force is not None:
