@@ -456,7 +456,8 @@ def jenkins_loop(displacement, force, normal_force: float | None = None) -> Jenk
     Noise on the displacement biases kt low where the stuck segments are short (the
     displacement is the regressor: errors in variables): a loop of amplitude 1 mm whose
     stick spans 2 mu N / kt = 8 um read kt 26 % low with 1 um of displacement noise (0.1 %
-    of the amplitude), the slip force 0.2 % off. A loop that never slips is refused (its
+    of the amplitude) and 1 mN of force noise (0.5 % of the slip force), the slip force
+    0.2 % off. A loop that never slips is refused (its
     slip force is bounded from below only).
     """
     x, f = _pair("displacement", displacement, "force", force)
