@@ -37,18 +37,24 @@ def test_friction_line_from_simulated_slip_levels():
     assert fit.coefficient == pytest.approx(0.35, rel=0.02)
 
 
-def test_jenkins_loop_from_a_simulated_damper():
-    kt, mu, normal = 5e4, 0.3, 20.0
+def _damper_loop(force_amplitude, kt=5e4, mu=0.3, normal=20.0):
+    """The last two of six periods of a Jenkins damper (kt N/m, mu, normal N) on the
+    oscillator driven at 0.3 omega_n, 400 samples a period: the simulation result."""
     w = 0.3 * math.sqrt(K / M)
     result = fd.simulate(
         fd.Oscillator(M, K, C),
         fd.Jenkins(mu, kt),
         fd.laws.Passive(normal),
-        fd.Harmonic(30.0, w),
+        fd.Harmonic(force_amplitude, w),
         dt=2 * math.pi / w / 400,
         duration=6 * 2 * math.pi / w,
     )
-    x, f = result.displacement[-800:], result.friction_force[-800:]
+    return result.displacement[-800:], result.friction_force[-800:], result.sticking[-800:]
+
+
+def test_jenkins_loop_from_a_simulated_damper():
+    kt, mu, normal = 5e4, 0.3, 20.0
+    x, f, _ = _damper_loop(30.0, kt, mu, normal)
     generator = np.random.default_rng(0)
     step = np.ptp(x) / 2**12  # a 12-bit displacement channel
     x_measured = np.round((x + generator.normal(0, 2e-4 * np.ptp(x), x.size)) / step) * step
@@ -140,19 +146,10 @@ def test_comparison_reports_zero_error_for_identical_curves_and_the_offset_other
 
 
 def test_a_loop_that_never_slips_is_refused_naming_its_stiffness():
-    # the same damper driven ten times more gently stays stuck: the force follows the
-    # line kt u and the slip force is bounded from below only (the fit reported the
-    # largest force as the slip force); the message gives kt from the line
-    kt, mu, normal = 5e4, 0.3, 20.0
-    w = 0.3 * math.sqrt(K / M)
-    result = fd.simulate(
-        fd.Oscillator(M, K, C),
-        fd.Jenkins(mu, kt),
-        fd.laws.Passive(normal),
-        fd.Harmonic(0.5, w),
-        dt=2 * math.pi / w / 400,
-        duration=6 * 2 * math.pi / w,
-    )
-    assert result.sticking[-800:].all()
+    # the same damper driven 60 times more gently stays stuck: the force follows the line
+    # kt u and the slip force is bounded from below only (the fit reported the largest
+    # force as the slip force); the message gives kt from the line
+    x, f, stuck = _damper_loop(0.5)
+    assert stuck.all()
     with pytest.raises(ParameterError, match=r"does not slip: .*kt = 5e\+04 N/m"):
-        identify.jenkins_loop(result.displacement[-800:], result.friction_force[-800:])
+        identify.jenkins_loop(x, f)

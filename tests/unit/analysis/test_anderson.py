@@ -29,6 +29,23 @@ def _linear_map(size, seed):
     return matrix, offset, np.linalg.solve(np.eye(size) - matrix, offset)
 
 
+def _iterate(period_map, size):
+    """steady_state's Anderson iteration of period_map (plain arrays, unit scales) from
+    zeros of the given size, to a tolerance of 1e-10: (z, state, image, residual vector,
+    residual) of its best iterate."""
+    start = np.zeros(size)
+    return STEADY._anderson(
+        period_map,
+        start,
+        start,
+        period_map(start),
+        np.ones(size),
+        np.copy,
+        lambda values, template: np.array(values),
+        1e-10,
+    )
+
+
 @pytest.mark.parametrize("seed", [0, 1, 2])
 def test_a_linear_map_is_solved_in_at_most_its_size_plus_one_maps(seed):
     # with full memory Anderson's type II iteration is GMRES on (I - A) z = b (Walker & Ni
@@ -42,18 +59,7 @@ def test_a_linear_map_is_solved_in_at_most_its_size_plus_one_maps(seed):
         maps.append(state)
         return matrix @ state + offset
 
-    start = np.zeros(size)
-    scales = np.ones(size)
-    z, state, image, residual_vector, residual = STEADY._anderson(
-        period_map,
-        start,
-        start,
-        period_map(start),
-        scales,
-        np.copy,
-        lambda values, template: np.array(values),
-        1e-10,
-    )
+    z, state, image, residual_vector, residual = _iterate(period_map, size)
     assert residual <= 1e-10
     assert len(maps) - 1 <= size + 1
     np.testing.assert_allclose(z, fixed_point, rtol=0, atol=1e-9 * np.max(np.abs(fixed_point)))
@@ -71,17 +77,7 @@ def test_a_failing_map_ends_the_iteration_with_the_best_iterate():
             raise fd.errors.SimulationError("refused")
         return 0.5 * state + 1.0
 
-    start = np.zeros(2)
-    z, _, image, _, residual = STEADY._anderson(
-        period_map,
-        start,
-        start,
-        period_map(start),
-        np.ones(2),
-        np.copy,
-        lambda values, template: np.array(values),
-        1e-10,
-    )
+    z, _, image, _, residual = _iterate(period_map, 2)
     assert residual == pytest.approx(np.max(np.abs(image - z)))
     assert residual < 1.0  # better than the start's (1.0)
 
@@ -213,17 +209,7 @@ def test_a_neutral_direction_with_a_residual_along_it_is_not_extrapolated():
         maps.append(state)
         return rotation @ state + offset
 
-    start = np.zeros(2)
-    z, _, image, _, residual = STEADY._anderson(
-        period_map,
-        start,
-        start,
-        period_map(start),
-        np.ones(2),
-        np.copy,
-        lambda values, template: np.array(values),
-        1e-10,
-    )
+    z, _, image, _, residual = _iterate(period_map, 2)
     reach = len(maps) * np.linalg.norm(offset)
     assert max(np.linalg.norm(state) for state in maps) <= 1.01 * reach
     assert residual == pytest.approx(np.max(np.abs(offset)), rel=1e-6)
