@@ -39,7 +39,8 @@ def test_friction_line_from_simulated_slip_levels():
 
 def _damper_loop(force_amplitude, kt=5e4, mu=0.3, normal=20.0):
     """The last two of six periods of a Jenkins damper (kt N/m, mu, normal N) on the
-    oscillator driven at 0.3 omega_n, 400 samples a period: the simulation result."""
+    oscillator driven at 0.3 omega_n, 400 samples a period: (displacement, friction
+    force, sticking) over them."""
     w = 0.3 * math.sqrt(K / M)
     result = fd.simulate(
         fd.Oscillator(M, K, C),
