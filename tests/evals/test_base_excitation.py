@@ -121,6 +121,8 @@ def test_bad_excitations_are_refused_before_anything_runs():
         fd.frequency_sweep(PLANT, fd.Jenkins(0.2, KT), law, OMEGAS, progress=False)
     with pytest.raises(ParameterError, match="base_amplitude"):
         sweep(law, base_amplitude=-1e-3)
+    with pytest.raises(ParameterError, match="force_amplitude must be non-zero"):
+        fd.frequency_sweep(PLANT, fd.Jenkins(0.2, KT), law, OMEGAS, force_amplitude=0.0)
     with pytest.raises(ParameterError, match="excitation_dof"):
         sweep(law, excitation_dof=1)
     forced = fd.frequency_sweep(

@@ -439,7 +439,8 @@ def _load_point(path: Path) -> tuple[dict, dict | None]:
 
 def excitation_of(force_amplitude, base_amplitude) -> tuple[str, float]:
     """("force", F0) or ("base", Y0) from a sweep's two amplitude keywords, exactly one of
-    them given (F0 finite, N; Y0 > 0, m); ParameterError otherwise."""
+    them given (F0 finite and non-zero, N: a negative one is a half-period phase shift, the
+    receptance the same; Y0 > 0, m); ParameterError otherwise."""
     if (force_amplitude is None) == (base_amplitude is None):
         raise ParameterError(
             "give exactly one of force_amplitude (N, a harmonic force: receptance) and "
@@ -447,7 +448,13 @@ def excitation_of(force_amplitude, base_amplitude) -> tuple[str, float]:
             f"force_amplitude={force_amplitude!r}, base_amplitude={base_amplitude!r}"
         )
     if force_amplitude is not None:
-        return "force", finite("force_amplitude", force_amplitude)
+        force = finite("force_amplitude", force_amplitude)
+        if force == 0.0:
+            raise ParameterError(
+                "force_amplitude must be non-zero: the receptance X / F0 of an unforced "
+                "structure is undefined (for its free response use fd.simulate)"
+            )
+        return "force", force
     return "base", positive("base_amplitude", base_amplitude)
 
 

@@ -378,6 +378,13 @@ def friction_line(normal_force, friction, *, intercept: bool = False) -> Frictio
     (for example a bearing friction present at every normal force).
     """
     normal, values = _pair("normal_force", normal_force, "friction", friction)
+    for name, array in (("normal_force", normal), ("friction", values)):
+        negative = np.flatnonzero(array < 0.0)
+        if negative.size:
+            raise ParameterError(
+                f"{name}[{negative[0]}] is {float(array[negative[0]])}: {name} must be a "
+                "magnitude >= 0 (N; pass |force| of each test)"
+            )
     needed = 2 if intercept else 1
     if normal.size < needed + 1:
         raise ParameterError(

@@ -105,6 +105,7 @@ class SimulationResult:
                 "displacement",
                 "velocity",
                 "friction_force",
+                "deformation",
                 "normal_force",
                 "sticking",
                 "input_work",

@@ -86,3 +86,8 @@ def test_friction_line_recovers_coefficient_and_intercept():
     assert through_origin.coefficient == pytest.approx(3.3e-3, rel=1e-12)
     with pytest.raises(ParameterError, match="two different"):
         friction_line([50.0, 50.0, 50.0], [0.1, 0.2, 0.1], intercept=True)
+    # a normal force presses; friction is each test's magnitude
+    with pytest.raises(ParameterError, match=r"normal_force\[0\] is -30.0"):
+        friction_line([-30.0, 60.0, 90.0], [0.1, 0.2, 0.3])
+    with pytest.raises(ParameterError, match=r"friction\[1\] is -0.2.*\|force\|"):
+        friction_line([30.0, 60.0, 90.0], [0.1, -0.2, 0.3])

@@ -1,5 +1,7 @@
 """simulate() refuses bad input with clear errors and loses nothing."""
 
+import dataclasses
+
 import numpy as np
 import pytest
 
@@ -120,7 +122,15 @@ def test_result_saves_to_npz(tmp_path):
     result = _simulate()
     path = result.save(tmp_path / "run")
     loaded = np.load(path)
-    np.testing.assert_array_equal(loaded["displacement"], result.displacement)
+    # every array of the record (until session 21 the deformation was left out)
+    arrays = [
+        f.name
+        for f in dataclasses.fields(result)
+        if isinstance(getattr(result, f.name), np.ndarray)
+    ]
+    assert "deformation" in arrays
+    for name in arrays:
+        np.testing.assert_array_equal(loaded[name], getattr(result, name), err_msg=name)
     assert sorted(p.name for p in tmp_path.iterdir()) == ["run.npz"]  # no temporary left
 
 
