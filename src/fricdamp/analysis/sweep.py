@@ -470,13 +470,15 @@ def _continuation(
     branch="up",
     indices=None,
     after_irregular="rest",
+    done=None,
 ):
     """Steady states along omegas in the given order, each started from the previous one.
 
     With ``checkpoint`` (a folder) every finished point is written as it completes and a
     point already there is read instead of computed, continuing from its stored state: a
     resumed block computes exactly what an uninterrupted one would. forcing: (excitation,
-    amplitude, excitation_dof) as frequency_sweep checked them.
+    amplitude, excitation_dof) as frequency_sweep checked them. ``done``: anything with
+    ``put(1)`` (a progress bar's feed, a queue from a worker), told of every point.
     """
     excitation, amplitude, excitation_dof = forcing
     out = []
@@ -489,6 +491,8 @@ def _continuation(
                 point, state = _load_point(path)
                 out.append(point)
                 start = _next_start(start, state, point, after_irregular)
+                if done is not None:
+                    done.put(1)
                 continue
         state = None
         try:
@@ -511,6 +515,8 @@ def _continuation(
         out.append(point)
         if path is not None:
             _save_point(path, point, state)
+        if done is not None:
+            done.put(1)
     return out
 
 
@@ -683,7 +689,7 @@ def frequency_sweep(
     results: dict[str, dict[float, dict]] = {b: {} for b in branches}
     bar = _progress(omegas.size * len(branches), progress)
 
-    def block_arguments(branch, block):
+    def block_arguments(branch, block, done):
         return (
             *args,
             omegas[block],
@@ -694,26 +700,24 @@ def frequency_sweep(
             branch,
             block,
             after_irregular,
+            done,
         )
 
     if jobs == 1 or len(tasks) == 1:
+        feed = _BarFeed(bar) if progress else None
         for branch, block in tasks:
             for index, point in zip(
-                block, _continuation(*block_arguments(branch, block)), strict=True
+                block, _continuation(*block_arguments(branch, block, feed)), strict=True
             ):
                 results[branch][float(omegas[index])] = point
-            bar.update(block.size)
     else:
-        with ProcessPoolExecutor(max_workers=min(jobs, len(tasks))) as pool:
-            futures = {
-                pool.submit(_continuation, *block_arguments(branch, block)): (branch, block)
-                for branch, block in tasks
-            }
-            for future in _as_completed(futures):
-                branch, block = futures[future]
-                for index, point in zip(block, future.result(), strict=True):
-                    results[branch][float(omegas[index])] = point
-                bar.update(block.size)
+        for (branch, block), points in zip(
+            tasks,
+            _parallel_blocks(tasks, block_arguments, jobs, bar if progress else None),
+            strict=True,
+        ):
+            for index, point in zip(block, points, strict=True):
+                results[branch][float(omegas[index])] = point
     bar.close()
     parameters = {
         "plant": plant,
@@ -754,10 +758,57 @@ def frequency_sweep(
     return records[branches[0]]
 
 
-def _as_completed(futures):
-    from concurrent.futures import as_completed
+def _parallel_blocks(tasks, block_arguments, jobs, bar) -> list:
+    """Each task's points, the blocks run on a pool of processes; with ``bar`` (a progress
+    bar) the workers report every point through a queue, so the bar moves per frequency
+    and not per block."""
+    from concurrent.futures import FIRST_COMPLETED, wait
 
-    return as_completed(futures)
+    manager = None
+    queue = None
+    if bar is not None:
+        from multiprocessing import Manager
+
+        manager = Manager()
+        queue = manager.Queue()
+    try:
+        with ProcessPoolExecutor(max_workers=min(jobs, len(tasks))) as pool:
+            futures = [
+                pool.submit(_continuation, *block_arguments(branch, block, queue))
+                for branch, block in tasks
+            ]
+            pending = set(futures)
+            while pending:
+                _, pending = wait(pending, timeout=0.2, return_when=FIRST_COMPLETED)
+                _drain(queue, bar)
+            _drain(queue, bar)
+            return [future.result() for future in futures]
+    finally:
+        if manager is not None:
+            manager.shutdown()
+
+
+def _drain(queue, bar) -> None:
+    """Move the points the workers reported onto the bar."""
+    if queue is None:
+        return
+    import queue as queues
+
+    while True:
+        try:
+            bar.update(queue.get_nowait())
+        except queues.Empty:
+            return
+
+
+class _BarFeed:
+    """A progress bar as ``_continuation``'s ``done`` (``put(n)`` moves it by n)."""
+
+    def __init__(self, bar):
+        self.bar = bar
+
+    def put(self, n):
+        self.bar.update(n)
 
 
 class _NoBar:

@@ -51,6 +51,40 @@ def test_both_directions_and_parallel_blocks_agree_for_an_isolated_branch():
     assert np.all(serial.energy_per_cycle > 0.0)
 
 
+class _Recorder:
+    """A progress bar that keeps its updates."""
+
+    def __init__(self, *args, **kwargs):
+        self.updates = []
+        self.closed = False
+
+    def update(self, n):
+        self.updates.append(n)
+
+    def close(self):
+        self.closed = True
+
+
+@pytest.mark.parametrize("jobs", [1, 2])
+def test_the_progress_bar_moves_at_every_frequency(monkeypatch, jobs):
+    # until session 21 it moved once per block: with jobs = 1 a sweep sat at 0 % until it
+    # ended; with jobs = 2 it jumped by half
+    bars = []
+    monkeypatch.setattr(SWEEP, "_progress", lambda *a, **k: bars.append(_Recorder()) or bars[-1])
+    sweep = fd.frequency_sweep(
+        PLANT,
+        fd.Jenkins(0.2, 2 * STIFFNESS),
+        fd.laws.Passive(2.0),
+        OMEGAS,
+        force_amplitude=1.0,
+        jobs=jobs,
+        direction="both",
+    )
+    (bar,) = bars
+    assert bar.updates == [1] * (2 * OMEGAS.size) and bar.closed
+    assert sweep.converged.all() and sweep.down.converged.all()
+
+
 class _BreaksAbove(fd.laws.Law):
     """Returns a negative force when driven fast: a law bug the sweep must survive."""
 
