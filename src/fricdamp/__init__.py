@@ -22,7 +22,7 @@ from .analysis import (  # noqa: E402
     steady_state,
     time_history_study,
 )
-from .errors import FricdampError, ParameterError, SimulationError  # noqa: E402
+from .errors import FricdampError, FricdampWarning, ParameterError, SimulationError  # noqa: E402
 from .identify import read_measurements  # noqa: E402
 from .models import (  # noqa: E402
     GROUND,
@@ -48,6 +48,7 @@ __all__ = [
     "GroundAcceleration",
     "FrequencySweep",
     "FricdampError",
+    "FricdampWarning",
     "Harmonic",
     "Jenkins",
     "Oscillator",

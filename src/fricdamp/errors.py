@@ -14,3 +14,8 @@ class ParameterError(FricdampError, ValueError):
 
 class SimulationError(FricdampError, RuntimeError):
     """A simulation could not be completed (non-finite state, invalid law output, ...)."""
+
+
+class FricdampWarning(UserWarning):
+    """A run goes ahead, but its input is not what the user probably meant (a sampled
+    excitation the step grid cannot follow, ...)."""

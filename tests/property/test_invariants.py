@@ -109,7 +109,7 @@ def _draw_support(draw, excitation):
     if support == "harmonic":
         excitation.append(fd.BaseMotion(draw(st.floats(0.0, 0.05)), draw(st.floats(0.5, 20.0))))
     elif support == "accelerogram":
-        time = np.linspace(0.0, 3.0, 61)
+        time = np.linspace(0.0, 3.0, 76)  # every 0.04 s: on the tests' grid of dt = 0.02 s
         values = st.lists(st.floats(-20.0, 20.0), min_size=time.size, max_size=time.size)
         excitation.append(fd.GroundAcceleration(time, draw(values)))
     return excitation

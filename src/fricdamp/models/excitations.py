@@ -65,7 +65,9 @@ class ForceSeries:
 
     time in s (strictly increasing), force in N. The engine integrates the interpolated
     force exactly between simulation steps; samples that do not fall on the simulation
-    grid are resampled there by linear interpolation.
+    grid are resampled there by linear interpolation, and where that departs from the
+    series by more than 1 % of its peak the run warns (``fd.FricdampWarning``): a step
+    that divides the sample interval integrates the series exactly.
     """
 
     time: np.ndarray
@@ -113,8 +115,9 @@ class GroundAcceleration:
     the relative motion. Every spring, dashpot and contact attached to the support moves with
     it. time in s (strictly increasing); acceleration in m/s^2 (for a rotary joint, rad/s^2
     of its base). Not to be combined with BaseMotion (absolute coordinates). As for a
-    ForceSeries, samples off the simulation grid are resampled onto it: with a step that
-    divides the record's sample interval the record is integrated exactly.
+    ForceSeries, samples off the simulation grid are resampled onto it (with a warning where
+    that departs from the record by more than 1 % of its peak): with a step that divides the
+    record's sample interval the record is integrated exactly.
     """
 
     time: np.ndarray

@@ -6,12 +6,13 @@ import dataclasses
 import difflib
 import functools
 import math
+import warnings
 
 import numpy as np
 
 from .. import __version__
 from .._validate import positive
-from ..errors import ParameterError, SimulationError
+from ..errors import FricdampWarning, ParameterError, SimulationError
 from ..laws.base import KIND_PYTHON, KIND_USER_COMPILED, Law, Observation
 from ..models import (
     Chain,
@@ -285,6 +286,7 @@ def prepare(
         law_parameters[c, : parameter_arrays[c].size] = parameter_arrays[c]
         law_state[c, : state_arrays[c].size] = state_arrays[c]
 
+    _warn_if_resampled(excitation, dt, n_steps)
     packed = _packed(plant, contacts, excitation, dt, n_steps, method)
     compiled = bool(compiled)
     if user_functions:
@@ -697,6 +699,46 @@ def _sliders(prepared, y, forces) -> np.ndarray:
 def _lu_force(packed, stuck, y, c) -> float:
     mask = int(sum(1 << d for d in range(stuck.size) if stuck[d] and packed.is_jenkins[d]))
     return float(packed.force_rows_zoh[mask][c] @ y)
+
+
+#: a sampled excitation whose values on the step grid depart from its own samples by more
+#: than this share of its largest magnitude is run with a FricdampWarning
+RESAMPLING_TOLERANCE = 0.01
+
+
+def _warn_if_resampled(excitation, dt: float, n_steps: int) -> None:
+    """Warn where a ForceSeries or GroundAcceleration has samples between the steps that
+    the grid's linear interpolation does not follow (a 50 Hz force sampled at 1 kHz and run
+    at dt = 10 ms is zero at every step: the run would see no force at all)."""
+    items = excitation if isinstance(excitation, (list, tuple)) else [excitation]
+    end = n_steps * dt
+    for item in items:
+        if isinstance(item, ForceSeries):
+            values, name = item.force, f"ForceSeries on dof {item.dof}"
+        elif isinstance(item, GroundAcceleration):
+            values, name = item.acceleration, "GroundAcceleration"
+        else:
+            continue
+        inside = (item.time >= 0.0) & (item.time <= end)
+        if not inside.any():
+            continue
+        times, samples = item.time[inside], values[inside]
+        grid = np.arange(n_steps + 1) * dt
+        followed = np.interp(times, grid, np.interp(grid, item.time, values, 0.0, 0.0))
+        departure = np.abs(followed - samples)
+        worst = int(np.argmax(departure))
+        peak = float(np.abs(values).max())
+        if peak > 0.0 and departure[worst] > RESAMPLING_TOLERANCE * peak:
+            interval = float(np.min(np.diff(item.time))) if item.time.size > 1 else dt
+            warnings.warn(
+                f"the {name} has samples between the steps (its sample interval "
+                f"{interval:.4g} s, dt = {dt:.4g} s): the excitation the run integrates, "
+                f"linear between the steps, departs from it by up to "
+                f"{departure[worst] / peak:.0%} of its peak (at t = {times[worst]:.6g} s); "
+                "use a dt that divides the sample interval",
+                FricdampWarning,
+                stacklevel=4,  # fd.simulate's caller
+            )
 
 
 _PACK_CACHE: list[tuple[tuple, object]] = []

@@ -1,12 +1,13 @@
 """simulate() refuses bad input with clear errors and loses nothing."""
 
 import dataclasses
+import warnings
 
 import numpy as np
 import pytest
 
 import fricdamp as fd
-from fricdamp.errors import ParameterError, SimulationError
+from fricdamp.errors import FricdampWarning, ParameterError, SimulationError
 
 PLANT = fd.Oscillator(1.0, 100.0, 0.1)
 CONTACT = fd.Coulomb(0.3)
@@ -154,3 +155,30 @@ def test_saving_into_a_missing_folder_names_the_folder(tmp_path, name):
     with pytest.raises(FileNotFoundError, match="not_there does not exist"):
         record.save(missing / name)
     assert not missing.exists()
+
+
+def test_a_sampled_excitation_the_step_grid_cannot_follow_is_run_with_a_warning():
+    # a 50 Hz force sampled at 1 kHz is zero at every step of dt = 10 ms: the run saw no
+    # force at all and said nothing until session 21
+    time = np.arange(0.0, 1.0, 1e-3)
+    force = fd.ForceSeries(time, np.sin(2 * np.pi * 50 * time))
+    ground = fd.GroundAcceleration(time, np.sin(2 * np.pi * 50 * time))
+    for excitation in (force, ground):
+        with pytest.warns(FricdampWarning, match="departs from it by up to 100% of its peak"):
+            silent = fd.simulate(
+                PLANT, CONTACT, fd.laws.Passive(0.0), excitation, dt=1e-2, duration=0.9
+            )
+        assert np.abs(silent.input_work).max() < 1e-20  # what the warning is about
+        # on the series' own grid, or a step dividing its interval: no warning
+        with warnings.catch_warnings():
+            warnings.simplefilter("error")
+            for dt in (1e-3, 5e-4):
+                run = fd.simulate(
+                    PLANT, CONTACT, fd.laws.Passive(0.0), excitation, dt=dt, duration=0.9
+                )
+                assert np.abs(run.input_work).max() > 1e-6
+    # a coarser step over a slow series follows it within 1 %: no warning
+    slow = fd.ForceSeries(time, np.sin(2 * np.pi * time))
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        fd.simulate(PLANT, CONTACT, fd.laws.Passive(0.0), slow, dt=3e-2, duration=0.9)
