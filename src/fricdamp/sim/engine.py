@@ -62,7 +62,18 @@ def _as_list(name: str, value, kinds) -> list:
     for i, item in enumerate(items):
         if not isinstance(item, kinds):
             names = " or ".join(k.__name__ for k in kinds)
-            raise ParameterError(f"{name}[{i}] must be a {names}, got {item!r}")
+            hint = ""
+            if isinstance(item, type) and issubclass(item, kinds):
+                hint = f"; pass an instance, {item.__name__}(...)"
+            elif isinstance(item, str) and Law in kinds:
+                from ..laws import REGISTRY
+
+                if item in REGISTRY:
+                    hint = (
+                        f"; a registry name is for configs: pass fd.laws.REGISTRY[{item!r}](...)"
+                        f" or fd.laws.{REGISTRY[item].__name__}(...)"
+                    )
+            raise ParameterError(f"{name}[{i}] must be a {names}, got {item!r}{hint}")
     return items
 
 

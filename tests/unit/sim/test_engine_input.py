@@ -182,3 +182,14 @@ def test_a_sampled_excitation_the_step_grid_cannot_follow_is_run_with_a_warning(
     with warnings.catch_warnings():
         warnings.simplefilter("error")
         fd.simulate(PLANT, CONTACT, fd.laws.Passive(0.0), slow, dt=3e-2, duration=0.9)
+
+
+def test_a_law_given_as_a_name_or_a_class_says_what_to_pass():
+    with pytest.raises(
+        ParameterError, match=r"pass fd.laws.REGISTRY\['case-a'\]\(...\) or fd.laws.PeakOptimal"
+    ):
+        fd.simulate(PLANT, fd.Jenkins(0.3, 50.0), "case-a", None, dt=0.01, duration=0.1)
+    with pytest.raises(ParameterError, match=r"pass an instance, PeakOptimal\(...\)"):
+        fd.simulate(PLANT, fd.Jenkins(0.3, 50.0), fd.laws.PeakOptimal, None, dt=0.01, duration=0.1)
+    with pytest.raises(ParameterError, match=r"pass an instance, Jenkins\(...\)"):
+        fd.simulate(PLANT, fd.Jenkins, LAW, None, dt=0.01, duration=0.1)
