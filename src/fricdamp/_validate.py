@@ -17,7 +17,7 @@ def finite(name: str, value: float) -> float:
     except (TypeError, ValueError):
         raise ParameterError(f"{name} must be a real number, got {value!r}") from None
     if not math.isfinite(number):
-        raise ParameterError(f"{name} must be finite, got {value!r}; pass a finite number")
+        raise ParameterError(f"{name} must be finite, got {number!r}; pass a finite number")
     return number
 
 

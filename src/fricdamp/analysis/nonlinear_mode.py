@@ -613,7 +613,7 @@ def _stuck_mode(mass, stiffness, connection, kt, mode, phase_dof):
     if values[mode] <= 0:
         raise ParameterError(
             f"mode {mode} of the structure with its loaded dampers stuck has frequency^2 "
-            f"{values[mode]!r} rad^2/s^2; pick an elastic mode"
+            f"{float(values[mode]):.6g} rad^2/s^2; pick an elastic mode"
         )
     free_values = eigh(stiffness, mass, eigvals_only=True)
     shape = vectors[:, mode]

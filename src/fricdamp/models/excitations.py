@@ -53,8 +53,8 @@ def _samples(series, name: str) -> tuple[np.ndarray, np.ndarray]:
     if np.any(np.diff(time) <= 0.0):
         bad = int(np.flatnonzero(np.diff(time) <= 0.0)[0])
         raise ParameterError(
-            f"time must be strictly increasing; time[{bad + 1}] = {time[bad + 1]!r} "
-            f"follows time[{bad}] = {time[bad]!r}"
+            f"time must be strictly increasing; time[{bad + 1}] = {float(time[bad + 1])!r} "
+            f"follows time[{bad}] = {float(time[bad])!r}"
         )
     return time, values
 

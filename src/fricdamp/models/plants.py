@@ -356,7 +356,7 @@ def _square(name: str, value, n: int | None = None) -> np.ndarray:
         )
     if not np.all(np.isfinite(matrix)):
         i, j = np.argwhere(~np.isfinite(matrix))[0]
-        raise ParameterError(f"{name}[{i}, {j}] must be finite, got {matrix[i, j]!r}")
+        raise ParameterError(f"{name}[{i}, {j}] must be finite, got {float(matrix[i, j])!r}")
     return matrix
 
 
@@ -368,8 +368,8 @@ def _check_symmetric_definite(name: str, matrix: np.ndarray, definite: bool) -> 
     if asymmetry > 1e-10 * size:
         i, j = np.unravel_index(np.argmax(np.abs(matrix - matrix.T)), matrix.shape)
         raise ParameterError(
-            f"{name} must be symmetric: {name}[{i}, {j}] = {matrix[i, j]!r} but {name}[{j}, "
-            f"{i}] = {matrix[j, i]!r}; pass (A + A.T) / 2 if the difference is rounding"
+            f"{name} must be symmetric: {name}[{i}, {j}] = {float(matrix[i, j])!r} but {name}[{j}, "
+            f"{i}] = {float(matrix[j, i])!r}; pass (A + A.T) / 2 if the difference is rounding"
         )
     eigenvalues = np.linalg.eigvalsh(0.5 * (matrix + matrix.T))
     floor = 1e-10 * max(size, 1e-300)
