@@ -84,8 +84,9 @@ def hysteresis_loop(source, *, contact: int = 0, period: float | None = None) ->
         count = int(round(period / spacing))
         if count < 2 or abs(count * spacing - period) > 1e-9 * period or count >= time.size:
             raise ParameterError(
-                f"period = {period!r} s must be a multiple of the sample spacing "
-                f"{spacing!r} s and shorter than the record"
+                f"period = {period:.9g} s must be a multiple of the sample spacing "
+                f"{float(spacing):.9g} s and shorter than the record "
+                f"({float(time[-1] - time[0]):.9g} s)"
             )
     contacts = orbit.parameters["contacts"]
     if not 0 <= contact < len(contacts):
