@@ -8,6 +8,7 @@ contiguous blocks run in parallel processes, each continued from its own start.
 
 from __future__ import annotations
 
+import difflib
 import json
 import os
 from concurrent.futures import ProcessPoolExecutor
@@ -645,7 +646,7 @@ def frequency_sweep(
         raise ParameterError(
             f"after_irregular must be one of {AFTER_IRREGULAR}, got {after_irregular!r}"
         )
-    unknown = set(options) - {
+    known = (
         "steps_per_period",
         "tolerance",
         "max_newton",
@@ -654,9 +655,15 @@ def frequency_sweep(
         "window_periods",
         "solver",
         "fresh_monodromy",
-    }
+    )
+    unknown = sorted(set(options) - set(known))
     if unknown:
-        raise ParameterError(f"unknown options for frequency_sweep: {sorted(unknown)}")
+        close = difflib.get_close_matches(unknown[0], known, n=1)
+        hint = f" (did you mean {close[0]!r}?)" if close else ""
+        raise ParameterError(
+            f"unknown options for frequency_sweep: {unknown}{hint}; steady-state options are "
+            f"{', '.join(known)}"
+        )
     check_options(**options)
     if dof >= plant.n_dof or excitation_dof >= plant.n_dof:
         raise ParameterError(f"dof and excitation_dof must be < {plant.n_dof}")

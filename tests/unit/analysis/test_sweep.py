@@ -109,6 +109,8 @@ def test_sweep_rejects_bad_arguments():
         fd.frequency_sweep(PLANT, None, [], [1.0, 1.0], force_amplitude=1.0)
     with pytest.raises(ParameterError, match="unknown options"):
         fd.frequency_sweep(PLANT, None, [], OMEGAS, force_amplitude=1.0, steps=10)
+    with pytest.raises(ParameterError, match="did you mean 'steps_per_period'"):
+        fd.frequency_sweep(PLANT, None, [], OMEGAS, force_amplitude=1.0, steps_per_perod=10)
     with pytest.raises(ParameterError, match="1-D"):
         fd.frequency_sweep(PLANT, None, [], np.ones((2, 2)), force_amplitude=1.0)
 
