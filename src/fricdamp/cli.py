@@ -722,10 +722,16 @@ def _identify(args) -> int:
     write_json(out / "summary.json", summary)
     save_figure(fit.plot(), out, "fit")
     report = record.finish(summary, {"estimates": table})
+
+    def shown(name, value):
+        error = errors.get(name)
+        spread = f" +- {error:.2g}" if isinstance(error, float) and error > 0.0 else ""
+        return f"{name} = {value:.6g}{spread}"
+
     _say(
         args,
         f"{task.fit}: "
-        + ", ".join(f"{n} = {v:.6g}" for n, v in estimates.items() if isinstance(v, float)),
+        + ", ".join(shown(n, v) for n, v in estimates.items() if isinstance(v, float)),
     )
     _say(args, f"{out}/  report: {report}")
     return 0

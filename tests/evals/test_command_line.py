@@ -95,6 +95,20 @@ def test_identify_examples(tmp_path, name, expected):
     assert (out / "fit.svg").exists() and (out / "estimates.csv").exists()
 
 
+def test_identify_prints_each_estimate_with_its_standard_error(tmp_path, capsys):
+    assert (
+        main(["identify", str(EXAMPLES / "identify_friction_line.toml"), "--out", str(tmp_path)])
+        == 0
+    )
+    printed = capsys.readouterr().out
+    summary = json.loads((tmp_path / "summary.json").read_text())
+    error = summary["standard_errors"]["coefficient"]
+    assert f"coefficient = {summary['estimates']['coefficient']:.6g} +- {error:.2g}," in printed
+    # a figure without a standard error is printed bare
+    r_squared = printed.split("r_squared = ", 1)[1].splitlines()[0].split(",")[0]
+    assert "+-" not in r_squared and float(r_squared) > 0.99
+
+
 def test_comparison_config_without_its_model_is_refused(tmp_path, capsys):
     path = tmp_path / "compare.toml"
     path.write_text('[identify]\nfit = "compare_receptance"\nfile = "x.csv"\n')

@@ -295,6 +295,13 @@ def free_decay(
         best.x = np.insert(best.x, 4, 0.0)
         best.jac = np.insert(best.jac, 4, 0.0, axis=1)
     p = best.x
+    span = float(time_fit[-1] - time_fit[0])
+    if span < 2.0 * math.pi / float(p[2]):
+        raise ParameterError(
+            f"the record after the release spans {span:.4g} s, less than one period of the "
+            f"fitted oscillation ({2.0 * math.pi / float(p[2]):.4g} s): its damping and "
+            "frequency are not determined; record at least a few periods after the release"
+        )
     errors = _standard_errors(best.jac, best.fun)
     fitted = model(p)
     # logarithmic decrement

@@ -91,3 +91,14 @@ def test_friction_line_recovers_coefficient_and_intercept():
         friction_line([-30.0, 60.0, 90.0], [0.1, 0.2, 0.3])
     with pytest.raises(ParameterError, match=r"friction\[1\] is -0.2.*\|force\|"):
         friction_line([30.0, 60.0, 90.0], [0.1, -0.2, 0.3])
+
+
+def test_free_decay_refuses_a_record_shorter_than_a_period():
+    # the first 50 ms of the 0.385 s oscillation read damping ratio 0.24 +- 0.91 (true 0.11)
+    _, measured = decay_record(0.02)
+    time = np.arange(measured.size) * 1e-3
+    for samples in (50, 150, 300):
+        with pytest.raises(ParameterError, match="less than one period"):
+            free_decay(time[:samples], measured[:samples], mass=J)
+    fit = free_decay(time[:600], measured[:600], mass=J)  # 1.6 periods
+    assert fit.damping_ratio == pytest.approx(C / (2 * math.sqrt(K * J)), rel=0.05)
