@@ -28,14 +28,35 @@ def _pair(name_x: str, x, name_y: str, y) -> tuple[np.ndarray, np.ndarray]:
     return x, y
 
 
+#: a direction of the column-scaled Jacobian whose singular value is below this share of
+#: the largest is not determined by the data: the parameters along it get an infinite
+#: standard error (a pseudo-inverse would give them none at all)
+UNDETERMINED = 1e-6
+
+
 def _standard_errors(jacobian: np.ndarray, residuals: np.ndarray) -> np.ndarray:
+    """Standard errors of least-squares estimates: sqrt(diag((J'J)^-1) s^2), s^2 the
+    residual variance; 0 for a parameter held fixed (a zero column), inf for one the data
+    do not determine (along a near-null direction of J)."""
+    jacobian = np.asarray(jacobian, dtype=float)
     dof = max(residuals.size - jacobian.shape[1], 1)
     variance = float(residuals @ residuals) / dof
+    norms = np.linalg.norm(jacobian, axis=0)
+    errors = np.zeros(jacobian.shape[1])
+    free = norms > 0.0
+    if not free.any():
+        return errors
     try:
-        covariance = np.linalg.pinv(jacobian.T @ jacobian) * variance
+        _, singular, rows = np.linalg.svd(jacobian[:, free] / norms[free], full_matrices=False)
     except np.linalg.LinAlgError:
         return np.full(jacobian.shape[1], np.nan)
-    return np.sqrt(np.clip(np.diag(covariance), 0.0, None))
+    determined = singular > UNDETERMINED * singular[0]
+    covariance = (rows[determined].T / singular[determined] ** 2) @ rows[determined]
+    spread = np.sqrt(np.clip(np.diag(covariance) * variance, 0.0, None)) / norms[free]
+    if not determined.all():
+        spread[np.any(np.abs(rows[~determined]) > 1e-3, axis=0)] = np.inf
+    errors[free] = spread
+    return errors
 
 
 # --- free decay --------------------------------------------------------------------------------
@@ -54,14 +75,17 @@ def coulomb_viscous_decay(
     from ``offset + amplitude``; a = Coulomb force / stiffness (m) with equal static and
     kinetic friction. Each half cycle is a damped oscillation about offset +- a; the motion
     stops at the first rest point with |x - offset| <= a. Before ``start`` returns the
-    release position.
+    release position. From critical damping (zeta >= 1) on there is no half cycle: the
+    motion creeps towards offset +- a without reversing.
     """
     time = np.asarray(time, dtype=float)
     zeta = float(damping_ratio)
-    if not 0.0 <= zeta < 1.0:
-        raise ParameterError(f"damping_ratio must be in [0, 1), got {damping_ratio!r}")
+    if not zeta >= 0.0 or not math.isfinite(zeta):
+        raise ParameterError(f"damping_ratio must be finite and >= 0, got {damping_ratio!r}")
     omega = float(natural_frequency)
     a = abs(float(coulomb_displacement))
+    if zeta >= 1.0 - CRITICAL_BAND:
+        return offset + _creep(time, start, float(amplitude), omega, zeta, a)
     damped = omega * math.sqrt(1.0 - zeta * zeta)
     half = math.pi / damped
     decay = math.exp(-zeta * omega * half)
@@ -92,6 +116,31 @@ def coulomb_viscous_decay(
     result = centre + (start_position - centre) * envelope
     result = np.where(k >= stopped_at, rests[np.minimum(stopped_at, count - 1)], result)
     return offset + result
+
+
+#: within this of zeta = 1 the decay is taken as critically damped, (1 + w t) exp(-w t)
+#: (the underdamped and overdamped forms divide by sqrt(|1 - zeta^2|) there)
+CRITICAL_BAND = 1e-10
+
+#: the free-decay fit's upper bound on the damping ratio (a fit that ends there is refused)
+LARGEST_DAMPING_RATIO = 20.0
+
+
+def _creep(time, start, amplitude, omega, zeta, a) -> np.ndarray:
+    """coulomb_viscous_decay relative to the offset for zeta >= 1 (see there)."""
+    tau = np.maximum(np.asarray(time, dtype=float) - start, 0.0)
+    if abs(amplitude) <= a:
+        return np.full_like(tau, amplitude)
+    centre = math.copysign(a, amplitude)
+    if abs(zeta - 1.0) <= CRITICAL_BAND:
+        shape = (1.0 + omega * tau) * np.exp(-omega * tau)
+    else:
+        root = math.sqrt(zeta * zeta - 1.0)
+        # e^(-zeta w t) (cosh + zeta / root sinh)(root w t), as two decaying exponentials
+        shape = 0.5 * (1.0 + zeta / root) * np.exp(-(zeta - root) * omega * tau) + 0.5 * (
+            1.0 - zeta / root
+        ) * np.exp(-(zeta + root) * omega * tau)
+    return centre + (amplitude - centre) * shape
 
 
 @dataclass(frozen=True)
@@ -171,6 +220,13 @@ def free_decay(
     * ``decrement_damping_ratio``: the classic logarithmic decrement, a straight line through
       ln|peak| against half cycles, using the peaks larger than ``peak_floor`` (default 10 %
       of the first).
+
+    Damping ratios from 0 up to 20 are fitted (from 1 on the motion creeps without
+    reversing, and ``natural_frequency`` must be given). Refused, rather than reported:
+    a record shorter than one period after the release, a fit that ends on a bound of its
+    frequency or damping ratio, and a Coulomb term the record does not separate from the
+    offset (a motion that never reverses shows only their sum: pass ``coulomb=False``).
+    Standard errors are infinite for what the data do not determine.
 
     Parameters
     ----------
@@ -256,7 +312,7 @@ def free_decay(
     # a half period earlier
     earliest = max(float(time[0]), start - 0.1 * math.pi / omega_guess)
     lower = [earliest - 2 * dt, -np.inf, 0.2 * omega_guess, 0.0, 0.0, -np.inf]
-    upper = [start + 2 * dt, np.inf, 5.0 * omega_guess, 0.99, 1.0, np.inf]
+    upper = [start + 2 * dt, np.inf, 5.0 * omega_guess, LARGEST_DAMPING_RATIO, 1.0, np.inf]
     # the stop makes the cost rough in the Coulomb term: profile over it on a grid, then
     # polish all parameters from the best grid point
     free = [0, 1, 2, 3, 5]
@@ -302,7 +358,23 @@ def free_decay(
             f"fitted oscillation ({2.0 * math.pi / float(p[2]):.4g} s): its damping and "
             "frequency are not determined; record at least a few periods after the release"
         )
+    for index, name in ((2, "natural_frequency"), (3, "damping_ratio")):
+        if best.active_mask[index] != 0 and (index != 3 or p[3] > 0.0):
+            side = "upper" if best.active_mask[index] > 0 else "lower"
+            raise ParameterError(
+                f"the free-decay fit ended on the {side} bound of its {name} ({p[index]:.4g}; "
+                f"natural frequency searched within 0.2-5 times {omega_guess:.4g} rad/s, "
+                f"damping ratio up to {LARGEST_DAMPING_RATIO:g}): the record is not a free "
+                "decay this model describes; check natural_frequency= and the record"
+            )
     errors = _standard_errors(best.jac, best.fun)
+    if coulomb and not np.isfinite(errors[4]):
+        raise ParameterError(
+            "the record does not separate the Coulomb term from the offset (the motion "
+            "never reverses after the release: it creeps towards offset +- a, and only their "
+            "sum shows); pass coulomb=False (a Coulomb force then shows in the offset), or "
+            "record a response that reverses"
+        )
     fitted = model(p)
     # logarithmic decrement
     floor = 0.1 * abs(amplitude_guess) if peak_floor is None else positive("peak_floor", peak_floor)

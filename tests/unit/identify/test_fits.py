@@ -1,6 +1,7 @@
 """Free-decay and friction-line fits on data the engine synthesised."""
 
 import math
+import sys
 
 import numpy as np
 import pytest
@@ -9,6 +10,7 @@ import fricdamp as fd
 from fricdamp.errors import ParameterError
 from fricdamp.identify import coulomb_viscous_decay, free_decay, friction_line
 
+FITS = sys.modules["fricdamp.identify.fits"]
 J, K, C = 0.0342, 9.11, 0.12
 
 
@@ -102,3 +104,52 @@ def test_free_decay_refuses_a_record_shorter_than_a_period():
             free_decay(time[:samples], measured[:samples], mass=J)
     fit = free_decay(time[:600], measured[:600], mass=J)  # 1.6 periods
     assert fit.damping_ratio == pytest.approx(C / (2 * math.sqrt(K * J)), rel=0.05)
+
+
+def _unit_decay(zeta, coulomb_force, noise=0.0):
+    """Free decay of a 1 Hz unit oscillator from x0 = 1 m with the exact engine."""
+    plant = fd.Oscillator.from_damping_ratio(1.0, (2 * np.pi) ** 2, zeta)
+    result = fd.simulate(
+        plant, fd.Coulomb(1.0), fd.laws.Passive(coulomb_force), None, dt=1e-3, duration=4.0, x0=1.0
+    )
+    generator = np.random.default_rng(0)
+    return result, result.displacement + generator.normal(0.0, noise, result.time.size)
+
+
+@pytest.mark.parametrize("zeta", [1.0 - 1e-12, 1.0, 1.2, 2.0, 5.0])
+@pytest.mark.parametrize("coulomb_force", [0.0, 0.5])
+def test_the_closed_form_decay_creeps_from_critical_damping_on(zeta, coulomb_force):
+    result, _ = _unit_decay(zeta, coulomb_force)
+    model = coulomb_viscous_decay(
+        result.time, 0.0, 1.0, 2 * np.pi, zeta, coulomb_force / (2 * np.pi) ** 2
+    )
+    assert np.max(np.abs(model - result.displacement)) < 1e-11
+
+
+@pytest.mark.parametrize("zeta", [1.2, 2.0, 5.0])
+def test_an_overdamped_decay_is_fitted_not_clipped(zeta):
+    # the damping ratio was bounded at 0.99: zeta 1.2 and 2 read 0.99 (natural frequency
+    # 5.18 and 3.07 rad/s instead of 6.28), reported without a word
+    _, measured = _unit_decay(zeta, 0.5, noise=1e-4)
+    time = np.arange(measured.size) * 1e-3
+    fit = free_decay(time, measured, natural_frequency=2 * np.pi, coulomb=False)
+    assert fit.damping_ratio == pytest.approx(zeta, rel=3e-3)
+    assert fit.natural_frequency == pytest.approx(2 * np.pi, rel=3e-3)
+    assert abs(fit.damping_ratio - zeta) < 4 * fit.standard_errors["damping_ratio"] + 1e-12
+    # a creep towards offset + a shows only their sum: the Coulomb term is refused
+    with pytest.raises(ParameterError, match="does not separate the Coulomb term"):
+        free_decay(time, measured, natural_frequency=2 * np.pi)
+
+
+def test_a_parameter_the_data_do_not_determine_gets_an_infinite_standard_error():
+    # y = (a + b) x: a and b are not separable; a pseudo-inverse called both exact
+    x = np.linspace(1.0, 2.0, 20)
+    noise = np.random.default_rng(2).normal(0.0, 0.01, x.size)
+    jacobian = np.column_stack([x, x, np.ones_like(x), np.zeros_like(x)])
+    errors = FITS._standard_errors(jacobian, noise)
+    assert np.isinf(errors[0]) and np.isinf(errors[1])
+    assert 0.0 < errors[2] < 1.0 and errors[3] == 0.0  # determined, and held fixed
+    # separable columns: the usual formula
+    design = np.column_stack([x, np.ones_like(x)])
+    expected = np.sqrt(np.diag(np.linalg.inv(design.T @ design)) * (noise @ noise) / 18)
+    np.testing.assert_allclose(FITS._standard_errors(design, noise), expected, rtol=1e-10)
