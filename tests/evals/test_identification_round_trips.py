@@ -144,6 +144,14 @@ def test_comparison_reports_zero_error_for_identical_curves_and_the_offset_other
     shifted = identify.compare_receptance(omega, model, omega, 2.0 * model, label="double")
     assert shifted.rms_error_db == pytest.approx(20 * math.log10(2.0), rel=1e-9)
     assert shifted.peak_amplitude_error_db == pytest.approx(20 * math.log10(2.0), rel=1e-9)
+    # a sweep's failed frequencies (NaN) are bridged, not carried into the figures (they
+    # made every error figure NaN)
+    failed = np.where((omega > 110) & (omega < 113), np.nan, 2.0 * model)
+    bridged = identify.compare_receptance(omega, model, omega, failed)
+    assert np.isnan(failed).sum() == 3
+    assert bridged.rms_error_db == pytest.approx(20 * math.log10(2.0), rel=1e-4)
+    with pytest.raises(ParameterError, match=r"measured\[2\] is .*nan"):
+        identify.compare_receptance(omega, np.where(omega == omega[2], np.nan, model), omega, model)
 
 
 def test_a_loop_that_never_slips_is_refused_naming_its_stiffness():

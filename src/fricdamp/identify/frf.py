@@ -395,7 +395,9 @@ def compare_receptance(
     ``transmissibility`` against a shaker-table test).
 
     The simulated curve is interpolated (log magnitude and unwrapped phase, linear in
-    omega) onto the measured frequencies inside its range; points outside are left out.
+    omega) onto the measured frequencies inside its range; points outside are left out, as
+    are simulated points that are not finite (a sweep's failed frequencies: NaN), which the
+    interpolation bridges. A measured point that is not finite is refused.
     """
     omega = array_1d("measured_omega", measured_omega, strictly_positive=True)
     sim_omega = array_1d("simulated_omega", simulated_omega, strictly_positive=True)
@@ -405,6 +407,18 @@ def compare_receptance(
         raise ParameterError("each receptance must have the length of its omega")
     if np.any(np.diff(sim_omega) <= 0) or np.any(np.diff(omega) <= 0):
         raise ParameterError("omega must be strictly increasing")
+    bad = np.flatnonzero(~np.isfinite(measured) | (measured == 0))
+    if bad.size:
+        raise ParameterError(
+            f"measured[{bad[0]}] is {measured[bad[0]]}: a measured receptance must be finite "
+            "and non-zero; leave the point out"
+        )
+    kept = np.isfinite(simulated) & (simulated != 0)
+    sim_omega, simulated = sim_omega[kept], simulated[kept]
+    if sim_omega.size < 2:
+        raise ParameterError(
+            f"only {sim_omega.size} simulated points are finite and non-zero; need 2"
+        )
     inside = (omega >= sim_omega[0]) & (omega <= sim_omega[-1])
     if inside.sum() < 2:
         raise ParameterError("the simulated range does not cover the measured frequencies")
