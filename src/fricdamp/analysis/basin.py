@@ -14,6 +14,7 @@ OUTCOMES).
 
 from __future__ import annotations
 
+import dataclasses
 import os
 from dataclasses import dataclass
 from pathlib import Path
@@ -96,6 +97,56 @@ class BasinCheck:
         return write_table(path, columns, rows)
 
 
+def _check_same_problem(plant, contact, law, excitation, orbit) -> None:
+    """ParameterError unless (plant, contact, law) are the orbit's and the excitation its
+    own but for the frequency (checked apart); perturbing an orbit of another problem
+    reported outcomes that meant nothing."""
+    solved = orbit.orbit.parameters
+    contacts = (
+        ()
+        if contact is None
+        else tuple(contact)
+        if isinstance(contact, (list, tuple))
+        else (contact,)
+    )
+    laws = tuple(law) if isinstance(law, (list, tuple)) else (law,) * len(contacts)
+    given = {"plant": plant, "contacts": contacts, "laws": laws}
+    for name, value in given.items():
+        if not _same(value, solved[name]):
+            raise ParameterError(
+                f"{name} {value!r} is not the orbit's ({solved[name]!r}): pass the problem "
+                "the orbit was solved for"
+            )
+    items = excitation if isinstance(excitation, (list, tuple)) else (excitation,)
+    own = solved["excitation"]
+    own = own if isinstance(own, (list, tuple)) else (own,)
+    if not _same(tuple(items), tuple(own), ignore=("omega",)):
+        raise ParameterError(
+            f"excitation {excitation!r} is not the orbit's ({solved['excitation']!r}): pass "
+            "the orbit's own excitation"
+        )
+
+
+def _same(a, b, ignore=()) -> bool:
+    """Equal models: dataclasses field by field (but the fields named in ``ignore``),
+    arrays element by element."""
+    if isinstance(a, (list, tuple)) and isinstance(b, (list, tuple)):
+        return len(a) == len(b) and all(_same(x, y, ignore) for x, y in zip(a, b, strict=True))
+    if type(a) is not type(b):
+        return False
+    if dataclasses.is_dataclass(a):
+        return all(
+            _same(getattr(a, field.name), getattr(b, field.name), ignore)
+            for field in dataclasses.fields(a)
+            if field.name not in ignore
+        )
+    if isinstance(a, np.ndarray):
+        return a.shape == b.shape and bool(np.array_equal(a, b))
+    if isinstance(a, (bool, int, float, complex, str, np.generic)) or a is None:
+        return bool(a == b)
+    return True  # another kind of object (a user law's own): its type has to do
+
+
 def _reach(sizes: np.ndarray, good: np.ndarray) -> float:
     """The largest size below which every row of good is all True (0 if the first is not)."""
     failed = np.flatnonzero(~good.all(axis=1))
@@ -143,6 +194,7 @@ def basin_check(
         raise ParameterError(
             "orbit must be a converged steady state (a periodic orbit); this one ended without one"
         )
+    _check_same_problem(plant, contact, law, excitation, orbit)
     omega = _forcing(excitation)[0]
     if not np.isclose(omega, orbit.omega, rtol=1e-12, atol=0.0):
         raise ParameterError(

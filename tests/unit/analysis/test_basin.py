@@ -143,6 +143,31 @@ def test_basin_check_refuses_what_it_cannot_check():
         check(plant, None, [], fd.Harmonic(1.0, omega), "orbit")
     with pytest.raises(ParameterError, match="orbit's own excitation"):
         check(plant, None, [], fd.Harmonic(1.0, 1.1 * omega), orbit)
+    # another problem's orbit (its outcomes meant nothing until session 21)
+    with pytest.raises(ParameterError, match="plant .* is not the orbit's"):
+        check(fd.Oscillator(MASS, 1.1 * STIFFNESS, 1.0), None, [], fd.Harmonic(1.0, omega), orbit)
+    with pytest.raises(ParameterError, match="excitation .* is not the orbit's"):
+        check(plant, None, [], fd.Harmonic(2.0, omega), orbit)
+    jenkins = fd.Jenkins(MU, KT)
+    damped = fd.steady_state(
+        plant, jenkins, fd.laws.Passive(NORMAL), fd.Harmonic(1.0, omega), steps_per_period=32
+    )
+    with pytest.raises(ParameterError, match="laws .* is not the orbit's"):
+        check(plant, jenkins, fd.laws.Passive(2 * NORMAL), fd.Harmonic(1.0, omega), damped)
+    with pytest.raises(ParameterError, match="contacts .* is not the orbit's"):
+        check(
+            plant, fd.Jenkins(MU, 2 * KT), fd.laws.Passive(NORMAL), fd.Harmonic(1.0, omega), damped
+        )
+    # equal models made afresh are the orbit's
+    same = check(
+        fd.Oscillator(plant.mass, plant.stiffness, plant.damping),
+        [fd.Jenkins(MU, KT)],
+        [fd.laws.Passive(NORMAL)],
+        fd.Harmonic(1.0, omega),
+        damped,
+        sizes=(1e-3,),
+    )
+    assert same.outcome.shape == (1, 4)
     with pytest.raises(ParameterError, match="sizes"):
         check(plant, None, [], fd.Harmonic(1.0, omega), orbit, sizes=(1e-3, -1.0))
     with pytest.raises(ParameterError, match="nearby"):
