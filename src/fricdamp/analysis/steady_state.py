@@ -212,6 +212,32 @@ def _forcing(excitation) -> tuple[float, complex, complex]:
     return omega, complex(force or np.nan), complex(motion or np.nan)
 
 
+def _check_start(start, problem) -> None:
+    """ParameterError unless ``start`` is a steady state's ``state`` of this problem (the
+    dofs, contacts and law memory of ``problem``, a PreparedSimulation)."""
+    expected = (
+        (problem.plant.n_dof,),
+        (problem.plant.n_dof,),
+        (len(problem.contacts),),
+        problem.initial_law_state.shape,
+    )
+    try:
+        shapes = tuple(np.shape(np.asarray(a, dtype=float)) for a in start["state"])
+    except (KeyError, TypeError, ValueError):
+        raise ParameterError(
+            "start must be a SteadyState's .state (a dict whose 'state' holds x, v, the "
+            f"sliders and the law memory), got {type(start).__name__} "
+            f"{sorted(start) if isinstance(start, dict) else start!r}"
+        ) from None
+    if shapes != expected:
+        raise ParameterError(
+            "start is the state of another problem: this one needs x and v of shape "
+            f"{expected[0]}, sliders {expected[2]} and law memory {expected[3]}, the start "
+            f"has {', '.join(str(shape) for shape in shapes)}; start a problem from its own "
+            "neighbour's .state (or from rest: start=None)"
+        )
+
+
 def check_options(**options) -> None:
     """Raise ParameterError for a bad value among the given keyword options of
     :func:`steady_state` (a sweep checks its options once, before its first point)."""
@@ -362,6 +388,7 @@ def steady_state(
     # subharmonic neighbour alone, case B measured more periods than marching at once)
     shoot_order = 1
     if start is not None:
+        _check_start(start, one_period)
         given = start.get("order", 1)
         if (
             isinstance(given, bool)

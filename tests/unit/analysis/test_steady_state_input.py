@@ -40,6 +40,23 @@ def test_continuation_from_a_neighbour_needs_fewer_periods():
     assert np.isfinite(near.receptance[0])
 
 
+def test_a_start_of_another_problem_is_refused_saying_so():
+    # the message was the engine's "final_state needs x0, v0 ..." (or a bare KeyError)
+    contact = fd.Jenkins(0.2, 200.0)
+    first = fd.steady_state(PLANT, contact, fd.laws.PeakOptimal(), fd.Harmonic(1.0, 9.0))
+    other = fd.Chain(masses=[1.0, 1.0], coupling_stiffness=[100.0], ground_stiffness=[100.0, 0.0])
+    with pytest.raises(ParameterError, match=r"another problem: .*\(2,\)"):
+        fd.steady_state(
+            other, contact, fd.laws.PeakOptimal(), fd.Harmonic(1.0, 9.0), start=first.state
+        )
+    with pytest.raises(ParameterError, match=r"another problem: .*law memory \(1, 1\)"):
+        fd.steady_state(
+            PLANT, contact, fd.laws.Passive(1.0), fd.Harmonic(1.0, 9.0), start=first.state
+        )
+    with pytest.raises(ParameterError, match="SteadyState's .state"):
+        fd.steady_state(PLANT, contact, fd.laws.Passive(1.0), fd.Harmonic(1.0, 9.0), start={"x": 0})
+
+
 @pytest.mark.parametrize(
     "name, value", [("max_periods", -1), ("stagnation_periods", 2.5), ("max_newton", True)]
 )
