@@ -65,6 +65,8 @@ def test_jenkins_at_its_limit_with_a_reversing_rate_does_not_chatter():
 
 
 @pytest.mark.xfail(strict=True, reason="open: a slip limit below rounding, see the docstring")
+# the record as the property test drew it (every 0.05 s, off the 0.02 s grid: it warns)
+@pytest.mark.filterwarnings("ignore::fricdamp.errors.FricdampWarning")
 def test_a_jenkins_with_a_slip_limit_below_rounding_starting_from_rest():
     """Open (found by the matrix-plant property test, session 12): a Jenkins element whose
     slip limit (1e-30 N here) lies below the rounding of its stuck force, between dofs that
