@@ -137,7 +137,7 @@ def simulate(
     save_every : int, optional
         Save every n-th step (default 1: every step). Statistics cover all steps.
     save_at : array of float, optional
-        Save only at these times (s, on the step grid); overrides save_every.
+        Save only at these times (s, on the step grid; not with save_every).
     max_output_bytes : float, optional
         Refuse runs whose saved output would exceed this (default 4 GiB).
     compiled : bool, optional
@@ -227,6 +227,10 @@ def prepare(
         or save_every < 1
     ):
         raise ParameterError(f"save_every must be a positive integer, got {save_every!r}")
+    if save_at is not None and save_every != 1:
+        raise ParameterError(
+            f"give save_every or save_at, not both (got save_every={save_every!r} and save_at)"
+        )
     if save_at is not None:
         times = np.array(save_at, dtype=float).reshape(-1)
         if not np.all(np.isfinite(times)):
@@ -236,8 +240,8 @@ def prepare(
         if np.any(off_grid) or np.any(steps < 0) or np.any(steps > n_steps):
             bad = times[off_grid | (steps < 0) | (steps > n_steps)][0]
             raise ParameterError(
-                f"save_at time {bad!r} s is not a step time in [0, duration]; times must be "
-                f"multiples of dt = {dt!r} s"
+                f"save_at time {float(bad)!r} s is not a step time in [0, duration = "
+                f"{duration!r} s]; times must be multiples of dt = {dt!r} s"
             )
         samples = np.unique(steps).size
     else:
