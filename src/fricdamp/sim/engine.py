@@ -80,11 +80,31 @@ def _as_list(name: str, value, kinds) -> list:
 def _steps(name: str, period: float, dt: float) -> int:
     count = round(period / dt)
     if count < 1 or abs(count * dt - period) > 1e-9 * period:
+        nearest = period / max(count, 1)
+        rounded = _round_step(period, dt)
+        choice = f"dt = {nearest:.12g}"
+        if rounded is not None and rounded != nearest:
+            choice = f"dt = {rounded:.12g} (or {nearest:.12g}, the nearest)"
         raise ParameterError(
             f"{name} = {period!r} s must be a positive integer multiple of dt = {dt!r} s; "
-            f"choose dt = {period / max(count, 1)!r} or a period of {max(count, 1) * dt!r}"
+            f"choose {choice}, or {name} = {max(count, 1) * dt:.12g}"
         )
     return count
+
+
+def _round_step(period: float, dt: float) -> float | None:
+    """The largest step of the form 1, 2, 2.5 or 5 times a power of ten, at most dt and
+    at least dt / 1000, that divides period; None if there is none."""
+    top = math.floor(math.log10(dt))
+    for power in range(top, top - 4, -1):
+        for mantissa in (5.0, 2.5, 2.0, 1.0):
+            step = float(f"{mantissa}e{power}")
+            if step > dt * (1 + 1e-12) or step < dt / 1000:
+                continue
+            count = round(period / step)
+            if count >= 1 and abs(count * step - period) <= 1e-9 * period:
+                return step
+    return None
 
 
 def _initial_vector(name: str, value, n: int) -> np.ndarray:

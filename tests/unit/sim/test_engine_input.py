@@ -26,7 +26,10 @@ def _simulate(**overrides):
         (dict(dt=0.0), "dt"),
         (dict(dt=-0.1), "dt"),
         (dict(dt=np.nan), "dt"),
-        (dict(duration=1.005), "multiple of dt"),
+        (
+            dict(duration=1.005),
+            r"multiple of dt = 0.01 s; choose dt = 0.005 \(or 0.01005, the nearest\)",
+        ),
         (dict(duration=np.inf), "duration"),
         (dict(method="rk4"), "method"),
         (dict(x0=np.nan), "x0"),
