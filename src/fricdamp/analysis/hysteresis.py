@@ -62,19 +62,33 @@ class HysteresisLoop:
         return plot_loop(self, normalised=normalised, axis=axis, label=label)
 
 
+def _forcing_period(result) -> float:
+    """2 pi / omega of a run whose excitation is harmonic at one frequency (s)."""
+    excitation = result.parameters.get("excitation")
+    items = excitation if isinstance(excitation, (list, tuple)) else [excitation]
+    omegas = {getattr(item, "omega", None) for item in items}
+    if len(omegas) != 1 or None in omegas:
+        raise ParameterError(
+            "hysteresis_loop of a SimulationResult needs period= (s) unless the run's "
+            f"excitation is harmonic at one frequency; it is {excitation!r}"
+        )
+    return 2.0 * np.pi / omegas.pop()
+
+
 def hysteresis_loop(source, *, contact: int = 0, period: float | None = None) -> HysteresisLoop:
     """The last full cycle of contact ``contact`` in a SteadyState or SimulationResult.
 
-    For a SimulationResult give ``period`` (s, a multiple of its sample spacing); a
+    For a SimulationResult give ``period`` (s, a multiple of its sample spacing), or let
+    a run under harmonic excitation of one frequency take its forcing period; a
     SteadyState uses its orbit (all of it for an orbit of several periods; the last
     period of an irregular response's window).
     """
     orbit = getattr(source, "orbit", source)
     time = orbit.time
     periods = 1
+    if period is None and orbit is source:
+        period = _forcing_period(orbit)
     if period is None:
-        if orbit is source:
-            raise ParameterError("hysteresis_loop of a SimulationResult needs period= (s)")
         # the orbit's `order` periods (of an irregular response's window: the last one)
         count = (time.size - 1) * source.order // source.orbit_periods
         periods = source.order

@@ -43,7 +43,7 @@ def test_steady_state_loop_energy_matches_its_energy_per_cycle():
     assert loop.energy == pytest.approx(4 * fs * (loop.amplitude - fs / 5e4), rel=5e-6)
 
 
-def test_loop_needs_a_period_for_a_plain_result():
+def test_a_plain_result_takes_its_forcing_period_or_needs_one():
     result = fd.simulate(
         fd.Oscillator(1.0, 1.0),
         fd.Coulomb(0.1),
@@ -52,8 +52,36 @@ def test_loop_needs_a_period_for_a_plain_result():
         dt=0.1,
         duration=10.0,
     )
-    with pytest.raises(ParameterError, match="period"):
+    # its forcing period 2 pi s is not on the 0.1 s grid
+    with pytest.raises(ParameterError, match="multiple of the sample spacing"):
         fd.analysis.hysteresis_loop(result)
+    free = fd.simulate(
+        fd.Oscillator(1.0, 1.0),
+        fd.Coulomb(0.1),
+        fd.laws.Passive(1.0),
+        None,
+        dt=0.1,
+        duration=10.0,
+        x0=1.0,
+    )
+    with pytest.raises(
+        ParameterError, match="needs period= .* unless the run's excitation is harmonic"
+    ):
+        fd.analysis.hysteresis_loop(free)
+    # on the grid, a harmonic run takes its forcing period
+    on_grid = fd.simulate(
+        fd.Oscillator(1.0, 1.0),
+        fd.Coulomb(0.1),
+        fd.laws.Passive(1.0),
+        fd.Harmonic(1.0, 2 * np.pi),
+        dt=0.01,
+        duration=10.0,
+    )
+    default, explicit = (
+        fd.analysis.hysteresis_loop(on_grid),
+        fd.analysis.hysteresis_loop(on_grid, period=1.0),
+    )
+    assert default.deformation.size == 101 and default.energy == explicit.energy
     with pytest.raises(ParameterError, match="kt"):
         _ = fd.analysis.hysteresis_loop(result, period=2.0).energy_ratio
 
