@@ -304,7 +304,11 @@ def steady_state(
         lightly damped orbit approached by marching halves its change every
         ln 2 / (2 pi zeta omega_n / omega) periods, which must stay well below this.
     warmup_periods : int
-        Periods simulated from ``start`` (or rest) before shooting.
+        Periods simulated from ``start`` (or rest) before shooting. From rest, shooting
+        finds *a* periodic orbit, not necessarily the response a run from rest settles on
+        where attractors coexist (see the README, "Periodic steady state"): where that
+        response matters, use ``solver="marching"`` or check with ``basin_check`` or
+        ``simulate``.
     window_periods : int
         Where marching ends without a periodic orbit (an irregular response: chaotic,
         quasi-periodic or very slow), this many further periods are simulated and the
