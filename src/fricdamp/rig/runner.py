@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import csv
+import math
 import os
 import time as wallclock
 from dataclasses import dataclass
@@ -12,7 +13,7 @@ import numpy as np
 
 from .._files import partial_path
 from .._records import unit
-from ..errors import ParameterError
+from ..errors import ParameterError, SimulationError
 from .interface import Rig
 
 #: Columns of a loop log: name and unit, in file order.
@@ -77,6 +78,12 @@ def run_loop(
     With ``log_path`` the samples are streamed to a CSV file (header ``name [unit]``) written
     as ``<path>.partial`` and renamed when the loop ends, so a complete file is never confused
     with an interrupted one.
+
+    A command that is not a finite number is never written: the loop stops with a
+    SimulationError. Whenever the loop stops on an error (the controller's, the rig's, that
+    one, or Ctrl-C) it first writes the rig's ``safe_command`` (default 0 V: the piezo
+    released) so the actuator is not left holding the last command, then re-raises. A loop
+    that ends normally leaves the last command held (a next loop continues from it).
     """
     if not isinstance(rig, Rig):
         raise ParameterError(f"rig must implement read(), write(), wait(), got {rig!r}")
@@ -107,6 +114,11 @@ def run_loop(
             starts[index] = wallclock.perf_counter()
             reading = rig.read()
             command, state = controller.step(reading, state)
+            if not isinstance(command, (int, float, np.number)) or not math.isfinite(command):
+                raise SimulationError(
+                    f"the controller returned the command {command!r} at sample {index} (t = "
+                    f"{reading.time:.6g} s): not written; a command must be a finite number (V)"
+                )
             rig.write(command)
             compute[index] = wallclock.perf_counter() - starts[index]
             signals = controller.signals(state) if signal_names else ()
@@ -117,6 +129,12 @@ def run_loop(
                     [repr(float(v)) if i != 1 else int(v) for i, v in enumerate(rows[index])]
                 )
             rig.wait()
+    except BaseException:
+        try:
+            rig.write(float(getattr(rig, "safe_command", 0.0)))
+        except Exception:  # the rig itself failed: the original error is the one to see
+            pass
+        raise
     finally:
         if handle is not None:
             handle.close()

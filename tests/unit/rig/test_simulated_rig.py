@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 
 from fricdamp.devices import AnalogSensor
-from fricdamp.errors import ParameterError
+from fricdamp.errors import ParameterError, SimulationError
 from fricdamp.laws.laffranchi import ConstantCommand
 from fricdamp.presets import vpda2010
 from fricdamp.rig import Rig, SimulatedRig, read_log, run_loop
@@ -129,3 +129,39 @@ def test_truth_friction_keeps_the_limit_of_the_force_it_acted_under():
     assert falling.size > 5
     assert np.all(truth["normal_force"][falling] >= truth["piezo_force"][falling] + bearing)
     assert np.all(truth["normal_force"][falling] <= truth["piezo_force"][falling - 1] + bearing)
+
+
+class _Recording(SimulatedRig):
+    """The simulated rig, keeping every command written to it."""
+
+    def __init__(self, *args, **kwargs):
+        super().__init__(*args, **kwargs)
+        self.written = []
+
+    def write(self, command):
+        self.written.append(command)
+        super().write(command)
+
+
+@pytest.mark.parametrize("failure", ["raises", "nan", "interrupt"])
+def test_a_loop_that_stops_on_an_error_releases_the_actuator(failure):
+    # until session 21 the amplifier kept the last command (the piezo clamped), and a NaN
+    # command was written to it
+    class Failing(ConstantCommand):
+        def step(self, reading, state):
+            if reading.time < 0.02:
+                return 50.0, state
+            if failure == "nan":
+                return math.nan, state
+            raise RuntimeError("controller crashed") if failure == "raises" else KeyboardInterrupt
+
+    rig = _Recording(vpda2010())
+    expected = {"raises": RuntimeError, "nan": SimulationError, "interrupt": KeyboardInterrupt}
+    with pytest.raises(expected[failure]):
+        run_loop(rig, Failing(), 0.1)
+    assert rig.written[-1] == 0.0 and 50.0 in rig.written
+    assert all(math.isfinite(c) for c in rig.written)
+    # a loop that ends normally holds its last command
+    held = _Recording(vpda2010())
+    run_loop(held, ConstantCommand(30.0), 0.01)
+    assert held.written[-1] == 30.0
