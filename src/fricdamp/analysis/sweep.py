@@ -551,10 +551,16 @@ def _manifest(checkpoint, description: dict, tasks) -> list:
     if path.exists():
         stored = json.loads(path.read_text())
         for key, value in description.items():
-            if stored.get(key) != value:
+            there = stored.get(key)
+            if there != value:
+                if isinstance(there, list) and isinstance(value, list) and len(there) == len(value):
+                    index = next(
+                        i for i, (a, b) in enumerate(zip(there, value, strict=True)) if a != b
+                    )
+                    key, there, value = f"{key}[{index}]", there[index], value[index]
                 raise ParameterError(
                     f"checkpoint {folder} was written by a different sweep ({key} differs: "
-                    f"{stored.get(key)!r} there, {value!r} now); use another folder"
+                    f"{there!r} there, {value!r} now); use another folder"
                 )
         return [(branch, np.array(indices, dtype=int)) for branch, indices in stored["blocks"]]
     blocks = [(branch, [int(i) for i in indices]) for branch, indices in tasks]

@@ -185,7 +185,8 @@ def test_parallel_and_resumed_studies_equal_the_serial_one(tmp_path):
         "combination-0002",
         "reference-0000",
     ]
-    with pytest.raises(ParameterError, match="different sweep"):
+    # the message names the one entry that differs (the law), not the whole model
+    with pytest.raises(ParameterError, match=r"different sweep \(model\[2\] differs: .Passive"):
         study_of(law, omegas, {"law.normal_force": [0.7, 2.0, 8.0]}, checkpoint=tmp_path)
 
 
