@@ -156,7 +156,7 @@ def test_a_checkpoint_belongs_to_one_excitation_and_resumes(tmp_path):
     assert all(p.stat().st_mtime_ns == stamp for p, stamp in stamps.items())
     np.testing.assert_array_equal(again.transmissibility, first.transmissibility)
     np.testing.assert_array_equal(again.stroke, first.stroke)
-    with pytest.raises(ParameterError, match="excitation differs"):
+    with pytest.raises(ParameterError, match=r"excitation\[0\] differs: 'base' there, 'force' now"):
         fd.frequency_sweep(
             PLANT,
             fd.Jenkins(0.2, KT),
