@@ -240,6 +240,12 @@ def _read_csv(source: Path, required, allow_unknown: bool) -> Measurements:
                     comments.append(",".join(row).lstrip()[1:].strip())
                 continue
             if header is None:
+                if len(row) == 1 and ";" in row[0]:
+                    raise ParameterError(
+                        f"{source}: the header {row[0]!r} is separated by ';'; "
+                        "read_measurements reads comma-separated CSV (with '.' decimals): "
+                        "export with commas"
+                    )
                 header = [
                     (_column_spec(source, entry, allow_unknown), line_number) for entry in row
                 ]
@@ -278,7 +284,8 @@ def _read_hdf5(source: Path, required, allow_unknown: bool, group: str | None) -
     with h5py.File(source, "r") as handle:
         node = handle if group is None else handle.get(group)
         if node is None:
-            raise ParameterError(f"{source}: no group {group!r}; groups: {list(handle)}")
+            groups = [name for name in handle if isinstance(handle[name], h5py.Group)]
+            raise ParameterError(f"{source}: no group {group!r}; groups: {groups}")
         metadata = {key: _attribute(value) for key, value in node.attrs.items()}
         for name, item in node.items():
             if not isinstance(item, h5py.Dataset):

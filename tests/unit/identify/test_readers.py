@@ -62,6 +62,7 @@ def test_csv_frf_gives_a_complex_receptance(tmp_path):
         ("# only a comment\n", "no header"),
         ("time [s],displacement [m]\n0,1\n", "at least 2 rows"),
         ("time [s],receptance_real [m/N]\n0,1\n1,2\n", "both receptance_real"),
+        ("time [s];displacement [m]\n0;1\n1;2\n", "separated by ';'.*export with commas"),
     ],
 )
 def test_malformed_csv_is_refused_with_the_reason(tmp_path, text, message):
@@ -99,6 +100,12 @@ def test_hdf5_round_trip_including_a_complex_receptance(tmp_path):
         handle.create_dataset("time", data=[0.0, 1.0, 1.0]).attrs["unit"] = "s"
     with pytest.raises(ParameterError, match="repeated"):
         read_measurements(tmp_path / "bad.h5")
+    # a missing group: the groups are listed, not the datasets
+    with h5py.File(tmp_path / "runs.h5", "w") as handle:
+        handle.create_dataset("time", data=[0.0, 1.0]).attrs["unit"] = "s"
+        handle.create_group("run2").create_dataset("time", data=[0.0, 1.0]).attrs["unit"] = "s"
+    with pytest.raises(ParameterError, match=r"no group 'run3'; groups: \['run2'\]$"):
+        read_measurements(tmp_path / "runs.h5", group="run3")
 
 
 def _uff(path, frequency, data, ordinate, function=4, denominator=13):
