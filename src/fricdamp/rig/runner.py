@@ -114,7 +114,11 @@ def run_loop(
             starts[index] = wallclock.perf_counter()
             reading = rig.read()
             command, state = controller.step(reading, state)
-            if not isinstance(command, (int, float, np.number)) or not math.isfinite(command):
+            try:
+                value = float(command)
+            except (TypeError, ValueError):
+                value = math.nan
+            if not math.isfinite(value):
                 raise SimulationError(
                     f"the controller returned the command {command!r} at sample {index} (t = "
                     f"{reading.time:.6g} s): not written; a command must be a finite number (V)"

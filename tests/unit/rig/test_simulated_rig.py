@@ -165,3 +165,11 @@ def test_a_loop_that_stops_on_an_error_releases_the_actuator(failure):
     held = _Recording(vpda2010())
     run_loop(held, ConstantCommand(30.0), 0.01)
     assert held.written[-1] == 30.0
+
+    class ZeroDimensional(ConstantCommand):
+        def step(self, reading, state):
+            return np.array(40.0), state  # any number float() reads is a command
+
+    array_rig = _Recording(vpda2010())
+    run_loop(array_rig, ZeroDimensional(), 0.01)
+    assert array_rig.written[-1] == 40.0
