@@ -268,6 +268,10 @@ def test_sweep_config_period_budgets_reach_the_solver(tmp_path):
         assert "the 4 periods after" in row["error"]  # the window reached the solver too
     summary = json.loads((out / "summary.json").read_text())["up"]
     assert summary["not_converged_rad_s"] == [float(row["omega [rad/s]"]) for row in rows]
+    # the command line's table is a sweep to Python: every row as written
+    loaded = fd.FrequencySweep.load(out / "sweep.csv")
+    assert loaded.errors == tuple(row["error"] for row in rows) and not loaded.converged.any()
+    assert loaded.periods_integrated.tolist() == [int(row["periods_integrated"]) for row in rows]
     assert summary["failed_rad_s"] == [] and summary["converged"] == 0
     path.write_text(text.replace("stagnation_periods = 300", "stagnation_periods = 0"))
     assert main(["sweep", str(path), "--out", str(tmp_path / "refused"), "--quiet"]) == 2

@@ -183,6 +183,37 @@ class FrequencySweep:
             paths.append(write_table(down, columns, _rows(self.down)))
         return paths
 
+    @classmethod
+    def load(cls, path: str | os.PathLike) -> FrequencySweep:
+        """A sweep read back from the CSV that :meth:`save` wrote (a command-line sweep's
+        ``sweep.csv`` too), every column as it was saved: plot it, compare it with
+        measurements, or save it as a universal file. Where ``<name>_down.csv`` lies beside
+        an up sweep's table, it is read as the ``down`` branch (a "both" sweep). The model
+        is not in the table: ``parameters`` holds only ``dof``, ``excitation_dof`` and
+        ``source`` (the file), and ``version`` says where the sweep was read from.
+        Measured FRFs (and universal files) are :func:`fricdamp.read_measurements`'s."""
+        path = Path(path)
+        if path.suffix.lower() in (".uff", ".unv"):
+            raise ParameterError(
+                f"{path}: a universal file keeps only the converged frequency responses; read "
+                "it with fricdamp.read_measurements (FrequencySweep.load reads the CSV)"
+            )
+        up = _load_csv(path)
+        down_path = path.with_name(path.stem + "_down.csv")
+        if up.direction == "down" or not down_path.exists():
+            return up
+        down = _load_csv(down_path)
+        if down.direction != "down" or not np.array_equal(down.omega, up.omega):
+            raise ParameterError(
+                f"{down_path}: beside {path.name} but not its down sweep (direction "
+                f"{down.direction!r}, or other frequencies); move it away to read the up sweep"
+            )
+        if down.excitation != up.excitation:
+            raise ParameterError(
+                f"{down_path}: a {down.excitation} sweep beside a {up.excitation} one"
+            )
+        return cls(**{**up.__dict__, "down": down})
+
 
 def _save_uff(sweep: FrequencySweep, path: Path) -> Path:
     """FrequencySweep.save's universal file (see there)."""
@@ -207,7 +238,11 @@ def _save_uff(sweep: FrequencySweep, path: Path) -> Path:
         records.append(
             pyuff.prepare_58(
                 id1=f"fricdamp {branch.version} {'receptance' if force else 'transmissibility'}",
-                id2=f"{type(parameters.get('law')).__name__} law, sweep {branch.direction}",
+                id2=(
+                    f"{type(parameters['law']).__name__} law, sweep {branch.direction}"
+                    if "law" in parameters
+                    else f"sweep {branch.direction}, read from {parameters.get('source')}"
+                ),
                 id3=f"{level}; {left_out} of {branch.omega.size} points not converged, left out",
                 id4="simulated steady states (exact stick-slip integration)",
                 id5="NONE",
@@ -267,6 +302,12 @@ CSV_COLUMNS = (
     "order",
     "solver",
     "error",
+    "periods_integrated",
+    "direction",
+    "force_amplitude [N]",
+    "base_amplitude [m]",
+    "dof",
+    "excitation_dof",
 )
 
 
@@ -294,14 +335,115 @@ def _rows(branch) -> list[list]:
             int(branch.order[i]),
             branch.solver[i],
             branch.errors[i],
+            int(branch.periods_integrated[i]),
+            branch.direction,
+            branch.force_amplitude,
+            branch.base_amplitude,
+            int(branch.parameters.get("dof", 0)),
+            int(branch.parameters.get("excitation_dof", 0)),
         ]
         for i in range(branch.omega.size)
     ]
 
 
-_FIELDS = (
+def _load_csv(path: Path) -> FrequencySweep:
+    """One branch written by FrequencySweep.save (see FrequencySweep.load)."""
+    import csv
+
+    try:
+        with open(path, newline="") as handle:
+            rows = list(csv.reader(handle))
+    except FileNotFoundError:
+        raise ParameterError(f"{path}: no such file") from None
+    header = rows[0] if rows else []
+    for excitation in EXCITATIONS:
+        if header == csv_columns(excitation):
+            break
+    else:
+        expected = csv_columns("force")
+        missing = [name for name in expected if name not in header]
+        raise ParameterError(
+            f"{path}: not a sweep table written by FrequencySweep.save (its header should be "
+            f"{', '.join(expected[:3])}, ...; missing: {missing or 'none, but in another order'})"
+            " (a table from an older fricdamp lacks the last columns: save the sweep again)"
+        )
+    columns = list(zip(*rows[1:], strict=True)) if len(rows) > 1 else []
+    if not columns:
+        raise ParameterError(f"{path}: the sweep table has no rows")
+    named = dict(zip((name.split(" [")[0] for name in header), columns, strict=True))
+    response = "receptance" if excitation == "force" else "transmissibility"
+
+    def numbers(name, kind=float):
+        values = named[name]
+        try:
+            if kind is bool:
+                flags = {"True": True, "False": False}
+                return np.array([flags[value] for value in values])
+            return np.array([kind(value) for value in values])
+        except (KeyError, ValueError):
+            bad = next(i for i, v in enumerate(values) if not _reads_as(v, kind))
+            raise ParameterError(
+                f"{path}: row {bad + 1}, column {name!r}: {values[bad]!r} is not a "
+                f"{'True/False' if kind is bool else kind.__name__}"
+            ) from None
+
+    def constant(name, kind=float):
+        values = numbers(name, kind)
+        if not np.all((values == values[0]) | (np.isnan(values) & np.isnan(values[0]))):
+            raise ParameterError(f"{path}: column {name!r} differs from row to row")
+        return values[0].item()
+
+    direction = named["direction"][0]
+    if direction not in ("up", "down") or len(set(named["direction"])) > 1:
+        raise ParameterError(
+            f"{path}: column 'direction' must be 'up' or 'down' in every row, got "
+            f"{sorted(set(named['direction']))}"
+        )
+    omega = numbers("omega")
+    if np.any(np.diff(omega) <= 0.0):
+        raise ParameterError(f"{path}: omega must increase from row to row")
+    values = numbers(f"{response}_real") + 1j * numbers(f"{response}_imag")
+    missing = np.full(omega.size, complex(np.nan, np.nan))
+    fields = {name: numbers(name) for name in ("phase", *_MEASURES)}
+    return FrequencySweep(
+        omega=omega,
+        receptance=values if excitation == "force" else missing,
+        transmissibility=missing if excitation == "force" else values,
+        converged=numbers("converged", bool),
+        order=numbers("order", int),
+        periods_integrated=numbers("periods_integrated", int),
+        errors=tuple(named["error"]),
+        solver=tuple(named["solver"]),
+        monodromy=tuple(named["monodromy"]),
+        direction=direction,
+        excitation=excitation,
+        force_amplitude=constant("force_amplitude"),
+        base_amplitude=constant("base_amplitude"),
+        parameters={
+            "dof": constant("dof", int),
+            "excitation_dof": constant("excitation_dof", int),
+            "source": str(path),
+        },
+        version=f"read from {path.name}",
+        down=None,
+        **fields,
+    )
+
+
+def _reads_as(value: str, kind) -> bool:
+    """Whether a CSV cell converts to kind (bool: 'True' or 'False')."""
+    if kind is bool:
+        return value in ("True", "False")
+    try:
+        kind(value)
+    except ValueError:
+        return False
+    return True
+
+
+#: a point's real-valued results (per frequency, a column each in the table)
+_MEASURES = (
     "amplitude",
-    "response",
     "friction_force_max",
     "friction_force_rms",
     "normal_force_max",
@@ -311,10 +453,9 @@ _FIELDS = (
     "acceleration_max",
     "stroke",
     "floquet_multiplier",
-    "converged",
-    "order",
-    "periods_integrated",
 )
+#: what a point records (_point), the sweep's fields but its phase and strings
+_FIELDS = ("response", *_MEASURES, "converged", "order", "periods_integrated")
 
 
 def _point(ss, dof, excitation) -> dict:

@@ -423,6 +423,128 @@ def test_save_writes_every_point_back_exactly(tmp_path):
         assert {r["solver"] for r in rows} <= {"shooting", "marching"}
 
 
+def _assert_same_sweep(loaded, sweep):
+    """Every field of a sweep read back equals the original's (NaN where it was NaN)."""
+    import dataclasses
+
+    for field in dataclasses.fields(sweep):
+        if field.name in ("parameters", "version", "down"):
+            continue
+        original, read = getattr(sweep, field.name), getattr(loaded, field.name)
+        if isinstance(original, np.ndarray):
+            assert read.dtype == original.dtype, field.name
+            np.testing.assert_array_equal(read, original, err_msg=field.name)
+        elif isinstance(original, float) and np.isnan(original):
+            assert np.isnan(read), field.name
+        else:
+            assert read == original, field.name
+    for key in ("dof", "excitation_dof"):
+        assert loaded.parameters[key] == sweep.parameters[key]
+
+
+def test_a_saved_sweep_loads_back_field_for_field(tmp_path):
+    # a "both" force sweep with a failed point (NaN values, the error message)
+    omegas = np.array([0.2, 0.5, 1.0]) * WN
+    sweep = fd.frequency_sweep(
+        PLANT,
+        fd.Coulomb(0.2),
+        _BreaksAbove(),
+        omegas,
+        force_amplitude=1.5,
+        jobs=1,
+        progress=False,
+        direction="both",
+    )
+    assert sweep.solver[2] == "failed" and "negative" in sweep.errors[2]
+    up_path, down_path = sweep.save(tmp_path / "sweep.csv")
+    loaded = fd.FrequencySweep.load(up_path)
+    _assert_same_sweep(loaded, sweep)
+    assert loaded.down is not None
+    _assert_same_sweep(loaded.down, sweep.down)
+    assert loaded.parameters["source"] == str(up_path)
+    # what the sweep's methods read works on the loaded one; saved again, the same tables
+    assert loaded.coexisting_responses() == sweep.coexisting_responses()
+    again = loaded.save(tmp_path / "again.csv")
+    assert [p.read_text() for p in again] == [up_path.read_text(), down_path.read_text()]
+    # the down table alone is a down sweep
+    alone = fd.FrequencySweep.load(down_path)
+    assert alone.direction == "down" and alone.down is None
+    # a base-motion sweep on a two-dof chain, the second dof reported, marching cut short
+    # (points that did not converge, with their windows)
+    chain = fd.Chain(
+        [1.0, 0.5],
+        coupling_stiffness=[STIFFNESS],
+        coupling_damping=[DAMPING],
+        ground_stiffness=[STIFFNESS, 0.0],
+        ground_damping=[DAMPING, 0.0],
+    )
+    base = fd.frequency_sweep(
+        chain,
+        fd.Jenkins(0.2, STIFFNESS),
+        fd.laws.Passive(0.5),
+        OMEGAS[:3],
+        base_amplitude=1e-3,
+        dof=1,
+        jobs=1,
+        progress=False,
+        solver="marching",
+        max_periods=4,
+        stagnation_periods=2,
+        window_periods=2,
+    )
+    assert not base.converged.any()
+    (path,) = base.save(tmp_path / "base")
+    loaded = fd.FrequencySweep.load(path)
+    _assert_same_sweep(loaded, base)
+    assert loaded.excitation == "base" and loaded.frequency_response_name == "transmissibility"
+
+
+def test_loading_a_sweep_refuses_what_is_not_one(tmp_path):
+    sweep = fd.frequency_sweep(
+        PLANT,
+        fd.Jenkins(0.2, 2 * STIFFNESS),
+        fd.laws.Passive(2.0),
+        OMEGAS[:3],
+        force_amplitude=1.0,
+        jobs=1,
+        progress=False,
+    )
+    (path,) = sweep.save(tmp_path / "sweep.csv")
+    with pytest.raises(ParameterError, match="no such file"):
+        fd.FrequencySweep.load(tmp_path / "none.csv")
+    with pytest.raises(ParameterError, match="read_measurements"):
+        fd.FrequencySweep.load(tmp_path / "sweep.uff")
+    measured = tmp_path / "measured.csv"
+    measured.write_text("frequency [Hz],receptance_real [m/N],receptance_imag [m/N]\n1,0,0\n")
+    with pytest.raises(ParameterError, match="not a sweep table.*missing: \\['omega"):
+        fd.FrequencySweep.load(measured)
+    text = path.read_text()
+    edited = tmp_path / "edited.csv"
+    edited.write_text(text.replace(",True,", ",yes,", 1))
+    with pytest.raises(
+        ParameterError, match="row 1, column 'converged': 'yes' is not a True/False"
+    ):
+        fd.FrequencySweep.load(edited)
+    lines = text.splitlines()
+    edited.write_text("\n".join([lines[0], lines[2], lines[1], lines[3]]) + "\n")
+    with pytest.raises(ParameterError, match="omega must increase"):
+        fd.FrequencySweep.load(edited)
+    # a table beside it named as its down sweep, of other frequencies
+    other = fd.frequency_sweep(
+        PLANT,
+        fd.Jenkins(0.2, 2 * STIFFNESS),
+        fd.laws.Passive(2.0),
+        OMEGAS[3:6],
+        force_amplitude=1.0,
+        jobs=1,
+        progress=False,
+        direction="down",
+    )
+    other.save(tmp_path / "sweep_down.csv")
+    with pytest.raises(ParameterError, match="not its down sweep"):
+        fd.FrequencySweep.load(path)
+
+
 def test_a_sweep_saved_as_a_universal_file_is_read_back_by_pyuff_and_read_measurements(
     tmp_path,
 ):
