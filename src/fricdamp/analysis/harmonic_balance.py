@@ -37,6 +37,7 @@ from .. import __version__
 from .._records import unit as _unit
 from .._validate import array_1d, dof_index, positive
 from ..errors import ParameterError
+from ..laws import Law, Passive
 from ..models import GROUND, Chain, Jenkins, Oscillator, Structure
 from ..sim.aft import jenkins_loops
 
@@ -417,6 +418,18 @@ def _dampers(plant, contact, normal_force) -> tuple[list, np.ndarray]:
             f"contact must be a Jenkins element or a list of them, got {contact!r}; the "
             "harmonic balance marches each element's spring and slider"
         )
+    given = list(normal_force) if isinstance(normal_force, (list, tuple)) else [normal_force]
+    if any(isinstance(item, Law) for item in given):
+        passive = all(isinstance(item, Passive) for item in given)
+        raise ParameterError(
+            f"normal_force is a number (N) per contact, got {normal_force!r}; "
+            + (
+                "pass the passive law's normal_force (law.normal_force)"
+                if passive
+                else "a law whose normal force follows the motion (cases A-D) is the exact "
+                "solver's: fricdamp.steady_state or fricdamp.frequency_sweep"
+            )
+        )
     normals = np.atleast_1d(np.asarray(normal_force, dtype=float))
     if normals.size == 1 and len(contacts) > 1:
         normals = np.full(len(contacts), normals[0])
@@ -443,7 +456,20 @@ def _harmonic_settings(harmonics, samples) -> tuple[int, int]:
         raise ParameterError(
             f"samples must be an integer >= 4 harmonics ({4 * h}), got {samples!r}"
         )
+    need = samples * (2 * h + 1) * 8
+    if need > BASIS_MEMORY:
+        raise ParameterError(
+            f"harmonics={h} with {samples} samples a period needs {need / 2**30:.1f} GiB for "
+            f"the series at the grid angles alone (samples x (2 harmonics + 1) floats; fricdamp "
+            f"refuses more than {BASIS_MEMORY / 2**30:.0f} GiB): choose fewer harmonics or "
+            "samples (the exact solver, fricdamp.steady_state, has no truncation at all)"
+        )
     return h, int(samples)
+
+
+#: the largest Fourier basis at the grid angles (samples x (2 H + 1) floats) a balance may
+#: build, bytes: harmonics=10000 (12.8e9 floats) had the machine kill the process
+BASIS_MEMORY = 2 * 2**30
 
 
 def _connection(contacts, normals, n) -> tuple[np.ndarray, np.ndarray, np.ndarray]:

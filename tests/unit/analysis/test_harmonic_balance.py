@@ -262,3 +262,12 @@ def test_bad_arguments_are_refused_naming_them():
         harmonic_balance(PLANT, DAMPER, 1.0, [], **options)
     with pytest.raises(ParameterError, match="dof must be < 1"):
         harmonic_balance(PLANT, DAMPER, 1.0, [WN], dof=1, **options)
+    # a law in place of the normal force: what to pass instead
+    with pytest.raises(ParameterError, match=r"law.normal_force"):
+        harmonic_balance(PLANT, DAMPER, fd.laws.Passive(2.0), [WN], **options)
+    with pytest.raises(ParameterError, match="exact solver's: fricdamp.steady_state"):
+        harmonic_balance(PLANT, [DAMPER, DAMPER], [1.0, fd.laws.PeakOptimal()], [WN], **options)
+    # a truncation whose basis would not fit in memory is refused before it is built (10 000
+    # harmonics had the machine kill the process)
+    with pytest.raises(ParameterError, match=r"harmonics=10000 with 640000 samples .* 95.4 GiB"):
+        harmonic_balance(PLANT, DAMPER, 1.0, [WN], force_amplitude=1.0, harmonics=10_000)
