@@ -69,3 +69,16 @@ def array_1d(
         raise ParameterError(f"{name}[{bad}] must be >= {minimum}, got {float(array[bad])!r}")
     array.setflags(write=False)
     return array
+
+
+def increasing(name: str, array: np.ndarray) -> np.ndarray:
+    """``array`` (1-D) back, checked to be strictly increasing; the message names the first
+    pair that is not."""
+    steps = np.diff(array)
+    if np.any(steps <= 0.0):
+        bad = int(np.flatnonzero(steps <= 0.0)[0])
+        raise ParameterError(
+            f"{name} must be strictly increasing; {name}[{bad + 1}] = {float(array[bad + 1])!r} "
+            f"follows {name}[{bad}] = {float(array[bad])!r}"
+        )
+    return array

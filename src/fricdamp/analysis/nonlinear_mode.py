@@ -37,7 +37,7 @@ from scipy.optimize import root
 
 from .. import __version__
 from .._records import unit as _unit
-from .._validate import dof_index, positive
+from .._validate import array_1d, dof_index, increasing, positive
 from ..errors import ParameterError
 from .harmonic_balance import (
     _balance_matrix,
@@ -104,7 +104,7 @@ class NonlinearMode:
             N, one for every contact or one per contact; every contact's must change by
             the same factor. Only for modes under constant normal forces (the harmonic
             balance's, or exact modes whose laws are all ``Passive``)."""
-        from ..laws.base import Passive
+        from ..laws.base import Law, Passive
 
         parameters = dict(self.parameters)
         laws = parameters.get("laws")
@@ -116,6 +116,12 @@ class NonlinearMode:
             raise ParameterError(
                 "with_normal_force needs a mode under constant normal forces (the harmonic "
                 "balance's, or exact modes with fd.laws.Passive for every contact)"
+            )
+        given = list(normal_force) if isinstance(normal_force, (list, tuple)) else [normal_force]
+        if any(isinstance(item, Law) for item in given):
+            raise ParameterError(
+                f"normal_force is a number (N) per contact, got {normal_force!r} (a law's is "
+                "law.normal_force)"
             )
         requested = np.broadcast_to(np.asarray(normal_force, dtype=float), current.shape)
         if not np.all(np.isfinite(requested)) or np.any(requested <= 0) or np.any(current <= 0):
@@ -291,9 +297,13 @@ class NonlinearMode:
         from scipy.integrate import solve_ivp
 
         q0 = positive("initial_amplitude", initial_amplitude)
-        time = np.asarray(time, dtype=float)
-        if time.ndim != 1 or time.size == 0 or time[0] != 0 or np.any(np.diff(time) <= 0):
-            raise ParameterError(f"time must ascend from 0 (s), got {time!r}")
+        if np.ndim(time) != 1 or np.size(time) == 0:
+            raise ParameterError(
+                f"time must be a 1-D sequence of times from 0 (s), got shape {np.shape(time)}"
+            )
+        time = increasing("time", array_1d("time", time))
+        if time[0] != 0:
+            raise ParameterError(f"time must start at 0 (s), got time[0] = {float(time[0])!r}")
         keep = self.converged
         log_q = np.log(self.modal_amplitude[keep])
         if log_q.size == 0:
@@ -301,7 +311,7 @@ class NonlinearMode:
         if np.log(q0) > log_q[-1] + 1e-12:
             raise ParameterError(
                 f"initial_amplitude {q0!r} lies above the largest amplitude solved "
-                f"({np.exp(log_q[-1])!r}); solve the mode up to it"
+                f"({float(np.exp(log_q[-1])):.6g}); solve the mode up to it"
             )
         rate = self.damping_ratio[keep] * self.frequency[keep]
 
@@ -577,19 +587,15 @@ def nonlinear_mode(
 
 def _modal_amplitudes(amplitudes) -> np.ndarray:
     """Modal amplitudes as a validated ascending array (m kg^0.5)."""
-    values = np.atleast_1d(np.asarray(amplitudes, dtype=float))
-    if (
-        values.ndim != 1
-        or values.size == 0
-        or not np.all(np.isfinite(values))
-        or np.any(values <= 0)
-        or np.any(np.diff(values) <= 0)
-    ):
+    if np.ndim(amplitudes) > 1:
         raise ParameterError(
-            f"amplitudes must be modal amplitudes > 0 (m kg^0.5) in ascending order, got "
-            f"{amplitudes!r}"
+            f"amplitudes must be a 1-D sequence of modal amplitudes (m kg^0.5), got an array "
+            f"of shape {np.shape(amplitudes)}"
         )
-    return values
+    values = array_1d("amplitudes", amplitudes, strictly_positive=True)
+    if values.size == 0:
+        raise ParameterError("amplitudes must hold at least one modal amplitude (m kg^0.5)")
+    return increasing("amplitudes", values)
 
 
 def _check_restoring(stiffness, connection, kt) -> None:

@@ -197,6 +197,8 @@ def test_a_mode_at_another_normal_force_is_this_one_scaled():
         two.with_normal_force([2.0, 2.0])
     with pytest.raises(ParameterError, match="finite and > 0"):
         base.with_normal_force(0.0)
+    with pytest.raises(ParameterError, match=r"a law's is law.normal_force"):
+        base.with_normal_force(fd.laws.Passive(1.0))
 
 
 def test_the_resonance_against_the_normal_force_is_the_describing_functions():
@@ -233,10 +235,12 @@ def test_free_decay_envelope_integrates_the_decay_rate():
     time = np.linspace(0.0, 1.0, 11)
     rate = mode.damping_ratio[0] * mode.frequency[0]
     np.testing.assert_allclose(mode.free_decay(4e-6, time), 4e-6 * np.exp(-rate * time), rtol=1e-8)
-    with pytest.raises(ParameterError, match="above the largest amplitude solved"):
+    with pytest.raises(ParameterError, match=r"above the largest amplitude solved \(4e-06\)"):
         mode.free_decay(1e-3, time)
-    with pytest.raises(ParameterError, match="time must ascend from 0"):
+    with pytest.raises(ParameterError, match=r"time must start at 0 \(s\), got time\[0\] = 0.5"):
         mode.free_decay(1e-6, [0.5, 1.0])
+    with pytest.raises(ParameterError, match=r"time\[2\] = 0.5 follows time\[1\] = 1.0"):
+        mode.free_decay(1e-6, [0.0, 1.0, 0.5])
 
 
 def test_plot_draws_frequency_and_damping(tmp_path):
@@ -251,10 +255,17 @@ def test_plot_draws_frequency_and_damping(tmp_path):
 
 def test_bad_arguments_are_refused_naming_them():
     options = dict(harmonics=1)
-    with pytest.raises(ParameterError, match="amplitudes must be modal amplitudes > 0"):
-        nonlinear_mode(PLANT, DAMPER, NORMAL, [1e-3, 1e-4], **options)
-    with pytest.raises(ParameterError, match="amplitudes must be modal amplitudes > 0"):
+    # the first bad entry named, not the whole array
+    with pytest.raises(
+        ParameterError,
+        match=r"^amplitudes must be strictly increasing; amplitudes\[2\] = 0.0001 follows "
+        r"amplitudes\[1\] = 0.001$",
+    ):
+        nonlinear_mode(PLANT, DAMPER, NORMAL, [1e-5, 1e-3, 1e-4], **options)
+    with pytest.raises(ParameterError, match=r"^amplitudes\[0\] must be > 0, got 0.0$"):
         nonlinear_mode(PLANT, DAMPER, NORMAL, [0.0, 1e-4], **options)
+    with pytest.raises(ParameterError, match="at least one modal amplitude"):
+        nonlinear_mode(PLANT, DAMPER, NORMAL, [], **options)
     with pytest.raises(ParameterError, match="mode must be < 1"):
         nonlinear_mode(PLANT, DAMPER, NORMAL, [1e-4], mode=1, **options)
     with pytest.raises(ParameterError, match="Jenkins element"):
