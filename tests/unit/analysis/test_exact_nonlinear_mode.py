@@ -108,7 +108,7 @@ def test_bad_arguments_are_refused_naming_them():
         exact_nonlinear_mode(PLANT, fd.Coulomb(0.2), law, [1e-4], **options)
     with pytest.raises(ParameterError, match="law must be a control law"):
         exact_nonlinear_mode(PLANT, DAMPER, 1.0, [1e-4], **options)
-    with pytest.raises(ParameterError, match="amplitudes must be modal amplitudes"):
+    with pytest.raises(ParameterError, match=r"amplitudes\[1\] = 0.0001 follows amplitudes\[0\]"):
         exact_nonlinear_mode(PLANT, DAMPER, law, [1e-3, 1e-4], **options)
     with pytest.raises(ParameterError, match="steps_per_period must be an integer >= 8"):
         exact_nonlinear_mode(PLANT, DAMPER, law, [1e-4], steps_per_period=4)
