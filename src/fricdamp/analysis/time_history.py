@@ -196,6 +196,14 @@ def time_history_study(
     """
     suite = _suite(excitations)
     dt, duration = positive("dt", dt), positive("duration", duration)
+    starts = ("x0", "v0", "slider_position")
+    if all(excitation is None for excitation in suite.values()) and not any(
+        np.any(np.asarray(simulate_options.get(name, 0.0), dtype=float) != 0.0) for name in starts
+    ):
+        raise ParameterError(
+            "nothing moves the structure: no excitation, and x0, v0 and slider_position are "
+            "zero (every figure would be zero); give x0 or v0 for a free decay, or records"
+        )
     for name in ("save_every", "save_at"):
         if name in simulate_options:
             raise ParameterError(
@@ -311,7 +319,9 @@ def _run(task, raise_errors: bool = False) -> dict:
     normal = np.asarray(result.normal_force)
     work = float(result.input_work[-1])
     return {
-        "peak_displacement": float(result.statistics.max_abs_displacement[dof]),
+        # every step is saved, the start too (the statistics' maximum is over step ends
+        # only: a free decay's peak, x0 at t = 0, was left out)
+        "peak_displacement": float(np.max(np.abs(x))),
         "rms_displacement": float(np.sqrt(np.mean(x * x))),
         "peak_velocity": float(np.max(np.abs(v))),
         "peak_absolute_acceleration": float(np.max(np.abs(acceleration))),

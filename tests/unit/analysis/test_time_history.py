@@ -143,6 +143,46 @@ def test_bad_studies_are_refused_before_anything_runs():
         study(law, {"law.gian": [1.0]})
 
 
+def test_a_free_decay_study_gives_the_closed_form_decay_and_refuses_a_structure_at_rest():
+    # no excitation, the damper free (N = 0) or stuck (N huge): the linear oscillator's
+    # free decay from x0 about x = 0, x0 e^(-zeta w t) (cos wd t + zeta / sqrt(1 - zeta^2) sin wd t)
+    x0 = 0.01
+    result = fd.time_history_study(
+        PLANT,
+        CONTACT,
+        fd.laws.Passive(0.0),
+        None,
+        dt=DT,
+        duration=2.0,
+        grid={"law.normal_force": [0.0, 1e9]},
+        x0=x0,
+        slider_position=0.0,  # the stuck damper's spring relaxed at x = 0, not at x0
+        jobs=1,
+        progress=False,
+    )
+    time = np.arange(round(2.0 / DT) + 1) * DT
+    for i, stiffness in enumerate((STIFFNESS, STIFFNESS + TANGENTIAL)):
+        omega = np.sqrt(stiffness / MASS)
+        zeta = DAMPING / (2 * np.sqrt(stiffness * MASS))
+        damped = omega * np.sqrt(1 - zeta**2)
+        envelope = x0 * np.exp(-zeta * omega * time)
+        x = envelope * (np.cos(damped * time) + zeta / np.sqrt(1 - zeta**2) * np.sin(damped * time))
+        v = (
+            -x0
+            * omega
+            / np.sqrt(1 - zeta**2)
+            * np.exp(-zeta * omega * time)
+            * np.sin(damped * time)
+        )
+        assert result.peak_displacement[i, 0] == pytest.approx(x0, rel=1e-12)
+        assert result.rms_displacement[i, 0] == pytest.approx(np.sqrt(np.mean(x * x)), rel=1e-7)
+        assert result.peak_velocity[i, 0] == pytest.approx(np.abs(v).max(), rel=1e-7)
+    with pytest.raises(ParameterError, match="nothing moves the structure"):
+        fd.time_history_study(
+            PLANT, CONTACT, fd.laws.Passive(0.0), None, dt=DT, duration=1.0, progress=False
+        )
+
+
 def test_a_brace_between_two_floors_reports_the_inter_storey_drift():
     frame = fd.Chain(
         [1000.0, 1000.0],
