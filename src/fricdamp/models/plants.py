@@ -292,8 +292,9 @@ class Structure:
     def modal(cls, mass, stiffness, damping_ratios, ground_influence=None) -> Structure:
         """Damping given per mode: C = M Phi diag(2 zeta_r omega_r) Phi' M with Phi the
         mass-normalised modes of (K, M), so mode r (ascending frequency) has damping ratio
-        ``damping_ratios[r]`` (>= 0; a scalar for every mode; a shorter list leaves the
-        higher modes undamped)."""
+        ``damping_ratios[r]`` (>= 0; a scalar, or a list of one value, for every mode, as
+        a config's ``damping_ratios = [0.02]``; a list of two or more values but fewer
+        than the modes leaves the higher modes undamped)."""
         from scipy.linalg import eigh
 
         mass = _square("mass", mass)
