@@ -215,22 +215,26 @@ class SmartSpring(SemiActiveLaw):
 
 @dataclass(frozen=True)
 class BoundaryLayer(SemiActiveLaw):
-    """Case C: N = gain |P[u]| phi(u' / eta); gain in N/m, eta in m/s (> 0)."""
+    """Case C: N = gain |P[u]| phi(u' / eta); gain in N/m (None, the default: case A's
+    kt / (2 mu) of the driven Jenkins contact), eta in m/s (> 0). The paper gives neither:
+    choose eta near the deformation rates of interest (the default, 1 m/s, is a
+    placeholder), and sweep the gain (fd.parameter_study)."""
 
-    gain: float = 0.0
+    gain: float | None = None
     eta: float = 1.0
     phi: str = "abs-tanh"
     kind = KIND_CASE_C
 
     def __post_init__(self) -> None:
         super().__post_init__()
-        object.__setattr__(self, "gain", non_negative("gain", self.gain))
+        if self.gain is not None:
+            object.__setattr__(self, "gain", non_negative("gain", self.gain))
         object.__setattr__(self, "eta", positive("eta", self.eta))
         if self.phi not in PHI_CODES:
             raise ParameterError(f"phi must be one of {sorted(PHI_CODES)}, got {self.phi!r}")
 
     def _specific(self, contact) -> list[float]:
-        return [self.gain, self.eta, PHI_CODES[self.phi]]
+        return [_gain_for(contact, self.gain, 0.5, "BoundaryLayer"), self.eta, PHI_CODES[self.phi]]
 
 
 @dataclass(frozen=True)
@@ -239,9 +243,10 @@ class PredictiveBoundaryLayer(SemiActiveLaw):
 
     predictor "linear": K = u'_k + (horizon / Ts) (u'_k - u'_{k-1}); "harmonic":
     K = u' - horizon omega^2 u, with ``omega`` in rad/s. horizon in s (None = one sample).
+    gain and eta as for case C (gain None, the default: kt / (2 mu)).
     """
 
-    gain: float = 0.0
+    gain: float | None = None
     eta: float = 1.0
     extra_gain: float = 1.0
     horizon: float | None = None
@@ -252,7 +257,8 @@ class PredictiveBoundaryLayer(SemiActiveLaw):
 
     def __post_init__(self) -> None:
         super().__post_init__()
-        object.__setattr__(self, "gain", non_negative("gain", self.gain))
+        if self.gain is not None:
+            object.__setattr__(self, "gain", non_negative("gain", self.gain))
         object.__setattr__(self, "eta", positive("eta", self.eta))
         object.__setattr__(self, "extra_gain", finite("extra_gain", self.extra_gain))
         if self.horizon is not None:
@@ -279,7 +285,7 @@ class PredictiveBoundaryLayer(SemiActiveLaw):
         return np.array(
             self._common(period)
             + [
-                self.gain,
+                _gain_for(contact, self.gain, 0.5, "PredictiveBoundaryLayer"),
                 self.eta,
                 PHI_CODES[self.phi],
                 self.extra_gain,

@@ -184,16 +184,29 @@ def test_peak_detector_band_ignores_noise():
     assert np.all(peaks["banded"][1:] > 0.95)
 
 
-def test_gain_none_needs_a_jenkins_contact():
-    with pytest.raises(ParameterError, match="gain"):
+@pytest.mark.parametrize(
+    "law", [fd.laws.PeakOptimal, fd.laws.BoundaryLayer, fd.laws.PredictiveBoundaryLayer]
+)
+def test_gain_none_needs_a_jenkins_contact(law):
+    with pytest.raises(ParameterError, match=f"{law.__name__}: gain=None means kt / \\(2 mu\\)"):
         fd.simulate(
             fd.Oscillator(1.0, 1.0),
             fd.Coulomb(0.3),
-            fd.laws.PeakOptimal(),
+            law(),
             None,
             dt=0.01,
             duration=0.1,
         )
+
+
+@pytest.mark.parametrize("law", [fd.laws.BoundaryLayer, fd.laws.PredictiveBoundaryLayer])
+def test_cases_c_and_d_default_to_the_case_a_gain(law):
+    # gain None is kt / (2 mu): the run equals the one with that gain given, and the
+    # damper works (the default was once gain 0, a free damper)
+    default = _prescribed(law(eta=1e-3), 200, 0.0, 3)
+    given = _prescribed(law(gain=KT / (2 * MU), eta=1e-3), 200, 0.0, 3)
+    np.testing.assert_array_equal(default.normal_force, given.normal_force)
+    assert default.normal_force.max() > 0.5 * KT / (2 * MU) * AMPLITUDE  # N = g |P[u]|
 
 
 @pytest.mark.parametrize(
