@@ -10,6 +10,7 @@ from .._records import unit as _unit
 from .._validate import positive
 from ..errors import ParameterError
 from ..models import Jenkins
+from ..sim.result import model_of
 
 
 @dataclass(frozen=True)
@@ -64,6 +65,8 @@ class HysteresisLoop:
 
 def _forcing_period(result) -> float:
     """2 pi / omega of a run whose excitation is harmonic at one frequency (s)."""
+    if "excitation" not in result.parameters and "forcing_omega" in result.parameters:
+        return 2.0 * np.pi / result.parameters["forcing_omega"]  # a record read from a file
     excitation = result.parameters.get("excitation")
     items = excitation if isinstance(excitation, (list, tuple)) else [excitation]
     omegas = {getattr(item, "omega", None) for item in items}
@@ -102,9 +105,18 @@ def hysteresis_loop(source, *, contact: int = 0, period: float | None = None) ->
                 f"{float(spacing):.9g} s and shorter than the record "
                 f"({float(time[-1] - time[0]):.9g} s)"
             )
-    contacts = orbit.parameters["contacts"]
-    if not 0 <= contact < len(contacts):
-        raise ParameterError(f"contact must be in [0, {len(contacts)}), got {contact!r}")
+    if "contacts" in orbit.parameters:
+        stiffnesses = [
+            item.tangential_stiffness if isinstance(item, Jenkins) else None
+            for item in orbit.parameters["contacts"]
+        ]
+    else:  # a record read from a file keeps the contacts' stiffnesses (NaN: Coulomb)
+        stiffnesses = [
+            None if np.isnan(k) else float(k)
+            for k in np.atleast_1d(model_of(orbit, "tangential_stiffness"))
+        ]
+    if not 0 <= contact < len(stiffnesses):
+        raise ParameterError(f"contact must be in [0, {len(stiffnesses)}), got {contact!r}")
 
     def column(a):
         return a if a.ndim == 1 else a[:, contact]
@@ -113,8 +125,7 @@ def hysteresis_loop(source, *, contact: int = 0, period: float | None = None) ->
     f = column(orbit.friction_force)[-count - 1 :]
     dissipated = column(orbit.friction_dissipation)
     energy = float(dissipated[-1] - dissipated[-count - 1])
-    item = contacts[contact]
-    kt = item.tangential_stiffness if isinstance(item, Jenkins) else None
+    kt = stiffnesses[contact]
     amplitude = float(np.max(np.abs(u)))
     if amplitude == 0.0:
         raise ParameterError("the contact does not deform over the cycle (U = 0)")

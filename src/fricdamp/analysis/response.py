@@ -6,6 +6,7 @@ import numpy as np
 
 from ..errors import ParameterError
 from ..models import GROUND, BaseMotion, ForceSeries, GroundAcceleration, Harmonic
+from ..sim.result import model_of
 
 
 def absolute_acceleration(result) -> np.ndarray:
@@ -21,11 +22,8 @@ def absolute_acceleration(result) -> np.ndarray:
     structure reads; under a BaseMotion (x absolute) the support's y, y' enter the ground
     elements. A sample at a stick-slip instant takes the friction force saved there.
     """
-    parameters = getattr(result, "parameters", None)
-    if not isinstance(parameters, dict) or "plant" not in parameters:
-        raise ParameterError(f"result must be a SimulationResult, got {type(result).__name__}")
-    plant, contacts = parameters["plant"], parameters["contacts"]
-    excitation = parameters["excitation"]
+    plant, contacts = model_of(result, "plant"), model_of(result, "contacts")
+    excitation = model_of(result, "excitation")
     items = list(excitation) if isinstance(excitation, (list, tuple)) else [excitation]
     n = plant.n_dof
     t = result.time

@@ -139,6 +139,61 @@ def test_result_saves_to_npz(tmp_path):
     assert sorted(p.name for p in tmp_path.iterdir()) == ["run.npz"]  # no temporary left
 
 
+def test_a_saved_run_loads_back_whole_and_continues_as_one_long_run(tmp_path):
+    from fricdamp.analysis import absolute_acceleration, hysteresis_loop
+
+    # a Jenkins case A run under a harmonic force: law memory in the final state
+    model = (fd.Oscillator(1.0, 1e4, 2.0), fd.Jenkins(0.2, 2e4), fd.laws.PeakOptimal())
+    omega = 100.0
+    first = fd.simulate(*model, fd.Harmonic(1.0, omega), dt=1e-3, duration=0.5)
+    loaded = fd.SimulationResult.load(first.save(tmp_path / "first"))
+    for field in dataclasses.fields(first):
+        value = getattr(first, field.name)
+        if isinstance(value, np.ndarray):
+            read = getattr(loaded, field.name)
+            assert read.dtype == value.dtype, field.name
+            np.testing.assert_array_equal(read, value, err_msg=field.name)
+    for field in dataclasses.fields(first.statistics):
+        np.testing.assert_array_equal(
+            getattr(loaded.statistics, field.name), getattr(first.statistics, field.name)
+        )
+    assert type(loaded.statistics.mode_changes) is int
+    assert loaded.status == first.status and loaded.version == first.version
+    assert loaded.parameters["dt"] == 1e-3 and loaded.parameters["method"] == "exact"
+    assert "PeakOptimal" in loaded.parameters["model"]
+    # continued in another process from the file: the second half of one long run
+    whole = fd.simulate(*model, fd.Harmonic(1.0, omega), dt=1e-3, duration=1.0)
+    second = fd.simulate(
+        *model,
+        fd.Harmonic(1.0, omega, phase=omega * 0.5),
+        dt=1e-3,
+        duration=0.5,
+        initial_state=loaded.final_state,
+    )
+    np.testing.assert_allclose(second.displacement, whole.displacement[500:], rtol=0, atol=1e-15)
+    # the loops need only what the file keeps; the accelerations need the model
+    period = 2 * np.pi / omega
+    run = fd.simulate(*model, fd.Harmonic(1.0, omega), dt=period / 100, duration=20 * period)
+    read = fd.SimulationResult.load(run.save(tmp_path / "loop.npz"))
+    loop, expected = hysteresis_loop(read), hysteresis_loop(run)
+    np.testing.assert_array_equal(loop.force, expected.force)
+    assert (loop.energy, loop.tangential_stiffness) == (expected.energy, 2e4)
+    assert loop.equivalent_damping_ratio(1e4) == expected.equivalent_damping_ratio(1e4)
+    with pytest.raises(ParameterError, match="keeps the model only as text"):
+        absolute_acceleration(read)
+
+
+def test_loading_a_run_refuses_what_is_not_a_whole_record(tmp_path):
+    with pytest.raises(ParameterError, match="no such file"):
+        fd.SimulationResult.load(tmp_path / "none.npz")
+    np.savez(tmp_path / "arrays.npz", time=np.arange(3.0))
+    with pytest.raises(ParameterError, match="not a whole simulation record .* numpy.load"):
+        fd.SimulationResult.load(tmp_path / "arrays.npz")
+    (tmp_path / "text.npz").write_text("time,x\n")
+    with pytest.raises(ParameterError, match="not an .npz record"):
+        fd.SimulationResult.load(tmp_path / "text.npz")
+
+
 @pytest.mark.parametrize("name", ["run", "sweep.csv", "sweep.uff"])
 def test_saving_into_a_missing_folder_names_the_folder(tmp_path, name):
     # the error is about the folder the user named, not the temporary file an atomic
