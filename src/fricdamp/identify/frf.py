@@ -181,8 +181,7 @@ def receptance(omega, receptance, *, exclude=(), band=None) -> ReceptanceFit:
         raise ParameterError(
             f"omega and receptance must have the same length, got {omega.size} and {values.size}"
         )
-    if not np.all(np.isfinite(values)) or np.any(values == 0):
-        raise ParameterError("receptance must be finite and non-zero everywhere")
+    _check_finite_nonzero("receptance", omega, values)
     used = _selected(omega, band, exclude, needed=4)
     w, h = omega[used], values[used]
     # linear start: h (k - m w^2 + i c w) = 1, real and imaginary parts
@@ -228,6 +227,18 @@ def receptance(omega, receptance, *, exclude=(), band=None) -> ReceptanceFit:
         receptance=values,
         used=used,
     )
+
+
+def _check_finite_nonzero(name: str, omega: np.ndarray, values: np.ndarray) -> None:
+    """Refuse an FRF with a point that is not finite or is zero, naming the first (a
+    sweep's failed frequencies are NaN: pass its converged points)."""
+    bad = np.flatnonzero(~np.isfinite(values) | (values == 0))
+    if bad.size:
+        raise ParameterError(
+            f"{name} must be finite and non-zero everywhere; {name}[{bad[0]}] (omega "
+            f"{float(omega[bad[0]]):.6g} rad/s) is {complex(values[bad[0]])}: leave the point "
+            "out (of a sweep: its converged points)"
+        )
 
 
 def _selected(omega, band, exclude, needed: int) -> np.ndarray:
@@ -325,8 +336,7 @@ def transmissibility(
             f"omega and transmissibility must have the same length, got {omega.size} and "
             f"{values.size}"
         )
-    if not np.all(np.isfinite(values)) or np.any(values == 0):
-        raise ParameterError("transmissibility must be finite and non-zero everywhere")
+    _check_finite_nonzero("transmissibility", omega, values)
     if mass is not None:
         mass = positive("mass", mass)
     used = _selected(omega, band, exclude, needed=3)

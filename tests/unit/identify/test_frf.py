@@ -43,6 +43,15 @@ def test_bad_transmissibility_data_are_refused():
         fd.identify.transmissibility(omegas, np.ones(9))
     with pytest.raises(ParameterError, match="non-zero"):
         fd.identify.transmissibility(omegas, np.zeros(10))
+    # the first bad point named (a sweep's failed frequencies are NaN)
+    values = np.full(10, 1.0 + 0.5j)
+    values[3] = complex(np.nan, np.nan)
+    for fit, name in (
+        (fd.identify.transmissibility, "transmissibility"),
+        (fd.identify.receptance, "receptance"),
+    ):
+        with pytest.raises(ParameterError, match=rf"{name}\[3\] \(omega 1.66667 rad/s\) is \(nan"):
+            fit(omegas, values)
     with pytest.raises(ParameterError, match="points left"):
         fd.identify.transmissibility(omegas, np.ones(10) * 2, band=(1.0, 1.3))
     with pytest.raises(ParameterError, match="mass"):
