@@ -190,7 +190,7 @@ class FrequencySweep:
         measurements, or save it as a universal file. Where ``<name>_down.csv`` lies beside
         an up sweep's table, it is read as the ``down`` branch (a "both" sweep). The model
         is not in the table: ``parameters`` holds only ``dof``, ``excitation_dof`` and
-        ``source`` (the file), and ``version`` says where the sweep was read from.
+        ``source`` (the file); ``version`` is the fricdamp that ran the sweep.
         Measured FRFs (and universal files) are :func:`fricdamp.read_measurements`'s."""
         path = Path(path)
         if path.suffix.lower() in (".uff", ".unv"):
@@ -308,6 +308,7 @@ CSV_COLUMNS = (
     "base_amplitude [m]",
     "dof",
     "excitation_dof",
+    "version",
 )
 
 
@@ -341,6 +342,7 @@ def _rows(branch) -> list[list]:
             branch.base_amplitude,
             int(branch.parameters.get("dof", 0)),
             int(branch.parameters.get("excitation_dof", 0)),
+            branch.version,
         ]
         for i in range(branch.omega.size)
     ]
@@ -393,11 +395,10 @@ def _load_csv(path: Path) -> FrequencySweep:
             raise ParameterError(f"{path}: column {name!r} differs from row to row")
         return values[0].item()
 
-    direction = named["direction"][0]
-    if direction not in ("up", "down") or len(set(named["direction"])) > 1:
+    direction = _same_text(path, named, "direction")
+    if direction not in ("up", "down"):
         raise ParameterError(
-            f"{path}: column 'direction' must be 'up' or 'down' in every row, got "
-            f"{sorted(set(named['direction']))}"
+            f"{path}: column 'direction' must be 'up' or 'down', got {direction!r}"
         )
     omega = numbers("omega")
     if np.any(np.diff(omega) <= 0.0):
@@ -424,10 +425,18 @@ def _load_csv(path: Path) -> FrequencySweep:
             "excitation_dof": constant("excitation_dof", int),
             "source": str(path),
         },
-        version=f"read from {path.name}",
+        version=_same_text(path, named, "version"),
         down=None,
         **fields,
     )
+
+
+def _same_text(path: Path, named: dict, name: str) -> str:
+    """The one value a text column of a sweep table holds in every row."""
+    values = set(named[name])
+    if len(values) > 1:
+        raise ParameterError(f"{path}: column {name!r} differs from row to row: {sorted(values)}")
+    return values.pop()
 
 
 def _reads_as(value: str, kind) -> bool:

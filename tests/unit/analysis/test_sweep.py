@@ -428,7 +428,7 @@ def _assert_same_sweep(loaded, sweep):
     import dataclasses
 
     for field in dataclasses.fields(sweep):
-        if field.name in ("parameters", "version", "down"):
+        if field.name in ("parameters", "down"):
             continue
         original, read = getattr(sweep, field.name), getattr(loaded, field.name)
         if isinstance(original, np.ndarray):
