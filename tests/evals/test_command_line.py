@@ -60,6 +60,12 @@ def test_simulate_writes_a_complete_run_folder_and_repeats_bit_for_bit(tmp_path)
     first, second = np.load(out / "timeseries.npz"), np.load(again / "timeseries.npz")
     for name in ("time", "displacement", "friction_force", "normal_force"):
         np.testing.assert_array_equal(first[name], second[name])
+    # and reads back whole in Python: its statistics are the summary's
+    loaded = fd.SimulationResult.load(out / "timeseries.npz")
+    assert loaded.status == "ok" and loaded.time.size == first["time"].size
+    assert float(np.abs(loaded.displacement).max()) == pytest.approx(
+        float(loaded.statistics.max_abs_displacement.max()), rel=1e-12
+    )
 
 
 @pytest.mark.parametrize(
