@@ -198,6 +198,8 @@ class FrequencySweep:
                 f"{path}: a universal file keeps only the converged frequency responses; read "
                 "it with fricdamp.read_measurements (FrequencySweep.load reads the CSV)"
             )
+        if path.suffix != ".csv":
+            path = path.with_name(path.name + ".csv")  # as save names it
         up = _load_csv(path)
         down_path = path.with_name(path.stem + "_down.csv")
         if up.direction == "down" or not down_path.exists():

@@ -467,6 +467,7 @@ def test_a_saved_sweep_loads_back_field_for_field(tmp_path):
     again = loaded.save(tmp_path / "again.csv")
     assert [p.read_text() for p in again] == [up_path.read_text(), down_path.read_text()]
     # the down table alone is a down sweep
+    assert fd.FrequencySweep.load(tmp_path / "sweep").down is not None  # .csv added, as save does
     alone = fd.FrequencySweep.load(down_path)
     assert alone.direction == "down" and alone.down is None
     # a base-motion sweep on a two-dof chain, the second dof reported, marching cut short
