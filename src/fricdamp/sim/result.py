@@ -155,6 +155,8 @@ class SimulationResult:
         and ``source`` (the file). ``hysteresis_loop`` works on it; what needs the model
         itself (``absolute_acceleration``) says so."""
         path = Path(path)
+        if not path.name.endswith(".npz"):
+            path = path.with_name(path.name + ".npz")  # as save names it
         try:
             archive = np.load(path, allow_pickle=False)
         except FileNotFoundError:

@@ -146,7 +146,8 @@ def test_a_saved_run_loads_back_whole_and_continues_as_one_long_run(tmp_path):
     model = (fd.Oscillator(1.0, 1e4, 2.0), fd.Jenkins(0.2, 2e4), fd.laws.PeakOptimal())
     omega = 100.0
     first = fd.simulate(*model, fd.Harmonic(1.0, omega), dt=1e-3, duration=0.5)
-    loaded = fd.SimulationResult.load(first.save(tmp_path / "first"))
+    first.save(tmp_path / "first")
+    loaded = fd.SimulationResult.load(tmp_path / "first")  # .npz added, as save does
     for field in dataclasses.fields(first):
         value = getattr(first, field.name)
         if isinstance(value, np.ndarray):
