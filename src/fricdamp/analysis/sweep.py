@@ -371,7 +371,12 @@ def _load_csv(path: Path) -> FrequencySweep:
             f"{', '.join(expected[:3])}, ...; missing: {missing or 'none, but in another order'})"
             " (a table from an older fricdamp lacks the last columns: save the sweep again)"
         )
-    columns = list(zip(*rows[1:], strict=True)) if len(rows) > 1 else []
+    for line, row in enumerate(rows[1:], start=2):
+        if len(row) != len(header):
+            raise ParameterError(
+                f"{path}: line {line} has {len(row)} values, the header {len(header)}"
+            )
+    columns = list(zip(*rows[1:], strict=True))
     if not columns:
         raise ParameterError(f"{path}: the sweep table has no rows")
     named = dict(zip((name.split(" [")[0] for name in header), columns, strict=True))
@@ -387,7 +392,7 @@ def _load_csv(path: Path) -> FrequencySweep:
         except (KeyError, ValueError):
             bad = next(i for i, v in enumerate(values) if not _reads_as(v, kind))
             raise ParameterError(
-                f"{path}: row {bad + 1}, column {name!r}: {values[bad]!r} is not a "
+                f"{path}: line {bad + 2}, column {name!r}: {values[bad]!r} is not a "
                 f"{'True/False' if kind is bool else kind.__name__}"
             ) from None
 

@@ -523,8 +523,11 @@ def test_loading_a_sweep_refuses_what_is_not_one(tmp_path):
     edited = tmp_path / "edited.csv"
     edited.write_text(text.replace(",True,", ",yes,", 1))
     with pytest.raises(
-        ParameterError, match="row 1, column 'converged': 'yes' is not a True/False"
+        ParameterError, match="line 2, column 'converged': 'yes' is not a True/False"
     ):
+        fd.FrequencySweep.load(edited)
+    edited.write_text(text.replace(",True,", ",True,extra,", 1))
+    with pytest.raises(ParameterError, match="line 2 has 27 values, the header 26"):
         fd.FrequencySweep.load(edited)
     lines = text.splitlines()
     edited.write_text("\n".join([lines[0], lines[2], lines[1], lines[3]]) + "\n")
