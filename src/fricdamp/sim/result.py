@@ -112,14 +112,19 @@ class SimulationResult:
         final = {f"final_state.{name}": np.asarray(v) for name, v in self.final_state.items()}
         values = {
             f"parameters.{name}": np.asarray(self.parameters[name])
-            for name in SAVED_PARAMETERS
+            for name in (*SAVED_PARAMETERS, *MODEL_FIGURES)
             if name in self.parameters
         }
-        model = {
-            name: repr(value)
-            for name, value in self.parameters.items()
-            if f"parameters.{name}" not in values
-        }
+        # the model as text (a record read from a file already holds it so)
+        model = self.parameters.get("model")
+        if not isinstance(model, str):
+            model = repr(
+                {
+                    name: repr(value)
+                    for name, value in self.parameters.items()
+                    if f"parameters.{name}" not in values
+                }
+            )
         # what a record's loops need of the model (hysteresis_loop): each contact's
         # tangential stiffness (NaN for a Coulomb contact), the forcing frequency
         contacts = self.parameters.get("contacts")
@@ -138,7 +143,7 @@ class SimulationResult:
             **statistics,
             **final,
             **values,
-            parameters=np.array(repr(model)),
+            parameters=np.array(model),
             status=np.array(self.status),
             version=np.array(self.version),
         )
@@ -223,6 +228,8 @@ ARRAYS = (
 )
 #: parameters saved as values (the rest, model objects, as their repr text)
 SAVED_PARAMETERS = ("dt", "duration", "method", "n_steps", "saved_steps")
+#: what save keeps of the model as values (the loops' needs), derived from the model
+MODEL_FIGURES = ("tangential_stiffness", "forcing_omega")
 
 
 def _scalar(value: np.ndarray):

@@ -176,6 +176,10 @@ def test_a_saved_run_loads_back_whole_and_continues_as_one_long_run(tmp_path):
     period = 2 * np.pi / omega
     run = fd.simulate(*model, fd.Harmonic(1.0, omega), dt=period / 100, duration=20 * period)
     read = fd.SimulationResult.load(run.save(tmp_path / "loop.npz"))
+    # saved again from what was read: the same record (the model text and loop figures kept)
+    again = fd.SimulationResult.load(read.save(tmp_path / "again.npz"))
+    assert again.parameters["model"] == read.parameters["model"]
+    assert hysteresis_loop(again).energy == hysteresis_loop(run).energy
     loop, expected = hysteresis_loop(read), hysteresis_loop(run)
     np.testing.assert_array_equal(loop.force, expected.force)
     assert (loop.energy, loop.tangential_stiffness) == (expected.energy, 2e4)
