@@ -668,16 +668,31 @@ def _identify(args) -> int:
     elif task.fit == "compare_receptance":
         import fricdamp as fd
 
-        plant, contact, law = configs.build(settings, args.config)
-        sweep = fd.frequency_sweep(
-            plant,
-            contact,
-            law,
-            columns[0],
-            force_amplitude=task.force_amplitude,
-            jobs=1,
-            progress=not args.quiet,
-        )
+        if task.simulated is not None:
+            # a saved sweep (a fricdamp sweep run's table) instead of sweeping a model
+            saved = Path(task.simulated)
+            if not saved.is_absolute():
+                saved = Path(args.config).parent / saved
+            try:
+                sweep = fd.FrequencySweep.load(saved)
+            except fd.ParameterError as error:
+                raise configs.ConfigError(f"{args.config}: identify.simulated: {error}") from None
+            if sweep.excitation != "force":
+                raise configs.ConfigError(
+                    f"{args.config}: identify.simulated {saved} is a base-motion sweep (a "
+                    "transmissibility); compare_receptance needs a force sweep's receptance"
+                )
+        else:
+            plant, contact, law = configs.build(settings, args.config)
+            sweep = fd.frequency_sweep(
+                plant,
+                contact,
+                law,
+                columns[0],
+                force_amplitude=task.force_amplitude,
+                jobs=1,
+                progress=not args.quiet,
+            )
         fit = identify.compare_receptance(
             columns[0], columns[1], sweep.omega, sweep.receptance, label=settings.title or "model"
         )

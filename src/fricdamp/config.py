@@ -733,6 +733,9 @@ class IdentifyConfig(_Section):
     file: str
     #: compare_receptance: the model ([plant], [contact], [law]) swept at this force, N
     force_amplitude: Positive | None = None
+    #: compare_receptance: instead of a model, a force sweep saved earlier (a ``fricdamp
+    #: sweep`` run's sweep.csv, relative to the config), read with FrequencySweep.load
+    simulated: str | None = None
     mass: Positive | None = None
     normal_force: Positive | None = None
     intercept: bool = False
@@ -742,7 +745,8 @@ class IdentifyConfig(_Section):
 
 class IdentifyFile(_Section):
     """A ``fricdamp identify`` config; ``fit = "compare_receptance"`` also needs the model
-    sections ([plant], [contact], [law]) and ``force_amplitude``."""
+    sections ([plant], [contact], [law]) and ``force_amplitude``, or ``simulated``: a
+    saved force sweep to compare with instead."""
 
     title: str = ""
     seed: Annotated[int, Field(ge=0)] = 0
@@ -758,12 +762,25 @@ class IdentifyFile(_Section):
 
     @model_validator(mode="after")
     def _model_for_comparison(self):
-        if self.identify.fit == "compare_receptance":
-            missing = [n for n in ("plant", "contact", "law") if getattr(self, n) is None]
+        given = [n for n in ("plant", "contact", "law") if getattr(self, n) is not None]
+        if self.identify.simulated is not None:
+            if self.identify.fit != "compare_receptance":
+                raise ValueError("identify.simulated is for fit = 'compare_receptance'")
+            extra = given + (["identify.force_amplitude"] if self.identify.force_amplitude else [])
+            if extra:
+                raise ValueError(
+                    f"compare_receptance takes a model or a saved sweep (identify.simulated), "
+                    f"not both: remove {', '.join(extra)} or identify.simulated"
+                )
+        elif self.identify.fit == "compare_receptance":
+            missing = [n for n in ("plant", "contact", "law") if n not in given]
             if self.identify.force_amplitude is None:
                 missing.append("identify.force_amplitude")
             if missing:
-                raise ValueError(f"compare_receptance needs {', '.join(missing)}")
+                raise ValueError(
+                    f"compare_receptance needs {', '.join(missing)} (or identify.simulated, "
+                    "a saved sweep)"
+                )
         return self
 
     def build_model(self, folder: Path | None = None):
@@ -843,7 +860,7 @@ def build(config, source: str | Path):
 
 
 #: config keys that name a file relative to the config
-_FILE_KEYS = ("file", "matrices")
+_FILE_KEYS = ("file", "matrices", "simulated")
 
 
 def resolved(config, folder: str | Path | None = None) -> dict:

@@ -123,6 +123,58 @@ def test_comparison_config_without_its_model_is_refused(tmp_path, capsys):
     assert "compare_receptance needs plant, contact, law, identify.force_amplitude" in error
 
 
+def test_a_comparison_with_a_saved_sweep_equals_the_one_that_sweeps_the_model(tmp_path, capsys):
+    # the example's model swept at the measured frequencies and saved (as a fricdamp sweep
+    # run writes it): compared from the file, the same figures as sweeping the model
+    from fricdamp import config as configs
+
+    config = EXAMPLES / "identify_compare_receptance.toml"
+    settings = configs.load(config, "identify")
+    data = (EXAMPLES / settings.identify.file).resolve()
+    measured = fd.read_measurements(data)
+    plant, contact, law = configs.build(settings, config)
+    sweep = fd.frequency_sweep(
+        plant,
+        contact,
+        law,
+        measured["omega"],
+        force_amplitude=settings.identify.force_amplitude,
+        jobs=1,
+        progress=False,
+    )
+    sweep.save(tmp_path / "model_sweep.csv")
+    path = tmp_path / "saved.toml"
+    path.write_text(
+        f'[identify]\nfit = "compare_receptance"\nfile = "{data}"\nsimulated = "model_sweep.csv"\n'
+    )
+    assert main(["identify", str(path), "--out", str(tmp_path / "saved"), "--quiet"]) == 0
+    assert main(["identify", str(config), "--out", str(tmp_path / "model"), "--quiet"]) == 0
+    saved, model = (
+        json.loads((tmp_path / name / "summary.json").read_text())["estimates"]
+        for name in ("saved", "model")
+    )
+    assert saved == model
+    # the resolved config names the sweep by its absolute path
+    assert str(tmp_path / "model_sweep.csv") in (tmp_path / "saved" / "config.toml").read_text()
+    # a model and a saved sweep at once, or a base-motion sweep, are refused
+    path.write_text(path.read_text() + "force_amplitude = 1.0\n")
+    assert main(["identify", str(path), "--out", str(tmp_path / "both")]) == 2
+    assert "a model or a saved sweep (identify.simulated), not both" in capsys.readouterr().err
+    base = fd.frequency_sweep(
+        plant,
+        contact,
+        law,
+        measured["omega"][:3],
+        base_amplitude=1e-4,
+        jobs=1,
+        progress=False,
+    )
+    base.save(tmp_path / "model_sweep.csv")
+    path.write_text(path.read_text().replace("force_amplitude = 1.0\n", ""))
+    assert main(["identify", str(path), "--out", str(tmp_path / "base")]) == 2
+    assert "is a base-motion sweep" in capsys.readouterr().err
+
+
 BAD = {
     "unknown key": (
         '[plant]\ntype = "oscillator"\nmass = 1.0\nstiffness = 1.0\ncolour = 3\n',
