@@ -18,7 +18,6 @@ import itertools
 import math
 import os
 import re
-from concurrent.futures import ProcessPoolExecutor
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -26,6 +25,7 @@ import numpy as np
 
 from .. import __version__
 from .._files import write_table
+from .._pool import process_pool
 from .._records import unit as _unit
 from .._validate import array_1d
 from ..errors import ParameterError
@@ -423,7 +423,7 @@ def parameter_study(
     done = [_sweep_task(arguments[0])]
     bar.update(1)
     if workers > 1 and len(tasks) > 2:
-        with ProcessPoolExecutor(max_workers=min(workers, len(tasks) - 1)) as pool:
+        with process_pool(min(workers, len(tasks) - 1)) as pool:
             for result in pool.map(_sweep_task, arguments[1:]):
                 done.append(result)
                 bar.update(1)

@@ -11,7 +11,6 @@ from __future__ import annotations
 import difflib
 import json
 import os
-from concurrent.futures import ProcessPoolExecutor
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -19,6 +18,7 @@ import numpy as np
 
 from .. import __version__
 from .._files import partial_path, write_table
+from .._pool import process_pool
 from .._records import unit as _unit
 from .._validate import array_1d, finite, positive
 from ..errors import ParameterError
@@ -942,7 +942,7 @@ def _parallel_blocks(tasks, block_arguments, jobs, bar) -> list:
         manager = Manager()
         queue = manager.Queue()
     try:
-        with ProcessPoolExecutor(max_workers=min(jobs, len(tasks))) as pool:
+        with process_pool(min(jobs, len(tasks))) as pool:
             futures = [
                 pool.submit(_continuation, *block_arguments(branch, block, queue))
                 for branch, block in tasks

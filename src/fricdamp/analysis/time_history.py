@@ -16,7 +16,6 @@ from __future__ import annotations
 import dataclasses
 import math
 import os
-from concurrent.futures import ProcessPoolExecutor
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -24,6 +23,7 @@ import numpy as np
 
 from .. import __version__
 from .._files import write_table
+from .._pool import process_pool
 from .._records import unit as _unit
 from .._validate import positive
 from ..errors import ParameterError
@@ -249,7 +249,7 @@ def time_history_study(
         bar.update(1)
     rest = tasks[n_records:]
     if workers > 1 and len(rest) > 1:
-        with ProcessPoolExecutor(max_workers=min(workers, len(rest))) as pool:
+        with process_pool(min(workers, len(rest))) as pool:
             for result in pool.map(_run, rest, chunksize=max(1, len(rest) // (8 * workers))):
                 figures.append(result)
                 bar.update(1)
