@@ -20,36 +20,35 @@ SCRIPT = textwrap.dedent(
     import numpy as np
     import fricdamp as fd
 
-    signal.signal(signal.SIGINT, signal.default_int_handler)
-    MARKS = pathlib.Path(sys.argv[1])
-    MAIN = os.getpid()
-
 
     class Sleeper(fd.laws.Law):
         "A law that sleeps in the workers (not in the main process)."
 
         def step(self, observation, state):
-            if os.getpid() != MAIN:
-                (MARKS / str(os.getpid())).touch()
+            if os.getpid() != int(os.environ["MAIN_PROCESS"]):
+                (pathlib.Path(os.environ["MARKS"]) / str(os.getpid())).touch()
                 time.sleep(600)
             return 1.0, state
 
 
-    plant, contact, law = fd.Oscillator(1.0, 100.0, 0.1), fd.Coulomb(0.2), Sleeper()
-    omegas = np.array([5.0, 8.0, 11.0, 14.0])
-    options = dict(jobs=2, progress=False)
-    if sys.argv[2] == "sweep":
-        fd.frequency_sweep(plant, contact, law, omegas, force_amplitude=1.0, **options)
-    elif sys.argv[2] == "study":
-        fd.parameter_study(
-            plant, contact, law, omegas, force_amplitude=1.0,
-            grid={"contact.friction_coefficient": [0.1, 0.2, 0.3, 0.4]}, **options,
-        )
-    else:
-        fd.time_history_study(
-            plant, contact, law, fd.Harmonic(1.0, 10.0), dt=0.01, duration=1.0,
-            grid={"contact.friction_coefficient": [0.1, 0.2, 0.3, 0.4]}, **options,
-        )
+    if __name__ == "__main__":  # (a spawned or forkserver worker imports this file)
+        signal.signal(signal.SIGINT, signal.default_int_handler)
+        os.environ["MAIN_PROCESS"], os.environ["MARKS"] = str(os.getpid()), sys.argv[1]
+        plant, contact, law = fd.Oscillator(1.0, 100.0, 0.1), fd.Coulomb(0.2), Sleeper()
+        omegas = np.array([5.0, 8.0, 11.0, 14.0])
+        grid = {"contact.friction_coefficient": [0.1, 0.2, 0.3, 0.4]}
+        options = dict(jobs=2, progress=False)
+        if sys.argv[2] == "sweep":
+            fd.frequency_sweep(plant, contact, law, omegas, force_amplitude=1.0, **options)
+        elif sys.argv[2] == "study":
+            fd.parameter_study(
+                plant, contact, law, omegas, force_amplitude=1.0, grid=grid, **options
+            )
+        else:
+            fd.time_history_study(
+                plant, contact, law, fd.Harmonic(1.0, 10.0), dt=0.01, duration=1.0,
+                grid=grid, **options,
+            )
     """
 )
 
