@@ -319,9 +319,7 @@ def _run(task, raise_errors: bool = False) -> dict:
     normal = np.asarray(result.normal_force)
     work = float(result.input_work[-1])
     return {
-        # every step is saved, the start too (the statistics' maximum is over step ends
-        # only: a free decay's peak, x0 at t = 0, was left out)
-        "peak_displacement": float(np.max(np.abs(x))),
+        "peak_displacement": float(result.statistics.max_abs_displacement[dof]),
         "rms_displacement": float(np.sqrt(np.mean(x * x))),
         "peak_velocity": float(np.max(np.abs(v))),
         "peak_absolute_acceleration": float(np.max(np.abs(acceleration))),

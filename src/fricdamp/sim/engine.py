@@ -620,7 +620,9 @@ class PreparedSimulation:
             normal,
             np.zeros(2 + nc),
             np.zeros((nc, compiled_kernel.N_CONTACT_STATS)),
-            np.zeros((n, 2)),
+            # the largest |x| and |v| so far: the start's, then the step ends' (until
+            # session 22 only step ends: a free decay's peak x0 was left out)
+            np.abs(np.column_stack((y[:n], y[n : 2 * n]))),
             np.zeros(compiled_kernel.N_COUNTERS, dtype=np.int64),
         )
         law_arrays = (

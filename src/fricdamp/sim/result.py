@@ -19,8 +19,8 @@ class SimulationStatistics:
     Per-dof arrays have one value per degree of freedom, per-contact arrays one per contact.
     """
 
-    max_abs_displacement: np.ndarray = _unit("m", "largest |x| at step ends, per dof")
-    max_abs_velocity: np.ndarray = _unit("m/s", "largest |v| at step ends, per dof")
+    max_abs_displacement: np.ndarray = _unit("m", "largest |x| at the start and step ends, per dof")
+    max_abs_velocity: np.ndarray = _unit("m/s", "largest |v| at the start and step ends, per dof")
     stuck_fraction: np.ndarray = _unit("1", "fraction of the duration spent stuck, per contact")
     stick_events: np.ndarray = _unit("1", "slip-to-stick changes, per contact")
     slip_events: np.ndarray = _unit("1", "stick-to-slip changes, per contact")

@@ -97,6 +97,20 @@ def test_a_law_returning_a_negative_force_stops_the_run_and_keeps_the_samples():
     assert partial.time.size == 50 and partial.time[-1] == pytest.approx(0.49)
 
 
+@pytest.mark.parametrize("compiled", [True, False])
+def test_the_statistics_include_the_start(compiled):
+    # a damped free decay from x0 at rest: |x| < x0 and |v| < the closed form's peak after
+    # t = 0, so the largest |x| is x0 itself (until session 22 only step ends counted:
+    # a free decay reported less than its own start); from v0, |v| peaks at the start
+    x0, v0 = 0.01, 0.3
+    decay = fd.simulate(PLANT, None, [], None, dt=0.01, duration=2.0, x0=x0, compiled=compiled)
+    assert decay.statistics.max_abs_displacement[0] == x0
+    assert np.abs(decay.displacement[1:]).max() < x0
+    kick = fd.simulate(PLANT, None, [], None, dt=0.01, duration=2.0, v0=v0, compiled=compiled)
+    assert kick.statistics.max_abs_velocity[0] == v0
+    assert kick.statistics.max_abs_displacement[0] == np.abs(kick.displacement).max()
+
+
 def test_saving_every_nth_step_and_at_given_times():
     full = _simulate()
     every = _simulate(save_every=10)
