@@ -418,18 +418,7 @@ def _dampers(plant, contact, normal_force) -> tuple[list, np.ndarray]:
             f"contact must be a Jenkins element or a list of them, got {contact!r}; the "
             "harmonic balance marches each element's spring and slider"
         )
-    given = list(normal_force) if isinstance(normal_force, (list, tuple)) else [normal_force]
-    if any(isinstance(item, Law) for item in given):
-        passive = all(isinstance(item, Passive) for item in given)
-        raise ParameterError(
-            f"normal_force is a number (N) per contact, got {normal_force!r}; "
-            + (
-                "pass the passive law's normal_force (law.normal_force)"
-                if passive
-                else "a law whose normal force follows the motion (cases A-D) is the exact "
-                "solver's: fricdamp.steady_state or fricdamp.frequency_sweep"
-            )
-        )
+    refuse_laws(normal_force)
     normals = np.atleast_1d(np.asarray(normal_force, dtype=float))
     if normals.size == 1 and len(contacts) > 1:
         normals = np.full(len(contacts), normals[0])
@@ -444,6 +433,23 @@ def _dampers(plant, contact, normal_force) -> tuple[list, np.ndarray]:
             if value is not None and value != GROUND and value >= n:
                 raise ParameterError(f"contact[{index}].{name} must be < {n}, got {value}")
     return contacts, normals
+
+
+def refuse_laws(normal_force) -> None:
+    """Refuse a control law given where constant normal forces (N) are expected, saying
+    what to pass instead."""
+    given = list(normal_force) if isinstance(normal_force, (list, tuple)) else [normal_force]
+    if any(isinstance(item, Law) for item in given):
+        passive = all(isinstance(item, Passive) for item in given)
+        raise ParameterError(
+            f"normal_force is a number (N) per contact, got {normal_force!r}; "
+            + (
+                "pass the passive law's normal_force (law.normal_force)"
+                if passive
+                else "a law whose normal force follows the motion (cases A-D) is the exact "
+                "solver's: fricdamp.steady_state or fricdamp.frequency_sweep"
+            )
+        )
 
 
 def _harmonic_settings(harmonics, samples) -> tuple[int, int]:

@@ -47,6 +47,7 @@ from .harmonic_balance import (
     _friction,
     _harmonic_settings,
     _rotation,
+    refuse_laws,
 )
 
 # steps of the modal amplitude between solves, at most this ratio (continuation), and
@@ -104,7 +105,7 @@ class NonlinearMode:
             N, one for every contact or one per contact; every contact's must change by
             the same factor. Only for modes under constant normal forces (the harmonic
             balance's, or exact modes whose laws are all ``Passive``)."""
-        from ..laws.base import Law, Passive
+        from ..laws.base import Passive
 
         parameters = dict(self.parameters)
         laws = parameters.get("laws")
@@ -117,12 +118,7 @@ class NonlinearMode:
                 "with_normal_force needs a mode under constant normal forces (the harmonic "
                 "balance's, or exact modes with fd.laws.Passive for every contact)"
             )
-        given = list(normal_force) if isinstance(normal_force, (list, tuple)) else [normal_force]
-        if any(isinstance(item, Law) for item in given):
-            raise ParameterError(
-                f"normal_force is a number (N) per contact, got {normal_force!r} (a law's is "
-                "law.normal_force)"
-            )
+        refuse_laws(normal_force)
         requested = np.broadcast_to(np.asarray(normal_force, dtype=float), current.shape)
         if not np.all(np.isfinite(requested)) or np.any(requested <= 0) or np.any(current <= 0):
             raise ParameterError(

@@ -197,7 +197,7 @@ def test_a_mode_at_another_normal_force_is_this_one_scaled():
         two.with_normal_force([2.0, 2.0])
     with pytest.raises(ParameterError, match="finite and > 0"):
         base.with_normal_force(0.0)
-    with pytest.raises(ParameterError, match=r"a law's is law.normal_force"):
+    with pytest.raises(ParameterError, match=r"pass the passive law's normal_force"):
         base.with_normal_force(fd.laws.Passive(1.0))
 
 
