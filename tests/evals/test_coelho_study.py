@@ -1,6 +1,7 @@
 """The Coelho et al. study runs end to end and writes its figures, tables and summary."""
 
 import json
+import math
 
 import matplotlib
 import pytest
@@ -39,6 +40,26 @@ def test_study_writes_everything_and_reports_the_claims(tmp_path):
     header = (tmp_path / "receptance_cases.csv").read_text().splitlines()[0]
     assert all(f"|H| {name} down (m/N)" in header for name in laws)
     assert "|H| passive N=0 down" not in header
+    # the linear references' peaks are exact (closed forms), not the 12-point grid's
+    rig = coelho2014.Rig()
+    m, k, c = rig.plant.mass, rig.plant.stiffness, rig.plant.damping
+    exact = {}
+    for name, stiffness in (("passive N=0", k), ("stuck damper", k + 2 * k)):
+        zeta = c / (2 * math.sqrt(stiffness * m))
+        exact[name] = 1 / (2 * zeta * math.sqrt(1 - zeta**2) * stiffness)
+        peak = saved["peaks"][name]
+        assert peak["receptance_m_per_N"] == pytest.approx(exact[name], rel=1e-10)
+        assert peak["largest_swept_m_per_N"] < peak["receptance_m_per_N"]
+    passive = saved["metrics"]["passive N=0"]
+    assert passive["peak_receptance_m_per_N"] == pytest.approx(exact["passive N=0"], rel=1e-10)
+    assert passive["peak_reduction_vs_stuck_dB"] == pytest.approx(
+        20 * math.log10(exact["stuck damper"] / exact["passive N=0"]), rel=1e-9
+    )
+    for name in laws:
+        largest = saved["peaks"][name]["receptance_m_per_N"]
+        assert saved["metrics"][name]["peak_reduction_vs_passive_dB"] == pytest.approx(
+            20 * math.log10(exact["passive N=0"] / largest), rel=1e-9
+        )
 
 
 @pytest.mark.slow

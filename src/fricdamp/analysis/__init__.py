@@ -6,7 +6,14 @@ from .basin import BasinCheck, basin_check
 from .exact_mode import exact_nonlinear_mode
 from .harmonic_balance import HarmonicBalance, harmonic_balance
 from .hysteresis import HysteresisLoop, hysteresis_loop
-from .metrics import CycleMetrics, cycle_metrics, peak_reduction
+from .metrics import (
+    CycleMetrics,
+    LinearPeak,
+    cycle_metrics,
+    linear_peak,
+    linear_receptance,
+    peak_reduction,
+)
 from .nonlinear_mode import ModalSynthesis, NonlinearMode, nonlinear_mode
 from .response import absolute_acceleration
 from .response_curve import ResponseCurve, response_curve
@@ -22,6 +29,7 @@ __all__ = [
     "FrequencySweep",
     "HarmonicBalance",
     "HysteresisLoop",
+    "LinearPeak",
     "ModalSynthesis",
     "NonlinearMode",
     "ParameterStudy",
@@ -36,6 +44,8 @@ __all__ = [
     "grid_combinations",
     "harmonic_balance",
     "hysteresis_loop",
+    "linear_peak",
+    "linear_receptance",
     "nonlinear_mode",
     "parameter_study",
     "peak_reduction",

@@ -4,6 +4,12 @@ The measures of Coelho et al. (2014) section 5 for comparing laws: how far a law
 resonance peak against a reference damper (the passive one with N = 0, the stuck one), and,
 at one steady state, the friction force it needs, the wear it causes (friction work and
 sliding distance per cycle) and what it asks of the actuator.
+
+The two references are linear structures (N = 0: the damper transmits nothing; stuck: a
+Jenkins contact is its spring kt), so their peaks are known exactly: ``linear_peak`` finds
+the largest |H| of such a structure over a band to rounding, where a sweep's grid misses a
+lightly damped peak (the placeholder rig's free peak, 1 % damped, is 0.02 omega_n wide; the
+120-point grid of the Coelho study passes it 0.004 omega_n off, 0.7 dB low).
 """
 
 from __future__ import annotations
@@ -12,9 +18,12 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
+from scipy.optimize import minimize_scalar
 
 from .._records import unit as _unit
+from .._validate import dof_index
 from ..errors import ParameterError
+from ..models import GROUND, Coulomb
 
 
 @dataclass(frozen=True)
@@ -71,34 +80,224 @@ def cycle_metrics(steady) -> CycleMetrics:
 
 def peak_reduction(sweep, reference, *, converged_only: bool = False) -> float:
     """How far ``sweep``'s resonance peak lies below ``reference``'s, in dB:
-    20 log10(max |H_reference| / max |H_sweep|) over the same frequencies, H the
-    receptance of force sweeps or the transmissibility of base-motion sweeps.
+    20 log10(peak |H_reference| / max |H_sweep|), H the receptance of force sweeps or the
+    transmissibility of base-motion sweeps.
 
-    Both are :class:`FrequencySweep` results of the same excitation at identical
-    frequencies (the branch each
-    holds: for direction="both" the up branch; pass ``.down`` for the other).
+    ``reference`` is a :class:`FrequencySweep` of the same excitation at identical
+    frequencies (for direction="both" the up branch each holds; pass ``.down`` for the
+    other), whose largest value is its peak; or the reference's peak itself, a number in
+    the sweep's unit: for a linear reference (the free damper, the stuck one) its exact
+    peak, ``linear_peak(...).magnitude``, which a grid misses when the peak is sharp.
     Frequencies where a point failed (NaN) are left out; with ``converged_only`` so are
     the points without a periodic orbit (by default those count with the values of their
     window, see ``steady_state(window_periods=...)``).
     """
-    for name, item in (("sweep", sweep), ("reference", reference)):
-        if not hasattr(item, "frequency_response") or not hasattr(item, "omega"):
-            raise ParameterError(f"{name} must be a FrequencySweep, got {type(item).__name__}")
-    if sweep.excitation != reference.excitation:
-        raise ParameterError(
-            f"peak_reduction compares sweeps of one excitation; sweep is a {sweep.excitation} "
-            f"sweep ({sweep.frequency_response_name}), reference a {reference.excitation} "
-            f"sweep ({reference.frequency_response_name})"
-        )
-    if sweep.omega.shape != reference.omega.shape or not np.array_equal(
-        sweep.omega, reference.omega
+    items = [("sweep", sweep)]
+    if isinstance(reference, (int, float, np.floating, np.integer)) and not isinstance(
+        reference, bool
     ):
-        raise ParameterError("peak_reduction needs two sweeps over the same frequencies")
+        if not (math.isfinite(reference) and reference > 0.0):
+            raise ParameterError(f"a reference peak must be a finite number > 0, got {reference!r}")
+        reference_peak = float(reference)
+    else:
+        items.append(("reference", reference))
+        reference_peak = None
+    for name, item in items:
+        if not hasattr(item, "frequency_response") or not hasattr(item, "omega"):
+            raise ParameterError(
+                f"{name} must be a FrequencySweep"
+                + (" or a peak value (a number)" if name == "reference" else "")
+                + f", got {type(item).__name__}"
+            )
+    if reference_peak is None:
+        if sweep.excitation != reference.excitation:
+            raise ParameterError(
+                f"peak_reduction compares sweeps of one excitation; sweep is a "
+                f"{sweep.excitation} sweep ({sweep.frequency_response_name}), reference a "
+                f"{reference.excitation} sweep ({reference.frequency_response_name})"
+            )
+        if sweep.omega.shape != reference.omega.shape or not np.array_equal(
+            sweep.omega, reference.omega
+        ):
+            raise ParameterError("peak_reduction needs two sweeps over the same frequencies")
     peaks = []
-    for name, item in (("sweep", sweep), ("reference", reference)):
+    for name, item in items:
         magnitude = np.abs(item.frequency_response)
         usable = np.isfinite(magnitude) & (item.converged if converged_only else True)
         if not usable.any() or not np.max(magnitude[usable]) > 0.0:
             raise ParameterError(f"{name} has no usable point (all failed or not converged)")
         peaks.append(float(np.max(magnitude[usable])))
+    if reference_peak is not None:
+        peaks.append(reference_peak)
     return 20.0 * math.log10(peaks[1] / peaks[0])
+
+
+@dataclass(frozen=True)
+class LinearPeak:
+    """The largest |receptance| of a linear structure over a band (``linear_peak``)."""
+
+    omega: float = _unit("rad/s", "forcing frequency of the peak")
+    receptance: complex = _unit("m/N", "receptance X / F there (complex, first harmonic)")
+    band: tuple = _unit("rad/s", "the band searched (low, high)")
+
+    @property
+    def magnitude(self) -> float:
+        """|receptance| at the peak, m/N."""
+        return abs(self.receptance)
+
+
+#: frequencies of linear_peak's coarse look over the band (natural frequencies added)
+PEAK_GRID = 2001
+
+
+def linear_receptance(plant, contacts=(), omegas=(), *, dof: int = 0, excitation_dof: int = 0):
+    """Receptance X[dof] / F[excitation_dof] (m/N, complex) of the plant with ``contacts``
+    stuck, at each of ``omegas`` (rad/s): H = (K_stuck - omega^2 M + i omega C)^-1.
+
+    A stuck Jenkins contact is its spring kt between its dofs (or to the support); pass
+    no contacts for the free structure (N = 0: the slider transmits nothing). A stuck
+    Coulomb contact is a rigid constraint, which this does not model (refused).
+    """
+    mass, damping, stiffness = _linear_matrices(plant, contacts)
+    n = mass.shape[0]
+    dof, excitation_dof = _dof(dof, "dof", n), _dof(excitation_dof, "excitation_dof", n)
+    omegas = np.asarray(omegas, dtype=float)
+    if omegas.ndim > 1 or not np.all(np.isfinite(omegas)) or np.any(omegas < 0.0):
+        raise ParameterError("omegas must be finite frequencies >= 0 rad/s (a 1-D array)")
+    return _receptances(mass, damping, stiffness, np.atleast_1d(omegas), dof, excitation_dof)[
+        () if omegas.ndim else 0
+    ]
+
+
+def linear_peak(
+    plant, contacts=(), *, dof: int = 0, excitation_dof: int = 0, band=None
+) -> LinearPeak:
+    """The resonance peak of the linear structure (the plant with ``contacts`` stuck, as
+    ``linear_receptance``): the largest |X[dof] / F[excitation_dof]| over ``band``
+    (low, high) rad/s, to rounding.
+
+    ``band`` defaults to 0 to twice the structure's highest natural frequency; pass a
+    sweep's first and last frequencies to compare with it (``peak_reduction`` takes the
+    magnitude as its reference). Found by looking at PEAK_GRID frequencies and the natural
+    frequencies, then maximising between the neighbours of each local maximum (scipy's
+    bounded Brent search); the band's ends count. An undamped mode in the band has no
+    finite peak (refused).
+    """
+    mass, damping, stiffness = _linear_matrices(plant, contacts)
+    n = mass.shape[0]
+    dof, excitation_dof = _dof(dof, "dof", n), _dof(excitation_dof, "excitation_dof", n)
+    natural = np.sqrt(np.maximum(_eigenvalues(stiffness, mass), 0.0))
+    if band is None:
+        band = (0.0, 2.0 * float(natural.max()))
+    try:
+        low, high = (float(b) for b in band)
+    except (TypeError, ValueError):
+        raise ParameterError(f"band must be (low, high) in rad/s, got {band!r}") from None
+    if not (np.isfinite(low) and np.isfinite(high) and 0.0 <= low < high):
+        raise ParameterError(f"band must be (low, high) rad/s with 0 <= low < high, got {band!r}")
+    grid = np.unique(
+        np.concatenate(
+            (np.linspace(low, high, PEAK_GRID), natural[(natural > low) & (natural < high)])
+        )
+    )
+
+    def magnitude(omega):
+        return np.abs(
+            _receptances(mass, damping, stiffness, np.atleast_1d(omega), dof, excitation_dof)
+        )
+
+    values = magnitude(grid)
+    if not np.all(np.isfinite(values)):
+        raise ParameterError(
+            "the structure has no finite peak in the band (an undamped mode, or a rigid-body "
+            "mode at omega = 0): give it damping, or a band that leaves the mode out"
+        )
+    best_omega, best = float(grid[np.argmax(values)]), float(values.max())
+    for i in range(1, grid.size - 1):
+        if values[i] >= values[i - 1] and values[i] >= values[i + 1]:
+            found = minimize_scalar(
+                lambda w: -magnitude(w)[0],
+                bounds=(grid[i - 1], grid[i + 1]),
+                method="bounded",
+                options={"xatol": 1e-12 * grid[i + 1]},
+            )
+            if -found.fun > best:
+                best_omega, best = float(found.x), float(-found.fun)
+    receptance = _receptances(
+        mass, damping, stiffness, np.array([best_omega]), dof, excitation_dof
+    )[0]
+    return LinearPeak(omega=best_omega, receptance=complex(receptance), band=(low, high))
+
+
+def _linear_matrices(plant, contacts):
+    """(M, C, K with the stuck contacts' springs) of plant, validated."""
+    try:
+        mass = np.atleast_2d(np.asarray(plant.mass_matrix(), dtype=float))
+        damping = np.atleast_2d(np.asarray(plant.damping_matrix(), dtype=float))
+        stiffness = np.atleast_2d(np.asarray(plant.stiffness_matrix(), dtype=float)).copy()
+    except AttributeError:
+        raise ParameterError(
+            f"plant must be an Oscillator, Chain or Structure, got {type(plant).__name__}"
+        ) from None
+    n = mass.shape[0]
+    contacts = list(contacts) if isinstance(contacts, (list, tuple)) else [contacts]
+    for index, contact in enumerate(contacts):
+        if isinstance(contact, Coulomb):
+            raise ParameterError(
+                f"contacts[{index}] is a Coulomb contact: stuck, it is a rigid constraint, "
+                "which the linear structure here does not model (a Jenkins contact is its "
+                "spring kt)"
+            )
+        kt = getattr(contact, "tangential_stiffness", None)
+        if kt is None:
+            raise ParameterError(
+                f"contacts[{index}] must be a Jenkins contact, got {type(contact).__name__}"
+            )
+        row = np.zeros(n)
+        for name, value, sign in (
+            ("dof", contact.dof, 1.0),
+            ("other_dof", contact.other_dof, -1.0),
+        ):
+            if value is None or value == GROUND:  # the support
+                continue
+            if value >= n:
+                raise ParameterError(
+                    f"contacts[{index}].{name} is {value}; the plant has {n} dof(s)"
+                )
+            row[value] = sign
+        stiffness += kt * np.outer(row, row)
+    return mass, damping, stiffness
+
+
+def _dof(value, name: str, n: int) -> int:
+    value = dof_index(name, value)
+    if value >= n:
+        raise ParameterError(f"{name} must be < {n} (the plant's dofs), got {value}")
+    return value
+
+
+def _eigenvalues(stiffness, mass) -> np.ndarray:
+    from scipy.linalg import eigh
+
+    return eigh(stiffness, mass, eigvals_only=True)
+
+
+def _receptances(mass, damping, stiffness, omegas, dof, excitation_dof) -> np.ndarray:
+    """H[dof, excitation_dof] at each omega (complex, m/N); inf where singular."""
+    dynamic = (
+        stiffness[None]
+        - omegas[:, None, None] ** 2 * mass[None]
+        + 1j * omegas[:, None, None] * damping[None]
+    )
+    load = np.zeros((omegas.size, mass.shape[0], 1), dtype=complex)
+    load[:, excitation_dof, 0] = 1.0
+    try:
+        return np.linalg.solve(dynamic, load)[:, dof, 0]
+    except np.linalg.LinAlgError:  # a singular point (an undamped mode): inf there
+        out = np.empty(omegas.size, dtype=complex)
+        for i in range(omegas.size):
+            try:
+                out[i] = np.linalg.solve(dynamic[i], load[i])[dof, 0]
+            except np.linalg.LinAlgError:
+                out[i] = complex(np.inf, 0.0)
+        return out

@@ -95,8 +95,9 @@ class ParameterStudy:
     peak_reduction: np.ndarray = _unit(
         "dB",
         "20 log10 of the free damper's peak |receptance| (|transmissibility|; every normal "
-        "force 0, same structure and excitation) over this one's; NaN if either sweep has "
-        "no usable point",
+        "force 0, same structure and excitation) over this one's, both the largest on the "
+        "same grid (a sharp free peak between frequencies reads low: for its exact value "
+        "see analysis.linear_peak); NaN if either sweep has no usable point",
     )
     friction_force_max: np.ndarray = _unit("N", "largest friction force over the sweep")
     normal_force_max: np.ndarray = _unit("N", "largest normal force over the sweep")

@@ -22,7 +22,15 @@ from pathlib import Path
 import numpy as np
 
 from .. import __version__
-from ..analysis import cycle_metrics, frequency_sweep, hysteresis_loop, peak_reduction, steady_state
+from ..analysis import (
+    cycle_metrics,
+    frequency_sweep,
+    hysteresis_loop,
+    linear_peak,
+    linear_receptance,
+    peak_reduction,
+    steady_state,
+)
 from ..analysis.steady_state import WINDOW_PERIODS
 from ..laws import BoundaryLayer, Passive, PeakOptimal, PredictiveBoundaryLayer, SmartSpring
 from ..models import Harmonic, Jenkins, Oscillator
@@ -171,6 +179,17 @@ def run(
         zip(omegas, omegas / wn, *[np.abs(constant[r].receptance) for r in ratios], strict=True),
     )
 
+    # the references' peaks exactly: both are linear (N = 0: the damper transmits nothing;
+    # stuck: its spring kt), and the grid passes the free peak (0.02 omega_n wide) off its
+    # top (at 120 frequencies 0.004 omega_n off, 0.7 dB low)
+    band = (float(omegas[0]), float(omegas[-1]))
+    references = {
+        "passive N=0": (linear_peak(plant, band=band), sweeps["passive N=0"]),
+        "stuck damper": (linear_peak(plant, contact, band=band), stuck),
+    }
+    free_peak = references["passive N=0"][0].magnitude
+    stuck_peak = references["stuck damper"][0].magnitude
+
     # Fig. 2 and metrics: steady state at the natural frequency
     loops, metrics = {}, {}
     passive_at_wn = None
@@ -181,9 +200,17 @@ def run(
         if name == "passive N=0":
             passive_at_wn = h_wn
         metrics[name] = {
-            "peak_receptance_m_per_N": float(np.nanmax(np.abs(sweeps[name].receptance))),
-            "peak_reduction_vs_passive_dB": peak_reduction(sweeps[name], sweeps["passive N=0"]),
-            "peak_reduction_vs_stuck_dB": peak_reduction(sweeps[name], stuck),
+            # the passive damper's exact peak; a law's the largest swept (their peaks are
+            # broad: see summary["peaks"])
+            "peak_receptance_m_per_N": free_peak
+            if name == "passive N=0"
+            else float(np.nanmax(np.abs(sweeps[name].receptance))),
+            "peak_reduction_vs_passive_dB": 0.0
+            if name == "passive N=0"
+            else peak_reduction(sweeps[name], free_peak),
+            "peak_reduction_vs_stuck_dB": 20.0 * math.log10(stuck_peak / free_peak)
+            if name == "passive N=0"
+            else peak_reduction(sweeps[name], stuck_peak),
             "receptance_at_wn_m_per_N": h_wn,
             "reduction_at_wn_vs_passive": (passive_at_wn / h_wn) if passive_at_wn else 1.0,
             "friction_force_max_N": level.friction_force_max,
@@ -244,6 +271,7 @@ def run(
         "sweep_convergence": {n: int(np.sum(s.converged)) for n, s in sweeps.items()},
         "sweep_convergence_down": {n: int(np.sum(s.converged)) for n, s in downs.items()},
         "coexisting_responses": {n: coexisting_responses(sweeps[n], wn) for n in downs},
+        "peaks": _peaks(references, {n: s for n, s in sweeps.items() if n in active}, wn),
         "metrics": metrics,
         "paper_claims": {text: bool(value) for text, value in claims.items()},
     }
@@ -251,6 +279,28 @@ def run(
     irregular = {name for name, values in metrics.items() if not values["steady_state_converged"]}
     _figures(out, rig, omegas, sweeps, stuck, constant, loops, figure8_ratio, irregular)
     return summary
+
+
+def _peaks(references, sweeps, natural_frequency: float) -> dict:
+    """Each curve's resonance peak as summary.json lists it: the linear references' exact
+    (with the largest value their sweep saw), the laws' largest swept value."""
+    peaks = {}
+    for name, (peak, sweep) in references.items():
+        peaks[name] = {
+            "method": "exact (linear structure, linear_peak)",
+            "omega_over_wn": peak.omega / natural_frequency,
+            "receptance_m_per_N": peak.magnitude,
+            "largest_swept_m_per_N": float(np.nanmax(np.abs(sweep.receptance))),
+        }
+    for name, sweep in sweeps.items():
+        magnitude = np.abs(sweep.receptance)
+        top = int(np.nanargmax(magnitude))
+        peaks[name] = {
+            "method": "largest swept",
+            "omega_over_wn": float(sweep.omega[top]) / natural_frequency,
+            "receptance_m_per_N": float(magnitude[top]),
+        }
+    return peaks
 
 
 def coexisting_responses(sweep, natural_frequency: float) -> list[dict]:
@@ -285,9 +335,14 @@ def _figures(out, rig, omegas, sweeps, stuck, constant, loops, figure8_ratio, ir
     k = rig.stiffness
     figure, axis = plt.subplots(figsize=(7, 5), layout="constrained")
     marked = circled = False
+    # the linear references drawn exactly (a fine grid through their peaks), their swept
+    # points on top: a sharp peak falls between the sweep's frequencies
+    fine = np.linspace(omegas[0], omegas[-1], 4000)
     for name, sweep in sweeps.items():
-        style = "k--" if name.startswith("passive") else "-"
-        (line,) = axis.semilogy(omegas / wn, k * np.abs(sweep.receptance), style, label=name)
+        if name.startswith("passive"):
+            _reference(axis, fine, rig.plant, (), wn, k, sweep, "--", "k", name)
+            continue
+        (line,) = axis.semilogy(omegas / wn, k * np.abs(sweep.receptance), "-", label=name)
         loose = ~sweep.converged
         if loose.any():  # no periodic orbit within reach: a window's mean is shown, marked
             axis.semilogy(
@@ -314,7 +369,7 @@ def _figures(out, rig, omegas, sweeps, stuck, constant, loops, figure8_ratio, ir
                 label=None if circled else "o: the down sweep, where it differs",
             )
             circled = True
-    axis.semilogy(omegas / wn, k * np.abs(stuck.receptance), ":", color="0.5", label="stuck damper")
+    _reference(axis, fine, rig.plant, rig.contact, wn, k, stuck, ":", "0.5", "stuck damper")
     _finish_receptance(
         plt,
         figure,
@@ -342,6 +397,17 @@ def _figures(out, rig, omegas, sweeps, stuck, constant, loops, figure8_ratio, ir
         f"Fig. 2 re-created: normalised hysteresis at omega_n\n({PLACEHOLDER})", fontsize=10
     )
     save_figure(figure, out, "fig2_hysteresis")
+
+
+def _reference(axis, fine, plant, contacts, wn, k, sweep, style, color, name) -> None:
+    """A linear reference's exact receptance (through its peak) and its swept points."""
+    peak = linear_peak(plant, contacts, band=(fine[0], fine[-1]))
+    omega = np.sort(np.append(fine, peak.omega))
+    exact = np.abs(linear_receptance(plant, contacts, omega))
+    axis.semilogy(omega / wn, k * exact, style, color=color, label=f"{name} (linear, exact)")
+    axis.semilogy(
+        sweep.omega / wn, k * np.abs(sweep.receptance), ".", color=color, markersize=3, label=None
+    )
 
 
 def _finish_receptance(plt, figure, axis, title, path) -> None:

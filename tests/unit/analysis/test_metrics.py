@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 
 import fricdamp as fd
-from fricdamp.analysis import cycle_metrics, peak_reduction
+from fricdamp.analysis import cycle_metrics, linear_peak, linear_receptance, peak_reduction
 from fricdamp.errors import ParameterError
 from fricdamp.studies.coelho2014 import Rig
 
@@ -150,3 +150,85 @@ def test_a_structure_without_contacts_has_zero_metrics_and_its_linear_receptance
     expected = 1.0 / (100.0 - omegas**2 + 0.5j * omegas)
     np.testing.assert_allclose(sweep.receptance, expected, rtol=1e-11)
     assert np.all(sweep.friction_force_max == 0.0) and np.all(sweep.normal_force_max == 0.0)
+
+
+def test_linear_peak_of_the_oscillator_is_the_closed_form_free_and_stuck():
+    # 1 / (2 zeta sqrt(1 - zeta^2) k) at omega_n sqrt(1 - 2 zeta^2), stuck with k + kt
+    m, k, c = RIG.plant.mass, RIG.plant.stiffness, RIG.plant.damping
+    band = (0.5 * WN, 2.0 * WN)
+    for contacts, stiffness in (((), k), (RIG.contact, k + KT), ([RIG.contact], k + KT)):
+        zeta = c / (2 * np.sqrt(stiffness * m))
+        peak = linear_peak(RIG.plant, contacts, band=band)
+        assert peak.magnitude == pytest.approx(
+            1 / (2 * zeta * np.sqrt(1 - zeta**2) * stiffness), rel=1e-12
+        )
+        assert peak.omega == pytest.approx(np.sqrt(stiffness / m * (1 - 2 * zeta**2)), rel=1e-7)
+        assert peak.band == band
+        # the receptance there, and linear_receptance, are the oscillator's
+        direct = 1 / (stiffness - m * peak.omega**2 + 1j * c * peak.omega)
+        assert peak.receptance == pytest.approx(direct, rel=1e-12)
+        assert linear_receptance(RIG.plant, contacts, peak.omega) == pytest.approx(direct)
+
+
+def test_linear_peak_of_a_chain_is_where_the_exact_integrator_peaks():
+    # two masses, a Jenkins contact between them; stuck = a normal force it never slips at
+    plant = fd.Chain(
+        masses=[1.0, 0.5],
+        coupling_stiffness=[2e4],
+        coupling_damping=[3.0],
+        ground_stiffness=[3e4, 0.0],
+        ground_damping=[2.0, 0.0],
+    )
+    contact = fd.Jenkins(0.3, 1e4, dof=1, other_dof=0)
+    for law, contacts in ((fd.laws.Passive(0.0), ()), (fd.laws.Passive(1e5), contact)):
+        peak = linear_peak(plant, contacts, dof=1, band=(50.0, 400.0))
+
+        def simulated(omega, law=law):
+            ss = fd.steady_state(plant, contact, law, fd.Harmonic(1.0, omega), steps_per_period=64)
+            assert ss.converged
+            return abs(ss.receptance[1])
+
+        top = simulated(peak.omega)
+        assert top == pytest.approx(peak.magnitude, rel=1e-8)
+        # a per mille off the peak the response is lower, on both sides
+        assert simulated(peak.omega * 0.999) < top and simulated(peak.omega * 1.001) < top
+
+
+def test_linear_peak_at_the_band_end_and_in_the_default_band():
+    below = linear_peak(RIG.plant, band=(0.2 * WN, 0.8 * WN))
+    assert below.omega == pytest.approx(0.8 * WN)
+    assert below.magnitude == pytest.approx(abs(linear_receptance(RIG.plant, (), 0.8 * WN)))
+    # the default band, 0 to twice the highest natural frequency, holds the resonance
+    assert linear_peak(RIG.plant).omega == pytest.approx(WN, rel=1e-3)
+
+
+def test_linear_peak_refuses_what_it_cannot_answer():
+    with pytest.raises(ParameterError, match="rigid constraint"):
+        linear_peak(RIG.plant, fd.Coulomb(0.2))
+    with pytest.raises(ParameterError, match="no finite peak"):
+        linear_peak(fd.Oscillator(1.0, 1e4, 0.0))
+    with pytest.raises(ParameterError, match="0 <= low < high"):
+        linear_peak(RIG.plant, band=(2 * WN, WN))
+    with pytest.raises(ParameterError, match="band must be"):
+        linear_peak(RIG.plant, band=WN)
+    with pytest.raises(ParameterError, match="dof must be < 1"):
+        linear_peak(RIG.plant, dof=1)
+    with pytest.raises(ParameterError, match="other_dof is 3"):
+        linear_peak(RIG.plant, fd.Jenkins(0.2, 1e4, dof=0, other_dof=3))
+    with pytest.raises(ParameterError, match="Oscillator, Chain or Structure"):
+        linear_peak("rig")
+    with pytest.raises(ParameterError, match="omegas must be finite"):
+        linear_receptance(RIG.plant, (), [WN, np.nan])
+
+
+def test_peak_reduction_against_an_exact_reference_peak():
+    omegas = np.linspace(0.5, 2.0, 60) * WN  # 1.0085 omega_n the nearest to resonance
+    stuck = _linear_sweep(1e6, omegas)
+    free = linear_peak(RIG.plant, band=(omegas[0], omegas[-1]))
+    expected = 20 * np.log10(free.magnitude / np.max(np.abs(stuck.receptance)))
+    assert peak_reduction(stuck, free.magnitude) == pytest.approx(expected, rel=1e-12)
+    # the grid's free peak is lower than the exact one: the swept reference reads less
+    assert peak_reduction(stuck, _linear_sweep(0.0, omegas)) < expected - 1.0
+    for bad in (0.0, -1.0, np.nan, np.inf, True):
+        with pytest.raises(ParameterError, match="reference"):
+            peak_reduction(stuck, bad)
