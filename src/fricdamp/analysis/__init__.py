@@ -11,7 +11,7 @@ from .metrics import (
     LinearPeak,
     cycle_metrics,
     linear_peak,
-    linear_receptance,
+    linear_response,
     peak_reduction,
 )
 from .nonlinear_mode import ModalSynthesis, NonlinearMode, nonlinear_mode
@@ -45,7 +45,7 @@ __all__ = [
     "harmonic_balance",
     "hysteresis_loop",
     "linear_peak",
-    "linear_receptance",
+    "linear_response",
     "nonlinear_mode",
     "parameter_study",
     "peak_reduction",

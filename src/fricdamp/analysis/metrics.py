@@ -134,47 +134,56 @@ def peak_reduction(sweep, reference, *, converged_only: bool = False) -> float:
 
 @dataclass(frozen=True)
 class LinearPeak:
-    """The largest |receptance| of a linear structure over a band (``linear_peak``)."""
+    """The largest |receptance| (|transmissibility|) of a linear structure over a band
+    (``linear_peak``)."""
 
     omega: float = _unit("rad/s", "forcing frequency of the peak")
-    receptance: complex = _unit("m/N", "receptance X / F there (complex, first harmonic)")
+    frequency_response: complex = _unit(
+        "m/N or 1", "receptance X / F (transmissibility X / Y) there, complex first harmonic"
+    )
+    excitation: str = _unit("", '"force" (receptance) or "base" (transmissibility)')
     band: tuple = _unit("rad/s", "the band searched (low, high)")
 
     @property
     def magnitude(self) -> float:
-        """|receptance| at the peak, m/N."""
-        return abs(self.receptance)
+        """|frequency_response| at the peak, m/N (1 for a base-motion one)."""
+        return abs(self.frequency_response)
 
 
 #: frequencies of linear_peak's coarse look over the band (natural frequencies added)
 PEAK_GRID = 2001
+EXCITATIONS = ("force", "base")
 
 
-def linear_receptance(plant, contacts=(), omegas=(), *, dof: int = 0, excitation_dof: int = 0):
-    """Receptance X[dof] / F[excitation_dof] (m/N, complex) of the plant with ``contacts``
-    stuck, at each of ``omegas`` (rad/s): H = (K_stuck - omega^2 M + i omega C)^-1.
+def linear_response(
+    plant, contacts=(), omegas=(), *, excitation="force", dof: int = 0, excitation_dof: int = 0
+):
+    """The linear structure's frequency response at each of ``omegas`` (rad/s), complex:
+    the plant with ``contacts`` stuck, H = (K_stuck - omega^2 M + i omega C)^-1.
 
-    A stuck Jenkins contact is its spring kt between its dofs (or to the support); pass
-    no contacts for the free structure (N = 0: the slider transmits nothing). A stuck
-    Coulomb contact is a rigid constraint, which this does not model (refused).
+    ``excitation="force"``: the receptance X[dof] / F[excitation_dof], m/N.
+    ``"base"``: the transmissibility X[dof] / Y of the absolute displacement over a
+    harmonic support motion Y (as ``frequency_sweep(..., base_amplitude=Y)``): the plant's
+    springs and dashpots pull with (K + i omega C) r Y (r its ground influence), a stuck
+    contact to the support on dof i with kt r_i Y.
+
+    A stuck Jenkins contact is its spring kt between its dofs (or to the support); pass no
+    contacts for the free structure (N = 0: the slider transmits nothing). A stuck Coulomb
+    contact is a rigid constraint, which this does not model (refused).
     """
-    mass, damping, stiffness = _linear_matrices(plant, contacts)
-    n = mass.shape[0]
-    dof, excitation_dof = _dof(dof, "dof", n), _dof(excitation_dof, "excitation_dof", n)
+    structure = _Linear(plant, contacts, excitation, dof, excitation_dof)
     omegas = np.asarray(omegas, dtype=float)
     if omegas.ndim > 1 or not np.all(np.isfinite(omegas)) or np.any(omegas < 0.0):
         raise ParameterError("omegas must be finite frequencies >= 0 rad/s (a 1-D array)")
-    return _receptances(mass, damping, stiffness, np.atleast_1d(omegas), dof, excitation_dof)[
-        () if omegas.ndim else 0
-    ]
+    return structure.response(np.atleast_1d(omegas))[() if omegas.ndim else 0]
 
 
 def linear_peak(
-    plant, contacts=(), *, dof: int = 0, excitation_dof: int = 0, band=None
+    plant, contacts=(), *, excitation="force", dof: int = 0, excitation_dof: int = 0, band=None
 ) -> LinearPeak:
-    """The resonance peak of the linear structure (the plant with ``contacts`` stuck, as
-    ``linear_receptance``): the largest |X[dof] / F[excitation_dof]| over ``band``
-    (low, high) rad/s, to rounding.
+    """The resonance peak of the linear structure (as ``linear_response``): the largest
+    |receptance| (|transmissibility| for ``excitation="base"``) over ``band`` (low, high)
+    rad/s, to rounding (its frequency to about 1e-8 relative: the top is flat).
 
     ``band`` defaults to 0 to twice the structure's highest natural frequency; pass a
     sweep's first and last frequencies to compare with it (``peak_reduction`` takes the
@@ -183,10 +192,8 @@ def linear_peak(
     bounded Brent search); the band's ends count. An undamped mode in the band has no
     finite peak (refused).
     """
-    mass, damping, stiffness = _linear_matrices(plant, contacts)
-    n = mass.shape[0]
-    dof, excitation_dof = _dof(dof, "dof", n), _dof(excitation_dof, "excitation_dof", n)
-    natural = np.sqrt(np.maximum(_eigenvalues(stiffness, mass), 0.0))
+    structure = _Linear(plant, contacts, excitation, dof, excitation_dof)
+    natural = np.sqrt(np.maximum(_eigenvalues(structure.stiffness, structure.mass), 0.0))
     if band is None:
         band = (0.0, 2.0 * float(natural.max()))
     try:
@@ -202,9 +209,7 @@ def linear_peak(
     )
 
     def magnitude(omega):
-        return np.abs(
-            _receptances(mass, damping, stiffness, np.atleast_1d(omega), dof, excitation_dof)
-        )
+        return np.abs(structure.response(np.atleast_1d(omega)))
 
     values = magnitude(grid)
     if not np.all(np.isfinite(values)):
@@ -223,50 +228,91 @@ def linear_peak(
             )
             if -found.fun > best:
                 best_omega, best = float(found.x), float(-found.fun)
-    receptance = _receptances(
-        mass, damping, stiffness, np.array([best_omega]), dof, excitation_dof
-    )[0]
-    return LinearPeak(omega=best_omega, receptance=complex(receptance), band=(low, high))
+    response = structure.response(np.array([best_omega]))[0]
+    return LinearPeak(
+        omega=best_omega,
+        frequency_response=complex(response),
+        excitation=structure.excitation,
+        band=(low, high),
+    )
 
 
-def _linear_matrices(plant, contacts):
-    """(M, C, K with the stuck contacts' springs) of plant, validated."""
-    try:
-        mass = np.atleast_2d(np.asarray(plant.mass_matrix(), dtype=float))
-        damping = np.atleast_2d(np.asarray(plant.damping_matrix(), dtype=float))
-        stiffness = np.atleast_2d(np.asarray(plant.stiffness_matrix(), dtype=float)).copy()
-    except AttributeError:
-        raise ParameterError(
-            f"plant must be an Oscillator, Chain or Structure, got {type(plant).__name__}"
-        ) from None
-    n = mass.shape[0]
-    contacts = list(contacts) if isinstance(contacts, (list, tuple)) else [contacts]
-    for index, contact in enumerate(contacts):
-        if isinstance(contact, Coulomb):
+class _Linear:
+    """The plant with stuck contacts as a linear structure (M, C, K), validated, and its
+    response to a force on one dof or to a support motion."""
+
+    def __init__(self, plant, contacts, excitation, dof, excitation_dof):
+        if excitation not in EXCITATIONS:
+            raise ParameterError(f"excitation must be one of {EXCITATIONS}, got {excitation!r}")
+        self.excitation = excitation
+        try:
+            self.mass = np.atleast_2d(np.asarray(plant.mass_matrix(), dtype=float))
+            self.damping = np.atleast_2d(np.asarray(plant.damping_matrix(), dtype=float))
+            plant_stiffness = np.atleast_2d(np.asarray(plant.stiffness_matrix(), dtype=float))
+            influence = np.asarray(plant.ground_influence, dtype=float)
+        except AttributeError:
             raise ParameterError(
-                f"contacts[{index}] is a Coulomb contact: stuck, it is a rigid constraint, "
-                "which the linear structure here does not model (a Jenkins contact is its "
-                "spring kt)"
-            )
-        kt = getattr(contact, "tangential_stiffness", None)
-        if kt is None:
-            raise ParameterError(
-                f"contacts[{index}] must be a Jenkins contact, got {type(contact).__name__}"
-            )
-        row = np.zeros(n)
-        for name, value, sign in (
-            ("dof", contact.dof, 1.0),
-            ("other_dof", contact.other_dof, -1.0),
-        ):
-            if value is None or value == GROUND:  # the support
-                continue
-            if value >= n:
+                f"plant must be an Oscillator, Chain or Structure, got {type(plant).__name__}"
+            ) from None
+        n = self.mass.shape[0]
+        self.dof = _dof(dof, "dof", n)
+        self.excitation_dof = _dof(excitation_dof, "excitation_dof", n)
+        self.stiffness = plant_stiffness.copy()
+        # the support's pull per unit support motion: K r (+ i omega C r), and kt r_i of
+        # each stuck contact to the support
+        self.support_stiffness = plant_stiffness @ influence
+        self.support_damping = self.damping @ influence
+        contacts = list(contacts) if isinstance(contacts, (list, tuple)) else [contacts]
+        for index, contact in enumerate(contacts):
+            if isinstance(contact, Coulomb):
                 raise ParameterError(
-                    f"contacts[{index}].{name} is {value}; the plant has {n} dof(s)"
+                    f"contacts[{index}] is a Coulomb contact: stuck, it is a rigid constraint, "
+                    "which the linear structure here does not model (a Jenkins contact is its "
+                    "spring kt)"
                 )
-            row[value] = sign
-        stiffness += kt * np.outer(row, row)
-    return mass, damping, stiffness
+            kt = getattr(contact, "tangential_stiffness", None)
+            if kt is None:
+                raise ParameterError(
+                    f"contacts[{index}] must be a Jenkins contact, got {type(contact).__name__}"
+                )
+            row = np.zeros(n)
+            for name, value, sign in (
+                ("dof", contact.dof, 1.0),
+                ("other_dof", contact.other_dof, -1.0),
+            ):
+                if value is None or value == GROUND:  # the support
+                    continue
+                if value >= n:
+                    raise ParameterError(
+                        f"contacts[{index}].{name} is {value}; the plant has {n} dof(s)"
+                    )
+                row[value] = sign
+            self.stiffness += kt * np.outer(row, row)
+            if contact.other_dof is None or contact.other_dof == GROUND:
+                self.support_stiffness[contact.dof] += kt * influence[contact.dof]
+
+    def response(self, omegas) -> np.ndarray:
+        """X[dof] per unit force (m/N) or support motion (1) at each omega; inf where the
+        dynamic stiffness is singular (an undamped mode)."""
+        w = omegas[:, None, None]
+        dynamic = self.stiffness[None] - w**2 * self.mass[None] + 1j * w * self.damping[None]
+        load = np.zeros((omegas.size, self.mass.shape[0], 1), dtype=complex)
+        if self.excitation == "force":
+            load[:, self.excitation_dof, 0] = 1.0
+        else:
+            load[:, :, 0] = (
+                self.support_stiffness[None] + 1j * omegas[:, None] * (self.support_damping[None])
+            )
+        try:
+            return np.linalg.solve(dynamic, load)[:, self.dof, 0]
+        except np.linalg.LinAlgError:  # a singular point: inf there
+            out = np.empty(omegas.size, dtype=complex)
+            for i in range(omegas.size):
+                try:
+                    out[i] = np.linalg.solve(dynamic[i], load[i])[self.dof, 0]
+                except np.linalg.LinAlgError:
+                    out[i] = complex(np.inf, 0.0)
+            return out
 
 
 def _dof(value, name: str, n: int) -> int:
@@ -280,24 +326,3 @@ def _eigenvalues(stiffness, mass) -> np.ndarray:
     from scipy.linalg import eigh
 
     return eigh(stiffness, mass, eigvals_only=True)
-
-
-def _receptances(mass, damping, stiffness, omegas, dof, excitation_dof) -> np.ndarray:
-    """H[dof, excitation_dof] at each omega (complex, m/N); inf where singular."""
-    dynamic = (
-        stiffness[None]
-        - omegas[:, None, None] ** 2 * mass[None]
-        + 1j * omegas[:, None, None] * damping[None]
-    )
-    load = np.zeros((omegas.size, mass.shape[0], 1), dtype=complex)
-    load[:, excitation_dof, 0] = 1.0
-    try:
-        return np.linalg.solve(dynamic, load)[:, dof, 0]
-    except np.linalg.LinAlgError:  # a singular point (an undamped mode): inf there
-        out = np.empty(omegas.size, dtype=complex)
-        for i in range(omegas.size):
-            try:
-                out[i] = np.linalg.solve(dynamic[i], load[i])[dof, 0]
-            except np.linalg.LinAlgError:
-                out[i] = complex(np.inf, 0.0)
-        return out

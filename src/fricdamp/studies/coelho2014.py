@@ -27,7 +27,7 @@ from ..analysis import (
     frequency_sweep,
     hysteresis_loop,
     linear_peak,
-    linear_receptance,
+    linear_response,
     peak_reduction,
     steady_state,
 )
@@ -403,7 +403,7 @@ def _reference(axis, fine, plant, contacts, wn, k, sweep, style, color, name) ->
     """A linear reference's exact receptance (through its peak) and its swept points."""
     peak = linear_peak(plant, contacts, band=(fine[0], fine[-1]))
     omega = np.sort(np.append(fine, peak.omega))
-    exact = np.abs(linear_receptance(plant, contacts, omega))
+    exact = np.abs(linear_response(plant, contacts, omega))
     axis.semilogy(omega / wn, k * exact, style, color=color, label=f"{name} (linear, exact)")
     axis.semilogy(
         sweep.omega / wn, k * np.abs(sweep.receptance), ".", color=color, markersize=3, label=None

@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 
 import fricdamp as fd
-from fricdamp.analysis import cycle_metrics, linear_peak, linear_receptance, peak_reduction
+from fricdamp.analysis import cycle_metrics, linear_peak, linear_response, peak_reduction
 from fricdamp.errors import ParameterError
 from fricdamp.studies.coelho2014 import Rig
 
@@ -164,10 +164,10 @@ def test_linear_peak_of_the_oscillator_is_the_closed_form_free_and_stuck():
         )
         assert peak.omega == pytest.approx(np.sqrt(stiffness / m * (1 - 2 * zeta**2)), rel=1e-7)
         assert peak.band == band
-        # the receptance there, and linear_receptance, are the oscillator's
+        # the receptance there, and linear_response, are the oscillator's
         direct = 1 / (stiffness - m * peak.omega**2 + 1j * c * peak.omega)
-        assert peak.receptance == pytest.approx(direct, rel=1e-12)
-        assert linear_receptance(RIG.plant, contacts, peak.omega) == pytest.approx(direct)
+        assert peak.frequency_response == pytest.approx(direct, rel=1e-12)
+        assert linear_response(RIG.plant, contacts, peak.omega) == pytest.approx(direct)
 
 
 def test_linear_peak_of_a_chain_is_where_the_exact_integrator_peaks():
@@ -197,7 +197,7 @@ def test_linear_peak_of_a_chain_is_where_the_exact_integrator_peaks():
 def test_linear_peak_at_the_band_end_and_in_the_default_band():
     below = linear_peak(RIG.plant, band=(0.2 * WN, 0.8 * WN))
     assert below.omega == pytest.approx(0.8 * WN)
-    assert below.magnitude == pytest.approx(abs(linear_receptance(RIG.plant, (), 0.8 * WN)))
+    assert below.magnitude == pytest.approx(abs(linear_response(RIG.plant, (), 0.8 * WN)))
     # the default band, 0 to twice the highest natural frequency, holds the resonance
     assert linear_peak(RIG.plant).omega == pytest.approx(WN, rel=1e-3)
 
@@ -218,7 +218,7 @@ def test_linear_peak_refuses_what_it_cannot_answer():
     with pytest.raises(ParameterError, match="Oscillator, Chain or Structure"):
         linear_peak("rig")
     with pytest.raises(ParameterError, match="omegas must be finite"):
-        linear_receptance(RIG.plant, (), [WN, np.nan])
+        linear_response(RIG.plant, (), [WN, np.nan])
 
 
 def test_peak_reduction_against_an_exact_reference_peak():
@@ -232,3 +232,48 @@ def test_peak_reduction_against_an_exact_reference_peak():
     for bad in (0.0, -1.0, np.nan, np.inf, True):
         with pytest.raises(ParameterError, match="reference"):
             peak_reduction(stuck, bad)
+
+
+def test_linear_peak_of_the_transmissibility_is_the_closed_form():
+    # |T| = |k + i c w| / |k - m w^2 + i c w| peaks at r^2 = (sqrt(1 + 8 zeta^2) - 1) / (4 zeta^2)
+    m, k, c = RIG.plant.mass, RIG.plant.stiffness, RIG.plant.damping
+    for contacts, stiffness in (((), k), (RIG.contact, k + KT)):
+        zeta = c / (2 * np.sqrt(stiffness * m))
+        ratio = np.sqrt((np.sqrt(1 + 8 * zeta**2) - 1) / (4 * zeta**2))
+        omega = ratio * np.sqrt(stiffness / m)
+        closed = (stiffness + 1j * c * omega) / (stiffness - m * omega**2 + 1j * c * omega)
+        peak = linear_peak(RIG.plant, contacts, excitation="base", band=(0.5 * WN, 2.0 * WN))
+        assert peak.excitation == "base"
+        assert peak.omega == pytest.approx(omega, rel=1e-7)
+        assert peak.magnitude == pytest.approx(abs(closed), rel=1e-12)
+
+
+def test_linear_transmissibility_is_the_base_motion_sweep():
+    # a chain on a moving support, a Jenkins contact between the masses and one to the
+    # support, both stuck (a normal force they never slip at) and both free
+    plant = fd.Chain(
+        masses=[1.0, 0.5],
+        coupling_stiffness=[2e4],
+        coupling_damping=[3.0],
+        ground_stiffness=[3e4, 1e4],
+        ground_damping=[2.0, 1.0],
+    )
+    contacts = [fd.Jenkins(0.3, 1e4, dof=1, other_dof=0), fd.Jenkins(0.3, 5e3, dof=0)]
+    omegas = np.linspace(60.0, 400.0, 9)
+    for normal, stuck in ((0.0, ()), (1e5, contacts)):
+        sweep = fd.frequency_sweep(
+            plant,
+            contacts,
+            [fd.laws.Passive(normal)] * 2,
+            omegas,
+            base_amplitude=1e-3,
+            dof=1,
+            jobs=1,
+            progress=False,
+            steps_per_period=64,
+        )
+        assert sweep.converged.all()
+        expected = linear_response(plant, stuck, omegas, excitation="base", dof=1)
+        np.testing.assert_allclose(sweep.transmissibility, expected, rtol=1e-8)
+    with pytest.raises(ParameterError, match="excitation must be one of"):
+        linear_response(plant, (), omegas, excitation="ground")
