@@ -155,7 +155,9 @@ def simulate(
     method : {"exact", "lu2006"}
         Integration method, see fricdamp.sim.kernel.
     save_every : int, optional
-        Save every n-th step (default 1: every step). Statistics cover all steps.
+        Save every n-th step (default 1: every step): steps 0, n, 2n, ..., so the record
+        ends at the last multiple of n (the run's end only where n divides the steps; the
+        record stays evenly spaced). Statistics and the final state cover all steps.
     save_at : array of float, optional
         Save only at these times (s, on the step grid; not with save_every).
     max_output_bytes : float, optional
