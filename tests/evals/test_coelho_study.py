@@ -4,8 +4,10 @@ import json
 import math
 
 import matplotlib
+import numpy as np
 import pytest
 
+from fricdamp.analysis import harmonic_balance
 from fricdamp.cli import main
 from fricdamp.studies import coelho2014
 
@@ -22,6 +24,7 @@ def test_study_writes_everything_and_reports_the_claims(tmp_path):
         "receptance_cases.csv",
         "receptance_constant_normal_force.csv",
         "hysteresis_loops.csv",
+        "response_curves_constant_normal_force.csv",
         "metrics.csv",
         "summary.json",
     ):
@@ -55,6 +58,26 @@ def test_study_writes_everything_and_reports_the_claims(tmp_path):
     assert passive["peak_reduction_vs_stuck_dB"] == pytest.approx(
         20 * math.log10(exact["stuck damper"] / exact["passive N=0"]), rel=1e-9
     )
+    # Fig. 8's peaks (continuation, then a bounded search of exact orbits) against harmonic
+    # balance with 15 harmonics (frequency domain, truncation ~1e-6): equal at the peak,
+    # lower a per mille either side, and above every swept point
+    assert list(saved["figure8_peaks"]) == ["0.1", "0.5", "2.0"]
+    for ratio, peak in saved["figure8_peaks"].items():
+        omega = peak["omega_over_wn"] * rig.natural_frequency
+        balance = harmonic_balance(
+            rig.plant,
+            rig.contact,
+            1.0 / float(ratio),
+            omega * np.array([0.999, 1.0, 1.001]),
+            force_amplitude=1.0,
+            harmonics=15,
+        )
+        below, top, above = np.abs(balance.receptance)
+        assert top == pytest.approx(peak["receptance_m_per_N"], rel=2e-5)
+        assert below < top and above < top
+        assert peak["largest_swept_m_per_N"] < peak["receptance_m_per_N"]
+    curves = (tmp_path / "response_curves_constant_normal_force.csv").read_text().splitlines()
+    assert curves[0].startswith("ratio,omega_rad_s") and len(curves) > 3 * 30
     for name in laws:
         largest = saved["peaks"][name]["receptance_m_per_N"]
         assert saved["metrics"][name]["peak_reduction_vs_passive_dB"] == pytest.approx(

@@ -7,9 +7,11 @@ F0 = 1 N. Every figure says so. Gains of cases C and D are not in the paper eith
 parameters here (defaults below) and recorded in summary.json.
 
 Outputs in out_dir: fig2_hysteresis.png, fig6_receptance.png, fig8_constant_normal_force.png,
-receptance_cases.csv, receptance_constant_normal_force.csv, hysteresis_loops.csv,
-metrics.csv and summary.json (metrics per law, the paper's qualitative claims checked, and
-the frequency bands where a law's up and down sweeps follow different responses).
+receptance_cases.csv, receptance_constant_normal_force.csv (the sweeps),
+response_curves_constant_normal_force.csv (Fig. 8's curves by continuation, every point's
+exact orbit), hysteresis_loops.csv, metrics.csv and summary.json (metrics per law, each
+curve's peak, the paper's qualitative claims checked, and the frequency bands where a law's
+up and down sweeps follow different responses).
 """
 
 from __future__ import annotations
@@ -20,6 +22,7 @@ from dataclasses import asdict, dataclass
 from pathlib import Path
 
 import numpy as np
+from scipy.optimize import minimize_scalar
 
 from .. import __version__
 from ..analysis import (
@@ -29,6 +32,7 @@ from ..analysis import (
     linear_peak,
     linear_response,
     peak_reduction,
+    response_curve,
     steady_state,
 )
 from ..analysis.steady_state import WINDOW_PERIODS
@@ -41,6 +45,9 @@ FIGURE8_READINGS = ("F0/N", "muN/F0")
 SWEEP_DIRECTIONS = ("up", "both")
 #: up and down responses differ where their receptances differ by more than this (relative)
 DIFFERENT = 0.01
+#: harmonics of the continuation that traces Fig. 8's curves (each point's exact orbit is
+#: shot from it, so they set only the path, not the values drawn)
+FIGURE8_HARMONICS = 5
 
 
 @dataclass(frozen=True)
@@ -173,6 +180,43 @@ def run(
         r: frequency_sweep(plant, contact, Passive(normal_for(r)), omegas, **options)
         for r in ratios
     }
+    # the same curves traced by continuation (points gather at the peaks, every point's
+    # exact orbit shot): the figure's lines, where the grid passes the sharp peaks low
+    curves = {
+        r: response_curve(
+            plant,
+            contact,
+            normal_for(r),
+            (float(omegas[0]), float(omegas[-1])),
+            force_amplitude=f0,
+            harmonics=FIGURE8_HARMONICS,
+        )
+        for r in ratios
+    }
+    write_table(
+        out / "response_curves_constant_normal_force.csv",
+        [
+            "ratio",
+            "omega_rad_s",
+            "omega_over_wn",
+            "|H| exact orbit (m/N)",
+            "|H| harmonic balance (m/N)",
+            "floquet_multiplier",
+            "stable",
+        ],
+        [
+            [r, w, w / wn, abs(h), abs(b), m, int(st)]
+            for r, c in curves.items()
+            for w, h, b, m, st in zip(
+                c.omega,
+                c.exact_response,
+                c.balance.receptance,
+                c.floquet_multiplier,
+                c.stable,
+                strict=True,
+            )
+        ],
+    )
     write_table(
         out / "receptance_constant_normal_force.csv",
         ["omega_rad_s", "omega_over_wn"] + [f"|H| {figure8_ratio}={r} (m/N)" for r in ratios],
@@ -272,12 +316,16 @@ def run(
         "sweep_convergence_down": {n: int(np.sum(s.converged)) for n, s in downs.items()},
         "coexisting_responses": {n: coexisting_responses(sweeps[n], wn) for n in downs},
         "peaks": _peaks(references, {n: s for n, s in sweeps.items() if n in active}, wn),
+        "figure8_peaks": {
+            str(r): _curve_peak(plant, contact, normal_for(r), f0, curves[r], constant[r], wn)
+            for r in ratios
+        },
         "metrics": metrics,
         "paper_claims": {text: bool(value) for text, value in claims.items()},
     }
     write_json(out / "summary.json", summary)
     irregular = {name for name, values in metrics.items() if not values["steady_state_converged"]}
-    _figures(out, rig, omegas, sweeps, stuck, constant, loops, figure8_ratio, irregular)
+    _figures(out, rig, omegas, sweeps, stuck, constant, curves, loops, figure8_ratio, irregular)
     return summary
 
 
@@ -303,6 +351,36 @@ def _peaks(references, sweeps, natural_frequency: float) -> dict:
     return peaks
 
 
+def _curve_peak(plant, contact, normal_force, force, curve, sweep, natural_frequency) -> dict:
+    """A constant-normal-force curve's peak as summary.json lists it: the exact orbit's
+    largest |H| between the continuation's neighbours of its largest point (a bounded
+    search of steady states), with the largest swept value."""
+    magnitude = np.abs(curve.exact_response)
+    top = int(np.nanargmax(magnitude))
+    low = curve.omega[max(top - 1, 0)]
+    high = curve.omega[min(top + 1, curve.omega.size - 1)]
+
+    def negative(omega):
+        orbit = steady_state(plant, contact, Passive(normal_force), Harmonic(force, omega))
+        return -abs(orbit.receptance[0]) if orbit.converged else 0.0  # (not: no peak)
+
+    found = minimize_scalar(
+        negative,
+        bounds=(min(low, high), max(low, high)),
+        method="bounded",
+        options={"xatol": 1e-10 * high},
+    )
+    omega, value = (float(found.x), -float(found.fun))
+    if value < magnitude[top]:  # the largest point itself (a peak at the band's end)
+        omega, value = float(curve.omega[top]), float(magnitude[top])
+    return {
+        "method": "bounded search of exact steady states around the continuation's largest",
+        "omega_over_wn": omega / natural_frequency,
+        "receptance_m_per_N": value,
+        "largest_swept_m_per_N": float(np.nanmax(np.abs(sweep.receptance))),
+    }
+
+
 def coexisting_responses(sweep, natural_frequency: float) -> list[dict]:
     """FrequencySweep.coexisting_responses of a "both" sweep (differences above DIFFERENT)
     with the band's ends as omega / omega_n, as summary.json lists them."""
@@ -326,7 +404,9 @@ def _differs(sweep) -> np.ndarray:
     return differs
 
 
-def _figures(out, rig, omegas, sweeps, stuck, constant, loops, figure8_ratio, irregular) -> None:
+def _figures(
+    out, rig, omegas, sweeps, stuck, constant, curves, loops, figure8_ratio, irregular
+) -> None:
     from ..plotting import _pyplot
     from ..runs import save_figure
 
@@ -378,14 +458,40 @@ def _figures(out, rig, omegas, sweeps, stuck, constant, loops, figure8_ratio, ir
         out / "fig6_receptance.png",
     )
 
+    # Fig. 8: the continuation's exact orbits as lines (unstable ones dashed), the sweep's
+    # grid as dots
     figure, axis = plt.subplots(figsize=(7, 5), layout="constrained")
+    unstable_shown = False
     for ratio, sweep in constant.items():
-        axis.semilogy(omegas / wn, k * np.abs(sweep.receptance), label=f"{figure8_ratio} = {ratio}")
+        curve = curves[ratio]
+        exact = k * np.abs(curve.exact_response)
+        (line,) = axis.semilogy(
+            curve.omega / wn,
+            np.where(curve.stable, exact, np.nan),
+            label=f"{figure8_ratio} = {ratio}",
+        )
+        if (~curve.stable & np.isfinite(exact)).any():
+            axis.semilogy(
+                curve.omega / wn,
+                np.where(curve.stable, np.nan, exact),
+                "--",
+                color=line.get_color(),
+                label=None if unstable_shown else "unstable orbit",
+            )
+            unstable_shown = True
+        axis.semilogy(
+            omegas / wn,
+            k * np.abs(sweep.receptance),
+            ".",
+            color=line.get_color(),
+            markersize=3,
+            label=None if ratio != next(iter(constant)) else "dots: the frequency sweep",
+        )
     _finish_receptance(
         plt,
         figure,
         axis,
-        "Fig. 8 re-created: constant normal force (numerical)",
+        "Fig. 8 re-created: constant normal force (continuation, exact orbits)",
         out / "fig8_constant_normal_force.png",
     )
 
