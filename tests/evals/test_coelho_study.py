@@ -9,6 +9,7 @@ import pytest
 
 from fricdamp.analysis import harmonic_balance
 from fricdamp.cli import main
+from fricdamp.errors import SimulationError
 from fricdamp.studies import coelho2014
 
 matplotlib.use("Agg")
@@ -92,6 +93,28 @@ def test_study_can_sweep_up_only(tmp_path):
     summary = coelho2014.run(tmp_path, n_frequencies=4, jobs=1, progress=False, directions="up")
     assert summary["coexisting_responses"] == {} and summary["sweep_convergence_down"] == {}
     assert " down (m/N)" not in (tmp_path / "receptance_cases.csv").read_text().splitlines()[0]
+
+
+@pytest.mark.slow
+def test_a_fig8_curve_the_continuation_cannot_start_falls_back_to_the_sweep(tmp_path, monkeypatch):
+    traced = coelho2014.response_curve
+
+    def failing(plant, contact, normal_force, *args, **kwargs):
+        if normal_force == 2.0:  # F0/N = 0.5
+            raise SimulationError("the balance did not converge at the start")
+        return traced(plant, contact, normal_force, *args, **kwargs)
+
+    monkeypatch.setattr(coelho2014, "response_curve", failing)
+    summary = coelho2014.run(tmp_path, n_frequencies=6, jobs=1, progress=False, directions="up")
+    status = summary["figure8_continuation"]
+    assert status["0.5"].startswith("not traced: the balance did not converge")
+    assert status["0.1"].startswith("left the range") and status["2.0"].startswith("left")
+    peak = summary["figure8_peaks"]["0.5"]
+    assert peak["method"].startswith("largest swept")
+    assert peak["receptance_m_per_N"] == peak["largest_swept_m_per_N"]
+    rows = (tmp_path / "response_curves_constant_normal_force.csv").read_text().splitlines()
+    assert {row.split(",")[0] for row in rows[1:]} == {"0.1", "2.0"}
+    assert (tmp_path / "fig8_constant_normal_force.png").stat().st_size > 1000
 
 
 @pytest.mark.slow

@@ -36,6 +36,7 @@ from ..analysis import (
     steady_state,
 )
 from ..analysis.steady_state import WINDOW_PERIODS
+from ..errors import SimulationError
 from ..laws import BoundaryLayer, Passive, PeakOptimal, PredictiveBoundaryLayer, SmartSpring
 from ..models import Harmonic, Jenkins, Oscillator
 from ..runs import write_json, write_table
@@ -182,17 +183,20 @@ def run(
     }
     # the same curves traced by continuation (points gather at the peaks, every point's
     # exact orbit shot): the figure's lines, where the grid passes the sharp peaks low
-    curves = {
-        r: response_curve(
-            plant,
-            contact,
-            normal_for(r),
-            (float(omegas[0]), float(omegas[-1])),
-            force_amplitude=f0,
-            harmonics=FIGURE8_HARMONICS,
-        )
-        for r in ratios
-    }
+    curves, curve_status = {}, {}
+    for r in ratios:
+        try:
+            curves[r] = response_curve(
+                plant,
+                contact,
+                normal_for(r),
+                (float(omegas[0]), float(omegas[-1])),
+                force_amplitude=f0,
+                harmonics=FIGURE8_HARMONICS,
+            )
+            curve_status[str(r)] = curves[r].status
+        except SimulationError as error:  # another rig's balance may not start: the sweep
+            curve_status[str(r)] = f"not traced: {error}"
     write_table(
         out / "response_curves_constant_normal_force.csv",
         [
@@ -317,9 +321,10 @@ def run(
         "coexisting_responses": {n: coexisting_responses(sweeps[n], wn) for n in downs},
         "peaks": _peaks(references, {n: s for n, s in sweeps.items() if n in active}, wn),
         "figure8_peaks": {
-            str(r): _curve_peak(plant, contact, normal_for(r), f0, curves[r], constant[r], wn)
+            str(r): _curve_peak(plant, contact, normal_for(r), f0, curves.get(r), constant[r], wn)
             for r in ratios
         },
+        "figure8_continuation": curve_status,
         "metrics": metrics,
         "paper_claims": {text: bool(value) for text, value in claims.items()},
     }
@@ -355,7 +360,16 @@ def _curve_peak(plant, contact, normal_force, force, curve, sweep, natural_frequ
     """A constant-normal-force curve's peak as summary.json lists it: the exact orbit's
     largest |H| between the continuation's neighbours of its largest point (a bounded
     search of steady states), with the largest swept value."""
-    magnitude = np.abs(curve.exact_response)
+    largest_swept = float(np.nanmax(np.abs(sweep.receptance)))
+    magnitude = None if curve is None else np.abs(curve.exact_response)
+    if magnitude is None or not np.isfinite(magnitude).any():
+        top = int(np.nanargmax(np.abs(sweep.receptance)))
+        return {
+            "method": "largest swept (no continuation: see figure8_continuation)",
+            "omega_over_wn": float(sweep.omega[top]) / natural_frequency,
+            "receptance_m_per_N": largest_swept,
+            "largest_swept_m_per_N": largest_swept,
+        }
     top = int(np.nanargmax(magnitude))
     low = curve.omega[max(top - 1, 0)]
     high = curve.omega[min(top + 1, curve.omega.size - 1)]
@@ -377,7 +391,7 @@ def _curve_peak(plant, contact, normal_force, force, curve, sweep, natural_frequ
         "method": "bounded search of exact steady states around the continuation's largest",
         "omega_over_wn": omega / natural_frequency,
         "receptance_m_per_N": value,
-        "largest_swept_m_per_N": float(np.nanmax(np.abs(sweep.receptance))),
+        "largest_swept_m_per_N": largest_swept,
     }
 
 
@@ -463,7 +477,12 @@ def _figures(
     figure, axis = plt.subplots(figsize=(7, 5), layout="constrained")
     unstable_shown = False
     for ratio, sweep in constant.items():
-        curve = curves[ratio]
+        curve = curves.get(ratio)
+        if curve is None:  # not traced (summary.json says why): the sweep's line
+            axis.semilogy(
+                omegas / wn, k * np.abs(sweep.receptance), label=f"{figure8_ratio} = {ratio}"
+            )
+            continue
         exact = k * np.abs(curve.exact_response)
         (line,) = axis.semilogy(
             curve.omega / wn,
