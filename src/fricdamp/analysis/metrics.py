@@ -153,6 +153,14 @@ class LinearPeak:
 #: frequencies of linear_peak's coarse look over the band (natural frequencies added)
 PEAK_GRID = 2001
 EXCITATIONS = ("force", "base")
+#: structures up to this many dofs are surveyed by direct solves, larger ones through
+#: their modes (linear_peak); then the MODAL_CANDIDATES largest peaks are solved directly,
+#: and searched directly where the two values differ by more than MODAL_AGREEMENT
+DIRECT_DOFS = 12
+MODAL_CANDIDATES = 4
+MODAL_AGREEMENT = 1e-9
+#: dynamic stiffness matrices solved at once (memory: 16 n^2 bytes each)
+SOLVE_BYTES = 2**27
 
 
 def linear_response(
@@ -208,8 +216,13 @@ def linear_peak(
         )
     )
 
-    def magnitude(omega):
-        return np.abs(structure.response(np.atleast_1d(omega)))
+    # where the structure is small every value is a direct solve; a larger one is surveyed
+    # and its peaks located through its modes (a 300-dof chain: 42 s and 3 GB of
+    # dynamic stiffnesses directly), each candidate's value then solved directly
+    survey = structure.response if structure.mass.shape[0] <= DIRECT_DOFS else structure.modal()
+
+    def magnitude(omega, evaluate=survey):
+        return np.abs(evaluate(np.atleast_1d(omega)))
 
     values = magnitude(grid)
     if not np.all(np.isfinite(values)):
@@ -217,7 +230,7 @@ def linear_peak(
             "the structure has no finite peak in the band (an undamped mode, or a rigid-body "
             "mode at omega = 0): give it damping, or a band that leaves the mode out"
         )
-    best_omega, best = float(grid[np.argmax(values)]), float(values.max())
+    candidates = [(float(values.max()), float(grid[np.argmax(values)]))]
     for i in range(1, grid.size - 1):
         if values[i] >= values[i - 1] and values[i] >= values[i + 1]:
             found = minimize_scalar(
@@ -226,8 +239,26 @@ def linear_peak(
                 method="bounded",
                 options={"xatol": 1e-12 * grid[i + 1]},
             )
-            if -found.fun > best:
-                best_omega, best = float(found.x), float(-found.fun)
+            candidates.append((-float(found.fun), float(found.x)))
+    candidates.sort(reverse=True)
+    best, best_omega = candidates[0]
+    if survey is not structure.response:
+        # the leading candidates' values solved directly (the modal sum rounds by the
+        # eigenvectors' condition); where the two differ, the peak is searched directly
+        solved = []
+        for value, omega in candidates[:MODAL_CANDIDATES]:
+            direct = magnitude(omega, structure.response)[0]
+            if abs(direct - value) > MODAL_AGREEMENT * direct:
+                i = int(np.clip(np.searchsorted(grid, omega), 1, grid.size - 1))
+                found = minimize_scalar(
+                    lambda w: -magnitude(w, structure.response)[0],
+                    bounds=(grid[max(i - 1, 0)], grid[min(i + 1, grid.size - 1)]),
+                    method="bounded",
+                    options={"xatol": 1e-12 * grid[min(i + 1, grid.size - 1)]},
+                )
+                direct, omega = -float(found.fun), float(found.x)
+            solved.append((direct, omega))
+        best, best_omega = max(solved)
     response = structure.response(np.array([best_omega]))[0]
     return LinearPeak(
         omega=best_omega,
@@ -294,6 +325,12 @@ class _Linear:
     def response(self, omegas) -> np.ndarray:
         """X[dof] per unit force (m/N) or support motion (1) at each omega; inf where the
         dynamic stiffness is singular (an undamped mode)."""
+        n = self.mass.shape[0]
+        chunk = max(1, SOLVE_BYTES // (16 * n * n))
+        if omegas.size > chunk:
+            return np.concatenate(
+                [self.response(omegas[i : i + chunk]) for i in range(0, omegas.size, chunk)]
+            )
         w = omegas[:, None, None]
         dynamic = self.stiffness[None] - w**2 * self.mass[None] + 1j * w * self.damping[None]
         load = np.zeros((omegas.size, self.mass.shape[0], 1), dtype=complex)
@@ -313,6 +350,40 @@ class _Linear:
                 except np.linalg.LinAlgError:
                     out[i] = complex(np.inf, 0.0)
             return out
+
+    def modal(self):
+        """An evaluator of response(omegas) through the first-order modes: H(omega) =
+        sum_k (c v_k)(w_k b(omega)) / (i omega - lambda_k), O(n) a frequency; where the
+        modes are defective (a rigid-body pair) or ill-conditioned, response itself."""
+        n = self.mass.shape[0]
+        inverse_mass = np.linalg.inv(self.mass)
+        system = np.zeros((2 * n, 2 * n))
+        system[:n, n:] = np.eye(n)
+        system[n:, :n] = -inverse_mass @ self.stiffness
+        system[n:, n:] = -inverse_mass @ self.damping
+        try:
+            eigenvalues, vectors = np.linalg.eig(system)
+            if np.linalg.cond(vectors) > 1e10:
+                return self.response
+            left = np.linalg.inv(vectors)
+        except np.linalg.LinAlgError:
+            return self.response
+        output = vectors[self.dof, :]
+        if self.excitation == "force":
+            constant = left[:, n:] @ inverse_mass[:, self.excitation_dof]
+            rate = np.zeros_like(constant)
+        else:
+            constant = left[:, n:] @ (inverse_mass @ self.support_stiffness)
+            rate = left[:, n:] @ (inverse_mass @ self.support_damping)
+
+        def evaluate(omegas):
+            s = 1j * omegas[:, None]
+            with np.errstate(divide="ignore", invalid="ignore"):
+                terms = output[None] * (constant[None] + s * rate[None]) / (s - eigenvalues[None])
+            value = terms.sum(axis=1)
+            return np.where(np.isfinite(value), value, complex(np.inf, 0.0))
+
+        return evaluate
 
 
 def _dof(value, name: str, n: int) -> int:

@@ -11,6 +11,7 @@ import pytest
 
 import fricdamp as fd
 from fricdamp.analysis import cycle_metrics, linear_peak, linear_response, peak_reduction
+from fricdamp.analysis import metrics as metrics_module
 from fricdamp.errors import ParameterError
 from fricdamp.studies.coelho2014 import Rig
 
@@ -277,3 +278,37 @@ def test_linear_transmissibility_is_the_base_motion_sweep():
         np.testing.assert_allclose(sweep.transmissibility, expected, rtol=1e-8)
     with pytest.raises(ParameterError, match="excitation must be one of"):
         linear_response(plant, (), omegas, excitation="ground")
+
+
+@pytest.mark.parametrize("grounded", [True, False])
+def test_linear_peak_of_a_larger_structure_through_its_modes_is_the_direct_one(
+    grounded, monkeypatch
+):
+    # 20 masses in a chain (above DIRECT_DOFS: surveyed through the modes), a stuck Jenkins
+    # contact between two of them; without the ground spring a rigid-body mode (defective
+    # modes: the direct survey), the band leaving omega = 0 out
+    n = 20
+    plant = fd.Chain(
+        masses=np.linspace(1.0, 2.0, n),
+        coupling_stiffness=np.full(n - 1, 1e4),
+        coupling_damping=np.full(n - 1, 0.5),
+        ground_stiffness=np.r_[5e3 if grounded else 0.0, np.zeros(n - 1)],
+        ground_damping=np.r_[0.3 if grounded else 0.0, np.zeros(n - 1)],
+    )
+    contact = fd.Jenkins(0.3, 3e3, dof=12, other_dof=11)
+    options = dict(dof=n - 1, excitation_dof=0, band=(5.0, 250.0))
+    assert n > metrics_module.DIRECT_DOFS
+    surveyed = linear_peak(plant, contact, **options)
+    monkeypatch.setattr(metrics_module, "DIRECT_DOFS", 1000)
+    direct = linear_peak(plant, contact, **options)
+    assert surveyed.magnitude == pytest.approx(direct.magnitude, rel=1e-12)
+    assert surveyed.omega == pytest.approx(direct.omega, rel=1e-7)
+    if grounded:  # and the exact integrator's orbit there
+        ss = fd.steady_state(
+            plant,
+            contact,
+            fd.laws.Passive(1e6),
+            fd.Harmonic(1.0, surveyed.omega),
+            steps_per_period=64,
+        )
+        assert abs(ss.receptance[n - 1]) == pytest.approx(surveyed.magnitude, rel=1e-7)
