@@ -358,3 +358,50 @@ def test_a_stuck_slider_stays_where_the_start_put_it(slider):
     assert abs(x.mean() - offset) <= 1e-9 * abs(2.0 * expected)
     # the largest of 100 samples a period: within 1 - cos(pi / 100) of the peak
     assert ss.amplitude[0] == pytest.approx(abs(offset) + 2.0 * abs(expected), rel=5e-4)
+
+
+@pytest.mark.parametrize("normal_force", [0.0, 1e6])
+def test_a_lightly_damped_chain_at_resonance_is_shot_from_rest(normal_force):
+    # 20 masses, the first mode damped 1.5e-4: the orbit lies about 1 / (2 pi zeta) = 1100
+    # one-period responses from rest, far beyond Newton's trust region (4 scales), which
+    # took 25 clipped steps, then failed (and Anderson's iteration, in 41 unknowns, too);
+    # the fresh Jacobian's whole step solves it (the map is linear: free, or stuck at N)
+    n = 20
+    plant = fd.Chain(
+        masses=np.linspace(1.0, 2.0, n),
+        coupling_stiffness=np.full(n - 1, 1e4),
+        coupling_damping=np.full(n - 1, 0.5),
+        ground_stiffness=np.r_[5e3, np.zeros(n - 1)],
+        ground_damping=np.r_[0.3, np.zeros(n - 1)],
+    )
+    contact = fd.Jenkins(0.3, 3e3, dof=12, other_dof=11)
+    stuck = () if normal_force == 0.0 else contact
+    mass, stiffness, damping = (
+        plant.mass_matrix(),
+        plant.stiffness_matrix(),
+        plant.damping_matrix(),
+    )
+    if stuck:
+        row = np.zeros(n)
+        row[12], row[11] = 1.0, -1.0
+        stiffness = stiffness + 3e3 * np.outer(row, row)
+    values, _ = np.linalg.eig(
+        np.block(
+            [
+                [np.zeros((n, n)), np.eye(n)],
+                [-stiffness / mass.diagonal()[:, None], -damping / mass.diagonal()[:, None]],
+            ]
+        )
+    )
+    omega = float(np.min(np.abs(values.imag)))  # the first damped natural frequency
+    ss = fd.steady_state(
+        plant, contact, fd.laws.Passive(normal_force), fd.Harmonic(1.0, omega), steps_per_period=64
+    )
+    assert ss.converged and ss.solver == "shooting"
+    assert ss.periods_integrated < 2 * (2 * n + 1) + 10  # a monodromy or two and a few maps
+    load = np.zeros(n)
+    load[0] = 1.0
+    expected = np.linalg.solve(stiffness - omega**2 * mass + 1j * omega * damping, load)
+    np.testing.assert_allclose(
+        ss.receptance, expected, rtol=1e-8, atol=1e-8 * np.abs(expected).max()
+    )

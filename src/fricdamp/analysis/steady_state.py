@@ -35,6 +35,7 @@ from ..errors import ParameterError, SimulationError
 from ..models import Jenkins
 from ..sim.engine import prepare
 from ..sim.kernel import (
+    FULL_STEP_GAIN,
     MARCH_FAILED,
     MARCH_RETURNS,
     MARCH_SAMPLE,
@@ -688,24 +689,30 @@ def steady_state(
             )
         except np.linalg.LinAlgError:
             break
-        # trust region: a step far beyond the orbit's own size is not a Newton step to trust
+        # trust region: a step far beyond the orbit's own size is not a Newton step to
+        # trust, unless a fresh Jacobian's whole step at least halves the residual (tried
+        # first; kernel.newton, the same steps)
         length = float(np.max(np.abs(step) / scales))
+        full = step.copy()
+        try_full = length > MAX_STEP and fresh
         if length > MAX_STEP:
             step *= MAX_STEP / length
             length = MAX_STEP
         accepted = False
         factor = 1.0
-        for _ in range(6 if fresh else 2):
-            trial_z = z + factor * step
+        for attempt in range((6 if fresh else 2) + (1 if try_full else 0)):
+            whole = try_full and attempt == 0
+            trial_z = z + (full if whole else factor * step)
             trial = unpack_z(trial_z, current)
             try:
                 trial_mapped = shooting_map(trial)
             except SimulationError:
-                factor *= 0.5  # a trial state the engine refuses is a failed trial
+                if not whole:
+                    factor *= 0.5  # a trial state the engine refuses is a failed trial
                 continue
             trial_residual_vector = pack_z(trial_mapped) - trial_z
             trial_residual = np.max(np.abs(trial_residual_vector) / scales)
-            if trial_residual < residual:
+            if trial_residual < (FULL_STEP_GAIN * residual if whole else residual):
                 # Broyden's update in scaled coordinates
                 change = (trial_z - z) / scales
                 image = (pack_z(trial_mapped) - pack_z(mapped)) / scales
@@ -719,7 +726,8 @@ def steady_state(
                 accepted = True
                 fresh = False
                 break
-            factor *= 0.5
+            if not whole:
+                factor *= 0.5
         if not accepted:
             if fresh:
                 break

@@ -73,6 +73,9 @@ law_dispatch = globals().get("_FRICDAMP_LAW") or builtin_law
 
 METHOD_EXACT = 0
 METHOD_LU2006 = 1
+#: a Newton step beyond the trust region, tried whole first, is kept where its residual
+#: is below this fraction of the iterate's (steady_state's Python loop reads it too)
+FULL_STEP_GAIN = 0.5
 
 STATUS_OK = 0
 STATUS_NEEDS_LAW = 1  # a plain-Python law must be sampled at the returned step
@@ -2017,23 +2020,30 @@ def newton(
         length = 0.0
         for k in range(nz):
             length = max(length, abs(step[k]) / scales[k])
+        # a fresh Jacobian's step beyond the trust region is tried whole first (kept where
+        # it at least halves the residual: from rest at a lightly damped resonance the
+        # orbit lies a thousand scales away), then clipped
+        full = step.copy()
+        try_full = length > max_step and counts[2] != 0
         if length > max_step:
             step *= max_step / length
             length = max_step
         accepted = False
         factor = 1.0
-        for _ in range(6 if counts[2] else 2):
+        for attempt in range((6 if counts[2] else 2) + (1 if try_full else 0)):
+            whole = try_full and attempt == 0
             for k in range(nz):
-                trial_z[k] = z[k] + factor * step[k]
+                trial_z[k] = z[k] + (full[k] if whole else factor * step[k])
             counts[1] += 1
             status = _map_z(problem, trial_z, current, indices, image, trial_mapped)
             if status != 0:
-                factor *= 0.5  # a trial state the engine refuses is a failed trial
+                if not whole:
+                    factor *= 0.5  # a trial state the engine refuses is a failed trial
                 continue
             trial_residual = 0.0
             for k in range(nz):
                 trial_residual = max(trial_residual, abs(image[k] - trial_z[k]) / scales[k])
-            if trial_residual < numbers[0]:
+            if trial_residual < (FULL_STEP_GAIN * numbers[0] if whole else numbers[0]):
                 # Broyden's update in scaled coordinates
                 change = (trial_z - z) / scales
                 moved = (image - mapped_z) / scales
@@ -2059,7 +2069,8 @@ def newton(
                 accepted = True
                 counts[2] = 0
                 break
-            factor *= 0.5
+            if not whole:
+                factor *= 0.5
         if not accepted:
             if counts[2]:
                 return NEWTON_FAILED
