@@ -299,10 +299,17 @@ def test_linear_peak_of_a_larger_structure_through_its_modes_is_the_direct_one(
     options = dict(dof=n - 1, excitation_dof=0, band=(5.0, 250.0))
     assert n > metrics_module.DIRECT_DOFS
     surveyed = linear_peak(plant, contact, **options)
+    # on a moving support too (its springs and a stuck contact to it pull the chain)
+    grounded_contacts = [contact, fd.Jenkins(0.3, 2e3, dof=5)]
+    base_options = dict(excitation="base", dof=n - 1, band=(5.0, 250.0))
+    base = linear_peak(plant, grounded_contacts, **base_options) if grounded else None
     monkeypatch.setattr(metrics_module, "DIRECT_DOFS", 1000)
     direct = linear_peak(plant, contact, **options)
     assert surveyed.magnitude == pytest.approx(direct.magnitude, rel=1e-12)
     assert surveyed.omega == pytest.approx(direct.omega, rel=1e-7)
+    if grounded:
+        direct_base = linear_peak(plant, grounded_contacts, **base_options)
+        assert base.magnitude == pytest.approx(direct_base.magnitude, rel=1e-12)
     if grounded:  # and the exact integrator's orbit there
         ss = fd.steady_state(
             plant,
