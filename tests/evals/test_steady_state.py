@@ -405,3 +405,31 @@ def test_a_lightly_damped_chain_at_resonance_is_shot_from_rest(normal_force):
     np.testing.assert_allclose(
         ss.receptance, expected, rtol=1e-8, atol=1e-8 * np.abs(expected).max()
     )
+
+
+@pytest.mark.parametrize("normal_force", [0.3, 3.0])
+def test_a_lightly_damped_chain_with_a_slipping_damper_is_shot_from_rest(normal_force):
+    # the same chain near its third resonance, the damper between two masses slipping 53-89
+    # % of the cycle: Newton's first steps from rest are clipped far from the orbit and the
+    # nonlinear map leaves the whole step no better; the trust region now doubles while
+    # whole clipped steps succeed (it stayed 4 scales: 25 steps, then marching, not
+    # converged after 500-600 periods). Checked against harmonic balance (15 harmonics)
+    n = 20
+    plant = fd.Chain(
+        masses=np.linspace(1.0, 2.0, n),
+        coupling_stiffness=np.full(n - 1, 1e4),
+        coupling_damping=np.full(n - 1, 0.5),
+        ground_stiffness=np.r_[5e3, np.zeros(n - 1)],
+        ground_damping=np.r_[0.3, np.zeros(n - 1)],
+    )
+    contact = fd.Jenkins(0.3, 3e3, dof=12, other_dof=11)
+    omega = 30.2
+    ss = fd.steady_state(
+        plant, contact, fd.laws.Passive(normal_force), fd.Harmonic(1.0, omega), steps_per_period=64
+    )
+    assert ss.converged and ss.solver == "shooting"
+    assert 0.0 < ss.stick_fraction[0] < 0.6
+    balance = fd.analysis.harmonic_balance(
+        plant, contact, normal_force, [omega], force_amplitude=1.0, harmonics=15, dof=n - 1
+    )
+    assert abs(balance.receptance[0]) == pytest.approx(abs(ss.receptance[n - 1]), rel=1e-5)

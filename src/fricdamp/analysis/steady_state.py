@@ -670,6 +670,7 @@ def steady_state(
             differentiated = [in_loop, None]
         if code == NEWTON_MAP_FAILED:
             finite_difference_jacobian()  # raises the failed period's SimulationError
+    radius = MAX_STEP  # Newton's trust region (scales), grown below
     while (
         outcome is None and residual > tolerance and newton < max_newton and requested != "marching"
     ):
@@ -694,10 +695,11 @@ def steady_state(
         # first; kernel.newton, the same steps)
         length = float(np.max(np.abs(step) / scales))
         full = step.copy()
-        try_full = length > MAX_STEP and fresh
-        if length > MAX_STEP:
-            step *= MAX_STEP / length
-            length = MAX_STEP
+        try_full = length > radius and fresh
+        clipped = length > radius
+        if clipped:
+            step *= radius / length
+            length = radius
         accepted = False
         factor = 1.0
         for attempt in range((6 if fresh else 2) + (1 if try_full else 0)):
@@ -725,6 +727,12 @@ def steady_state(
                 residual_vector, residual = trial_residual_vector, trial_residual
                 accepted = True
                 fresh = False
+                # the region grows while whole clipped steps succeed, and is reset where
+                # the step had to be halved (kernel.newton, the same)
+                if clipped and not whole and factor == 1.0:
+                    radius *= 2.0
+                elif not whole:
+                    radius = MAX_STEP
                 break
             if not whole:
                 factor *= 0.5

@@ -1969,6 +1969,7 @@ def newton(
     finite-difference Jacobian taken in this call, if any. Returns a NEWTON_ code.
     """
     tolerance, max_newton, max_step, neutral = limits
+    radius = max_step  # the trust region, doubled after each whole clipped step kept
     nz = z.shape[0]
     x, v, slider, law_state = current
     trial_z = np.empty(nz)
@@ -2024,10 +2025,11 @@ def newton(
         # it at least halves the residual: from rest at a lightly damped resonance the
         # orbit lies a thousand scales away), then clipped
         full = step.copy()
-        try_full = length > max_step and counts[2] != 0
-        if length > max_step:
-            step *= max_step / length
-            length = max_step
+        try_full = length > radius and counts[2] != 0
+        clipped = length > radius
+        if clipped:
+            step *= radius / length
+            length = radius
         accepted = False
         factor = 1.0
         for attempt in range((6 if counts[2] else 2) + (1 if try_full else 0)):
@@ -2068,6 +2070,12 @@ def newton(
                 mapped[3][:] = trial_mapped[3]
                 accepted = True
                 counts[2] = 0
+                # the region grows while whole clipped steps succeed (an orbit far out
+                # from a nonlinear start), and is reset where the step had to be halved
+                if clipped and not whole and factor == 1.0:
+                    radius *= 2.0
+                elif not whole:
+                    radius = max_step
                 break
             if not whole:
                 factor *= 0.5
