@@ -360,12 +360,10 @@ def test_a_stuck_slider_stays_where_the_start_put_it(slider):
     assert ss.amplitude[0] == pytest.approx(abs(offset) + 2.0 * abs(expected), rel=5e-4)
 
 
-@pytest.mark.parametrize("normal_force", [0.0, 1e6])
-def test_a_lightly_damped_chain_at_resonance_is_shot_from_rest(normal_force):
-    # 20 masses, the first mode damped 1.5e-4: the orbit lies about 1 / (2 pi zeta) = 1100
-    # one-period responses from rest, far beyond Newton's trust region (4 scales), which
-    # took 25 clipped steps, then failed (and Anderson's iteration, in 41 unknowns, too);
-    # the fresh Jacobian's whole step solves it (the map is linear: free, or stuck at N)
+def _lightly_damped_chain():
+    """20 masses (1-2 kg) on one ground spring, couplings 1e4 N/m, the dashpots light (the
+    first mode damped 1.5e-4), a Jenkins contact (mu 0.3, kt 3e3 N/m) between masses 11
+    and 12."""
     n = 20
     plant = fd.Chain(
         masses=np.linspace(1.0, 2.0, n),
@@ -374,7 +372,17 @@ def test_a_lightly_damped_chain_at_resonance_is_shot_from_rest(normal_force):
         ground_stiffness=np.r_[5e3, np.zeros(n - 1)],
         ground_damping=np.r_[0.3, np.zeros(n - 1)],
     )
-    contact = fd.Jenkins(0.3, 3e3, dof=12, other_dof=11)
+    return plant, fd.Jenkins(0.3, 3e3, dof=12, other_dof=11)
+
+
+@pytest.mark.parametrize("normal_force", [0.0, 1e6])
+def test_a_lightly_damped_chain_at_resonance_is_shot_from_rest(normal_force):
+    # 20 masses, the first mode damped 1.5e-4: the orbit lies about 1 / (2 pi zeta) = 1100
+    # one-period responses from rest, far beyond Newton's trust region (4 scales), which
+    # took 25 clipped steps, then failed (and Anderson's iteration, in 41 unknowns, too);
+    # the fresh Jacobian's whole step solves it (the map is linear: free, or stuck at N)
+    plant, contact = _lightly_damped_chain()
+    n = plant.n_dof
     stuck = () if normal_force == 0.0 else contact
     mass, stiffness, damping = (
         plant.mass_matrix(),
@@ -414,15 +422,8 @@ def test_a_lightly_damped_chain_with_a_slipping_damper_is_shot_from_rest(normal_
     # nonlinear map leaves the whole step no better; the trust region now doubles while
     # whole clipped steps succeed (it stayed 4 scales: 25 steps, then marching, not
     # converged after 500-600 periods). Checked against harmonic balance (15 harmonics)
-    n = 20
-    plant = fd.Chain(
-        masses=np.linspace(1.0, 2.0, n),
-        coupling_stiffness=np.full(n - 1, 1e4),
-        coupling_damping=np.full(n - 1, 0.5),
-        ground_stiffness=np.r_[5e3, np.zeros(n - 1)],
-        ground_damping=np.r_[0.3, np.zeros(n - 1)],
-    )
-    contact = fd.Jenkins(0.3, 3e3, dof=12, other_dof=11)
+    plant, contact = _lightly_damped_chain()
+    n = plant.n_dof
     omega = 30.2
     ss = fd.steady_state(
         plant, contact, fd.laws.Passive(normal_force), fd.Harmonic(1.0, omega), steps_per_period=64
