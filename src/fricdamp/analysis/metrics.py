@@ -219,7 +219,8 @@ def linear_peak(
     # where the structure is small every value is a direct solve; a larger one is surveyed
     # and its peaks located through its modes (a 300-dof chain: 42 s and 3 GB of
     # dynamic stiffnesses directly), each candidate's value then solved directly
-    survey = structure.response if structure.mass.shape[0] <= DIRECT_DOFS else structure.modal()
+    modal = structure.modal() if structure.mass.shape[0] > DIRECT_DOFS else None
+    survey = structure.response if modal is None else modal
 
     def magnitude(omega, evaluate=survey):
         return np.abs(evaluate(np.atleast_1d(omega)))
@@ -242,7 +243,7 @@ def linear_peak(
             candidates.append((-float(found.fun), float(found.x)))
     candidates.sort(reverse=True)
     best, best_omega = candidates[0]
-    if survey is not structure.response:
+    if modal is not None:
         # the leading candidates' values solved directly (the modal sum rounds by the
         # eigenvectors' condition); where the two differ, the peak is searched directly
         solved = []
@@ -353,8 +354,8 @@ class _Linear:
 
     def modal(self):
         """An evaluator of response(omegas) through the first-order modes: H(omega) =
-        sum_k (c v_k)(w_k b(omega)) / (i omega - lambda_k), O(n) a frequency; where the
-        modes are defective (a rigid-body pair) or ill-conditioned, response itself."""
+        sum_k (c v_k)(w_k b(omega)) / (i omega - lambda_k), O(n) a frequency; None where
+        the modes are defective (a rigid-body pair) or ill-conditioned."""
         n = self.mass.shape[0]
         inverse_mass = np.linalg.inv(self.mass)
         system = np.zeros((2 * n, 2 * n))
@@ -364,10 +365,10 @@ class _Linear:
         try:
             eigenvalues, vectors = np.linalg.eig(system)
             if np.linalg.cond(vectors) > 1e10:
-                return self.response
+                return None
             left = np.linalg.inv(vectors)
         except np.linalg.LinAlgError:
-            return self.response
+            return None
         output = vectors[self.dof, :]
         if self.excitation == "force":
             constant = left[:, n:] @ inverse_mass[:, self.excitation_dof]
