@@ -285,8 +285,9 @@ def test_linear_peak_of_a_larger_structure_through_its_modes_is_the_direct_one(
     grounded, monkeypatch
 ):
     # 20 masses in a chain (above DIRECT_DOFS: surveyed through the modes), a stuck Jenkins
-    # contact between two of them; without the ground spring a rigid-body mode (defective
-    # modes: the direct survey), the band leaving omega = 0 out
+    # contact between two of them; without the ground spring a rigid-body pair at 0 (its
+    # eigenvectors still conditioned well enough for the modal sum here), the band leaving
+    # omega = 0 out
     n = 20
     plant = fd.Chain(
         masses=np.linspace(1.0, 2.0, n),
