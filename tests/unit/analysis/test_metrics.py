@@ -304,10 +304,18 @@ def test_linear_peak_of_a_larger_structure_through_its_modes_is_the_direct_one(
     grounded_contacts = [contact, fd.Jenkins(0.3, 2e3, dof=5)]
     base_options = dict(excitation="base", dof=n - 1, band=(5.0, 250.0))
     base = linear_peak(plant, grounded_contacts, **base_options) if grounded else None
+    # where the modes are unusable (modal() None) the survey is direct, in chunks of
+    # SOLVE_BYTES: here a few frequencies each
+    with monkeypatch.context() as patch:
+        patch.setattr(metrics_module._Linear, "modal", lambda self: None)
+        patch.setattr(metrics_module, "SOLVE_BYTES", 7 * 16 * n * n)
+        fallback = linear_peak(plant, contact, **options)
     monkeypatch.setattr(metrics_module, "DIRECT_DOFS", 1000)
     direct = linear_peak(plant, contact, **options)
     assert surveyed.magnitude == pytest.approx(direct.magnitude, rel=1e-12)
     assert surveyed.omega == pytest.approx(direct.omega, rel=1e-7)
+    assert fallback.magnitude == pytest.approx(direct.magnitude, rel=1e-12)
+    assert fallback.omega == pytest.approx(direct.omega, rel=1e-7)
     if grounded:
         direct_base = linear_peak(plant, grounded_contacts, **base_options)
         assert base.magnitude == pytest.approx(direct_base.magnitude, rel=1e-12)
