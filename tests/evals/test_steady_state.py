@@ -415,16 +415,21 @@ def test_a_lightly_damped_chain_at_resonance_is_shot_from_rest(normal_force):
     )
 
 
-@pytest.mark.parametrize("normal_force", [0.3, 3.0])
-def test_a_lightly_damped_chain_with_a_slipping_damper_is_shot_from_rest(normal_force):
+@pytest.mark.parametrize(
+    "omega, normal_force", [(30.2, 0.3), (30.2, 3.0), (5.61, 0.3), (18.05, 0.3)]
+)
+def test_a_lightly_damped_chain_with_a_slipping_damper_is_shot_from_rest(omega, normal_force):
     # the same chain near its third resonance, the damper between two masses slipping 53-89
     # % of the cycle: Newton's first steps from rest are clipped far from the orbit and the
     # nonlinear map leaves the whole step no better; the trust region now doubles while
     # whole clipped steps succeed (it stayed 4 scales: 25 steps, then marching, not
-    # converged after 500-600 periods). Checked against harmonic balance (15 harmonics)
+    # converged after 500-600 periods). Near the first and second resonances (slipping 96-97
+    # %) the steps creep for some 15 iterations before Newton takes hold: about 35 in all,
+    # beyond the earlier default of 25 (then marching, not converged). Checked against
+    # harmonic balance (15 harmonics; near the first resonance it converges slowly: 1e-4 at
+    # 15 and 25 harmonics, 1.8e-6 at 50 and 8.5e-8 at 100)
     plant, contact = _lightly_damped_chain()
     n = plant.n_dof
-    omega = 30.2
     ss = fd.steady_state(
         plant, contact, fd.laws.Passive(normal_force), fd.Harmonic(1.0, omega), steps_per_period=64
     )
@@ -433,4 +438,6 @@ def test_a_lightly_damped_chain_with_a_slipping_damper_is_shot_from_rest(normal_
     balance = fd.analysis.harmonic_balance(
         plant, contact, normal_force, [omega], force_amplitude=1.0, harmonics=15, dof=n - 1
     )
-    assert abs(balance.receptance[0]) == pytest.approx(abs(ss.receptance[n - 1]), rel=1e-5)
+    assert abs(balance.receptance[0]) == pytest.approx(
+        abs(ss.receptance[n - 1]), rel=2e-4 if omega < 10.0 else 1e-5
+    )

@@ -273,7 +273,7 @@ def steady_state(
     *,
     steps_per_period: int = 100,
     tolerance: float = 1e-10,
-    max_newton: int = 25,
+    max_newton: int = 60,
     max_periods: int = 2000,
     stagnation_periods: int = 300,
     warmup_periods: int = 3,
@@ -298,7 +298,12 @@ def steady_state(
     tolerance : float
         Convergence on max |P(z) - z| relative to the orbit's scale.
     max_newton, max_periods : int
-        Newton iterations, and periods of time marching in the fallback.
+        Newton iterations, and periods of time marching in the fallback. Continued
+        from a neighbour Newton needs far fewer (the five 400-point sweeps of the Coelho
+        Fig. 6 set integrate the same periods with a limit of 25 and of 60); from rest, a
+        lightly damped structure's orbit can lie hundreds of one-period responses out and
+        the steps creep there before Newton takes hold (a 20-mass chain at resonance with
+        a slipping damper: about 35 iterations, which the earlier default of 25 cut off).
     stagnation_periods : int
         Marching also stops when the cycle-to-cycle change has not halved in this many
         periods (no periodic attractor within reach: a chaotic or very long response). A
