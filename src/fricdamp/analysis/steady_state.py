@@ -732,10 +732,13 @@ def steady_state(
                 residual_vector, residual = trial_residual_vector, trial_residual
                 accepted = True
                 fresh = False
-                # the region grows while whole clipped steps succeed, and is reset where
-                # the step had to be halved (kernel.newton, the same)
+                # the region grows while whole clipped steps succeed, shrinks to a clipped
+                # step that had to be halved, and is reset where an unclipped one had to be
+                # (kernel.newton, the same)
                 if clipped and not whole and factor == 1.0:
                     radius *= 2.0
+                elif clipped and not whole:
+                    radius *= factor
                 elif not whole:
                     radius = MAX_STEP
                 break

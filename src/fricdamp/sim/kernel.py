@@ -2071,9 +2071,12 @@ def newton(
                 accepted = True
                 counts[2] = 0
                 # the region grows while whole clipped steps succeed (an orbit far out
-                # from a nonlinear start), and is reset where the step had to be halved
+                # from a nonlinear start), shrinks to a clipped step that had to be
+                # halved, and is reset where an unclipped one had to be
                 if clipped and not whole and factor == 1.0:
                     radius *= 2.0
+                elif clipped and not whole:
+                    radius *= factor
                 elif not whole:
                     radius = max_step
                 break

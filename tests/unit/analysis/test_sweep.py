@@ -688,3 +688,32 @@ def test_the_two_paths_differ_where_the_response_is_irregular():
         fd.frequency_sweep(
             PLANT, contact, law, OMEGAS[:2], force_amplitude=1.0, after_irregular="stay"
         )
+
+
+def test_case_a_swept_up_follows_its_stable_branch_below_resonance():
+    # the Coelho study's case A sweep (120 frequencies over 0.5-2 omega_n at 800 samples a
+    # period, here its first 21): over 0.66-0.75 omega_n a branch of one-period orbits
+    # (multiplier 0.61) coexists with larger responses. While Newton's trust region was
+    # reset to 4 scales after a clipped step it had to halve, the sweep alternated between
+    # them (|H| 2.76, 2.29, 3.57, 2.94, 2.72, 2.85, 2.86, 2.46 e-5 m/N, the study's files of
+    # session 23); the region now shrinks to the step that succeeded, and every point
+    # stays on the branch
+    from fricdamp.studies.coelho2014 import Rig, laws
+
+    rig = Rig()
+    omegas = np.linspace(0.5, 2.0, 120)[:21] * rig.natural_frequency
+    sweep = fd.frequency_sweep(
+        rig.plant,
+        rig.contact,
+        laws(rig)["case A"],
+        omegas,
+        force_amplitude=rig.force_amplitude,
+        jobs=1,
+        progress=False,
+        steps_per_period=800,
+    )
+    branch = slice(13, 21)
+    assert np.all(sweep.converged[branch]) and np.all(sweep.floquet_multiplier[branch] < 0.7)
+    receptance = np.abs(sweep.receptance[branch])
+    steps = np.diff(receptance)  # a smooth rise: each step within 10 % of the one before
+    assert np.all(steps > 0) and np.all(np.abs(np.diff(steps)) < 0.1 * steps[:-1])
