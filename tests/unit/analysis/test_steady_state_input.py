@@ -102,8 +102,10 @@ def test_where_shooting_fails_from_the_secant_prediction_it_tries_the_neighbours
     # before, another CPU: OpenBLAS's kernels, the last bits) Newton and Anderson stalled at
     # 9.5e-6 from the secant predictor's start, then marching (multiplier 0.996) ran out of
     # its 2000 periods. Here the prediction is made hopeless for Newton alone
-    # (Anderson off): 100 times the neighbour's orbit. Newton fails from it, and the retry
-    # from the neighbour's orbit reaches the orbit a solve from the neighbour reaches
+    # (Anderson off): 1000 times the neighbour's orbit (from 100 times Newton converges
+    # within its 60 iterations since session 24; it stopped at 25 before). Newton fails from
+    # it, and the retry from the neighbour's orbit reaches the orbit a solve from the
+    # neighbour reaches
     steady = sys.modules["fricdamp.analysis.steady_state"]
     chain = fd.Chain(
         masses=[1.0, 0.40167611113586005],
@@ -128,7 +130,7 @@ def test_where_shooting_fails_from_the_secant_prediction_it_tries_the_neighbours
         steady,
         "_secant",
         lambda current, *args: tuple(
-            np.array(a, dtype=float) * (100.0 if i < 3 else 1.0) for i, a in enumerate(current)
+            np.array(a, dtype=float) * (1000.0 if i < 3 else 1.0) for i, a in enumerate(current)
         ),
     )
     start = dict(neighbour.state, previous={"state": neighbour.state["state"], "omega": 127.0})
