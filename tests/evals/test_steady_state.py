@@ -415,6 +415,42 @@ def test_a_lightly_damped_chain_at_resonance_is_shot_from_rest(normal_force):
     )
 
 
+class _PythonPassive(fd.laws.Law):
+    """Passive as a plain-Python law: steady_state runs its Python loops for it."""
+
+    constant = True
+
+    def __init__(self, normal_force):
+        self.normal_force = normal_force
+
+    def parameters(self, contact=None, period=None):
+        return np.array([self.normal_force])
+
+    def step(self, observation, state):
+        return self.normal_force, state
+
+
+def test_from_rest_the_python_and_compiled_newton_take_the_same_steps():
+    # the chain near its first resonance from rest takes every branch of Newton's trust
+    # region (the whole step tried, clipped steps doubling the region, halved ones
+    # shrinking it): kernel.newton (compiled laws) and steady_state's Python loop
+    # (plain-Python laws) take the same steps, the same periods; in 41 unknowns numpy's
+    # and the compiled linear algebra round differently, so the orbits agree to rounding
+    # (8e-13 measured; the one-dof tests of test_marching.py agree to the last bit)
+    plant, contact = _lightly_damped_chain()
+    python, compiled = (
+        fd.steady_state(plant, contact, law, fd.Harmonic(1.0, 5.61), steps_per_period=64)
+        for law in (_PythonPassive(0.3), fd.laws.Passive(0.3))
+    )
+    assert python.converged and python.solver == "shooting"
+    assert compiled.periods_integrated == python.periods_integrated
+    assert compiled.floquet_multiplier == pytest.approx(python.floquet_multiplier, rel=1e-6)
+    scale = np.max(np.abs(python.orbit.displacement))
+    np.testing.assert_allclose(
+        compiled.orbit.displacement, python.orbit.displacement, atol=1e-10 * scale
+    )
+
+
 @pytest.mark.parametrize(
     "omega, normal_force", [(30.2, 0.3), (30.2, 3.0), (5.61, 0.3), (18.05, 0.3)]
 )
