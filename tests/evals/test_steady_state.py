@@ -477,3 +477,35 @@ def test_a_lightly_damped_chain_with_a_slipping_damper_is_shot_from_rest(omega, 
     assert abs(balance.receptance[0]) == pytest.approx(
         abs(ss.receptance[n - 1]), rel=2e-4 if omega < 10.0 else 1e-5
     )
+
+
+def test_from_rest_a_stuck_orbit_is_the_member_a_run_from_rest_settles_on():
+    # two masses, the Jenkins damper on the second, lightly damped (1.3e-3): the steady
+    # state holds the damper stuck all along, so its stuck orbits form a family (the
+    # slider anywhere that keeps it stuck, the structure oscillating about the offset).
+    # The damper slips in the first four periods from rest; shooting after the 3-period
+    # warm-up kept the warm-up's slider and found another member (max |x| 7.7 % and 133 %
+    # off on the two masses, the receptance the same); it now marches on to the first
+    # period without slip and shoots from there. Checked against simulate from rest, 2000
+    # periods (the stuck transient's multiplier 0.972: 1e-24 left)
+    masses, springs = np.array([1.50545997, 1.53929335]), np.array([2473.67489008, 1214.99932581])
+    zeta = 0.0012925797835677618
+    plant = fd.Chain(
+        masses=masses,
+        coupling_stiffness=springs[1:],
+        coupling_damping=2 * zeta * np.sqrt(springs[1:] * masses[1:]),
+        ground_stiffness=np.r_[springs[0], 0.0],
+        ground_damping=np.r_[2 * zeta * np.sqrt(springs[0] * masses[0]), 0.0],
+    )
+    contact = fd.Jenkins(0.48578453606414296, 7092.685555420979, dof=1)
+    law = fd.laws.Passive(2.277903651151171)
+    force = fd.Harmonic(1.2479232451683702, 12.65525992347022, dof=0)
+    ss = fd.steady_state(plant, contact, law, force, steps_per_period=200)
+    assert ss.converged and ss.solver == "shooting" and ss.periods_integrated < 60
+    assert np.all(ss.orbit.sticking)
+    period = 2 * np.pi / force.omega
+    run = fd.simulate(plant, contact, law, force, dt=period / 200, duration=2000 * period)
+    end = run.displacement[-201:]  # the last period, its ends included
+    scale = np.max(np.abs(end), axis=0)
+    np.testing.assert_allclose(ss.orbit.displacement, end, atol=1e-9 * scale.max())
+    np.testing.assert_allclose(ss.amplitude, scale, rtol=1e-9)

@@ -91,6 +91,9 @@ RETRY_UNEXTRAPOLATED = True
 #: the residual) after a divisor k of n periods is checked, and if need be solved, as an
 #: orbit of k periods
 NEAR_RETURN = 1e-6
+#: from rest, periods marched on after the warm-up at most to find where the held sliders of
+#: a stuck orbit come to rest (see steady_state)
+SETTLE_PERIODS = 200
 #: periods of an irregular response (no periodic orbit found by marching) that its record
 #: describes, by default
 WINDOW_PERIODS = 20
@@ -314,7 +317,12 @@ def steady_state(
         finds *a* periodic orbit, not necessarily the response a run from rest settles on
         where attractors coexist (see the README, "Periodic steady state"): where that
         response matters, use ``solver="marching"`` or check with ``basin_check`` or
-        ``simulate``.
+        ``simulate``. Where the orbit found holds a Jenkins contact stuck all along (its
+        stuck orbits form a family: any slider position that keeps it stuck) and its slider
+        slipped in the warm-up, the run from rest is marched on (at most 200 periods) to
+        the first period in which that contact stays stuck, and the orbit shot from there:
+        the member of the family that run settles on (unless it slips again later), not
+        the one the warm-up left.
     window_periods : int
         Where marching ends without a periodic orbit (an irregular response: chaotic,
         quasi-periodic or very slow), this many further periods are simulated and the
@@ -513,6 +521,7 @@ def steady_state(
     for _ in range(warmup_periods):
         current = one_period.final_state(*current)
         periods += 1
+    warmed = current  # where shooting starts (a run from rest continues from here)
 
     # the orbit run (every step saved) of the state whose image is closest to it
     orbit = None
@@ -936,10 +945,32 @@ def steady_state(
                         return replace(
                             polished, periods_integrated=periods + polished.periods_integrated
                         )
+    stats = result.statistics
+    sticking = np.asarray(result.sticking).reshape(result.time.size, -1)
+    held = [c for c in jenkins if np.all(sticking[:, c])]  # stuck all along the orbit
+    if (
+        start is None
+        and warmup_periods > 0
+        and solver == "shooting"
+        and order == 1
+        and residual <= tolerance
+        and held
+        and np.any(warmed[2][held] != 0.0)
+    ):
+        # the orbit holds a Jenkins slider that slipped in the warm-up: its stuck orbits
+        # form a family (the slider's position free), and Newton keeps the position the
+        # warm-up left. A run from rest may slip on after the warm-up: march on until a
+        # period in which the held contacts stay stuck, and shoot from there (that run's
+        # member of the family)
+        settled, marched = _settle(run, warmed, held, SETTLE_PERIODS)
+        periods += marched
+        if settled is not None and marched > 1:
+            again = solve_from({"state": settled}, requested)
+            if again.converged:
+                return replace(again, periods_integrated=periods + again.periods_integrated)
     x = result.displacement if result.displacement.ndim == 2 else result.displacement[:, None]
     t = result.time[:-1]
     first = 2.0 / t.size * (x[:-1] * np.exp(-1j * omega * t)[:, None]).sum(axis=0)
-    stats = result.statistics
     energy = result.friction_dissipation
     energy = (energy[-1] - energy[0]) / record
     return SteadyState(
@@ -975,6 +1006,18 @@ def steady_state(
         },
         version=__version__,
     )
+
+
+def _settle(run, state, held, limit):
+    """(state, periods run): the start of the first period from ``state`` in which the
+    contacts ``held`` stay stuck throughout (None if none within ``limit`` periods)."""
+    for marched in range(1, limit + 1):
+        period = run(state, 1)
+        sticking = np.asarray(period.sticking).reshape(period.time.size, -1)
+        if np.all(sticking[:, held]):
+            return state, marched
+        state = _end(period, state[0].size)
+    return None, limit
 
 
 def _anderson(period_map, z, current, mapped, scales, pack_z, unpack_z, tolerance):
