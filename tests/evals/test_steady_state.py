@@ -479,30 +479,53 @@ def test_a_lightly_damped_chain_with_a_slipping_damper_is_shot_from_rest(omega, 
     )
 
 
-def test_from_rest_a_stuck_orbit_is_the_member_a_run_from_rest_settles_on():
-    # two masses, the Jenkins damper on the second, lightly damped (1.3e-3): the steady
-    # state holds the damper stuck all along, so its stuck orbits form a family (the
-    # slider anywhere that keeps it stuck, the structure oscillating about the offset).
-    # The damper slips in the first four periods from rest; shooting after the 3-period
-    # warm-up kept the warm-up's slider and found another member (max |x| 7.7 % and 133 %
-    # off on the two masses, the receptance the same); it now marches on to the first
-    # period without slip and shoots from there. Checked against simulate from rest, 2000
-    # periods (the stuck transient's multiplier 0.972: 1e-24 left)
-    masses, springs = np.array([1.50545997, 1.53929335]), np.array([2473.67489008, 1214.99932581])
-    zeta = 0.0012925797835677618
+_STUCK_FAMILIES = {
+    # two masses, a Jenkins damper on the second, damped 1.3e-3: it slips in the first four
+    # periods from rest (before: max |x| 7.7 % and 133 % off on the two masses)
+    "jenkins": (
+        [1.50545997, 1.53929335],
+        [2473.67489008, 1214.99932581],
+        0.0012925797835677618,
+        fd.Jenkins(0.48578453606414296, 7092.685555420979, dof=1),
+        2.277903651151171,
+        fd.Harmonic(1.2479232451683702, 12.65525992347022, dof=0),
+    ),
+    # three masses, a Coulomb contact grounding the third, damped 1.4e-2 (before: the third
+    # mass held at -3.3e-5 m instead of -5.4e-6 m)
+    "coulomb": (
+        [0.5869909834880684, 0.931022736040394, 1.3597576419553017],
+        [3008.681674153516, 4789.885186404979, 4156.634648926232],
+        0.013586878485216431,
+        fd.Coulomb(0.30713946391025204, dof=2),
+        1.8824489656408965,
+        fd.Harmonic(0.5730479780545509, 36.37995163098019, dof=1),
+    ),
+}
+
+
+@pytest.mark.parametrize("kind", sorted(_STUCK_FAMILIES))
+def test_from_rest_a_stuck_orbit_is_the_member_a_run_from_rest_settles_on(kind):
+    # the steady state holds the contact stuck all along, so its stuck orbits form a
+    # family (where it sticks is free; the structure oscillates about the offset). The
+    # contact slips for a few periods from rest; shooting after the 3-period warm-up kept
+    # where the warm-up left it and found another member (the receptance the same); it now
+    # marches on to the first period without slip and shoots from there. Checked against
+    # simulate from rest over 2000 periods (the stuck transients' multipliers 0.97 and
+    # 0.83)
+    masses, springs, zeta, contact, normal_force, force = _STUCK_FAMILIES[kind]
+    masses, springs = np.array(masses), np.array(springs)
+    n = masses.size
     plant = fd.Chain(
         masses=masses,
         coupling_stiffness=springs[1:],
         coupling_damping=2 * zeta * np.sqrt(springs[1:] * masses[1:]),
-        ground_stiffness=np.r_[springs[0], 0.0],
-        ground_damping=np.r_[2 * zeta * np.sqrt(springs[0] * masses[0]), 0.0],
+        ground_stiffness=np.r_[springs[0], np.zeros(n - 1)],
+        ground_damping=np.r_[2 * zeta * np.sqrt(springs[0] * masses[0]), np.zeros(n - 1)],
     )
-    contact = fd.Jenkins(0.48578453606414296, 7092.685555420979, dof=1)
-    law = fd.laws.Passive(2.277903651151171)
-    force = fd.Harmonic(1.2479232451683702, 12.65525992347022, dof=0)
+    law = fd.laws.Passive(normal_force)
     ss = fd.steady_state(plant, contact, law, force, steps_per_period=200)
     assert ss.converged and ss.solver == "shooting" and ss.periods_integrated < 60
-    assert np.all(ss.orbit.sticking)
+    assert np.all(ss.orbit.sticking[1:])
     period = 2 * np.pi / force.omega
     run = fd.simulate(plant, contact, law, force, dt=period / 200, duration=2000 * period)
     end = run.displacement[-201:]  # the last period, its ends included

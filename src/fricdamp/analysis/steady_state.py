@@ -317,12 +317,12 @@ def steady_state(
         finds *a* periodic orbit, not necessarily the response a run from rest settles on
         where attractors coexist (see the README, "Periodic steady state"): where that
         response matters, use ``solver="marching"`` or check with ``basin_check`` or
-        ``simulate``. Where the orbit found holds a Jenkins contact stuck all along (its
-        stuck orbits form a family: any slider position that keeps it stuck) and its slider
-        slipped in the warm-up, the run from rest is marched on (at most 200 periods) to
-        the first period in which that contact stays stuck, and the orbit shot from there:
-        the member of the family that run settles on (unless it slips again later), not
-        the one the warm-up left.
+        ``simulate``. Where the orbit found holds a contact stuck all along (its stuck
+        orbits form a family: any position of a Jenkins slider, or of a Coulomb contact,
+        that keeps it stuck) and it slipped in the warm-up, the run from rest is marched
+        on (at most 200 periods) to the first period in which that contact stays stuck,
+        and the orbit shot from there: the member of the family that run settles on
+        (unless it slips again later), not the one the warm-up left.
     window_periods : int
         Where marching ends without a periodic orbit (an irregular response: chaotic,
         quasi-periodic or very slow), this many further periods are simulated and the
@@ -947,21 +947,21 @@ def steady_state(
                         )
     stats = result.statistics
     sticking = np.asarray(result.sticking).reshape(result.time.size, -1)
-    held = [c for c in jenkins if np.all(sticking[:, c])]  # stuck all along the orbit
+    # stuck all along (the record's first sample is the start's, before any step decides)
+    held = [c for c in range(len(contacts)) if np.all(sticking[1:, c])]
     if (
         start is None
         and warmup_periods > 0
         and solver == "shooting"
         and order == 1
         and residual <= tolerance
-        and held
-        and np.any(warmed[2][held] != 0.0)
+        and any(_slipped(contacts[c], c, warmed) for c in held)
     ):
-        # the orbit holds a Jenkins slider that slipped in the warm-up: its stuck orbits
-        # form a family (the slider's position free), and Newton keeps the position the
-        # warm-up left. A run from rest may slip on after the warm-up: march on until a
-        # period in which the held contacts stay stuck, and shoot from there (that run's
-        # member of the family)
+        # the orbit holds a contact stuck all along that slipped in the warm-up: its stuck
+        # orbits form a family (where it sticks, a Jenkins slider's position or a Coulomb
+        # contact's, is free), and Newton keeps the position the warm-up left. A run from
+        # rest may slip on after the warm-up: march on until a period in which the held
+        # contacts stay stuck, and shoot from there (that run's member of the family)
         settled, marched = _settle(run, warmed, held, SETTLE_PERIODS)
         periods += marched
         if settled is not None and marched > 1:
@@ -1008,13 +1008,23 @@ def steady_state(
     )
 
 
+def _slipped(contact, index, state) -> bool:
+    """Whether ``contact`` (the index-th) has slipped from rest by ``state`` (x, v, sliders,
+    law memory): a Jenkins slider away from 0, or a Coulomb contact's dofs apart."""
+    if isinstance(contact, Jenkins):
+        return bool(state[2][index] != 0.0)
+    other = contact.other_dof
+    moved = state[0][contact.dof] - (0.0 if other is None or other < 0 else state[0][other])
+    return bool(moved != 0.0)
+
+
 def _settle(run, state, held, limit):
     """(state, periods run): the start of the first period from ``state`` in which the
     contacts ``held`` stay stuck throughout (None if none within ``limit`` periods)."""
     for marched in range(1, limit + 1):
         period = run(state, 1)
         sticking = np.asarray(period.sticking).reshape(period.time.size, -1)
-        if np.all(sticking[:, held]):
+        if np.all(sticking[1:, held]):
             return state, marched
         state = _end(period, state[0].size)
     return None, limit
