@@ -490,8 +490,21 @@ _STUCK_FAMILIES = {
         2.277903651151171,
         fd.Harmonic(1.2479232451683702, 12.65525992347022, dof=0),
     ),
+    # two masses, damped 1.2e-3: the damper sticks in period 4 from rest and slips again in
+    # periods 5, 11, 12 and 21; the member is taken once the stuck transient's energy can
+    # no longer reach the friction limit (before: 4.5 % and 31 % off in max |x|; taking the
+    # first stuck period gave the same)
+    "jenkins, slipping again": (
+        [1.2474028365688252, 0.6180046379524364],
+        [6498.818086239061, 3084.969052877119],
+        0.001163285154711014,
+        fd.Jenkins(0.32210504904808845, 8526.459843164208, dof=1),
+        1.9481846672052063,
+        fd.Harmonic(1.0879655305560476, 48.596959593251256, dof=0),
+    ),
     # three masses, a Coulomb contact grounding the third, damped 1.4e-2 (before: the third
-    # mass held at -3.3e-5 m instead of -5.4e-6 m)
+    # mass held at -3.3e-5 m instead of -5.4e-6 m); no bound on its future: taken after 10
+    # periods without slip
     "coulomb": (
         [0.5869909834880684, 0.931022736040394, 1.3597576419553017],
         [3008.681674153516, 4789.885186404979, 4156.634648926232],
@@ -509,9 +522,9 @@ def test_from_rest_a_stuck_orbit_is_the_member_a_run_from_rest_settles_on(kind):
     # family (where it sticks is free; the structure oscillates about the offset). The
     # contact slips for a few periods from rest; shooting after the 3-period warm-up kept
     # where the warm-up left it and found another member (the receptance the same); it now
-    # marches on to the first period without slip and shoots from there. Checked against
-    # simulate from rest over 2000 periods (the stuck transients' multipliers 0.97 and
-    # 0.83)
+    # follows the run to where it sticks for good and shoots from there. Checked against
+    # simulate from rest over 3000 periods (the stuck transients' multipliers 0.97, 0.99
+    # and 0.83)
     masses, springs, zeta, contact, normal_force, force = _STUCK_FAMILIES[kind]
     masses, springs = np.array(masses), np.array(springs)
     n = masses.size
@@ -524,10 +537,10 @@ def test_from_rest_a_stuck_orbit_is_the_member_a_run_from_rest_settles_on(kind):
     )
     law = fd.laws.Passive(normal_force)
     ss = fd.steady_state(plant, contact, law, force, steps_per_period=200)
-    assert ss.converged and ss.solver == "shooting" and ss.periods_integrated < 60
+    assert ss.converged and ss.solver == "shooting" and ss.periods_integrated < 150
     assert np.all(ss.orbit.sticking[1:])
     period = 2 * np.pi / force.omega
-    run = fd.simulate(plant, contact, law, force, dt=period / 200, duration=2000 * period)
+    run = fd.simulate(plant, contact, law, force, dt=period / 200, duration=3000 * period)
     end = run.displacement[-201:]  # the last period, its ends included
     scale = np.max(np.abs(end), axis=0)
     np.testing.assert_allclose(ss.orbit.displacement, end, atol=1e-9 * scale.max())

@@ -94,6 +94,9 @@ NEAR_RETURN = 1e-6
 #: from rest, periods marched on after the warm-up at most to find where the held sliders of
 #: a stuck orbit come to rest (see steady_state)
 SETTLE_PERIODS = 200
+#: ... and periods in a row without slip after which a candidate is taken where the run's
+#: future can not be bounded (a law, a Coulomb contact, base motion)
+SETTLE_CONFIRM = 10
 #: periods of an irregular response (no periodic orbit found by marching) that its record
 #: describes, by default
 WINDOW_PERIODS = 20
@@ -960,14 +963,19 @@ def steady_state(
         # the orbit holds a contact stuck all along that slipped in the warm-up: its stuck
         # orbits form a family (where it sticks, a Jenkins slider's position or a Coulomb
         # contact's, is free), and Newton keeps the position the warm-up left. A run from
-        # rest may slip on after the warm-up: march on until a period in which the held
-        # contacts stay stuck, and shoot from there (that run's member of the family)
-        settled, marched = _settle(run, warmed, held, SETTLE_PERIODS)
+        # rest may slip on after the warm-up: follow it (_settle) to where the held
+        # contacts stick for good, and shoot from there (that run's member of the family)
+        def shoot(state):
+            again = solve_from({"state": state}, requested)
+            return again if again.converged else None
+
+        def no_slip_ahead(state, found):
+            return _no_slip_ahead(plant, contacts, laws, held, state, found, base_phasor)
+
+        settled, marched = _settle(run, warmed, held, shoot, no_slip_ahead)
         periods += marched
-        if settled is not None and marched > 1:
-            again = solve_from({"state": settled}, requested)
-            if again.converged:
-                return replace(again, periods_integrated=periods + again.periods_integrated)
+        if settled is not None:
+            return replace(settled, periods_integrated=periods + settled.periods_integrated)
     x = result.displacement if result.displacement.ndim == 2 else result.displacement[:, None]
     t = result.time[:-1]
     first = 2.0 / t.size * (x[:-1] * np.exp(-1j * omega * t)[:, None]).sum(axis=0)
@@ -1018,16 +1026,76 @@ def _slipped(contact, index, state) -> bool:
     return bool(moved != 0.0)
 
 
-def _settle(run, state, held, limit):
-    """(state, periods run): the start of the first period from ``state`` in which the
-    contacts ``held`` stay stuck throughout (None if none within ``limit`` periods)."""
-    for marched in range(1, limit + 1):
+def _settle(run, state, held, shoot, no_slip_ahead):
+    """Follow the run from ``state`` period by period (at most SETTLE_PERIODS) to where the
+    contacts ``held`` stick for good: after each slip, the orbit shot (``shoot``) from the
+    start of the next period they stay stuck through is a candidate, accepted once
+    ``no_slip_ahead`` proves that the run can not slip again (True), or, where it can not
+    tell (None), after SETTLE_CONFIRM periods in a row without slip. Returns (the orbit or
+    None, periods run)."""
+    n = state[0].size
+    found = None
+    stuck_for = 0
+    for marched in range(1, SETTLE_PERIODS + 1):
         period = run(state, 1)
         sticking = np.asarray(period.sticking).reshape(period.time.size, -1)
-        if np.all(sticking[1:, held]):
-            return state, marched
-        state = _end(period, state[0].size)
-    return None, limit
+        if not np.all(sticking[1:, held]):
+            found, stuck_for = None, 0  # slipped: where the contacts stick has moved
+            state = _end(period, n)
+            continue
+        stuck_for += 1
+        if found is None:
+            found = shoot(state)
+            if found is None:
+                return None, marched
+        verdict = no_slip_ahead(state, found)
+        if verdict or (verdict is None and stuck_for >= SETTLE_CONFIRM):
+            return found, marched
+        state = _end(period, n)
+    return found, SETTLE_PERIODS
+
+
+def _no_slip_ahead(plant, contacts, laws, held, state, orbit, base_phasor):
+    """Whether a run from ``state`` (a period's start, the contacts ``held`` stuck where
+    ``orbit`` holds them) can never slip again: True where every contact is a held Jenkins
+    contact under a constant normal force and a force excitation, and the transient's
+    energy E (in the stuck structure's energy norm: x' Ks x / 2 + v' M v / 2, which a damped
+    linear structure never gains) can not take any contact's friction force to its limit:
+    kt sqrt(2 E r' Ks^-1 r) below mu_s N - max |f| on the orbit (Cauchy-Schwarz); False
+    where it can; None where this can not be told (a law, a Coulomb contact, base motion,
+    a contact slipping on the orbit, a free structure)."""
+    from .metrics import _Linear  # the stuck structure's matrices
+
+    if (
+        len(held) != len(contacts)
+        or np.isfinite(base_phasor)
+        or not all(isinstance(c, Jenkins) for c in contacts)
+        or not all(getattr(law, "constant", False) for law in laws)
+    ):
+        return None
+    try:
+        stuck = _Linear(plant, contacts, "force", 0, 0)
+        factor = np.linalg.cholesky(stuck.stiffness)
+    except (ParameterError, np.linalg.LinAlgError):
+        return None
+    orbit_start = orbit.orbit
+    x = state[0] - np.atleast_1d(orbit_start.displacement[0])
+    v = state[1] - np.atleast_1d(orbit_start.velocity[0])
+    energy = 0.5 * x @ stuck.stiffness @ x + 0.5 * v @ stuck.mass @ v
+    friction = np.asarray(orbit_start.friction_force).reshape(orbit_start.time.size, -1)
+    normal = np.asarray(orbit_start.normal_force).reshape(orbit_start.time.size, -1)
+    for c, contact in enumerate(contacts):
+        row = np.zeros(x.size)
+        row[contact.dof] = 1.0
+        if contact.other_dof is not None and contact.other_dof >= 0:
+            row[contact.other_dof] = -1.0
+        flexibility = np.sum(np.linalg.solve(factor, row) ** 2)  # r' Ks^-1 r
+        limit = contact.static_friction_coefficient * float(np.min(normal[:, c]))
+        margin = limit - float(np.max(np.abs(friction[:, c])))
+        reach = contact.tangential_stiffness * np.sqrt(2.0 * max(energy, 0.0) * flexibility)
+        if not reach < margin:
+            return False
+    return True
 
 
 def _anderson(period_map, z, current, mapped, scales, pack_z, unpack_z, tolerance):
