@@ -325,7 +325,9 @@ def steady_state(
         that keeps it stuck) and it slipped in the warm-up, the run from rest is marched
         on (at most 200 periods) to the first period in which that contact stays stuck,
         and the orbit shot from there: the member of the family that run settles on
-        (unless it slips again later), not the one the warm-up left.
+        (unless it slips again later), not the one the warm-up left; where Newton's
+        iterates moved the held contact (another contact slipping beside it), the orbit is
+        marched from there instead (solver "auto").
     window_periods : int
         Where marching ends without a periodic orbit (an irregular response: chaotic,
         quasi-periodic or very slow), this many further periods are simulated and the
@@ -958,7 +960,7 @@ def steady_state(
         and solver == "shooting"
         and order == 1
         and residual <= tolerance
-        and any(_slipped(contacts[c], c, warmed) for c in held)
+        and np.any(_held_positions(contacts, held, warmed) != 0.0)  # slipped from rest
     ):
         # the orbit holds a contact stuck all along that slipped in the warm-up: its stuck
         # orbits form a family (where it sticks, a Jenkins slider's position or a Coulomb
@@ -967,7 +969,22 @@ def steady_state(
         # contacts stick for good, and shoot from there (that run's member of the family)
         def shoot(state):
             again = solve_from({"state": state}, requested)
-            return again if again.converged else None
+            if not again.converged:
+                return None
+            # Newton's iterates may slide along the family where another contact slips (a
+            # held Coulomb contact's position moved 1.9e-5 m beside a slipping Jenkins
+            # one): where the held positions moved, march from the state instead
+            moved = _held_positions(contacts, held, again.state["state"])
+            moved -= _held_positions(contacts, held, state)
+            if requested != "auto" or np.max(np.abs(moved)) <= tolerance * np.max(
+                np.abs(again.amplitude)
+            ):
+                return again
+            marched = solve_from({"state": state}, "marching")
+            if not marched.converged:
+                return again
+            total = again.periods_integrated + marched.periods_integrated
+            return replace(marched, periods_integrated=total)
 
         def no_slip_ahead(state, found):
             return _no_slip_ahead(plant, contacts, laws, held, state, found, base_phasor)
@@ -1016,14 +1033,19 @@ def steady_state(
     )
 
 
-def _slipped(contact, index, state) -> bool:
-    """Whether ``contact`` (the index-th) has slipped from rest by ``state`` (x, v, sliders,
-    law memory): a Jenkins slider away from 0, or a Coulomb contact's dofs apart."""
-    if isinstance(contact, Jenkins):
-        return bool(state[2][index] != 0.0)
-    other = contact.other_dof
-    moved = state[0][contact.dof] - (0.0 if other is None or other < 0 else state[0][other])
-    return bool(moved != 0.0)
+def _held_positions(contacts, held, state) -> np.ndarray:
+    """Where the contacts ``held`` stick in ``state``: a Jenkins contact's slider, a Coulomb
+    contact's relative displacement (m)."""
+    positions = []
+    for c in held:
+        contact = contacts[c]
+        if isinstance(contact, Jenkins):
+            positions.append(state[2][c])
+        else:
+            other = contact.other_dof
+            ground = other is None or other < 0
+            positions.append(state[0][contact.dof] - (0.0 if ground else state[0][other]))
+    return np.array(positions, dtype=float)
 
 
 def _settle(run, state, held, shoot, no_slip_ahead):
