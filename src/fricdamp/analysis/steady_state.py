@@ -322,10 +322,12 @@ def steady_state(
         response matters, use ``solver="marching"`` or check with ``basin_check`` or
         ``simulate``. Where the orbit found holds a contact stuck all along (its stuck
         orbits form a family: any position of a Jenkins slider, or of a Coulomb contact,
-        that keeps it stuck) and it slipped in the warm-up, the run from rest is marched
-        on (at most 200 periods) to the first period in which that contact stays stuck,
-        and the orbit shot from there: the member of the family that run settles on
-        (unless it slips again later), not the one the warm-up left; where Newton's
+        that keeps it stuck) and it slipped in the warm-up, the run from rest is followed
+        period by period (at most 200) to where that contact sticks for good (proved by a
+        bound on the stuck transient's energy for Jenkins contacts under constant normal
+        forces and a force; elsewhere taken after 10 periods in a row without slip), and
+        the orbit shot from there: the member of the family that run settles on, not the
+        one the warm-up left; where Newton's
         iterates moved the held contact (another contact slipping beside it), the orbit is
         marched from there instead (solver "auto").
     window_periods : int
