@@ -91,8 +91,9 @@ RETRY_UNEXTRAPOLATED = True
 #: the residual) after a divisor k of n periods is checked, and if need be solved, as an
 #: orbit of k periods
 NEAR_RETURN = 1e-6
-#: from rest, periods marched on after the warm-up at most to find where the held sliders of
-#: a stuck orbit come to rest (see steady_state)
+#: from rest, periods a run is followed after the warm-up at most to find where the contacts
+#: a stuck orbit holds stick for good (see steady_state; beyond it the warm-up's member
+#: stands)
 SETTLE_PERIODS = 200
 #: ... and periods in a row without slip after which a candidate is taken where the run's
 #: future can not be bounded (a law, a Coulomb contact, base motion)
