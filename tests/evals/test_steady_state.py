@@ -502,9 +502,6 @@ _STUCK_FAMILIES = {
         1.9481846672052063,
         fd.Harmonic(1.0879655305560476, 48.596959593251256, dof=0),
     ),
-    # three masses, a Coulomb contact grounding the third, damped 1.4e-2 (before: the third
-    # mass held at -3.3e-5 m instead of -5.4e-6 m); no bound on its future: taken after 10
-    # periods without slip
     # two masses, a Jenkins damper grounding the second (slipping two thirds of the period)
     # and a Coulomb contact between the masses, held: it slips only in the warm-up, yet
     # Newton's iterates slid along the family (its position 1.9e-5 m off); marched instead
@@ -519,6 +516,9 @@ _STUCK_FAMILIES = {
         [2.5595767264332587, 2.638784876358803],
         fd.Harmonic(1.9131947927703106, 97.41014192720655, dof=1),
     ),
+    # three masses, a Coulomb contact grounding the third, damped 1.4e-2 (before: the third
+    # mass held at -3.3e-5 m instead of -5.4e-6 m); no bound on its future: taken after 10
+    # periods without slip
     "coulomb": (
         [0.5869909834880684, 0.931022736040394, 1.3597576419553017],
         [3008.681674153516, 4789.885186404979, 4156.634648926232],
@@ -563,3 +563,35 @@ def test_from_rest_a_stuck_orbit_is_the_member_a_run_from_rest_settles_on(kind):
     scale = np.max(np.abs(end), axis=0)
     np.testing.assert_allclose(ss.orbit.displacement, end, atol=1e-9 * scale.max())
     np.testing.assert_allclose(ss.amplitude, scale, rtol=1e-9)
+
+
+def test_an_unstable_orbit_after_a_discrete_fix_is_left_for_the_run_from_rest():
+    # three masses on a moving support, case C on the third: Newton's orbit needed its
+    # peak detector's direction corrected, the re-solve from there found an unstable
+    # orbit, and that re-solve marched from its own start (Newton's orbit), not from the
+    # warm-up as the docstring says: auto ended on the mirror image -x(t + T/2) of the
+    # response a run from rest settles on (same amplitude, x(0) 70 % off)
+    masses, springs, zeta = (
+        np.array([1.887, 1.273, 1.212]),
+        np.array([6142.0, 1053.0, 7909.0]),
+        1.73e-3,
+    )
+    plant = fd.Chain(
+        masses=masses,
+        coupling_stiffness=springs[1:],
+        coupling_damping=2 * zeta * np.sqrt(springs[1:] * masses[1:]),
+        ground_stiffness=[springs[0], 0.0, 0.0],
+        ground_damping=[2 * zeta * np.sqrt(springs[0] * masses[0]), 0.0, 0.0],
+    )
+    contact = fd.Jenkins(0.1177, 13945.0, dof=2)
+    law = fd.laws.BoundaryLayer(eta=0.0771)
+    support = fd.BaseMotion(3.777e-4, 72.256)
+    auto = fd.steady_state(plant, contact, law, support, steps_per_period=200)
+    marched = fd.steady_state(plant, contact, law, support, steps_per_period=200, solver="marching")
+    assert auto.converged and marched.converged and auto.solver == "marching"
+    period = 2 * np.pi / support.omega
+    run = fd.simulate(plant, contact, law, support, dt=period / 200, duration=1500 * period)
+    end = run.displacement[-201:]
+    scale = np.max(np.abs(end))
+    np.testing.assert_allclose(marched.orbit.displacement, end, atol=1e-8 * scale)
+    np.testing.assert_allclose(auto.orbit.displacement, end, atol=1e-8 * scale)

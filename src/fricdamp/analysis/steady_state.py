@@ -560,6 +560,12 @@ def steady_state(
     # period already closed it
     solver = "marching" if requested == "marching" else "shooting"
     warm = (z, current, mapped, residual_vector, residual)
+    if start is not None and start.get("march_from") is not None:
+        # a re-solve of this steady state: its marching goes on from the first solve's start
+        w_current, w_mapped = start["march_from"]
+        w_z = pack_z(w_current)
+        w_vector = pack_z(w_mapped) - w_z
+        warm = (w_z, w_current, w_mapped, w_vector, np.max(np.abs(w_vector) / scales))
     newton = 0
     multiplier = np.nan
 
@@ -790,7 +796,9 @@ def steady_state(
                 if (start or {}).get("discrete_fixes", 0) >= MAX_DISCRETE_FIXES:
                     break
                 fixes = (start or {}).get("discrete_fixes", 0) + 1
-                again = solve_from({"state": current, "discrete_fixes": fixes}, requested)
+                again = solve_from(
+                    {"state": current, "discrete_fixes": fixes, "march_from": warm[1:3]}, requested
+                )
                 return replace(again, periods_integrated=periods + again.periods_integrated)
     if residual > tolerance and requested != "marching" and extrapolated and RETRY_UNEXTRAPOLATED:
         # where the orbit changes fast between the neighbours (a stick pattern turning over)
