@@ -6,6 +6,7 @@ from .base import (
     Law,
     Observation,
     Passive,
+    Schedule,
 )
 from .coelho import (
     BoundaryLayer,
@@ -34,6 +35,7 @@ __all__ = [
     "Passive",
     "PeakOptimal",
     "PredictiveBoundaryLayer",
+    "Schedule",
     "SemiActiveLaw",
     "SmartSpring",
 ]

@@ -24,6 +24,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from .._validate import non_negative, positive
+from ..errors import ParameterError
 
 #: Index of each quantity in the observation array given to compiled laws.
 OBSERVATION_FIELDS = (
@@ -43,6 +44,7 @@ OBS_TIME, OBS_DEFORMATION, OBS_RATE, OBS_FRICTION, OBS_NORMAL, OBS_DISPLACEMENT,
 KIND_PYTHON = -1
 KIND_USER_COMPILED = -2
 KIND_PASSIVE = 0
+KIND_SCHEDULE = 5
 
 
 @dataclass(frozen=True)
@@ -132,6 +134,61 @@ class Passive(Law):
 
     def step(self, observation: Observation, state: np.ndarray) -> tuple[float, np.ndarray]:
         return self.normal_force, state
+
+
+@dataclass(frozen=True, eq=False)
+class Schedule(Law):
+    """Normal force played back from a table, compiled into the stepping loop: an open-loop
+    profile, a measured normal force replayed, or an actuator model's output computed
+    beforehand (the simulated VPDA rig's piezo force over each sample).
+
+    Parameters
+    ----------
+    values : array of float
+        Normal forces, N (finite, >= 0): ``values[k]`` from sample k (t = k T, T the sample
+        period) to the next; the last value is held once the table ends.
+    sample_period : float or None
+        T, s (a multiple of the simulation's dt); None samples every step.
+
+    The table is the law's state after the index of the next sample, ``[k, *values]``, so a
+    run continued from a ``final_state`` goes on through the table where the last one
+    stopped, and a prepared problem (:func:`fricdamp.sim.prepare`) plays another table of
+    the same length when given ``law_state=[[0, *other_values]]``, without packing again.
+    """
+
+    values: np.ndarray
+    sample_period: float | None = None
+    kind = KIND_SCHEDULE
+    continuous_state = ()  # the index and the table: nothing for shooting to perturb
+
+    def __post_init__(self) -> None:
+        try:
+            values = np.array(self.values, dtype=float).reshape(-1)
+        except (TypeError, ValueError):
+            raise ParameterError(
+                f"values must be an array of normal forces in N, got {self.values!r}"
+            ) from None
+        if values.size == 0 or not np.all(np.isfinite(values)) or np.any(values < 0.0):
+            raise ParameterError(
+                "values must hold at least one normal force, each finite and >= 0 N, got "
+                f"{values!r}"
+            )
+        values.flags.writeable = False
+        object.__setattr__(self, "values", values)
+        if self.sample_period is not None:
+            object.__setattr__(self, "sample_period", positive("sample_period", self.sample_period))
+
+    def parameters(self, contact=None, period: float | None = None) -> np.ndarray:
+        return np.array([float(self.values.size)])
+
+    def initial_state(self) -> np.ndarray:
+        return np.concatenate(([0.0], self.values))
+
+    def step(self, observation: Observation, state: np.ndarray) -> tuple[float, np.ndarray]:
+        new_state = np.array(state, dtype=float)
+        index = min(int(new_state[0]), self.values.size - 1)
+        new_state[0] += 1.0
+        return float(new_state[1 + index]), new_state
 
 
 @dataclass(frozen=True, eq=False)

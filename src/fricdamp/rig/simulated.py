@@ -10,25 +10,11 @@ import numpy as np
 
 from .._validate import finite
 from ..errors import ParameterError, SimulationError
-from ..laws.base import Law, Observation
+from ..laws.base import Schedule
 from ..models import ForceSeries
 from ..presets import Vpda
-from ..sim import simulate
+from ..sim import prepare
 from .interface import SensorReading
-
-
-class _PiezoDrive(Law):
-    """Feeds the piezo force into the engine: advances the actuator model to each sample
-    (held amplifier command) and holds its force until the next one."""
-
-    def __init__(self, rig: SimulatedRig, step: float) -> None:
-        self.rig = rig
-        self.sample_period = step
-
-    def step(self, observation: Observation, state: np.ndarray) -> tuple[float, np.ndarray]:
-        rig = self.rig
-        rig._advance_piezo(rig._chunk_start + observation.time)
-        return rig.piezo_force + rig._bearing_normal, state
 
 
 class SimulatedRig:
@@ -36,9 +22,11 @@ class SimulatedRig:
 
     Between two samples the joint is integrated exactly (sticking included) with the piezo
     force updated every ``sample_period / substeps`` from the actuator model under the held
-    amplifier command. Mechanical stops are applied at the sample instants (a crossing is
-    located to within one sample; the angle is set to the stop and the velocity reversed
-    times the restitution).
+    amplifier command (the actuator does not feel the joint, so its forces over a sample
+    are computed first and played back by a compiled :class:`~fricdamp.laws.Schedule`; one
+    problem packed per rig, its torque samples replaced each sample). Mechanical stops are
+    applied at the sample instants (a crossing is located to within one sample; the angle
+    is set to the stop and the velocity reversed times the restitution).
 
     Parameters
     ----------
@@ -93,7 +81,10 @@ class SimulatedRig:
         self._plant = device.plant
         self._contact = device.contact
         self._bearing_normal = device.bearing_friction_torque / device.friction_coefficient
-        self._drive = _PiezoDrive(self, self.sample_period / substeps)
+        self._substep = self.sample_period / substeps
+        # the joint over one sample (packed at the first): the piezo forces a Schedule, an
+        # external torque a force series whose samples change every sample
+        self._problem = None
         self.time = 0.0
         self._chunk_start = 0.0
         self.command = 0.0
@@ -190,7 +181,7 @@ class SimulatedRig:
         return float(np.clip(holding, -limit, limit)) if self._velocity == 0.0 else 0.0
 
     def _advance_piezo(self, until: float) -> None:
-        step = self._drive.sample_period
+        step = self._substep
         count = round((until - self._piezo_time) / step)
         piezo = self.device.piezo
         for _ in range(count):
@@ -199,27 +190,38 @@ class SimulatedRig:
 
     def _simulate_sample(self) -> None:
         period = self.sample_period
-        step = self._drive.sample_period
-        excitation = None
+        step = self._substep
+        self._chunk_start = self.time
+        # the normal force at each sub-step's start: the actuator advanced to it under the
+        # held command (it does not depend on the joint)
+        forces = np.empty(self.substeps)
+        for i in range(self.substeps):
+            self._advance_piezo(self._chunk_start + i * step)
+            forces[i] = self.piezo_force + self._bearing_normal
+        torque = None
         if self._external_torque is not None:
             times = np.linspace(0.0, period, self.substeps + 1)
             torque = np.asarray(self._external_torque(self.time + times), dtype=float)
-            excitation = ForceSeries(times, torque)
-        self._chunk_start = self.time
-        if self._state is None:
-            options = {"x0": self._angle, "v0": self._velocity}
-        else:
-            options = {"initial_state": self._state}
-        try:
-            result = simulate(
+        if self._problem is None:
+            excitation = None if torque is None else ForceSeries(times, torque)
+            self._problem = prepare(
                 self._plant,
                 self._contact,
-                self._drive,
+                Schedule(forces, sample_period=step),
                 excitation,
                 dt=step,
                 duration=period,
-                **options,
             )
+        problem = self._problem
+        if torque is not None:
+            problem = problem.with_force_samples(torque[:, None])
+        table = np.concatenate(([0.0], forces))[None]
+        try:
+            if self._state is None:
+                result = problem.run(self._angle, self._velocity, law_state=table)
+            else:
+                self._state["law_state"] = table
+                result = problem.run(initial_state=self._state)
         except SimulationError as error:
             raise SimulationError(
                 f"simulated rig failed at t = {self.time:.6f} s: {error}", result=error.result

@@ -333,7 +333,30 @@ def prepare(
         kernel = _USER_RUNS[key]
     else:
         kernel = compiled_kernel if compiled else load_pure("kernel")
-    system = (
+    system = _system(n, packed)
+    return PreparedSimulation(
+        plant=plant,
+        contacts=tuple(contacts),
+        laws=tuple(laws),
+        excitation=excitation,
+        dt=dt,
+        duration=duration,
+        method=method,
+        n_steps=n_steps,
+        save_steps=save_steps,
+        packed=packed,
+        kinds=kinds,
+        every=every,
+        law_parameters=law_parameters,
+        initial_law_state=law_state,
+        kernel=kernel,
+        system=system,
+    )
+
+
+def _system(n: int, packed) -> tuple:
+    """The kernel's view of a packed problem of n dofs (what kernel.run steps)."""
+    return (
         n,
         packed.offset_w,
         packed.offset_g,
@@ -366,24 +389,6 @@ def prepare(
         packed.element_rows,
         packed.element_stiffness,
         packed.substeps,
-    )
-    return PreparedSimulation(
-        plant=plant,
-        contacts=tuple(contacts),
-        laws=tuple(laws),
-        excitation=excitation,
-        dt=dt,
-        duration=duration,
-        method=method,
-        n_steps=n_steps,
-        save_steps=save_steps,
-        packed=packed,
-        kinds=kinds,
-        every=every,
-        law_parameters=law_parameters,
-        initial_law_state=law_state,
-        kernel=kernel,
-        system=system,
     )
 
 
@@ -423,6 +428,33 @@ class PreparedSimulation:
         outputs = _outputs(self.save_steps, n, len(self.contacts))
         status = self._execute(state, law_arrays, outputs)
         return self._finish(state, law_arrays, outputs, status)
+
+    def with_force_samples(self, samples) -> PreparedSimulation:
+        """This problem with other samples of its force series (ForceSeries and
+        GroundAcceleration excitations), without validating and packing again: a Monte Carlo
+        over excitation records of one length, or a loop that simulates sample by sample
+        (the simulated VPDA rig).
+
+        ``samples`` (N) has one row per step time 0, dt, ..., n_steps dt and one column
+        per force series, in the excitation's order (a GroundAcceleration counts as its
+        inertial forces -m_i a(t), one series per dof: ``sim.packing.split_excitation``);
+        between the step times the force is linear, as a ForceSeries sampled there is.
+        """
+        packed = self.packed
+        if packed.n_series == 0:
+            raise ParameterError("this problem has no force series to give samples for")
+        shape = (self.n_steps + 1, packed.n_series)
+        try:
+            values = np.array(samples, dtype=float).reshape(shape)
+        except (TypeError, ValueError):
+            raise ParameterError(
+                f"samples must be a float array of shape {shape} (steps + 1, series), got "
+                f"{np.shape(samples)}"
+            ) from None
+        if not np.all(np.isfinite(values)):
+            raise ParameterError("samples must be finite")
+        packed = dataclasses.replace(packed, series_values=values)
+        return dataclasses.replace(self, packed=packed, system=_system(self.plant.n_dof, packed))
 
     def final_state(self, x0, v0, slider_position, law_state) -> tuple:
         """(x, v, slider positions, law state) at the end of a run from the given state.

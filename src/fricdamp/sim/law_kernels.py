@@ -9,7 +9,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..laws.base import KIND_PASSIVE
+from ..laws.base import KIND_PASSIVE, KIND_SCHEDULE
 from ._jit import jit as _jit
 from ._jit import jit_inline as _jit_inline
 from ._jit import jit_plain as _jit_plain
@@ -99,6 +99,13 @@ def builtin_law(kind, parameters, state, observation):
     """Normal force (N) commanded by built-in law ``kind``; NaN for an unknown kind."""
     if kind == KIND_PASSIVE:
         return parameters[0]
+    if kind == KIND_SCHEDULE:
+        # state: the index of this sample, then the table (parameters[0] entries); the
+        # last entry is held once the table ends
+        index = int(state[0])
+        state[0] = index + 1.0
+        last = int(parameters[0]) - 1
+        return state[1 + min(index, last)]
     u = observation[1]
     rate = observation[2]
     peak = abs(update_peak(parameters, state, u))

@@ -5,6 +5,8 @@ import pytest
 from conftest import PeakMemoryLaw, peak_memory_compiled
 
 import fricdamp as fd
+from fricdamp.errors import ParameterError
+from fricdamp.sim import prepare
 
 PLANT = fd.Oscillator(1.0, 100.0, 0.2)
 CONTACT = fd.Jenkins(0.3, 500.0)
@@ -111,3 +113,66 @@ def test_a_python_law_with_a_state_that_is_no_float_array_is_refused():
         _run(Words())
     with pytest.raises(fd.errors.ParameterError, match="returned a state of 3 values"):
         _run(Growing(GAIN, SAMPLE_PERIOD))
+
+
+class _TablePlayer(fd.laws.Law):
+    """The table of a Schedule played by a plain-Python law (the engine calls back)."""
+
+    def __init__(self, values, sample_period):
+        self.values, self.sample_period = np.asarray(values, dtype=float), sample_period
+
+    def initial_state(self):
+        return np.zeros(1)
+
+    def step(self, observation, state):
+        index = min(int(state[0]), self.values.size - 1)
+        return float(self.values[index]), state + 1.0
+
+
+def test_a_schedule_plays_its_table_as_a_python_law_would_and_holds_the_last_value():
+    plant, contact = fd.Oscillator(1.0, 2.5e4, 3.0), fd.Jenkins(0.2, 5e4)
+    values = np.array([0.0, 4.0, 1.0, 6.0, 0.5, 2.5])
+    force = fd.Harmonic(3.0, 140.0)
+    options = {"dt": 1e-4, "duration": 0.2, "x0": 2e-4}  # the table ends at 0.06 s
+    played = fd.simulate(
+        plant, contact, fd.laws.Schedule(values, sample_period=0.01), force, **options
+    )
+    reference = fd.simulate(plant, contact, _TablePlayer(values, 0.01), force, **options)
+    np.testing.assert_array_equal(played.normal_force, reference.normal_force)
+    np.testing.assert_array_equal(played.displacement, reference.displacement)
+    interpreted = fd.simulate(
+        plant,
+        contact,
+        fd.laws.Schedule(values, sample_period=0.01),
+        force,
+        compiled=False,
+        **options,
+    )
+    np.testing.assert_array_equal(interpreted.displacement, played.displacement)
+    # values[k] from t = k T on, the last held
+    for k, t in enumerate([0.005, 0.015, 0.025, 0.035, 0.045, 0.055, 0.15]):
+        index = int(round(t / 1e-4))
+        assert played.normal_force[index] == values[min(k, values.size - 1)]
+    # continued from its final state it goes on through the table: two halves, one run
+    law = fd.laws.Schedule(values, sample_period=0.01)
+    first = fd.simulate(plant, contact, law, force, dt=1e-4, duration=0.03, x0=2e-4)
+    state = first.final_state
+    assert state["law_state"][0, 0] == 3.0
+    second = prepare(
+        plant, contact, law, fd.Harmonic(3.0, 140.0, phase=140.0 * 0.03), dt=1e-4, duration=0.03
+    ).run(initial_state=state)
+    np.testing.assert_array_equal(second.normal_force[[50, 150, 250]], values[3:6])
+    # a prepared problem replays another table of the same length through law_state
+    prepared = prepare(plant, contact, law, force, dt=1e-4, duration=0.2)
+    other = values[::-1].copy()
+    replayed = prepared.run(2e-4, 0.0, law_state=[np.r_[0.0, other]])
+    again = fd.simulate(
+        plant, contact, fd.laws.Schedule(other, sample_period=0.01), force, **options
+    )
+    np.testing.assert_array_equal(replayed.displacement, again.displacement)
+
+
+@pytest.mark.parametrize("values", [[], [1.0, -0.1], [np.nan], "forces"])
+def test_a_schedule_refuses_a_table_that_is_not_normal_forces(values):
+    with pytest.raises(ParameterError, match="values"):
+        fd.laws.Schedule(values, sample_period=0.01)

@@ -8,9 +8,12 @@ import pytest
 
 from fricdamp.devices import AnalogSensor
 from fricdamp.errors import ParameterError, SimulationError
+from fricdamp.laws import Law
 from fricdamp.laws.laffranchi import ConstantCommand
+from fricdamp.models import ForceSeries
 from fricdamp.presets import vpda2010
 from fricdamp.rig import Rig, SimulatedRig, read_log, run_loop
+from fricdamp.sim import simulate
 
 QUIET = {"torque_sensor": AnalogSensor(), "load_cell": AnalogSensor()}
 
@@ -173,3 +176,76 @@ def test_a_loop_that_stops_on_an_error_releases_the_actuator(failure):
     array_rig = _Recording(vpda2010())
     run_loop(array_rig, ZeroDimensional(), 0.01)
     assert array_rig.written[-1] == 40.0
+
+
+class _CallbackRig(SimulatedRig):
+    """The rig as it was until session 25, the reference: the piezo force handed to the
+    engine by a plain-Python law at every sub-step (the engine calling back into Python),
+    and each sample's problem validated and packed afresh by simulate."""
+
+    def _simulate_sample(self):
+        rig = self
+
+        class Drive(Law):
+            sample_period = rig._substep
+
+            def step(self, observation, state):
+                rig._advance_piezo(rig._chunk_start + observation.time)
+                return rig.piezo_force + rig._bearing_normal, state
+
+        period, excitation = self.sample_period, None
+        if self._external_torque is not None:
+            times = np.linspace(0.0, period, self.substeps + 1)
+            excitation = ForceSeries(times, self._external_torque(self.time + times))
+        self._chunk_start = self.time
+        start = (
+            {"x0": self._angle, "v0": self._velocity}
+            if self._state is None
+            else {"initial_state": self._state}
+        )
+        result = simulate(
+            self._plant,
+            self._contact,
+            Drive(),
+            excitation,
+            dt=Drive.sample_period,
+            duration=period,
+            **start,
+        )
+        self._advance_piezo(self.time + period)
+        state = result.final_state
+        self.time = self._chunk_start + period
+        self._state = state
+        self._angle, self._velocity = float(state["y"][0]), float(state["y"][1])
+        self._friction_torque = float(state["force"][0])
+        self._applied_normal = float(state["normal"][0])
+
+
+@pytest.mark.parametrize("torque", [None, "pushing"])
+def test_the_compiled_playback_is_the_engine_called_back_every_sub_step(torque):
+    # the piezo forces of a sample computed first and played back by a compiled Schedule,
+    # the torque samples swapped into one packed problem: the same joint as the plain-Python
+    # law the engine called back at every sub-step (the rig until session 25), with the
+    # command stepping through slip and stick
+    class Stepping(ConstantCommand):
+        def step(self, reading, state):
+            return (60.0 if int(reading.time / 0.02) % 2 else 5.0), state
+
+    def pushing(t):
+        return 1.2 * np.sin(2 * np.pi * 3.0 * t) + 0.4
+
+    device = vpda2010(stop_angle=None, **QUIET)
+    options = {"initial_angle": 0.2, "external_torque": pushing if torque else None}
+    rig, reference = SimulatedRig(device, **options), _CallbackRig(device, **options)
+    run_loop(rig, Stepping(), 0.2)
+    run_loop(reference, Stepping(), 0.2)
+    truth, expected = rig.truth(), reference.truth()
+    assert np.ptp(expected["normal_force"]) > 30.0  # the command moved the clamp
+    stuck = np.abs(np.diff(expected["angle"])) == 0.0
+    assert 0 < stuck.sum() < stuck.size  # sticking and slipping samples both
+    scale = np.max(np.abs(expected["angle"]))
+    np.testing.assert_allclose(truth["angle"], expected["angle"], rtol=0, atol=1e-12 * scale)
+    for name in ("velocity", "friction_torque", "normal_force", "piezo_force"):
+        np.testing.assert_allclose(
+            truth[name], expected[name], rtol=0, atol=1e-12 * np.max(np.abs(expected[name]))
+        )

@@ -151,3 +151,45 @@ def test_final_state_refuses_wrong_shapes_and_reports_failures():
         bad.final_state([0.0], [0.0], [0.0], bad.initial_law_state)
     # the samples up to the failure come with the error, as from simulate
     assert info.value.result.time[-1] == pytest.approx(0.05, abs=1.5e-3)
+
+
+def test_with_force_samples_is_the_problem_packed_with_that_series():
+    # one problem packed once, its force samples swapped: the same run as simulate with a
+    # ForceSeries through those samples (packed afresh), for each of three records
+    dt, steps = 1e-3, 400
+    times = np.arange(steps + 1) * dt
+    rng = np.random.default_rng(5)
+    contact, law = fd.Jenkins(0.2, 5e4), fd.laws.Passive(2.0)
+    problem = prepare(
+        PLANT, contact, law, fd.ForceSeries(times, np.zeros(steps + 1)), dt=dt, duration=steps * dt
+    )
+    for _ in range(3):
+        record = np.cumsum(rng.normal(0.0, 2.0, steps + 1))
+        swapped = problem.with_force_samples(record[:, None]).run(1e-4, 0.0)
+        fresh = fd.simulate(
+            PLANT, contact, law, fd.ForceSeries(times, record), dt=dt, duration=steps * dt, x0=1e-4
+        )
+        np.testing.assert_array_equal(swapped.displacement, fresh.displacement)
+        np.testing.assert_array_equal(swapped.friction_force, fresh.friction_force)
+        assert np.max(np.abs(fresh.friction_force)) > 0.3  # the damper slipped (mu N = 0.4)
+    # the original problem is left as it was
+    still = problem.run(1e-4, 0.0)
+    np.testing.assert_array_equal(
+        still.displacement,
+        fd.simulate(
+            PLANT,
+            contact,
+            law,
+            fd.ForceSeries(times, np.zeros(steps + 1)),
+            dt=dt,
+            duration=steps * dt,
+            x0=1e-4,
+        ).displacement,
+    )
+    with pytest.raises(ParameterError, match=r"shape \(401, 1\)"):
+        problem.with_force_samples(np.zeros(400))
+    with pytest.raises(ParameterError, match="finite"):
+        problem.with_force_samples(np.full(401, np.nan))
+    harmonic = prepare(PLANT, contact, law, fd.Harmonic(1.0, 100.0), dt=dt, duration=0.1)
+    with pytest.raises(ParameterError, match="no force series"):
+        harmonic.with_force_samples(np.zeros(101))
