@@ -21,11 +21,12 @@ fricdamp.steady_state solves each from rest (200 steps a period). Every converge
 (any order) is run again from its reported state (law memory included) for its periods
 with fricdamp.sim.prepare(...).final_state: it must come back to within 1e-9 of its
 largest |x| (and omega times that for v). Where the orbit is stable (multiplier below
-0.99; marching's orbits, which have none, count as 0.9), fricdamp.simulate runs from
-rest for as many periods as the multiplier needs to take a transient to 1e-9 (300-20 000,
-a multiple of the order), and the period start nearest the orbit's among its last
-``order`` is compared with the orbit's (relative to the orbit's largest |x|): the orbit a
-run from rest settles on is the one a user means by "the steady state". Printed: how many
+0.99; marching's orbits, which have none, count as 0.9 and get at least twice the
+periods marching took), fricdamp.simulate runs from rest for as many periods as the
+multiplier needs to take a transient to 1e-9 (300-20 000, a multiple of the order), and
+the period start nearest the orbit's among its last ``order`` is compared with the orbit's
+(relative to the orbit's largest |x|): the orbit a run from rest settles on is the one a
+user means by "the steady state". Printed: how many
 were solved, closed, simulated, and agree to 1e-6; with --show N the first N that do not
 (their parameters, to take one apart). Where orbits coexist (case A's and B's families
 and coexisting responses, a stable orbit beside an irregular response), a difference is
@@ -168,6 +169,9 @@ def main() -> None:
         if not multiplier < 0.99:
             continue
         periods = int(min(20000, max(300, 1.5 * np.log(1e-9) / np.log(max(multiplier, 0.5)))))
+        if not np.isfinite(ss.floquet_multiplier):
+            # marching's orbit: at least twice the periods marching took to it
+            periods = min(20000, max(periods, 2 * ss.periods_integrated))
         periods -= periods % ss.order
         period = 2 * np.pi / excitation.omega
         run = fd.simulate(
