@@ -445,12 +445,16 @@ class PreparedSimulation:
             raise ParameterError("this problem has no force series to give samples for")
         shape = (self.n_steps + 1, packed.n_series)
         try:
-            values = np.array(samples, dtype=float).reshape(shape)
+            values = np.array(samples, dtype=float)
         except (TypeError, ValueError):
+            values = None
+        if values is not None and values.ndim == 1 and packed.n_series == 1:
+            values = values[:, None]  # one series: its samples as a vector
+        if values is None or values.shape != shape:
             raise ParameterError(
                 f"samples must be a float array of shape {shape} (steps + 1, series), got "
-                f"{np.shape(samples)}"
-            ) from None
+                f"{np.shape(samples) if values is not None else type(samples).__name__}"
+            )
         if not np.all(np.isfinite(values)):
             raise ParameterError("samples must be finite")
         packed = dataclasses.replace(packed, series_values=values)

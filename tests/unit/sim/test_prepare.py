@@ -188,6 +188,10 @@ def test_with_force_samples_is_the_problem_packed_with_that_series():
     )
     with pytest.raises(ParameterError, match=r"shape \(401, 1\)"):
         problem.with_force_samples(np.zeros(400))
+    with pytest.raises(ParameterError, match=r"shape \(401, 1\)"):
+        problem.with_force_samples(np.zeros((1, 401)))  # not reshaped: rows are steps
+    with pytest.raises(ParameterError, match=r"shape \(401, 1\)"):
+        problem.with_force_samples("forces")
     with pytest.raises(ParameterError, match="finite"):
         problem.with_force_samples(np.full(401, np.nan))
     harmonic = prepare(PLANT, contact, law, fd.Harmonic(1.0, 100.0), dt=dt, duration=0.1)
