@@ -479,6 +479,20 @@ def test_a_lightly_damped_chain_with_a_slipping_damper_is_shot_from_rest(omega, 
     )
 
 
+def _scan_chain(masses, springs, zeta):
+    """A chain of benchmarks/from_rest_scan.py: masses in a line on a ground spring (the
+    first), each spring damped alone by zeta."""
+    masses, springs = np.array(masses), np.array(springs)
+    n = masses.size
+    return fd.Chain(
+        masses=masses,
+        coupling_stiffness=springs[1:],
+        coupling_damping=2 * zeta * np.sqrt(springs[1:] * masses[1:]),
+        ground_stiffness=np.r_[springs[0], np.zeros(n - 1)],
+        ground_damping=np.r_[2 * zeta * np.sqrt(springs[0] * masses[0]), np.zeros(n - 1)],
+    )
+
+
 _STUCK_FAMILIES = {
     # two masses, a Jenkins damper on the second, damped 1.3e-3: it slips in the first four
     # periods from rest (before: max |x| 7.7 % and 133 % off on the two masses)
@@ -540,15 +554,7 @@ def test_from_rest_a_stuck_orbit_is_the_member_a_run_from_rest_settles_on(kind):
     # simulate from rest over 3000 periods (the stuck transients' multipliers 0.97, 0.99
     # and 0.83)
     masses, springs, zeta, contact, normal_force, force = _STUCK_FAMILIES[kind]
-    masses, springs = np.array(masses), np.array(springs)
-    n = masses.size
-    plant = fd.Chain(
-        masses=masses,
-        coupling_stiffness=springs[1:],
-        coupling_damping=2 * zeta * np.sqrt(springs[1:] * masses[1:]),
-        ground_stiffness=np.r_[springs[0], np.zeros(n - 1)],
-        ground_damping=np.r_[2 * zeta * np.sqrt(springs[0] * masses[0]), np.zeros(n - 1)],
-    )
+    plant = _scan_chain(masses, springs, zeta)
     if isinstance(contact, list):
         law = [fd.laws.Passive(value) for value in normal_force]
     else:
@@ -571,18 +577,7 @@ def test_an_unstable_orbit_after_a_discrete_fix_is_left_for_the_run_from_rest():
     # orbit, and that re-solve marched from its own start (Newton's orbit), not from the
     # warm-up as the docstring says: auto ended on the mirror image -x(t + T/2) of the
     # response a run from rest settles on (same amplitude, x(0) 70 % off)
-    masses, springs, zeta = (
-        np.array([1.887, 1.273, 1.212]),
-        np.array([6142.0, 1053.0, 7909.0]),
-        1.73e-3,
-    )
-    plant = fd.Chain(
-        masses=masses,
-        coupling_stiffness=springs[1:],
-        coupling_damping=2 * zeta * np.sqrt(springs[1:] * masses[1:]),
-        ground_stiffness=[springs[0], 0.0, 0.0],
-        ground_damping=[2 * zeta * np.sqrt(springs[0] * masses[0]), 0.0, 0.0],
-    )
+    plant = _scan_chain([1.887, 1.273, 1.212], [6142.0, 1053.0, 7909.0], 1.73e-3)
     contact = fd.Jenkins(0.1177, 13945.0, dof=2)
     law = fd.laws.BoundaryLayer(eta=0.0771)
     support = fd.BaseMotion(3.777e-4, 72.256)
