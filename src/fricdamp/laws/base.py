@@ -185,10 +185,14 @@ class Schedule(Law):
         return np.concatenate(([0.0], self.values))
 
     def step(self, observation: Observation, state: np.ndarray) -> tuple[float, np.ndarray]:
+        """One sample evaluated outside a simulation: (normal force N, new state); the same
+        code as the compiled loop runs (interpreted)."""
+        from ..sim._jit import load_pure
+
+        values = np.array([getattr(observation, name) for name in OBSERVATION_FIELDS])
         new_state = np.array(state, dtype=float)
-        index = min(int(new_state[0]), self.values.size - 1)
-        new_state[0] += 1.0
-        return float(new_state[1 + index]), new_state
+        law = load_pure("law_kernels").builtin_law
+        return float(law(self.kind, self.parameters(), new_state, values)), new_state
 
 
 @dataclass(frozen=True, eq=False)

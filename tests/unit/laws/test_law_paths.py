@@ -149,6 +149,13 @@ def test_a_schedule_plays_its_table_as_a_python_law_would_and_holds_the_last_val
         **options,
     )
     np.testing.assert_array_equal(interpreted.displacement, played.displacement)
+    # one sample at a time outside a simulation: the table, then its last value held
+    law, seen = fd.laws.Schedule(values, sample_period=0.01), []
+    state = law.initial_state()
+    for _ in range(values.size + 2):
+        value, state = law.step(fd.laws.Observation(0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0), state)
+        seen.append(value)
+    np.testing.assert_array_equal(seen, np.r_[values, values[-1], values[-1]])
     # values[k] from t = k T on, the last held
     for k, t in enumerate([0.005, 0.015, 0.025, 0.035, 0.045, 0.055, 0.15]):
         index = int(round(t / 1e-4))
