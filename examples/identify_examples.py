@@ -6,7 +6,8 @@ The data in examples/data are synthesised (see make_example_data.py): the true v
 in each file's header, so the printout shows how close each fit comes. The last step is the
 numerical-against-experimental overlay of Coelho et al. Fig. 8: the model identified from
 the N = 0 receptance and the Jenkins loop, simulated at constant normal force, against the
-"measured" receptances at N = 2 N and 10 N, with an error figure per curve.
+"measured" receptances at N = 2 N and 10 N, with an error figure per curve; and the same
+model driven by a rig record's force and normal force against its displacement.
 """
 
 from __future__ import annotations
@@ -97,6 +98,29 @@ def main(out: Path) -> dict:
     results["comparison"] = {
         c.label: {"rms_error_db": c.rms_error_db, "peak_frequency_error": c.peak_frequency_error}
         for c in comparisons
+    }
+    # ... and in the time domain: the rig record's force and normal force (replayed as a
+    # schedule) drive the identified model; its displacement against the record's
+    record = fd.read_measurements(DATA / "rig_record.csv")
+    replayed = fd.simulate(
+        plant,
+        damper,
+        identify.schedule_from(record["time"], record["normal_force"]),
+        fd.ForceSeries(record["time"], record["force"]),
+        dt=record["time"][1] - record["time"][0],
+        duration=record["time"][-1],
+    )
+    history = identify.compare_time_history(
+        record["time"],
+        record["displacement"],
+        replayed.time,
+        replayed.displacement,
+        label="rig record, case C",
+    )
+    history.plot().savefig(out / "time_history_comparison.png", dpi=110)
+    results["time_history_comparison"] = {
+        "normalised_rms_error": history.normalised_rms_error,
+        "correlation": history.correlation,
     }
     (out / "identification.json").write_text(json.dumps(results, indent=2))
     return results

@@ -17,6 +17,7 @@ import pyuff
 import fricdamp as fd
 from fricdamp.identify import write_csv
 from fricdamp.studies.coelho2014 import Rig
+from fricdamp.studies.coelho2014 import laws as laws_of_the_study
 
 DATA = Path(__file__).parent / "data"
 LABEL = "SYNTHESISED by examples/make_example_data.py with the fricdamp simulator; not measured"
@@ -213,6 +214,46 @@ def transmissibility_data(generator):
     )
 
 
+def rig_record(generator):
+    """A time record of the Coelho placeholder rig under case C (the study's gain and
+    boundary layer), driven by a 1 N chirp through resonance: force, the normal force a load
+    cell reads and the displacement, 3 s at 1 kHz (its own seed). The normal force is
+    clipped at 0 after its noise (a load cell about zero reads negative), the displacement
+    quantised to 10 nm."""
+    generator = np.random.default_rng(2015)
+    rig = Rig()
+    step, duration = 1e-3, 3.0
+    time = np.arange(0.0, duration + step / 2, step)
+    wn = rig.natural_frequency
+    start, stop = 0.5 * wn, 2.0 * wn
+    phase = start * time + 0.5 * (stop - start) / duration * time**2
+    force = np.sin(phase)
+    law = laws_of_the_study(rig)["case C"]
+    result = fd.simulate(
+        rig.plant, rig.contact, law, fd.ForceSeries(time, force), dt=step, duration=duration
+    )
+    normal = np.maximum(result.normal_force + generator.normal(0.0, 0.05, time.size), 0.0)
+    displacement = result.displacement + generator.normal(0.0, 2e-7, time.size)
+    write_csv(
+        DATA / "rig_record.csv",
+        {
+            "time": time,
+            "force": np.round(force, 5),
+            "normal_force": np.round(normal, 3),
+            "displacement": np.round(displacement / 1e-8) * 1e-8,
+        },
+        {"time": "s", "force": "N", "normal_force": "N", "displacement": "m"},
+        [
+            LABEL,
+            f"Coelho placeholder rig m = {rig.mass:g} kg, k = {rig.stiffness:g} N/m, zeta = "
+            f"{rig.damping_ratio:g}, Jenkins mu = {rig.friction_coefficient:g}, kt = "
+            f"{rig.contact.tangential_stiffness:g} N/m; case C (gain 5e5 N/m, eta 1e-3 m/s)",
+            "chirp force 1 N, 0.5-2 omega_n over 3 s; load cell noise 0.05 N (clipped at 0),",
+            "displacement noise 0.2 um, quantised to 10 nm",
+        ],
+    )
+
+
 def main() -> None:
     DATA.mkdir(exist_ok=True)
     generator = np.random.default_rng(2014)
@@ -224,6 +265,7 @@ def main() -> None:
         broadband,
         ground_record,
         transmissibility_data,
+        rig_record,
     ):
         make(generator)
         print(f"wrote {make.__name__}")

@@ -11,7 +11,7 @@ from pathlib import Path
 import numpy as np
 
 from . import __version__
-from .errors import ParameterError
+from .errors import FricdampError, ParameterError
 
 
 def _demo(out: Path, quiet: bool) -> int:
@@ -613,6 +613,7 @@ _FIT_COLUMNS = {
     "receptance": (("omega",), ("receptance",)),
     "transmissibility": (("omega",), ("transmissibility",)),
     "compare_receptance": (("omega",), ("receptance",)),
+    "compare_time_history": (("time",), ("displacement", "angle")),
 }
 
 
@@ -703,6 +704,16 @@ def _identify(args) -> int:
             "points_not_converged": float(np.sum(~sweep.converged)),
         }
         errors = {}
+    elif task.fit == "compare_time_history":
+        fit = _compare_time_history(args, settings, data, columns, out)
+        estimates = {
+            "rms_error": fit.rms_error,
+            "normalised_rms_error": fit.normalised_rms_error,
+            "peak_error": fit.peak_error,
+            "correlation": fit.correlation,
+            "max_error": fit.max_error,
+        }
+        errors = {}
     elif task.fit == "transmissibility":
         fit = identify.transmissibility(
             *columns, mass=task.mass, exclude=task.exclude, band=task.band
@@ -750,6 +761,67 @@ def _identify(args) -> int:
     )
     _say(args, f"{out}/  report: {report}")
     return 0
+
+
+def _compare_time_history(args, settings, data, columns, out: Path):
+    """fit = "compare_time_history": the model driven by the record's force (column force
+    or torque; none: a free response) from the config's start, on the record's own sample
+    grid, against its response; writes the simulation and the comparison table."""
+    import fricdamp as fd
+
+    from . import config as configs
+    from . import identify
+    from .runs import write_table
+
+    task = settings.identify
+    time, response = columns
+    name = "displacement" if "displacement" in data else "angle"
+    try:
+        spacing = identify.compare.uniform_spacing("the record's time", time)
+        if abs(time[0]) > 1e-6 * spacing:
+            raise fd.ParameterError(
+                f"the record's time starts at {time[0]:g} s; the model starts at t = 0: "
+                "subtract the first time (every column of the record shifts alike)"
+            )
+        plant, contact, law = configs.build(settings, args.config)
+        force_name = next((c for c in ("force", "torque") if c in data), None)
+        excitation = (
+            None
+            if force_name is None
+            else fd.ForceSeries(time, data[force_name], dof=task.excitation_dof)
+        )
+        result = fd.simulate(
+            plant,
+            contact,
+            law,
+            excitation,
+            dt=spacing,
+            duration=spacing * (time.size - 1),
+            x0=task.x0,
+            v0=task.v0,
+        )
+    except fd.ParameterError as error:
+        raise configs.ConfigError(f"{args.config}: {error}") from None
+    if result.status != "ok":
+        raise fd.SimulationError(f"{args.config}: the model's run ended {result.status}")
+    result.save(out / "timeseries.npz")
+    simulated = np.asarray(result.displacement)
+    simulated = simulated[:, task.dof] if simulated.ndim > 1 else simulated
+    fit = identify.compare_time_history(
+        time,
+        response,
+        result.time,
+        simulated,
+        label=settings.title or "model",
+        quantity=name,
+        unit=data.units[name],
+    )
+    write_table(
+        out / "comparison.csv",
+        ["time_s", f"measured_{fit.unit}", f"simulated_{fit.unit}"],
+        np.column_stack([fit.time, fit.measured, fit.simulated]).tolist(),
+    )
+    return fit
 
 
 def _say(args, text: str) -> None:
@@ -839,7 +911,7 @@ def main(argv: list[str] | None = None) -> int:
     }
     try:
         return handlers[args.command](args)
-    except (ParameterError, FileNotFoundError) as error:
+    except (FricdampError, FileNotFoundError) as error:
         print(f"fricdamp: error: {error}", file=sys.stderr)
         return 2
 

@@ -203,9 +203,7 @@ class StructureConfig(_Section):
 
 def _read_matrices(name: str, folder: Path | None, given: dict) -> dict:
     """The arrays of a .npz or .mat matrices file; unknown names are refused."""
-    path = Path(name)
-    if folder is not None and not path.is_absolute():
-        path = Path(folder) / path
+    path = _relative_to(name, folder)
     try:
         if path.suffix == ".npz":
             with np.load(path) as data:
@@ -311,12 +309,14 @@ Contact = Annotated[CoulombConfig | JenkinsConfig, Field(discriminator="type")]
 class LawConfig(_Section):
     """[law] name = one of the registry names; [law.parameters] its keyword arguments."""
 
-    name: Literal["passive", "case-a", "case-b", "case-c", "case-d"]
+    name: Literal["passive", "case-a", "case-b", "case-c", "case-d", "schedule"]
     parameters: dict[str, float | int | str | bool] = Field(default_factory=dict)
 
-    def build(self):
+    def build(self, folder: Path | None = None):
         from .laws import REGISTRY
 
+        if self.name == "schedule":
+            return self._schedule(folder)
         kind = REGISTRY[self.name]
         accepted = set(inspect.signature(kind).parameters)
         unknown = sorted(set(self.parameters) - accepted)
@@ -325,6 +325,42 @@ class LawConfig(_Section):
                 f"unknown parameter(s) {unknown} for law {self.name!r}; it takes {sorted(accepted)}"
             )
         return kind(**self.parameters)
+
+    def _schedule(self, folder: Path | None):
+        """name = "schedule": a normal-force record replayed (fricdamp.identify.schedule_from);
+        parameters file (relative to the config; columns time from 0 and normal_force, or
+        ``column``, uniformly sampled: the law's sample period) and scale."""
+        from .identify import read_measurements, schedule_from
+
+        accepted = {"file", "column", "scale"}
+        unknown = sorted(set(self.parameters) - accepted)
+        if unknown or "file" not in self.parameters:
+            raise ParameterError(
+                f"law 'schedule' replays a normal-force record: it takes file (required), "
+                f"column (default 'normal_force') and scale (default 1); got "
+                f"{sorted(self.parameters)}"
+            )
+        column = self.parameters.get("column", "normal_force")
+        scale = self.parameters.get("scale", 1.0)
+        if not isinstance(column, str) or isinstance(scale, (bool, str)):
+            raise ParameterError(
+                f"law 'schedule': column must be a column name and scale a number, got "
+                f"column = {column!r}, scale = {scale!r}"
+            )
+        path = _relative_to(self.parameters["file"], folder)
+        try:
+            record = read_measurements(path, required=("time", column))
+            return schedule_from(record["time"], record[column], scale=float(scale))
+        except (OSError, ValueError) as error:
+            raise ParameterError(f"law.parameters.file: {error}") from None
+
+
+def _relative_to(name, folder: Path | None) -> Path:
+    """A file named in a config, relative to the config's folder unless absolute."""
+    path = Path(str(name))
+    if folder is not None and not path.is_absolute():
+        path = Path(folder) / path
+    return path
 
 
 # --- excitations ----------------------------------------------------------------------------
@@ -371,17 +407,41 @@ class GroundAccelerationConfig(_Section):
         from .identify import read_measurements
         from .models import GroundAcceleration
 
-        path = Path(self.file)
-        if folder is not None and not path.is_absolute():
-            path = Path(folder) / path
         try:
-            record = read_measurements(path, required=("time", "acceleration"))
+            record = read_measurements(
+                _relative_to(self.file, folder), required=("time", "acceleration")
+            )
         except (OSError, ValueError) as error:
             raise ParameterError(f"{self._where()}: {error}") from None
         return GroundAcceleration(record["time"], self.scale * record["acceleration"])
 
     def _where(self) -> str:
         return "excitation.file"
+
+
+class ForceSeriesConfig(_Section):
+    """[excitation] type = "force_series": a force (or torque) record from a measurement file
+    (CSV, HDF5 or UFF; columns time and ``column``, default force), its path relative to the
+    config, times ``scale``, on ``dof``: linearly interpolated, zero outside its span (see
+    fricdamp.ForceSeries)."""
+
+    type: Literal["force_series"]
+    file: str
+    column: str = "force"
+    scale: Real = 1.0
+    dof: Dof = 0
+
+    def build(self, folder: Path | None = None):
+        from .identify import read_measurements
+        from .models import ForceSeries
+
+        try:
+            record = read_measurements(
+                _relative_to(self.file, folder), required=("time", self.column)
+            )
+            return ForceSeries(record["time"], self.scale * record[self.column], self.dof)
+        except (OSError, ValueError) as error:
+            raise ParameterError(f"excitation.file: {error}") from None
 
 
 class NoExcitation(_Section):
@@ -394,7 +454,7 @@ class NoExcitation(_Section):
 
 
 Excitation = Annotated[
-    HarmonicConfig | BaseMotionConfig | GroundAccelerationConfig | NoExcitation,
+    HarmonicConfig | BaseMotionConfig | GroundAccelerationConfig | ForceSeriesConfig | NoExcitation,
     Field(discriminator="type"),
 ]
 
@@ -490,7 +550,7 @@ class _Model(_Section):
         """Plant, contact(s) and law(s); files named in the config are relative to folder."""
         plant = self.plant.build(folder)
         contact = [c.build() for c in self.contact]
-        law = [item.build() for item in self.law]
+        law = [item.build(folder) for item in self.law]
         if len(contact) != len(law):
             raise ParameterError(
                 f"[[contact]] and [[law]]: {len(contact)} contacts but {len(law)} laws; give "
@@ -729,6 +789,7 @@ class IdentifyConfig(_Section):
         "receptance",
         "transmissibility",
         "compare_receptance",
+        "compare_time_history",
     ]
     file: str
     #: compare_receptance: the model ([plant], [contact], [law]) swept at this force, N
@@ -741,12 +802,19 @@ class IdentifyConfig(_Section):
     intercept: bool = False
     exclude: list[tuple[Positive, Positive]] = Field(default_factory=list)
     band: tuple[NonNegative, Positive] | None = None
+    #: compare_time_history: the model's start (per dof; the record's time starts at 0)
+    x0: Real | list[Real] = 0.0
+    v0: Real | list[Real] = 0.0
+    #: compare_time_history: the force's dof and the compared response's dof
+    excitation_dof: Dof = 0
+    dof: Dof = 0
 
 
 class IdentifyFile(_Section):
     """A ``fricdamp identify`` config; ``fit = "compare_receptance"`` also needs the model
     sections ([plant], [contact], [law]) and ``force_amplitude``, or ``simulated``: a
-    saved force sweep to compare with instead."""
+    saved force sweep to compare with instead; ``fit = "compare_time_history"`` the model
+    sections (the record's force drives it, its response is compared)."""
 
     title: str = ""
     seed: Annotated[int, Field(ge=0)] = 0
@@ -780,6 +848,13 @@ class IdentifyFile(_Section):
                 raise ValueError(
                     f"compare_receptance needs {', '.join(missing)} (or identify.simulated, "
                     "a saved sweep)"
+                )
+        elif self.identify.fit == "compare_time_history":
+            missing = [n for n in ("plant", "contact", "law") if n not in given]
+            if missing:
+                raise ValueError(
+                    f"compare_time_history simulates the model: it needs {', '.join(missing)} "
+                    "(a law 'schedule' replays the record's normal force)"
                 )
         return self
 
@@ -824,6 +899,7 @@ _TAGS = {
     "harmonic",
     "base_motion",
     "ground_acceleration",
+    "force_series",
     "none",
 }
 

@@ -43,6 +43,11 @@ def test_identification_example_recovers_the_synthesis_parameters(tmp_path):
     for values in results["comparison"].values():
         assert values["rms_error_db"] < 0.5
     assert (tmp_path / "numerical_vs_experimental.png").stat().st_size > 1000
+    # the rig record against the identified model: its noise (0.2 um of 31 um RMS) and the
+    # identified parameters' errors, no misalignment (one sample late reads above 10 %)
+    history = results["time_history_comparison"]
+    assert 0.005 < history["normalised_rms_error"] < 0.06
+    assert history["correlation"] > 0.998
     assert json.loads((tmp_path / "identification.json").read_text()) == json.loads(
         json.dumps(results)
     )

@@ -3,9 +3,11 @@
 Readers: :func:`read_measurements` (CSV with units, HDF5, UFF 58). Fits: :func:`free_decay`,
 :func:`friction_line`, :func:`jenkins_loop`, :func:`receptance`, :func:`transmissibility`.
 FRFs from time records: :func:`stepped_sine`, :func:`h1`. Numerical against experimental:
-:func:`compare_receptance`.
+:func:`compare_receptance` (frequency domain), :func:`compare_time_history` (a record against
+the model driven by its own force, its normal force replayed with :func:`schedule_from`).
 """
 
+from .compare import TimeHistoryComparison, compare_time_history, schedule_from
 from .fits import (
     FreeDecayFit,
     FrictionLineFit,
@@ -39,8 +41,10 @@ __all__ = [
     "Measurements",
     "ReceptanceComparison",
     "ReceptanceFit",
+    "TimeHistoryComparison",
     "TransmissibilityFit",
     "compare_receptance",
+    "compare_time_history",
     "coulomb_viscous_decay",
     "free_decay",
     "friction_line",
@@ -49,6 +53,7 @@ __all__ = [
     "jenkins_response",
     "read_measurements",
     "receptance",
+    "schedule_from",
     "stepped_sine",
     "transmissibility",
     "write_csv",

@@ -16,13 +16,15 @@ from .coelho import (
     SmartSpring,
 )
 
-#: Registry of law names for configs and the command line.
+#: Registry of law names for configs and the command line ("schedule": a config builds it
+#: from a normal-force record file, see fricdamp.identify.schedule_from).
 REGISTRY: dict[str, type[Law]] = {
     "passive": Passive,
     "case-a": PeakOptimal,
     "case-b": SmartSpring,
     "case-c": BoundaryLayer,
     "case-d": PredictiveBoundaryLayer,
+    "schedule": Schedule,
 }
 
 __all__ = [

@@ -394,6 +394,34 @@ def plot_comparisons(comparisons, *, ax=None):
     return figure
 
 
+def plot_time_history_comparison(comparison):
+    """Measured against simulated time history (top) and their difference (bottom), with the
+    normalised RMS error in the title; returns the Figure."""
+    plt = _pyplot()
+    figure, axes = plt.subplots(
+        2, 1, sharex=True, figsize=(8, 5.5), layout="constrained", height_ratios=(2, 1)
+    )
+    symbol = f"{comparison.quantity} ({comparison.unit})"
+    axes[0].plot(comparison.time, comparison.measured, color="0.3", lw=1.0, label="measured")
+    axes[0].plot(
+        comparison.time, comparison.simulated, color="C0", lw=1.0, ls="--", label="simulated"
+    )
+    axes[0].set_ylabel(symbol)
+    axes[0].legend(fontsize=8, loc="upper right")
+    axes[1].plot(comparison.time, comparison.simulated - comparison.measured, color="C3", lw=0.8)
+    axes[1].set_ylabel(f"simulated - measured ({comparison.unit})")
+    axes[1].set_xlabel("time (s)")
+    label = f"{comparison.label}: " if comparison.label else ""
+    axes[0].set_title(
+        f"{label}RMS error {comparison.normalised_rms_error:.2%} of the measured RMS, "
+        f"correlation {comparison.correlation:.4f}",
+        fontsize=10,
+    )
+    for axis in axes:
+        axis.grid(True, alpha=0.3)
+    return figure
+
+
 def plot_frf_estimate(estimate):
     """H1 magnitude and coherence against frequency; returns the Figure."""
     import numpy as np

@@ -227,7 +227,14 @@ def test_bad_law_parameters(factory, name):
 
 
 def test_registry_names():
-    assert set(fd.laws.REGISTRY) == {"passive", "case-a", "case-b", "case-c", "case-d"}
+    import typing
+
+    from fricdamp.config import LawConfig
+
+    names = {"passive", "case-a", "case-b", "case-c", "case-d", "schedule"}
+    assert set(fd.laws.REGISTRY) == names
+    # configs take exactly the registry's names
+    assert set(typing.get_args(LawConfig.model_fields["name"].annotation)) == names
 
 
 @pytest.mark.parametrize(

@@ -1,0 +1,88 @@
+"""compare_time_history and schedule_from: figures from hand-made records, and refusals."""
+
+import numpy as np
+import pytest
+
+import fricdamp as fd
+from fricdamp import identify
+from fricdamp.errors import ParameterError
+
+
+def test_figures_of_a_constant_offset_on_the_same_grid():
+    time = np.linspace(0.0, 2 * np.pi, 1001)
+    measured = np.sin(time)
+    comparison = identify.compare_time_history(time, measured, time, measured + 0.01)
+    rms_measured = np.sqrt(np.mean(measured**2))  # 1 / sqrt(2) up to the grid's ends
+    assert comparison.rms_error == pytest.approx(0.01, rel=1e-12)
+    assert comparison.max_error == pytest.approx(0.01, rel=1e-12)
+    assert comparison.normalised_rms_error == pytest.approx(0.01 / rms_measured, rel=1e-12)
+    assert comparison.correlation == pytest.approx(1.0, abs=1e-12)
+    assert comparison.peak_error == pytest.approx(0.01, rel=1e-6)  # (1 + 0.01) / 1 - 1
+    assert (comparison.quantity, comparison.unit) == ("displacement", "m")
+
+
+def test_a_coarser_simulation_is_interpolated_and_the_rest_left_out():
+    # a linear record interpolates exactly; measured samples beyond the simulation are left out
+    measured_time = np.linspace(0.0, 3.0, 301)
+    simulated_time = np.linspace(0.0, 2.0, 5)
+    comparison = identify.compare_time_history(
+        measured_time, 2.0 * measured_time - 1.0, simulated_time, 2.0 * simulated_time - 1.0
+    )
+    assert comparison.time[0] == 0.0 and comparison.time[-1] == pytest.approx(2.0)
+    assert comparison.time.size == 201
+    assert comparison.rms_error < 1e-14
+    # a sign error reads as a correlation of -1
+    flipped = identify.compare_time_history(
+        measured_time, np.sin(measured_time), measured_time, -np.sin(measured_time)
+    )
+    assert flipped.correlation == pytest.approx(-1.0, abs=1e-12)
+    assert flipped.normalised_rms_error == pytest.approx(2.0, rel=1e-12)
+
+
+@pytest.mark.parametrize(
+    "arguments, message",
+    [
+        (([0, 1, 2], [1, 2], [0, 1, 2], [1, 2, 3]), "measured 2 values at 3 times"),
+        (([0, 2, 1], [1, 2, 3], [0, 1, 2], [1, 2, 3]), "measured_time must be strictly increasing"),
+        (([0, 1, 2], [1, np.nan, 3], [0, 1, 2], [1, 2, 3]), r"measured\[1\] must be finite"),
+        (([5, 6, 7], [1, 2, 3], [0, 1, 2], [1, 2, 3]), "only 0 measured samples lie inside"),
+        (([0, 1, 2], [0, 0, 0], [0, 1, 2], [1, 2, 3]), "zero throughout"),
+    ],
+)
+def test_bad_records_are_refused(arguments, message):
+    with pytest.raises(ParameterError, match=message):
+        identify.compare_time_history(*arguments)
+
+
+def test_a_schedule_from_a_record_holds_each_sample_over_its_interval():
+    time = np.arange(0.0, 0.1 + 1e-12, 0.01)
+    normal = np.linspace(0.0, 5.0, time.size)
+    law = identify.schedule_from(time, normal, scale=2.0)
+    assert law.sample_period == pytest.approx(0.01, rel=1e-12)
+    np.testing.assert_array_equal(law.values, 2.0 * normal)
+    result = fd.simulate(
+        fd.Oscillator(1.0, 100.0), fd.Coulomb(0.3), law, None, dt=0.005, duration=0.2
+    )
+    # steps 2k and 2k + 1 hold sample k; the last sample is held beyond the record
+    expected = np.concatenate([np.repeat(2.0 * normal, 2)[: result.time.size - 1], [10.0]])
+    np.testing.assert_array_equal(result.normal_force[: expected.size], expected)
+    np.testing.assert_array_equal(result.normal_force[expected.size :], 10.0)
+
+
+@pytest.mark.parametrize(
+    "time, normal, message",
+    [
+        (
+            [0.0, 0.01, 0.03],
+            [1.0, 1.0, 1.0],
+            "not uniformly sampled: interval 0 is 0.01 s against a mean of 0.015 s",
+        ),
+        ([0.5, 0.51, 0.52], [1.0, 1.0, 1.0], "this one at 0.5 s; subtract its first time"),
+        ([0.0, 0.01, 0.02], [1.0, -0.02, 1.0], r"normal_force\[1\] is -0.02 N"),
+        ([0.0, 0.01, 0.02], [1.0, 1.0], "2 samples for 3 times"),
+        ([0.0], [1.0], "at least two samples"),
+    ],
+)
+def test_bad_normal_force_records_are_refused(time, normal, message):
+    with pytest.raises(ParameterError, match=message):
+        identify.schedule_from(time, normal)
