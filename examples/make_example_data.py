@@ -215,8 +215,8 @@ def transmissibility_data(generator):
 
 
 def rig_record(generator):
-    """A time record of the Coelho placeholder rig under case C (the study's gain and
-    boundary layer), driven by a 1 N chirp through resonance: force, the normal force a load
+    """A time record of the Coelho placeholder rig under case C (the study's gain, a
+    boundary layer of 1e-2 m/s), driven by a 1 N chirp through resonance: force, the normal force a load
     cell reads and the displacement, 3 s at 1 kHz (its own seed). The normal force is
     clipped at 0 after its noise (a load cell about zero reads negative), the displacement
     quantised to 10 nm."""
@@ -228,7 +228,10 @@ def rig_record(generator):
     start, stop = 0.5 * wn, 2.0 * wn
     phase = start * time + 0.5 * (stop - start) / duration * time**2
     force = np.sin(phase)
-    law = laws_of_the_study(rig)["case C"]
+    # the study's gain; a boundary layer of 1e-2 m/s: with the study's 1e-3 m/s a controller
+    # sampled at 1 kHz (40 samples a period at omega_n) chatters, and the closed loop is
+    # chaotic under this chirp (a 1e-9 change of mu grows to the response's size in 1.2 s)
+    law = laws_of_the_study(rig, eta=1e-2)["case C"]
     result = fd.simulate(
         rig.plant, rig.contact, law, fd.ForceSeries(time, force), dt=step, duration=duration
     )
@@ -247,7 +250,7 @@ def rig_record(generator):
             LABEL,
             f"Coelho placeholder rig m = {rig.mass:g} kg, k = {rig.stiffness:g} N/m, zeta = "
             f"{rig.damping_ratio:g}, Jenkins mu = {rig.friction_coefficient:g}, kt = "
-            f"{rig.contact.tangential_stiffness:g} N/m; case C (gain 5e5 N/m, eta 1e-3 m/s)",
+            f"{rig.contact.tangential_stiffness:g} N/m; case C (gain 5e5 N/m, eta 1e-2 m/s, 1 kHz)",
             "chirp force 1 N, 0.5-2 omega_n over 3 s; load cell noise 0.05 N (clipped at 0),",
             "displacement noise 0.2 um, quantised to 10 nm",
         ],

@@ -614,6 +614,7 @@ _FIT_COLUMNS = {
     "transmissibility": (("omega",), ("transmissibility",)),
     "compare_receptance": (("omega",), ("receptance",)),
     "compare_time_history": (("time",), ("displacement", "angle")),
+    "time_history": (("time",), ("displacement", "angle")),
 }
 
 
@@ -704,6 +705,14 @@ def _identify(args) -> int:
             "points_not_converged": float(np.sum(~sweep.converged)),
         }
         errors = {}
+    elif task.fit == "time_history":
+        fit = _compare_time_history(args, settings, data, columns, out)
+        estimates = dict(fit.estimates)
+        errors = dict(fit.standard_errors)
+        estimates |= {
+            "normalised_rms_error": fit.comparison.normalised_rms_error,
+            "correlation": fit.comparison.correlation,
+        }
     elif task.fit == "compare_time_history":
         fit = _compare_time_history(args, settings, data, columns, out)
         estimates = {
@@ -766,7 +775,9 @@ def _identify(args) -> int:
 def _compare_time_history(args, settings, data, columns, out: Path):
     """fit = "compare_time_history": the model driven by the record's force (column force
     or torque; none: a free response) from the config's start, on the record's own sample
-    grid, against its response; writes the simulation and the comparison table."""
+    grid, against its response; fit = "time_history": the same, the fields of
+    identify.parameters fitted first. Writes the (fitted) model's simulation and the
+    comparison table; returns the comparison, or the fit."""
     import fricdamp as fd
 
     from . import config as configs
@@ -777,7 +788,7 @@ def _compare_time_history(args, settings, data, columns, out: Path):
     time, response = columns
     name = "displacement" if "displacement" in data else "angle"
     try:
-        spacing = identify.compare.uniform_spacing("the record's time", time)
+        spacing = identify.time_domain.uniform_spacing("the record's time", time)
         if abs(time[0]) > 1e-6 * spacing:
             raise fd.ParameterError(
                 f"the record's time starts at {time[0]:g} s; the model starts at t = 0: "
@@ -790,6 +801,24 @@ def _compare_time_history(args, settings, data, columns, out: Path):
             if force_name is None
             else fd.ForceSeries(time, data[force_name], dof=task.excitation_dof)
         )
+        fitted = None
+        if task.fit == "time_history":
+            fitted = identify.fit_time_history(
+                plant,
+                contact,
+                law,
+                excitation,
+                time,
+                response,
+                task.parameters,
+                dof=task.dof,
+                x0=task.x0,
+                v0=task.v0,
+                quantity=name,
+                unit=data.units[name],
+                label=settings.title or "fitted model",
+            )
+            plant, contact, law = fitted.model
         result = fd.simulate(
             plant,
             contact,
@@ -821,7 +850,7 @@ def _compare_time_history(args, settings, data, columns, out: Path):
         ["time_s", f"measured_{fit.unit}", f"simulated_{fit.unit}"],
         np.column_stack([fit.time, fit.measured, fit.simulated]).tolist(),
     )
-    return fit
+    return fit if fitted is None else fitted
 
 
 def _say(args, text: str) -> None:

@@ -790,6 +790,7 @@ class IdentifyConfig(_Section):
         "transmissibility",
         "compare_receptance",
         "compare_time_history",
+        "time_history",
     ]
     file: str
     #: compare_receptance: the model ([plant], [contact], [law]) swept at this force, N
@@ -802,10 +803,14 @@ class IdentifyConfig(_Section):
     intercept: bool = False
     exclude: list[tuple[Positive, Positive]] = Field(default_factory=list)
     band: tuple[NonNegative, Positive] | None = None
-    #: compare_time_history: the model's start (per dof; the record's time starts at 0)
+    #: time_history: the model fields fitted to the record (grid keys: plant.damping,
+    #: contact.friction_coefficient, ...), starting from the model sections' values
+    parameters: list[str] | None = None
+    #: compare_time_history, time_history: the model's start (per dof; the record's time
+    #: starts at 0)
     x0: Real | list[Real] = 0.0
     v0: Real | list[Real] = 0.0
-    #: compare_time_history: the force's dof and the compared response's dof
+    #: compare_time_history, time_history: the force's dof and the compared response's dof
     excitation_dof: Dof = 0
     dof: Dof = 0
 
@@ -813,8 +818,9 @@ class IdentifyConfig(_Section):
 class IdentifyFile(_Section):
     """A ``fricdamp identify`` config; ``fit = "compare_receptance"`` also needs the model
     sections ([plant], [contact], [law]) and ``force_amplitude``, or ``simulated``: a
-    saved force sweep to compare with instead; ``fit = "compare_time_history"`` the model
-    sections (the record's force drives it, its response is compared)."""
+    saved force sweep to compare with instead; ``fit = "compare_time_history"`` and
+    ``"time_history"`` the model sections (the record's force drives it, its response is
+    compared; time_history fits the fields ``parameters`` names)."""
 
     title: str = ""
     seed: Annotated[int, Field(ge=0)] = 0
@@ -849,13 +855,18 @@ class IdentifyFile(_Section):
                     f"compare_receptance needs {', '.join(missing)} (or identify.simulated, "
                     "a saved sweep)"
                 )
-        elif self.identify.fit == "compare_time_history":
+        elif self.identify.fit in ("compare_time_history", "time_history"):
             missing = [n for n in ("plant", "contact", "law") if n not in given]
             if missing:
                 raise ValueError(
-                    f"compare_time_history simulates the model: it needs {', '.join(missing)} "
+                    f"{self.identify.fit} simulates the model: it needs {', '.join(missing)} "
                     "(a law 'schedule' replays the record's normal force)"
                 )
+        if (self.identify.fit == "time_history") != (self.identify.parameters is not None):
+            raise ValueError(
+                "identify.parameters (the model fields to fit) is for fit = 'time_history', "
+                "which needs it"
+            )
         return self
 
     def build_model(self, folder: Path | None = None):

@@ -187,6 +187,109 @@ def test_bad_comparisons_are_refused(tmp_path, capsys, law, record_start, messag
         assert "law.parameters.file: " in error
 
 
+def test_a_fit_recovers_a_linear_oscillator_from_its_closed_form_response(tmp_path):
+    model = _linear_record(tmp_path / "record.csv")
+    record = fd.read_measurements(tmp_path / "record.csv")
+    start = fd.Oscillator(1.1 * model["mass"], 0.9 * model["stiffness"], 1.3 * model["damping"])
+    names = ["plant.mass", "plant.stiffness", "plant.damping"]
+    fit = identify.fit_time_history(
+        start,
+        fd.Jenkins(0.3, 5000.0),
+        fd.laws.Passive(0.0),
+        fd.ForceSeries(record["time"], record["force"]),
+        record["time"],
+        record["displacement"],
+        names,
+    )
+    # the force a sine interpolated linearly between samples 2 000 a period: 1e-6 of it
+    for name, field in zip(names, ("mass", "stiffness", "damping"), strict=True):
+        assert fit.estimates[name] == pytest.approx(model[field], rel=1e-4), name
+        assert fit.initial[name] == getattr(start, field)
+    assert fit.comparison.normalised_rms_error < 1e-5
+    assert fit.model[0].stiffness == fit.estimates["plant.stiffness"]
+    # with N = 0 the contact carries no force: its stiffness is not determined at all
+    free = identify.fit_time_history(
+        fd.Oscillator(model["mass"], model["stiffness"], model["damping"]),
+        fd.Jenkins(0.3, 5000.0),
+        fd.laws.Passive(0.0),
+        fd.ForceSeries(record["time"], record["force"]),
+        record["time"],
+        record["displacement"],
+        ["plant.damping", "contact.tangential_stiffness"],
+    )
+    assert free.standard_errors["contact.tangential_stiffness"] == np.inf
+    assert free.estimates["contact.tangential_stiffness"] == 5000.0
+    assert np.isfinite(free.standard_errors["plant.damping"])
+
+
+def test_a_fit_with_the_records_exact_normal_force_is_unbiased():
+    # a case C run through a chirp (boundary layer 1e-2 m/s: regular at 1 kHz), its
+    # displacement with 1 % white noise; the fit replays the run's normal force and starts
+    # from a model 4-12 % off: every estimate within 4 standard errors of the truth
+    rig = Rig()
+    dt, steps = 1e-3, 3000
+    time = np.arange(steps + 1) * dt
+    wn = rig.natural_frequency
+    force = np.sin(0.5 * wn * time + 0.25 * wn * time**2)
+    excitation = fd.ForceSeries(time, force)
+    truth = fd.simulate(
+        rig.plant,
+        rig.contact,
+        study_laws(rig, eta=1e-2)["case C"],
+        excitation,
+        dt=dt,
+        duration=steps * dt,
+    )
+    scale = np.sqrt(np.mean(truth.displacement**2))
+    noise = np.random.default_rng(11).normal(0.0, 0.01 * scale, time.size)
+    true = {
+        "plant.mass": rig.plant.mass,
+        "plant.stiffness": rig.plant.stiffness,
+        "plant.damping": rig.plant.damping,
+        "contact.friction_coefficient": rig.contact.friction_coefficient,
+        "contact.tangential_stiffness": rig.contact.tangential_stiffness,
+    }
+    fit = identify.fit_time_history(
+        fd.Oscillator(1.04 * rig.plant.mass, 0.95 * rig.plant.stiffness, 1.12 * rig.plant.damping),
+        fd.Jenkins(0.92 * rig.contact.friction_coefficient, 1.1 * rig.contact.tangential_stiffness),
+        identify.schedule_from(time, truth.normal_force),
+        excitation,
+        time,
+        truth.displacement + noise,
+        list(true),
+    )
+    for name, value in true.items():
+        error = fit.standard_errors[name]
+        assert 0.0 < error < 0.05 * value, name
+        assert abs(fit.estimates[name] - value) < 4.0 * error, name
+    # the fitted model explains the record to its noise
+    assert fit.comparison.normalised_rms_error == pytest.approx(0.01, rel=0.1)
+
+
+def test_the_command_line_fit_of_the_rig_record(tmp_path, capsys):
+    out = tmp_path / "out"
+    config = EXAMPLES / "identify_time_history.toml"
+    assert main(["identify", str(config), "--out", str(out)]) == 0
+    printed = capsys.readouterr().out
+    summary = json.loads((out / "summary.json").read_text())
+    estimates, errors = summary["estimates"], summary["standard_errors"]
+    # the record's true values (its header); the replayed load-cell noise biases the
+    # damping, which the record feels least (see the README), so it is left loose
+    for name, value, tolerance in (
+        ("plant.mass", 1.0, 0.005),
+        ("plant.stiffness", 2.5e4, 0.005),
+        ("plant.damping", 3.1623, 0.3),
+        ("contact.friction_coefficient", 0.2, 0.01),
+        ("contact.tangential_stiffness", 5e4, 0.01),
+    ):
+        assert estimates[name] == pytest.approx(value, rel=tolerance), name
+        assert f"{name} = {estimates[name]:.6g} +- {errors[name]:.2g}" in printed
+    assert estimates["normalised_rms_error"] < 0.025
+    fitted = fd.SimulationResult.load(out / "timeseries.npz")
+    table = np.loadtxt(out / "comparison.csv", delimiter=",", skiprows=1)
+    np.testing.assert_allclose(table[:, 2], fitted.displacement, rtol=0, atol=1e-18)
+
+
 def test_simulate_with_a_force_record_is_the_python_apis_force_series(tmp_path):
     time = np.arange(0.0, 2.0 + 1e-9, 0.002)
     force = np.random.default_rng(3).normal(0.0, 2.0, time.size)
@@ -238,3 +341,21 @@ duration = 2.0
     np.testing.assert_array_equal(
         fd.SimulationResult.load(again / "timeseries.npz").displacement, direct.displacement
     )
+
+
+@pytest.mark.parametrize(
+    "fit, extra",
+    [("time_history", ""), ("compare_time_history", 'parameters = ["plant.damping"]\n')],
+)
+def test_parameters_go_with_a_time_history_fit_only(tmp_path, capsys, fit, extra):
+    model = _linear_record(tmp_path / "record.csv")
+    config = _comparison_config(
+        tmp_path, model, '[law]\nname = "passive"\n[law.parameters]\nnormal_force = 0.0'
+    )
+    text = config.read_text().replace('fit = "compare_time_history"\n', f'fit = "{fit}"\n{extra}')
+    config.write_text(text)
+    assert main(["identify", str(config), "--out", str(tmp_path / "out"), "--quiet"]) == 2
+    assert "identify.parameters (the model fields to fit) is for fit = 'time_history'" in (
+        capsys.readouterr().err
+    )
+    assert not (tmp_path / "out").exists()

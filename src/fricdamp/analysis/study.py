@@ -272,8 +272,7 @@ def grid_combinations(
             if name == driven:
                 amplitude = value
                 continue
-            which, index, field = _PATH.match(name).groups()
-            model[which] = _replaced(model[which], which, index, field, value, values)
+            model = with_field(model, name, value, values)
         if driven is None:
             combinations.append(
                 Combination(values, **model, force_amplitude=None, base_amplitude=None)
@@ -293,6 +292,18 @@ def _check_key(name) -> None:
             f"grid key {name!r}: expected force_amplitude, base_amplitude or plant.<field>, "
             "contact.<field>, law.<field> (contact[k]. / law[k]. for one entry of a list)"
         )
+
+
+def with_field(model: dict, name: str, value, values=None) -> dict:
+    """The model ({"plant": ..., "contact": ..., "law": ...}) with the field a grid key
+    names (plant.<field>, contact[k].<field>, law[k].<field>) set to value, validated by its
+    class; ``values`` (the combination, for messages) defaults to {name: value}."""
+    _check_key(name)
+    which, index, field = _PATH.match(name).groups()
+    if which is None:
+        raise ParameterError(f"{name!r} is not a model field (plant., contact. or law.)")
+    values = {name: value} if values is None else values
+    return dict(model, **{which: _replaced(model[which], which, index, field, value, values)})
 
 
 def _replaced(item, which, index, field, value, values):

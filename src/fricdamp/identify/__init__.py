@@ -4,10 +4,17 @@ Readers: :func:`read_measurements` (CSV with units, HDF5, UFF 58). Fits: :func:`
 :func:`friction_line`, :func:`jenkins_loop`, :func:`receptance`, :func:`transmissibility`.
 FRFs from time records: :func:`stepped_sine`, :func:`h1`. Numerical against experimental:
 :func:`compare_receptance` (frequency domain), :func:`compare_time_history` (a record against
-the model driven by its own force, its normal force replayed with :func:`schedule_from`).
+the model driven by its own force, its normal force replayed with :func:`schedule_from`), and
+:func:`fit_time_history` (model fields fitted to a record by simulating it).
 """
 
-from .compare import TimeHistoryComparison, compare_time_history, schedule_from
+from .time_domain import (
+    TimeHistoryComparison,
+    TimeHistoryFit,
+    compare_time_history,
+    fit_time_history,
+    schedule_from,
+)
 from .fits import (
     FreeDecayFit,
     FrictionLineFit,
@@ -42,9 +49,11 @@ __all__ = [
     "ReceptanceComparison",
     "ReceptanceFit",
     "TimeHistoryComparison",
+    "TimeHistoryFit",
     "TransmissibilityFit",
     "compare_receptance",
     "compare_time_history",
+    "fit_time_history",
     "coulomb_viscous_decay",
     "free_decay",
     "friction_line",

@@ -1,4 +1,4 @@
-"""compare_time_history and schedule_from: figures from hand-made records, and refusals."""
+"""identify.time_domain: compare_time_history, schedule_from and fit_time_history's refusals."""
 
 import numpy as np
 import pytest
@@ -86,3 +86,42 @@ def test_a_schedule_from_a_record_holds_each_sample_over_its_interval():
 def test_bad_normal_force_records_are_refused(time, normal, message):
     with pytest.raises(ParameterError, match=message):
         identify.schedule_from(time, normal)
+
+
+def _fit_arguments():
+    time = np.arange(0.0, 0.5 + 1e-9, 1e-3)
+    excitation = fd.Harmonic(1.0, 150.0)
+    plant, contact = fd.Oscillator(1.0, 2.5e4, 3.0), fd.Jenkins(0.2, 5e4)
+    record = fd.simulate(
+        plant, contact, fd.laws.Passive(2.0), excitation, dt=1e-3, duration=time[-1]
+    )
+    return plant, contact, fd.laws.Passive(2.0), excitation, time, record.displacement
+
+
+@pytest.mark.parametrize(
+    "change, message",
+    [
+        ({"parameters": []}, "at least one field"),
+        ({"parameters": ["plant.mass", "plant.mass"]}, "names a field twice"),
+        ({"parameters": ["plant.colour"]}, "Oscillator has no field 'colour'"),
+        ({"parameters": ["mass"]}, "'mass' is not a model field"),
+        ({"parameters": ["contact[1].friction_coefficient"]}, "the model has one contact"),
+        ({"plant": fd.Oscillator(1.0, 2.5e4, 0.0)}, "plant.damping starts at 0.0"),
+        ({"time_shift": 0.25}, "starts at 0.25 s"),
+        ({"measured": np.zeros(501)}, "zero throughout"),
+        ({"measured": np.ones(40)}, "40 samples for 501 times"),
+    ],
+)
+def test_bad_fits_are_refused(change, message):
+    plant, contact, law, excitation, time, measured = _fit_arguments()
+    arguments = {
+        "plant": plant,
+        "contact": contact,
+        "law": law,
+        "excitation": excitation,
+        "time": time + change.pop("time_shift", 0.0),
+        "measured": measured,
+        "parameters": ["plant.damping"],
+    } | change
+    with pytest.raises(ParameterError, match=message):
+        identify.fit_time_history(**arguments)

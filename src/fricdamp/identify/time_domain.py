@@ -1,0 +1,328 @@
+"""Numerical against experimental in the time domain: a measured record against the model
+driven by the record's own inputs (its force, and its normal force replayed), sample by sample.
+
+The frequency-domain comparison is :func:`fricdamp.identify.compare_receptance`. A record's
+force drives the model as a :class:`fricdamp.ForceSeries`; its normal force, as a
+:class:`fricdamp.laws.Schedule` (:func:`schedule_from`).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from .._records import unit as field_unit
+from .._validate import array_1d, increasing
+from ..errors import ParameterError
+from .fits import _standard_errors
+
+#: how far a record's sample spacing may wander (relative) and still count as uniform
+UNIFORM_SPACING = 1e-6
+
+
+@dataclass(frozen=True)
+class TimeHistoryComparison:
+    """A measured time history against a simulated one, on the measured samples.
+
+    ``quantity`` and ``unit`` name what is compared (displacement in m, an angle in rad).
+    """
+
+    label: str
+    quantity: str
+    unit: str
+    time: np.ndarray = field_unit("s", "measured sample times inside the simulated span")
+    measured: np.ndarray = field_unit("", "measured values (in ``unit``)")
+    simulated: np.ndarray = field_unit("", "simulated values, interpolated onto the measured times")
+    rms_error: float = field_unit("", "RMS of simulated - measured (in ``unit``)")
+    normalised_rms_error: float = field_unit("", "rms_error over the RMS of the measured values")
+    peak_error: float = field_unit("", "max |simulated| / max |measured| - 1")
+    correlation: float = field_unit("", "Pearson correlation of simulated and measured")
+    max_error: float = field_unit("", "largest |simulated - measured| (in ``unit``)")
+
+    def plot(self):
+        """Overlay and error against time; returns the figure."""
+        from ..plotting import plot_time_history_comparison
+
+        return plot_time_history_comparison(self)
+
+
+def compare_time_history(
+    measured_time,
+    measured,
+    simulated_time,
+    simulated,
+    *,
+    label: str = "",
+    quantity: str = "displacement",
+    unit: str = "m",
+) -> TimeHistoryComparison:
+    """Compare a measured time history with a simulated one (times in s, values in ``unit``).
+
+    The simulated record is interpolated linearly onto the measured times inside its span
+    (an exact simulation saved on the measured grid is used as it is); measured samples
+    outside it are left out. Refused: records of different lengths than their times,
+    times not strictly increasing, values that are not finite, fewer than two measured
+    samples inside the simulated span, and a measured record that is identically zero
+    (the normalised error would mean nothing).
+    """
+    time = increasing("measured_time", array_1d("measured_time", measured_time))
+    values = array_1d("measured", measured)
+    sim_time = increasing("simulated_time", array_1d("simulated_time", simulated_time))
+    sim_values = array_1d("simulated", simulated)
+    if values.size != time.size or sim_values.size != sim_time.size:
+        raise ParameterError(
+            f"each record must have the length of its times: measured {values.size} values "
+            f"at {time.size} times, simulated {sim_values.size} at {sim_time.size}"
+        )
+    # a rounding margin, so that a simulation saved on the measured grid covers its ends
+    margin = 1e-9 * max(abs(sim_time[0]), abs(sim_time[-1]), sim_time[-1] - sim_time[0])
+    inside = (time >= sim_time[0] - margin) & (time <= sim_time[-1] + margin)
+    if inside.sum() < 2:
+        raise ParameterError(
+            f"only {int(inside.sum())} measured samples lie inside the simulated span "
+            f"{sim_time[0]:g}-{sim_time[-1]:g} s; need 2"
+        )
+    t, data = time[inside], values[inside]
+    model = np.interp(t, sim_time, sim_values)
+    data_rms = float(np.sqrt(np.mean(data**2)))
+    if data_rms == 0.0:
+        raise ParameterError("the measured record is zero throughout: nothing to compare with")
+    error = model - data
+    rms = float(np.sqrt(np.mean(error**2)))
+    spread = np.std(model) * np.std(data)
+    correlation = float(np.mean((model - model.mean()) * (data - data.mean())) / spread)
+    return TimeHistoryComparison(
+        label=label,
+        quantity=quantity,
+        unit=unit,
+        time=t,
+        measured=data,
+        simulated=model,
+        rms_error=rms,
+        normalised_rms_error=rms / data_rms,
+        peak_error=float(np.max(np.abs(model)) / np.max(np.abs(data)) - 1.0),
+        correlation=correlation if spread > 0.0 else math.nan,
+        max_error=float(np.max(np.abs(error))),
+    )
+
+
+def uniform_spacing(name: str, time) -> float:
+    """The sample interval of a uniformly sampled record (s); refused, with the worst
+    departure, where the spacing varies by more than UNIFORM_SPACING (relative)."""
+    times = increasing(name, array_1d(name, time))
+    if times.size < 2:
+        raise ParameterError(f"{name} must hold at least two samples, got {times.size}")
+    steps = np.diff(times)
+    spacing = float((times[-1] - times[0]) / (times.size - 1))
+    worst = int(np.argmax(np.abs(steps - spacing)))
+    if abs(steps[worst] - spacing) > UNIFORM_SPACING * spacing:
+        raise ParameterError(
+            f"{name} is not uniformly sampled: interval {worst} is {steps[worst]:.9g} s against "
+            f"a mean of {spacing:.9g} s; resample the record onto a uniform grid"
+        )
+    return spacing
+
+
+def schedule_from(time, normal_force, *, scale: float = 1.0):
+    """A :class:`fricdamp.laws.Schedule` replaying a uniformly sampled normal-force record
+    (time in s from 0, force in N): ``normal_force[k]`` held from ``time[k]``, the last value
+    held after the record. Negative readings (a load cell's noise about zero) are refused:
+    clip them yourself if they are noise."""
+    from ..laws import Schedule
+
+    spacing = uniform_spacing("time", time)
+    start = float(np.asarray(time, dtype=float).reshape(-1)[0])
+    if abs(start) > UNIFORM_SPACING * spacing:
+        raise ParameterError(
+            f"a normal-force record replayed as a schedule starts at t = 0 (the simulation's "
+            f"start), this one at {start:g} s; subtract its first time"
+        )
+    values = array_1d("normal_force", normal_force) * float(scale)
+    if values.size != np.asarray(time).size:
+        raise ParameterError(
+            f"normal_force has {values.size} samples for {np.asarray(time).size} times"
+        )
+    if np.any(values < 0.0):
+        bad = int(np.flatnonzero(values < 0.0)[0])
+        raise ParameterError(
+            f"normal_force[{bad}] is {values[bad]:g} N: a normal force is >= 0 (clip a load "
+            "cell's noise about zero before replaying it)"
+        )
+    return Schedule(values, sample_period=spacing)
+
+
+@dataclass(frozen=True)
+class TimeHistoryFit:
+    """Model parameters fitted to a record by simulating it (least squares on the record's
+    samples). ``estimates`` and ``standard_errors`` map each fitted field (a grid key such
+    as ``contact.friction_coefficient``) to its value and standard error in its own unit
+    (inf: the record does not determine it); ``model`` is (plant, contact, law) with the
+    estimates; ``comparison`` the record against that model."""
+
+    names: tuple[str, ...]
+    initial: dict
+    estimates: dict
+    standard_errors: dict
+    model: tuple
+    comparison: TimeHistoryComparison
+    simulations: int = field_unit("", "runs of the model the fit took")
+    message: str = field_unit("", "the optimiser's reason for stopping")
+
+    def plot(self):
+        """The record against the fitted model; returns the figure."""
+        return self.comparison.plot()
+
+
+def fit_time_history(
+    plant,
+    contact,
+    law,
+    excitation,
+    time,
+    measured,
+    parameters,
+    *,
+    dof: int = 0,
+    x0=0.0,
+    v0=0.0,
+    quantity: str = "displacement",
+    unit: str = "m",
+    label: str = "",
+    max_simulations: int = 400,
+) -> TimeHistoryFit:
+    """Fit model fields to a measured record by simulating the record's run.
+
+    The model (plant, contact, law; their values the starting guess) is driven by
+    ``excitation`` from ``x0``, ``v0`` on the record's uniform grid (``time`` from 0, s; its
+    interval the simulation step) and its ``dof`` displacement compared with ``measured``
+    sample by sample: scipy's least_squares on the log of each field named in
+    ``parameters`` (grid keys: ``plant.damping``, ``contact.friction_coefficient``,
+    ``contact[1].tangential_stiffness``, ``law.normal_force``, ...), so every estimate stays
+    of its starting sign and each must start non-zero. The exact integrator's response is
+    continuous in the parameters (stick-slip instants move with them), so the fit is local:
+    start within the basin (a frequency-domain fit's values, say). Standard errors from the
+    Jacobian at the optimum and the residual variance (the noise taken white: a correlated
+    noise makes them optimistic).
+    """
+    import scipy.optimize
+
+    from ..analysis.study import with_field
+    from ..sim import simulate
+
+    names = tuple(parameters)
+    if not names:
+        raise ParameterError("parameters must name at least one field to fit")
+    if len(set(names)) != len(names):
+        raise ParameterError(f"parameters names a field twice: {list(names)}")
+    spacing = uniform_spacing("time", time)
+    times = np.asarray(time, dtype=float).reshape(-1)
+    if abs(times[0]) > UNIFORM_SPACING * spacing:
+        raise ParameterError(
+            f"the record's time starts at {times[0]:g} s; the model starts at t = 0: subtract "
+            "the first time"
+        )
+    data = array_1d("measured", measured)
+    if data.size != times.size:
+        raise ParameterError(f"measured has {data.size} samples for {times.size} times")
+    scale = float(np.sqrt(np.mean(data**2)))
+    if scale == 0.0:
+        raise ParameterError("the measured record is zero throughout: nothing to fit")
+    model = {"plant": plant, "contact": contact, "law": law}
+    initial = {}
+    for name in names:
+        value = _field_value(model, name)
+        if not isinstance(value, (int, float)) or not math.isfinite(value) or value == 0.0:
+            raise ParameterError(
+                f"parameters: {name} starts at {value!r}; a fitted field starts at a finite, "
+                "non-zero number (the fit scales it, keeping its sign)"
+            )
+        initial[name] = float(value)
+    start = np.array([initial[n] for n in names])
+    runs = {"count": 0}
+
+    def modelled(theta):
+        current = dict(model)
+        values = dict(zip(names, start * np.exp(theta), strict=True))
+        for name, value in values.items():
+            current = with_field(current, name, float(value), values)
+        return current
+
+    def response(current):
+        runs["count"] += 1
+        result = simulate(
+            current["plant"],
+            current["contact"],
+            current["law"],
+            excitation,
+            dt=spacing,
+            duration=spacing * (times.size - 1),
+            x0=x0,
+            v0=v0,
+        )
+        if result.status != "ok":
+            return None
+        displacement = np.asarray(result.displacement)
+        return displacement[:, dof] if displacement.ndim > 1 else displacement
+
+    def residuals(theta):
+        simulated = response(modelled(theta))
+        if simulated is None or simulated.size != data.size:
+            return np.full(data.size, 1e3)  # a failed run: far from the record
+        return (simulated - data) / scale
+
+    first = residuals(np.zeros(len(names)))
+    if np.all(first == 1e3):
+        raise ParameterError("the model's run from the starting values did not complete")
+    solution = scipy.optimize.least_squares(
+        residuals, np.zeros(len(names)), diff_step=1e-6, max_nfev=max_simulations
+    )
+    best = modelled(solution.x)
+    estimates = dict(zip(names, map(float, start * np.exp(solution.x)), strict=True))
+    # d r / d p = (d r / d theta) / p: standard errors of p from the log-parameter Jacobian
+    spread = _standard_errors(solution.jac, solution.fun) * np.abs(start * np.exp(solution.x))
+    # a field the response does not feel at all (a zero column) is undetermined, not exact
+    spread[np.linalg.norm(solution.jac, axis=0) == 0.0] = np.inf
+    simulated = response(best)
+    comparison = compare_time_history(
+        times, data, times, simulated, label=label, quantity=quantity, unit=unit
+    )
+    return TimeHistoryFit(
+        names=names,
+        initial=initial,
+        estimates=estimates,
+        standard_errors=dict(zip(names, map(float, spread), strict=True)),
+        model=(best["plant"], best["contact"], best["law"]),
+        comparison=comparison,
+        simulations=runs["count"],
+        message=str(solution.message),
+    )
+
+
+def _field_value(model: dict, name: str):
+    """The value of the field a grid key names, in the model."""
+    from ..analysis.study import _PATH
+
+    match = _PATH.match(name) if isinstance(name, str) else None
+    if match is None or match.group(1) is None:
+        raise ParameterError(
+            f"parameters: {name!r} is not a model field; name plant.<field>, "
+            "contact.<field> or law.<field> (contact[k]. / law[k]. for one of several)"
+        )
+    which, index, field = match.groups()
+    item = model[which]
+    if isinstance(item, (list, tuple)):
+        if index is None:
+            raise ParameterError(
+                f"parameters: {name!r}: the model has {len(item)} {which}s; name one, "
+                f"{which}[k].{field}"
+            )
+        if int(index) >= len(item):
+            raise ParameterError(f"parameters: {name!r}: the model has {len(item)} {which}s")
+        item = item[int(index)]
+    elif index is not None and int(index) > 0:
+        raise ParameterError(f"parameters: {name!r}: the model has one {which}")
+    if not hasattr(item, field):
+        raise ParameterError(f"parameters: {name!r}: {type(item).__name__} has no field {field!r}")
+    return getattr(item, field)
