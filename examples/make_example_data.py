@@ -216,10 +216,10 @@ def transmissibility_data(generator):
 
 def rig_record(generator):
     """A time record of the Coelho placeholder rig under case C (the study's gain, a
-    boundary layer of 1e-2 m/s), driven by a 1 N chirp through resonance: force, the normal force a load
-    cell reads and the displacement, 3 s at 1 kHz (its own seed). The normal force is
-    clipped at 0 after its noise (a load cell about zero reads negative), the displacement
-    quantised to 10 nm."""
+    boundary layer of 1e-2 m/s), driven by a 1 N chirp through resonance: force, the normal
+    force a load cell reads and the displacement, 3 s at 1 kHz (its own seed). The normal
+    force is clipped at 0 after its noise (a load cell about zero reads negative), the
+    displacement quantised to 10 nm."""
     generator = np.random.default_rng(2015)
     rig = Rig()
     step, duration = 1e-3, 3.0

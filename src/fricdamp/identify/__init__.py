@@ -8,13 +8,6 @@ the model driven by its own force, its normal force replayed with :func:`schedul
 :func:`fit_time_history` (model fields fitted to a record by simulating it).
 """
 
-from .time_domain import (
-    TimeHistoryComparison,
-    TimeHistoryFit,
-    compare_time_history,
-    fit_time_history,
-    schedule_from,
-)
 from .fits import (
     FreeDecayFit,
     FrictionLineFit,
@@ -38,6 +31,13 @@ from .frf import (
     transmissibility,
 )
 from .readers import Measurements, read_measurements, write_csv
+from .time_domain import (
+    TimeHistoryComparison,
+    TimeHistoryFit,
+    compare_time_history,
+    fit_time_history,
+    schedule_from,
+)
 
 __all__ = [
     "FirstHarmonic",
