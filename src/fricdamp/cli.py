@@ -817,6 +817,7 @@ def _compare_time_history(args, settings, data, columns, out: Path):
                 quantity=name,
                 unit=data.units[name],
                 label=settings.title or "fitted model",
+                window=task.window,
             )
             plant, contact, law = fitted.model
         result = fd.simulate(
@@ -844,6 +845,7 @@ def _compare_time_history(args, settings, data, columns, out: Path):
         label=settings.title or "model",
         quantity=name,
         unit=data.units[name],
+        window=task.window,
     )
     write_table(
         out / "comparison.csv",

@@ -810,6 +810,8 @@ class IdentifyConfig(_Section):
     #: starts at 0)
     x0: Real | list[Real] = 0.0
     v0: Real | list[Real] = 0.0
+    #: compare_time_history, time_history: only the samples in (start, stop), s
+    window: tuple[NonNegative, Positive] | None = None
     #: compare_time_history, time_history: the force's dof and the compared response's dof
     excitation_dof: Dof = 0
     dof: Dof = 0

@@ -145,6 +145,14 @@ def test_the_command_line_comparison_of_a_linear_record_against_its_closed_form(
     assert main(["identify", str(config), "--out", str(tmp_path / "stiffer"), "--quiet"]) == 0
     off = json.loads((tmp_path / "stiffer" / "summary.json").read_text())["estimates"]
     assert off["normalised_rms_error"] > 1e-2
+    # a window keeps its samples only
+    text = config.read_text().replace(
+        'file = "record.csv"', 'file = "record.csv"\nwindow = [1.0, 2.0]'
+    )
+    config.write_text(text)
+    assert main(["identify", str(config), "--out", str(tmp_path / "window"), "--quiet"]) == 0
+    table = np.loadtxt(tmp_path / "window" / "comparison.csv", delimiter=",", skiprows=1)
+    assert 1.0 <= table[0, 0] < 1.001 and 1.999 < table[-1, 0] <= 2.0
 
 
 def test_the_example_comparison_replays_the_rig_records_normal_force(tmp_path):

@@ -57,12 +57,15 @@ def compare_time_history(
     label: str = "",
     quantity: str = "displacement",
     unit: str = "m",
+    window: tuple[float, float] | None = None,
 ) -> TimeHistoryComparison:
     """Compare a measured time history with a simulated one (times in s, values in ``unit``).
 
     The simulated record is interpolated linearly onto the measured times inside its span
     (an exact simulation saved on the measured grid is used as it is); measured samples
-    outside it are left out. Refused: records of different lengths than their times,
+    outside it, or outside ``window`` = (start, stop) in s where given (a transient from an
+    unknown start left out, a saturated sensor's stretch), are left out. Refused: records
+    of different lengths than their times,
     times not strictly increasing, values that are not finite, fewer than two measured
     samples inside the simulated span, and a measured record that is identically zero
     (the normalised error would mean nothing).
@@ -79,10 +82,14 @@ def compare_time_history(
     # a rounding margin, so that a simulation saved on the measured grid covers its ends
     margin = 1e-9 * max(abs(sim_time[0]), abs(sim_time[-1]), sim_time[-1] - sim_time[0])
     inside = (time >= sim_time[0] - margin) & (time <= sim_time[-1] + margin)
+    where = f"the simulated span {sim_time[0]:g}-{sim_time[-1]:g} s"
+    if window is not None:
+        low, high = _window(window)
+        inside &= (time >= low) & (time <= high)
+        where += f" and the window {low:g}-{high:g} s"
     if inside.sum() < 2:
         raise ParameterError(
-            f"only {int(inside.sum())} measured samples lie inside the simulated span "
-            f"{sim_time[0]:g}-{sim_time[-1]:g} s; need 2"
+            f"only {int(inside.sum())} measured samples lie inside {where}; need 2"
         )
     t, data = time[inside], values[inside]
     model = np.interp(t, sim_time, sim_values)
@@ -106,6 +113,16 @@ def compare_time_history(
         correlation=correlation if spread > 0.0 else math.nan,
         max_error=float(np.max(np.abs(error))),
     )
+
+
+def _window(window) -> tuple[float, float]:
+    try:
+        low, high = (float(v) for v in window)
+    except (TypeError, ValueError):
+        raise ParameterError(f"window must be (start, stop) in s, got {window!r}") from None
+    if not (math.isfinite(low) and math.isfinite(high) and low < high):
+        raise ParameterError(f"window must be (start, stop) with start < stop, got {window!r}")
+    return low, high
 
 
 def uniform_spacing(name: str, time) -> float:
@@ -190,6 +207,7 @@ def fit_time_history(
     quantity: str = "displacement",
     unit: str = "m",
     label: str = "",
+    window: tuple[float, float] | None = None,
     max_simulations: int = 400,
 ) -> TimeHistoryFit:
     """Fit model fields to a measured record by simulating the record's run.
@@ -204,7 +222,8 @@ def fit_time_history(
     continuous in the parameters (stick-slip instants move with them), so the fit is local:
     start within the basin (a frequency-domain fit's values, say). Standard errors from the
     Jacobian at the optimum and the residual variance (the noise taken white: a correlated
-    noise makes them optimistic).
+    noise makes them optimistic). ``window`` = (start, stop), s: only the samples inside it
+    are fitted (the run still starts at t = 0).
     """
     import scipy.optimize
 
@@ -226,7 +245,15 @@ def fit_time_history(
     data = array_1d("measured", measured)
     if data.size != times.size:
         raise ParameterError(f"measured has {data.size} samples for {times.size} times")
-    scale = float(np.sqrt(np.mean(data**2)))
+    fitted = np.ones(times.size, dtype=bool)
+    if window is not None:
+        low, high = _window(window)
+        fitted = (times >= low) & (times <= high)
+        if fitted.sum() < 2:
+            raise ParameterError(
+                f"only {int(fitted.sum())} samples lie inside the window {low:g}-{high:g} s; need 2"
+            )
+    scale = float(np.sqrt(np.mean(data[fitted] ** 2)))
     if scale == 0.0:
         raise ParameterError("the measured record is zero throughout: nothing to fit")
     model = {"plant": plant, "contact": contact, "law": law}
@@ -269,8 +296,8 @@ def fit_time_history(
     def residuals(theta):
         simulated = response(modelled(theta))
         if simulated is None or simulated.size != data.size:
-            return np.full(data.size, 1e3)  # a failed run: far from the record
-        return (simulated - data) / scale
+            return np.full(int(fitted.sum()), 1e3)  # a failed run: far from the record
+        return (simulated[fitted] - data[fitted]) / scale
 
     first = residuals(np.zeros(len(names)))
     if np.all(first == 1e3):
@@ -286,7 +313,7 @@ def fit_time_history(
     spread[np.linalg.norm(solution.jac, axis=0) == 0.0] = np.inf
     simulated = response(best)
     comparison = compare_time_history(
-        times, data, times, simulated, label=label, quantity=quantity, unit=unit
+        times, data, times, simulated, label=label, quantity=quantity, unit=unit, window=window
     )
     return TimeHistoryFit(
         names=names,

@@ -125,3 +125,32 @@ def test_bad_fits_are_refused(change, message):
     } | change
     with pytest.raises(ParameterError, match=message):
         identify.fit_time_history(**arguments)
+
+
+def test_a_window_keeps_only_its_samples():
+    time = np.linspace(0.0, 2.0, 201)
+    measured = np.sin(time)
+    simulated = measured + np.where(time < 1.0, 0.5, 0.01)
+    comparison = identify.compare_time_history(time, measured, time, simulated, window=(1.0, 2.0))
+    assert comparison.time[0] == 1.0 and comparison.time[-1] == 2.0
+    assert comparison.rms_error == pytest.approx(0.01, rel=1e-12)
+    with pytest.raises(ParameterError, match="start < stop"):
+        identify.compare_time_history(time, measured, time, simulated, window=(1.0, 0.5))
+    with pytest.raises(ParameterError, match="inside the simulated span 0-2 s and the window"):
+        identify.compare_time_history(time, measured, time, simulated, window=(5.0, 6.0))
+
+
+def test_a_fit_leaves_out_a_corrupted_stretch_outside_its_window():
+    # the record's first 0.1 s saturated (clipped at a tenth of the peak): fitted whole the
+    # damping comes out wrong; with the window after it, exact
+    plant, contact, law, excitation, time, measured = _fit_arguments()
+    corrupted = np.array(measured)
+    early = time < 0.1
+    corrupted[early] = np.clip(corrupted[early], -0.1 * np.ptp(measured), 0.1 * np.ptp(measured))
+    start = fd.Oscillator(1.0, 2.5e4, 4.0)
+    arguments = (start, contact, law, excitation, time, corrupted, ["plant.damping"])
+    whole = identify.fit_time_history(*arguments)
+    windowed = identify.fit_time_history(*arguments, window=(0.1, 0.5))
+    assert windowed.estimates["plant.damping"] == pytest.approx(3.0, rel=1e-6)
+    assert abs(whole.estimates["plant.damping"] / 3.0 - 1.0) > 1e-3
+    assert windowed.comparison.time[0] == pytest.approx(0.1)
