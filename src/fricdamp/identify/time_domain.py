@@ -351,5 +351,17 @@ def _field_value(model: dict, name: str):
     elif index is not None and int(index) > 0:
         raise ParameterError(f"parameters: {name!r}: the model has one {which}")
     if not hasattr(item, field):
-        raise ParameterError(f"parameters: {name!r}: {type(item).__name__} has no field {field!r}")
+        hint = _FIELD_HINTS.get(field, "")
+        raise ParameterError(
+            f"parameters: {name!r}: {type(item).__name__} has no field {field!r}{hint}"
+        )
     return getattr(item, field)
+
+
+#: config keys that are not model fields, and the field that holds them
+_FIELD_HINTS = {
+    "inertia": "; a rotary joint's inertia is the oscillator's mass: name plant.mass",
+    "torsional_stiffness": "; a rotary joint's stiffness is plant.stiffness",
+    "torsional_damping": "; a rotary joint's damping is plant.damping",
+    "damping_ratio": "; fit plant.damping (N s/m), the model's own field",
+}

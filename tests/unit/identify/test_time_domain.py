@@ -105,6 +105,7 @@ def _fit_arguments():
         ({"parameters": ["plant.mass", "plant.mass"]}, "names a field twice"),
         ({"parameters": ["plant.colour"]}, "Oscillator has no field 'colour'"),
         ({"parameters": ["mass"]}, "'mass' is not a model field"),
+        ({"parameters": ["plant.inertia"]}, "inertia is the oscillator's mass: name plant.mass"),
         ({"parameters": ["contact[1].friction_coefficient"]}, "the model has one contact"),
         ({"plant": fd.Oscillator(1.0, 2.5e4, 0.0)}, "plant.damping starts at 0.0"),
         ({"time_shift": 0.25}, "starts at 0.25 s"),
