@@ -6,8 +6,9 @@ The data in examples/data are synthesised (see make_example_data.py): the true v
 in each file's header, so the printout shows how close each fit comes. The last step is the
 numerical-against-experimental overlay of Coelho et al. Fig. 8: the model identified from
 the N = 0 receptance and the Jenkins loop, simulated at constant normal force, against the
-"measured" receptances at N = 2 N and 10 N, with an error figure per curve; and the same
-model driven by a rig record's force and normal force against its displacement.
+"measured" receptances at N = 2 N and 10 N, with an error figure per curve; the contact fitted
+to both receptances by sweeping the model; and the model driven by a rig record's force and
+normal force against its displacement.
 """
 
 from __future__ import annotations
@@ -98,6 +99,31 @@ def main(out: Path) -> dict:
     results["comparison"] = {
         c.label: {"rms_error_db": c.rms_error_db, "peak_frequency_error": c.peak_frequency_error}
         for c in comparisons
+    }
+
+    # the contact fitted to both receptances at once by sweeping the model, from 20 % off
+    # (the Jenkins loop's values are the alternative start)
+    tests = [
+        identify.ReceptanceTest(
+            fd.laws.Passive(normal),
+            measured["omega"],
+            measured["receptance"],
+            force_amplitude=1.0,
+            label=f"N = {normal:g} N",
+        )
+        for normal in (2.0, 10.0)
+        for measured in [fd.read_measurements(DATA / f"receptance_N{normal:g}.csv")]
+    ]
+    model_fit = identify.fit_receptance_model(
+        plant,
+        fd.Jenkins(0.8 * loop.friction_coefficient, 1.2 * loop.tangential_stiffness),
+        tests,
+        ["contact.friction_coefficient", "contact.tangential_stiffness"],
+    )
+    model_fit.plot().savefig(out / "receptance_model_fit.png", dpi=110)
+    results["receptance_model_fit"] = {
+        name: {"estimate": model_fit.estimates[name], "error": model_fit.standard_errors[name]}
+        for name in model_fit.names
     }
     # ... and in the time domain: the rig record's force and normal force (replayed as a
     # schedule) drive the identified model; its displacement against the record's

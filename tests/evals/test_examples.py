@@ -45,6 +45,9 @@ def test_identification_example_recovers_the_synthesis_parameters(tmp_path):
     assert (tmp_path / "numerical_vs_experimental.png").stat().st_size > 1000
     # the rig record against the identified model: its noise (0.2 um of 31 um RMS) and the
     # identified parameters' errors, no misalignment (one sample late reads above 10 %)
+    for name, value in (("friction_coefficient", 0.2), ("tangential_stiffness", 5e4)):
+        fitted = results["receptance_model_fit"][f"contact.{name}"]
+        assert abs(fitted["estimate"] - value) < 4.0 * fitted["error"], name
     history = results["time_history_comparison"]
     assert 0.005 < history["normalised_rms_error"] < 0.06
     assert history["correlation"] > 0.998

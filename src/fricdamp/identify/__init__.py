@@ -5,7 +5,8 @@ Readers: :func:`read_measurements` (CSV with units, HDF5, UFF 58). Fits: :func:`
 FRFs from time records: :func:`stepped_sine`, :func:`h1`. Numerical against experimental:
 :func:`compare_receptance` (frequency domain), :func:`compare_time_history` (a record against
 the model driven by its own force, its normal force replayed with :func:`schedule_from`), and
-:func:`fit_time_history` (model fields fitted to a record by simulating it).
+:func:`fit_time_history` (model fields fitted to a record by simulating it);
+:func:`fit_receptance_model` fits them to measured receptances by sweeping the model.
 """
 
 from .fits import (
@@ -23,8 +24,11 @@ from .frf import (
     FrfEstimate,
     ReceptanceComparison,
     ReceptanceFit,
+    ReceptanceModelFit,
+    ReceptanceTest,
     TransmissibilityFit,
     compare_receptance,
+    fit_receptance_model,
     h1,
     receptance,
     stepped_sine,
@@ -48,11 +52,14 @@ __all__ = [
     "Measurements",
     "ReceptanceComparison",
     "ReceptanceFit",
+    "ReceptanceModelFit",
+    "ReceptanceTest",
     "TimeHistoryComparison",
     "TimeHistoryFit",
     "TransmissibilityFit",
     "compare_receptance",
     "compare_time_history",
+    "fit_receptance_model",
     "fit_time_history",
     "coulomb_viscous_decay",
     "free_decay",

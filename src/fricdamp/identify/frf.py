@@ -450,3 +450,154 @@ def compare_receptance(
             20.0 * np.log10(np.abs(model[i_model]) / np.abs(data[i_data]))
         ),
     )
+
+
+# --- model fields fitted to measured receptances -----------------------------------------------
+@dataclass(frozen=True)
+class ReceptanceTest:
+    """One measured receptance and how it was measured: the law that set the normal force
+    (a constant one: ``fd.laws.Passive(N)``), the harmonic force amplitude (N), the
+    frequencies (rad/s) and the complex receptance (m/N) there."""
+
+    law: object
+    omega: np.ndarray
+    receptance: np.ndarray
+    force_amplitude: float
+    label: str = ""
+
+    def __post_init__(self) -> None:
+        omega = array_1d("omega", self.omega, strictly_positive=True)
+        if np.any(np.diff(omega) <= 0):
+            raise ParameterError("omega must be strictly increasing")
+        values = np.asarray(self.receptance, dtype=complex).reshape(-1)
+        if values.size != omega.size:
+            raise ParameterError(
+                f"receptance has {values.size} values for {omega.size} frequencies"
+            )
+        bad = np.flatnonzero(~np.isfinite(values) | (values == 0))
+        if bad.size:
+            raise ParameterError(
+                f"receptance[{bad[0]}] is {values[bad[0]]}: a measured receptance is finite "
+                "and non-zero; leave the point out"
+            )
+        values.flags.writeable = False
+        object.__setattr__(self, "omega", omega)
+        object.__setattr__(self, "receptance", values)
+        object.__setattr__(
+            self, "force_amplitude", positive("force_amplitude", self.force_amplitude)
+        )
+
+
+@dataclass(frozen=True)
+class ReceptanceModelFit:
+    """Model fields fitted to measured receptances by sweeping the model. ``estimates`` and
+    ``standard_errors`` map each field (a grid key) to its value and standard error (inf:
+    the tests do not determine it); ``model`` is (plant, contact) with the estimates;
+    ``comparisons`` each test against the fitted model."""
+
+    names: tuple[str, ...]
+    initial: dict
+    estimates: dict
+    standard_errors: dict
+    model: tuple
+    comparisons: tuple
+    sweeps: int = unit("", "model sweeps the fit took (one per test and evaluation)")
+    message: str = unit("", "the optimiser's reason for stopping")
+
+    def plot(self, ax=None):
+        """Each test (points) against the fitted model (lines); returns the figure."""
+        from ..plotting import plot_comparisons
+
+        return plot_comparisons(self.comparisons, ax=ax)
+
+
+def fit_receptance_model(
+    plant, contact, tests, parameters, *, max_evaluations: int = 200, **sweep_options
+) -> ReceptanceModelFit:
+    """Fit model fields to measured receptances by sweeping the model at each test's
+    frequencies, normal force and force amplitude (``frequency_sweep``, in this process;
+    ``sweep_options`` such as ``steps_per_period`` go to it).
+
+    ``tests`` is a sequence of :class:`ReceptanceTest` (one per normal force, say: fitted
+    jointly); ``parameters`` names the fields (grid keys: ``plant.damping``,
+    ``contact.friction_coefficient``, ``contact.tangential_stiffness``, ...) fitted on their
+    logarithms from the model's values. The residuals are log(H_model / H_measured) at each
+    point, its real part (log magnitude ratio) and imaginary part (phase difference, rad):
+    every point weighs alike whatever its magnitude. Standard errors from the Jacobian and
+    the residual variance (inf for a field no test feels: a contact's stiffness at N = 0).
+    A model point without a periodic orbit, or whose solve failed, counts as far off.
+    """
+    from ..analysis.sweep import frequency_sweep
+    from ._fields import field_names, fit_fields
+
+    names = field_names(parameters)
+    laws = [n for n in names if isinstance(n, str) and n.startswith("law")]
+    if laws:
+        raise ParameterError(
+            f"parameters {laws}: fit_receptance_model fits plant and contact fields; each "
+            "test gives its own law"
+        )
+    tests = tuple(tests)
+    if not tests or not all(isinstance(t, ReceptanceTest) for t in tests):
+        raise ParameterError(
+            f"tests must be a non-empty sequence of fricdamp.identify.ReceptanceTest, got {tests!r}"
+        )
+    for key in ("jobs", "progress", "force_amplitude", "base_amplitude"):
+        if key in sweep_options:
+            raise ParameterError(
+                f"{key} is set by fit_receptance_model (each test's force amplitude, one "
+                "process, no progress display)"
+            )
+    size = 2 * sum(t.omega.size for t in tests)
+    counts = {"sweeps": 0}
+
+    def swept(current):
+        results = []
+        for test in tests:
+            counts["sweeps"] += 1
+            sweep = frequency_sweep(
+                current["plant"],
+                current["contact"],
+                test.law,
+                test.omega,
+                force_amplitude=test.force_amplitude,
+                jobs=1,
+                progress=False,
+                **sweep_options,
+            )
+            results.append(sweep)
+        return results
+
+    def residuals(current):
+        parts = []
+        for test, sweep in zip(tests, swept(current), strict=True):
+            model = np.where(sweep.converged, sweep.receptance, np.nan)
+            ratio = np.log(model / test.receptance)
+            if not np.all(np.isfinite(ratio)):
+                return None
+            parts += [ratio.real, np.angle(np.exp(1j * ratio.imag))]
+        return np.concatenate(parts)
+
+    model = {"plant": plant, "contact": contact, "law": None}
+    fields = fit_fields(model, names, residuals, size, max_evaluations)
+    best = fields.model
+    comparisons = tuple(
+        compare_receptance(
+            test.omega,
+            test.receptance,
+            sweep.omega,
+            sweep.receptance,
+            label=test.label or f"test {k + 1}",
+        )
+        for k, (test, sweep) in enumerate(zip(tests, swept(best), strict=True))
+    )
+    return ReceptanceModelFit(
+        names=names,
+        initial=fields.initial,
+        estimates=fields.estimates,
+        standard_errors=fields.standard_errors,
+        model=(best["plant"], best["contact"]),
+        comparisons=comparisons,
+        sweeps=counts["sweeps"],
+        message=fields.message,
+    )

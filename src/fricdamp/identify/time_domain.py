@@ -16,7 +16,7 @@ import numpy as np
 from .._records import unit as field_unit
 from .._validate import array_1d, increasing
 from ..errors import ParameterError
-from .fits import _standard_errors
+from ._fields import field_names, fit_fields
 
 #: how far a record's sample spacing may wander (relative) and still count as uniform
 UNIFORM_SPACING = 1e-6
@@ -225,16 +225,9 @@ def fit_time_history(
     noise makes them optimistic). ``window`` = (start, stop), s: only the samples inside it
     are fitted (the run still starts at t = 0).
     """
-    import scipy.optimize
-
-    from ..analysis.study import with_field
     from ..sim import simulate
 
-    names = tuple(parameters)
-    if not names:
-        raise ParameterError("parameters must name at least one field to fit")
-    if len(set(names)) != len(names):
-        raise ParameterError(f"parameters names a field twice: {list(names)}")
+    names = field_names(parameters)
     spacing = uniform_spacing("time", time)
     times = np.asarray(time, dtype=float).reshape(-1)
     if abs(times[0]) > UNIFORM_SPACING * spacing:
@@ -256,25 +249,7 @@ def fit_time_history(
     scale = float(np.sqrt(np.mean(data[fitted] ** 2)))
     if scale == 0.0:
         raise ParameterError("the measured record is zero throughout: nothing to fit")
-    model = {"plant": plant, "contact": contact, "law": law}
-    initial = {}
-    for name in names:
-        value = _field_value(model, name)
-        if not isinstance(value, (int, float)) or not math.isfinite(value) or value == 0.0:
-            raise ParameterError(
-                f"parameters: {name} starts at {value!r}; a fitted field starts at a finite, "
-                "non-zero number (the fit scales it, keeping its sign)"
-            )
-        initial[name] = float(value)
-    start = np.array([initial[n] for n in names])
     runs = {"count": 0}
-
-    def modelled(theta):
-        current = dict(model)
-        values = dict(zip(names, start * np.exp(theta), strict=True))
-        for name, value in values.items():
-            current = with_field(current, name, float(value), values)
-        return current
 
     def response(current):
         runs["count"] += 1
@@ -293,75 +268,26 @@ def fit_time_history(
         displacement = np.asarray(result.displacement)
         return displacement[:, dof] if displacement.ndim > 1 else displacement
 
-    def residuals(theta):
-        simulated = response(modelled(theta))
+    def residuals(current):
+        simulated = response(current)
         if simulated is None or simulated.size != data.size:
-            return np.full(int(fitted.sum()), 1e3)  # a failed run: far from the record
+            return None
         return (simulated[fitted] - data[fitted]) / scale
 
-    first = residuals(np.zeros(len(names)))
-    if np.all(first == 1e3):
-        raise ParameterError("the model's run from the starting values did not complete")
-    solution = scipy.optimize.least_squares(
-        residuals, np.zeros(len(names)), diff_step=1e-6, max_nfev=max_simulations
-    )
-    best = modelled(solution.x)
-    estimates = dict(zip(names, map(float, start * np.exp(solution.x)), strict=True))
-    # d r / d p = (d r / d theta) / p: standard errors of p from the log-parameter Jacobian
-    spread = _standard_errors(solution.jac, solution.fun) * np.abs(start * np.exp(solution.x))
-    # a field the response does not feel at all (a zero column) is undetermined, not exact
-    spread[np.linalg.norm(solution.jac, axis=0) == 0.0] = np.inf
+    model = {"plant": plant, "contact": contact, "law": law}
+    fields = fit_fields(model, names, residuals, int(fitted.sum()), max_simulations)
+    best = fields.model
     simulated = response(best)
     comparison = compare_time_history(
         times, data, times, simulated, label=label, quantity=quantity, unit=unit, window=window
     )
     return TimeHistoryFit(
         names=names,
-        initial=initial,
-        estimates=estimates,
-        standard_errors=dict(zip(names, map(float, spread), strict=True)),
+        initial=fields.initial,
+        estimates=fields.estimates,
+        standard_errors=fields.standard_errors,
         model=(best["plant"], best["contact"], best["law"]),
         comparison=comparison,
         simulations=runs["count"],
-        message=str(solution.message),
+        message=fields.message,
     )
-
-
-def _field_value(model: dict, name: str):
-    """The value of the field a grid key names, in the model."""
-    from ..analysis.study import _PATH
-
-    match = _PATH.match(name) if isinstance(name, str) else None
-    if match is None or match.group(1) is None:
-        raise ParameterError(
-            f"parameters: {name!r} is not a model field; name plant.<field>, "
-            "contact.<field> or law.<field> (contact[k]. / law[k]. for one of several)"
-        )
-    which, index, field = match.groups()
-    item = model[which]
-    if isinstance(item, (list, tuple)):
-        if index is None:
-            raise ParameterError(
-                f"parameters: {name!r}: the model has {len(item)} {which}s; name one, "
-                f"{which}[k].{field}"
-            )
-        if int(index) >= len(item):
-            raise ParameterError(f"parameters: {name!r}: the model has {len(item)} {which}s")
-        item = item[int(index)]
-    elif index is not None and int(index) > 0:
-        raise ParameterError(f"parameters: {name!r}: the model has one {which}")
-    if not hasattr(item, field):
-        hint = _FIELD_HINTS.get(field, "")
-        raise ParameterError(
-            f"parameters: {name!r}: {type(item).__name__} has no field {field!r}{hint}"
-        )
-    return getattr(item, field)
-
-
-#: config keys that are not model fields, and the field that holds them
-_FIELD_HINTS = {
-    "inertia": "; a rotary joint's inertia is the oscillator's mass: name plant.mass",
-    "torsional_stiffness": "; a rotary joint's stiffness is plant.stiffness",
-    "torsional_damping": "; a rotary joint's damping is plant.damping",
-    "damping_ratio": "; fit plant.damping (N s/m), the model's own field",
-}

@@ -1,0 +1,132 @@
+"""Model fields fitted by least squares on what the model computes (a simulated record, a
+swept receptance): the fields named as grid keys, fitted on their logarithms."""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..errors import ParameterError
+from .fits import _standard_errors
+
+#: the residual vector of a failed model evaluation (a run that did not complete): far
+#: from any record, so the optimiser steps back
+FAILED = 1e3
+
+
+@dataclass(frozen=True)
+class FittedFields:
+    """What fit_fields found: each field's start, estimate and standard error, the model
+    with the estimates, the optimiser's reason for stopping."""
+
+    initial: dict
+    estimates: dict
+    standard_errors: dict
+    model: dict
+    message: str
+
+
+def field_names(parameters) -> tuple[str, ...]:
+    """The fitted fields' names, checked: at least one, none twice."""
+    if isinstance(parameters, str):
+        raise ParameterError(f"parameters must be a list of field names, got {parameters!r}")
+    names = tuple(parameters)
+    if not names:
+        raise ParameterError("parameters must name at least one field to fit")
+    if len(set(names)) != len(names):
+        raise ParameterError(f"parameters names a field twice: {list(names)}")
+    return names
+
+
+def fit_fields(model: dict, names, residuals, size: int, max_evaluations: int) -> FittedFields:
+    """Least squares (scipy's trust-region reflective) on log(field / start) of each named
+    field of ``model`` ({"plant", "contact", "law", ...}); ``residuals(model)`` returns the
+    ``size`` weighted residuals of a model, or None where its evaluation failed. Standard
+    errors from the Jacobian at the optimum and the residual variance; inf for a field the
+    residuals do not feel at all."""
+    import scipy.optimize
+
+    from ..analysis.study import with_field
+
+    initial = {}
+    for name in names:
+        value = field_value(model, name)
+        if isinstance(value, bool) or not isinstance(value, (int, float)):
+            raise ParameterError(f"parameters: {name} is {value!r}, not a number to fit")
+        if not math.isfinite(value) or value == 0.0:
+            raise ParameterError(
+                f"parameters: {name} starts at {value!r}; a fitted field starts at a finite, "
+                "non-zero number (the fit scales it, keeping its sign)"
+            )
+        initial[name] = float(value)
+    start = np.array([initial[n] for n in names])
+
+    def modelled(theta):
+        values = dict(zip(names, map(float, start * np.exp(theta)), strict=True))
+        current = dict(model)
+        for name, value in values.items():
+            current = with_field(current, name, value, values)
+        return current
+
+    def weighted(theta):
+        values = residuals(modelled(theta))
+        return np.full(size, FAILED) if values is None else values
+
+    if residuals(modelled(np.zeros(len(names)))) is None:
+        raise ParameterError("the model's evaluation at the starting values failed")
+    solution = scipy.optimize.least_squares(
+        weighted, np.zeros(len(names)), diff_step=1e-6, max_nfev=max_evaluations
+    )
+    estimate = start * np.exp(solution.x)
+    # d r / d p = (d r / d theta) / p: standard errors of p from the log-field Jacobian
+    spread = _standard_errors(solution.jac, solution.fun) * np.abs(estimate)
+    spread[np.linalg.norm(solution.jac, axis=0) == 0.0] = np.inf
+    return FittedFields(
+        initial=initial,
+        estimates=dict(zip(names, map(float, estimate), strict=True)),
+        standard_errors=dict(zip(names, map(float, spread), strict=True)),
+        model=modelled(solution.x),
+        message=str(solution.message),
+    )
+
+
+def field_value(model: dict, name: str):
+    """The value of the field a grid key names, in the model."""
+    from ..analysis.study import _PATH
+
+    match = _PATH.match(name) if isinstance(name, str) else None
+    if match is None or match.group(1) is None:
+        raise ParameterError(
+            f"parameters: {name!r} is not a model field; name plant.<field>, "
+            "contact.<field> or law.<field> (contact[k]. / law[k]. for one of several)"
+        )
+    which, index, field = match.groups()
+    item = model[which]
+    if isinstance(item, (list, tuple)):
+        if index is None:
+            raise ParameterError(
+                f"parameters: {name!r}: the model has {len(item)} {which}s; name one, "
+                f"{which}[k].{field}"
+            )
+        if int(index) >= len(item):
+            raise ParameterError(f"parameters: {name!r}: the model has {len(item)} {which}s")
+        item = item[int(index)]
+    elif index is not None and int(index) > 0:
+        raise ParameterError(f"parameters: {name!r}: the model has one {which}")
+    if not hasattr(item, field):
+        hint = _FIELD_HINTS.get(field, "")
+        raise ParameterError(
+            f"parameters: {name!r}: {type(item).__name__} has no field {field!r}{hint}"
+        )
+    return getattr(item, field)
+
+
+#: config keys that are not model fields, and the field that holds them
+_FIELD_HINTS = {
+    "inertia": "; a rotary joint's inertia is the oscillator's mass: name plant.mass",
+    "torsional_stiffness": "; a rotary joint's stiffness is plant.stiffness",
+    "torsional_damping": "; a rotary joint's damping is plant.damping",
+    "damping_ratio": "; fit plant.damping (N s/m), the model's own field",
+}

@@ -1,0 +1,109 @@
+"""fit_receptance_model: model fields fitted to receptances by sweeping the model, against
+closed forms (the free and the stuck damper are linear) and the synthesised Fig. 8 tests."""
+
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+import fricdamp as fd
+from fricdamp import identify
+from fricdamp.errors import ParameterError
+
+DATA = Path(__file__).resolve().parents[2] / "examples" / "data"
+MASS, STIFFNESS, DAMPING, KT = 1.0, 2.5e4, 3.2, 5e4
+
+
+def _linear(omega, stiffness):
+    return 1.0 / (stiffness - MASS * omega**2 + 1j * DAMPING * omega)
+
+
+def test_the_free_and_the_stuck_damper_are_fitted_to_their_closed_forms():
+    wn = np.sqrt(STIFFNESS / MASS)
+    omega = wn * np.linspace(0.6, 2.2, 25)
+    free = identify.ReceptanceTest(fd.laws.Passive(0.0), omega, _linear(omega, STIFFNESS), 1.0)
+    fit = identify.fit_receptance_model(
+        fd.Oscillator(1.1 * MASS, 0.9 * STIFFNESS, 1.3 * DAMPING),
+        fd.Jenkins(0.2, KT),
+        [free],
+        ["plant.mass", "plant.stiffness", "plant.damping", "contact.tangential_stiffness"],
+    )
+    for name, value in (("mass", MASS), ("stiffness", STIFFNESS), ("damping", DAMPING)):
+        assert fit.estimates[f"plant.{name}"] == pytest.approx(value, rel=1e-6), name
+    # at N = 0 the contact carries no force: no test determines its stiffness
+    assert fit.standard_errors["contact.tangential_stiffness"] == np.inf
+    assert fit.comparisons[0].rms_error_db < 1e-6
+    # a normal force no excitation here can overcome: the contact always stuck, a spring kt
+    stuck = identify.ReceptanceTest(
+        fd.laws.Passive(1e5), omega, _linear(omega, STIFFNESS + KT), 1.0
+    )
+    fit = identify.fit_receptance_model(
+        fd.Oscillator(MASS, STIFFNESS, DAMPING),
+        fd.Jenkins(0.2, 0.7 * KT),
+        [stuck],
+        ["contact.tangential_stiffness", "contact.friction_coefficient"],
+    )
+    assert fit.estimates["contact.tangential_stiffness"] == pytest.approx(KT, rel=1e-6)
+    # ... nor its friction coefficient, which never acts
+    assert fit.standard_errors["contact.friction_coefficient"] == np.inf
+
+
+def test_the_synthesised_fig8_tests_are_fitted_jointly_within_their_standard_errors():
+    # the example receptances at N = 2 and 10 N (the placeholder rig, 1 % noise in magnitude
+    # and phase; true mu = 0.2, kt = 5e4), from a contact 20 % off
+    tests = []
+    for normal in (2.0, 10.0):
+        data = fd.read_measurements(DATA / f"receptance_N{normal:g}.csv")
+        tests.append(
+            identify.ReceptanceTest(
+                fd.laws.Passive(normal), data["omega"], data["receptance"], 1.0, f"N = {normal:g}"
+            )
+        )
+    fit = identify.fit_receptance_model(
+        fd.Oscillator.from_damping_ratio(1.0, 2.5e4, 0.01),
+        fd.Jenkins(0.16, 6e4),
+        tests,
+        ["contact.friction_coefficient", "contact.tangential_stiffness"],
+    )
+    for name, value in (("friction_coefficient", 0.2), ("tangential_stiffness", 5e4)):
+        error = fit.standard_errors[f"contact.{name}"]
+        assert 0.0 < error < 0.01 * value
+        assert abs(fit.estimates[f"contact.{name}"] - value) < 4.0 * error, name
+    assert [c.label for c in fit.comparisons] == ["N = 2", "N = 10"]
+    assert all(c.rms_error_db < 0.15 for c in fit.comparisons)  # the 1 % noise: 0.087 dB
+    assert fit.model[1].friction_coefficient == fit.estimates["contact.friction_coefficient"]
+
+
+@pytest.mark.parametrize(
+    "tests, parameters, options, message",
+    [
+        (None, ["law.normal_force"], {}, "fits plant and contact fields; each test gives"),
+        ([], ["plant.damping"], {}, "non-empty sequence of fricdamp.identify.ReceptanceTest"),
+        (None, ["plant.damping"], {"jobs": 2}, "jobs is set by fit_receptance_model"),
+        (None, "plant.damping", {}, "a list of field names"),
+    ],
+)
+def test_bad_receptance_fits_are_refused(tests, parameters, options, message):
+    omega = np.linspace(100.0, 200.0, 5)
+    test = identify.ReceptanceTest(fd.laws.Passive(0.0), omega, _linear(omega, STIFFNESS), 1.0)
+    with pytest.raises(ParameterError, match=message):
+        identify.fit_receptance_model(
+            fd.Oscillator(MASS, STIFFNESS, DAMPING),
+            fd.Jenkins(0.2, KT),
+            [test] if tests is None else tests,
+            parameters,
+            **options,
+        )
+
+
+@pytest.mark.parametrize(
+    "omega, receptance, message",
+    [
+        ([2.0, 1.0], [1.0, 1.0], "strictly increasing"),
+        ([1.0, 2.0], [1.0], "1 values for 2 frequencies"),
+        ([1.0, 2.0], [1.0, np.nan], r"receptance\[1\] is \(nan\+0j\)"),
+    ],
+)
+def test_bad_receptance_tests_are_refused(omega, receptance, message):
+    with pytest.raises(ParameterError, match=message):
+        identify.ReceptanceTest(fd.laws.Passive(0.0), omega, receptance, 1.0)
