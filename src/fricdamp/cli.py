@@ -626,13 +626,17 @@ def _identify(args) -> int:
 
     settings = configs.load(args.config, "identify")
     task = settings.identify
-    data_path = Path(task.file)
-    if not data_path.is_absolute():
-        data_path = Path(args.config).parent / data_path
     out = _run_folder(args, args.config)
-    data = read_measurements(data_path)
     columns = []
-    for choices in _FIT_COLUMNS[task.fit]:
+    if task.fit == "receptance_model":  # several files: [[identify.test]]
+        tests = _receptance_tests(args, task)
+        data_path = [str(Path(args.config).parent / test.file) for test in task.test]
+    else:
+        data_path = Path(task.file)
+        if not data_path.is_absolute():
+            data_path = Path(args.config).parent / data_path
+        data = read_measurements(data_path)
+    for choices in _FIT_COLUMNS.get(task.fit, ()):
         name = next((c for c in choices if c in data), None)
         if name is None:
             raise configs.ConfigError(
@@ -705,6 +709,20 @@ def _identify(args) -> int:
             "points_not_converged": float(np.sum(~sweep.converged)),
         }
         errors = {}
+    elif task.fit == "receptance_model":
+        try:
+            plant = settings.plant.build(Path(args.config).parent)
+            contacts = [item.build() for item in settings.contact]
+            contact = contacts[0] if len(contacts) == 1 else contacts
+            fit = identify.fit_receptance_model(
+                plant, contact, tests, task.parameters, steps_per_period=task.steps_per_period
+            )
+        except ParameterError as error:
+            raise configs.ConfigError(f"{args.config}: {error}") from None
+        estimates = dict(fit.estimates) | {
+            f"rms_error_db ({c.label})": c.rms_error_db for c in fit.comparisons
+        }
+        errors = dict(fit.standard_errors)
     elif task.fit == "time_history":
         fit = _compare_time_history(args, settings, data, columns, out)
         estimates = dict(fit.estimates)
@@ -750,7 +768,7 @@ def _identify(args) -> int:
     table = write_table(out / "estimates.csv", ["estimate", "value", "standard_error"], rows)
     summary = {
         "fit": task.fit,
-        "file": str(data_path),
+        "file": data_path if isinstance(data_path, list) else str(data_path),
         "estimates": estimates,
         "standard_errors": errors,
     }
@@ -770,6 +788,34 @@ def _identify(args) -> int:
     )
     _say(args, f"{out}/  report: {report}")
     return 0
+
+
+def _receptance_tests(args, task) -> list:
+    """The [[identify.test]] tables of fit = "receptance_model" as ReceptanceTests."""
+    from . import config as configs
+    from . import identify
+    from .identify import read_measurements
+    from .laws import Passive
+
+    tests = []
+    for k, table in enumerate(task.test, start=1):
+        path = Path(table.file)
+        if not path.is_absolute():
+            path = Path(args.config).parent / path
+        try:
+            data = read_measurements(path, required=("omega", "receptance"))
+            tests.append(
+                identify.ReceptanceTest(
+                    Passive(table.normal_force),
+                    data["omega"],
+                    data["receptance"],
+                    table.force_amplitude or task.force_amplitude,
+                    label=table.label or f"N = {table.normal_force:g} N",
+                )
+            )
+        except (OSError, ValueError) as error:
+            raise configs.ConfigError(f"{args.config}: [[identify.test]] {k}: {error}") from None
+    return tests
 
 
 def _compare_time_history(args, settings, data, columns, out: Path):

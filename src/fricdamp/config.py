@@ -779,6 +779,17 @@ class SimulateFile(_Model, _Grid):
         return self.grid is not None or self.record is not None
 
 
+class ReceptanceTestConfig(_Section):
+    """[[identify.test]] of fit = "receptance_model": a measured receptance file (relative
+    to the config; columns omega and receptance), the constant normal force it was measured
+    at (N) and its force amplitude (N; default identify.force_amplitude)."""
+
+    file: str
+    normal_force: NonNegative
+    force_amplitude: Positive | None = None
+    label: str = ""
+
+
 class IdentifyConfig(_Section):
     """[identify]: which fit, on which file (relative to the config), with its options."""
 
@@ -791,9 +802,14 @@ class IdentifyConfig(_Section):
         "compare_receptance",
         "compare_time_history",
         "time_history",
+        "receptance_model",
     ]
-    file: str
-    #: compare_receptance: the model ([plant], [contact], [law]) swept at this force, N
+    #: the measurement file (every fit but receptance_model, which takes [[identify.test]])
+    file: str | None = None
+    #: receptance_model: the measured receptances, fitted jointly
+    test: list[ReceptanceTestConfig] | None = None
+    #: compare_receptance, receptance_model: the model ([plant], [contact], [law]) swept at
+    #: this force, N
     force_amplitude: Positive | None = None
     #: compare_receptance: instead of a model, a force sweep saved earlier (a ``fricdamp
     #: sweep`` run's sweep.csv, relative to the config), read with FrequencySweep.load
@@ -803,7 +819,7 @@ class IdentifyConfig(_Section):
     intercept: bool = False
     exclude: list[tuple[Positive, Positive]] = Field(default_factory=list)
     band: tuple[NonNegative, Positive] | None = None
-    #: time_history: the model fields fitted to the record (grid keys: plant.damping,
+    #: time_history, receptance_model: the model fields fitted (grid keys: plant.damping,
     #: contact.friction_coefficient, ...), starting from the model sections' values
     parameters: list[str] | None = None
     #: compare_time_history, time_history: the model's start (per dof; the record's time
@@ -815,6 +831,32 @@ class IdentifyConfig(_Section):
     #: compare_time_history, time_history: the force's dof and the compared response's dof
     excitation_dof: Dof = 0
     dof: Dof = 0
+    #: receptance_model: the sweeps' steps (and law samples) per period
+    steps_per_period: Annotated[int, Field(ge=8, le=100_000)] = 100
+
+    @model_validator(mode="after")
+    def _files(self):
+        if self.fit == "receptance_model":
+            if self.test is None or not self.test or self.file is not None:
+                raise ValueError(
+                    "fit = 'receptance_model' takes its measurements as [[identify.test]] "
+                    "tables (file, normal_force), not identify.file"
+                )
+            missing = [
+                k + 1
+                for k, t in enumerate(self.test)
+                if t.force_amplitude is None and self.force_amplitude is None
+            ]
+            if missing:
+                raise ValueError(
+                    f"[[identify.test]] {missing[0]}: give its force_amplitude (N) or "
+                    "identify.force_amplitude"
+                )
+        elif self.file is None:
+            raise ValueError(f"fit = {self.fit!r} needs identify.file")
+        elif self.test is not None:
+            raise ValueError("[[identify.test]] tables are for fit = 'receptance_model'")
+        return self
 
 
 class IdentifyFile(_Section):
@@ -864,10 +906,18 @@ class IdentifyFile(_Section):
                     f"{self.identify.fit} simulates the model: it needs {', '.join(missing)} "
                     "(a law 'schedule' replays the record's normal force)"
                 )
-        if (self.identify.fit == "time_history") != (self.identify.parameters is not None):
+        elif self.identify.fit == "receptance_model":
+            missing = [n for n in ("plant", "contact") if n not in given]
+            if missing or "law" in given:
+                raise ValueError(
+                    "receptance_model sweeps [plant] and [contact] at each test's normal "
+                    "force: " + (f"give {', '.join(missing)}" if missing else "remove [law]")
+                )
+        fitting = self.identify.fit in ("time_history", "receptance_model")
+        if fitting != (self.identify.parameters is not None):
             raise ValueError(
-                "identify.parameters (the model fields to fit) is for fit = 'time_history', "
-                "which needs it"
+                "identify.parameters (the model fields to fit) is for fit = 'time_history' "
+                "and 'receptance_model', which need it"
             )
         return self
 

@@ -107,3 +107,57 @@ def test_bad_receptance_fits_are_refused(tests, parameters, options, message):
 def test_bad_receptance_tests_are_refused(omega, receptance, message):
     with pytest.raises(ParameterError, match=message):
         identify.ReceptanceTest(fd.laws.Passive(0.0), omega, receptance, 1.0)
+
+
+def test_the_command_line_fit_of_the_example_receptances(tmp_path, capsys):
+    import json
+
+    from fricdamp.cli import main
+
+    config = DATA.parent / "identify_receptance_model.toml"
+    out = tmp_path / "out"
+    assert main(["identify", str(config), "--out", str(out)]) == 0
+    printed = capsys.readouterr().out
+    summary = json.loads((out / "summary.json").read_text())
+    estimates, errors = summary["estimates"], summary["standard_errors"]
+    for name, value in (("friction_coefficient", 0.2), ("tangential_stiffness", 5e4)):
+        key = f"contact.{name}"
+        assert abs(estimates[key] - value) < 4.0 * errors[key], key
+        assert f"{key} = {estimates[key]:.6g} +- {errors[key]:.2g}" in printed
+    assert estimates["rms_error_db (N = 2 N)"] < 0.15
+    assert summary["file"] == [str(DATA / "receptance_N2.csv"), str(DATA / "receptance_N10.csv")]
+    assert (out / "fit.png").exists()
+
+
+@pytest.mark.parametrize(
+    "change, message",
+    [
+        (
+            ("normal_force = 10.0\n", 'normal_force = 10.0\n[law]\nname = "passive"\n'),
+            "remove [law]",
+        ),
+        (
+            ('fit = "receptance_model"', 'fit = "receptance_model"\nfile = "x.csv"'),
+            "not identify.file",
+        ),
+        (("force_amplitude = 1.0", "mass = 1.0"), "[[identify.test]] 1: give its force_amplitude"),
+        (
+            ('parameters = ["contact.friction_coefficient", "contact.tangential_stiffness"]', ""),
+            "identify.parameters (the model fields to fit) is for",
+        ),
+        (
+            ("data/receptance_N10.csv", "data/nothing.csv"),
+            "[[identify.test]] 2: no measurement file",
+        ),
+    ],
+)
+def test_bad_receptance_model_configs_are_refused(tmp_path, capsys, change, message):
+    from fricdamp.cli import main
+
+    text = (DATA.parent / "identify_receptance_model.toml").read_text()
+    assert change[0] in text
+    config = tmp_path / "bad.toml"
+    config.write_text(text.replace(change[0], change[1]).replace('"data/', f'"{DATA}/'))
+    assert main(["identify", str(config), "--out", str(tmp_path / "out"), "--quiet"]) == 2
+    error = capsys.readouterr().err
+    assert message in error, error
