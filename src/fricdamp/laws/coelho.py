@@ -218,7 +218,15 @@ class BoundaryLayer(SemiActiveLaw):
     """Case C: N = gain |P[u]| phi(u' / eta); gain in N/m (None, the default: case A's
     kt / (2 mu) of the driven Jenkins contact), eta in m/s (> 0). The paper gives neither:
     choose eta near the deformation rates of interest (the default, 1 m/s, is a
-    placeholder), and sweep the gain (fd.parameter_study)."""
+    placeholder), and sweep the gain (fd.parameter_study).
+
+    A boundary layer thin against the rates, sampled coarsely, makes the loop chatter (N
+    alternating sample to sample) and can make it chaotic: the Coelho study's placeholder rig
+    with eta = 1e-3 m/s sampled at 1 kHz (40 samples a period at omega_n) under a chirp
+    through resonance, where a 1e-9 change of mu grows to the response's size within about
+    a second; with eta = 1e-2 m/s the response moves by about 1e-9, sampled at 8 kHz by
+    1e-9 to 1e-6 (tests/unit/laws/test_coelho_laws.py). Fit such a loop to a record with
+    the record's normal force replayed (fricdamp.identify.schedule_from), not with the law."""
 
     gain: float | None = None
     eta: float = 1.0

@@ -1,5 +1,6 @@
 """Semi-active laws of Coelho et al. (cases A-D): energy per cycle, homogeneity, conditioning."""
 
+import dataclasses
 import math
 
 import numpy as np
@@ -267,3 +268,35 @@ def test_state_left_out_of_shooting_is_state_the_period_map_cannot_depend_on(law
     same = all(np.array_equal(a, b) for a, b in zip(ends[0], ends[1], strict=True))
     assert same is not remembered
     assert (4 in law.continuous_state) is remembered
+
+
+def test_a_thin_boundary_layer_sampled_coarsely_makes_the_loop_chaotic():
+    # the study's placeholder rig under a chirp through resonance, case C at the study's
+    # gain sampled at 1 kHz (40 samples a period at omega_n): two runs whose friction
+    # coefficients differ by 1e-9, their displacements compared
+    from fricdamp.studies.coelho2014 import Rig, laws
+
+    rig = Rig()
+    dt, steps = 1e-3, 1500
+    time = np.arange(steps + 1) * dt
+    wn = rig.natural_frequency
+    excitation = fd.ForceSeries(time, np.sin(0.5 * wn * time + 0.5 * wn * time**2))
+
+    def divergence(eta, sample_period):
+        runs = [
+            fd.simulate(
+                rig.plant,
+                fd.Jenkins(mu, rig.contact.tangential_stiffness),
+                dataclasses.replace(laws(rig, eta=eta)["case C"], sample_period=sample_period),
+                excitation,
+                dt=sample_period,
+                duration=steps * dt,
+            ).displacement
+            for mu in (0.2, 0.2 * (1 + 1e-9))
+        ]
+        return np.max(np.abs(runs[1] - runs[0])) / np.max(np.abs(runs[0]))
+
+    assert divergence(1e-3, dt) > 1e-2  # chatter: the perturbation grows to the response's size
+    assert divergence(1e-2, dt) < 1e-7  # a thicker layer: regular
+    # a controller eight times faster amplifies the perturbation (1.1e-6 here) but keeps it small
+    assert divergence(1e-3, dt / 8) < 1e-4
