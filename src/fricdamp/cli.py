@@ -834,12 +834,7 @@ def _compare_time_history(args, settings, data, columns, out: Path):
     time, response = columns
     name = "displacement" if "displacement" in data else "angle"
     try:
-        spacing = identify.time_domain.uniform_spacing("the record's time", time)
-        if abs(time[0]) > 1e-6 * spacing:
-            raise fd.ParameterError(
-                f"the record's time starts at {time[0]:g} s; the model starts at t = 0: "
-                "subtract the first time (every column of the record shifts alike)"
-            )
+        spacing = identify.time_domain.record_step(time, f"identify.file {task.file}")
         plant, contact, law = configs.build(settings, args.config)
         force_name = next((c for c in ("force", "torque") if c in data), None)
         excitation = (

@@ -142,6 +142,19 @@ def uniform_spacing(name: str, time) -> float:
     return spacing
 
 
+def record_step(time, what: str = "the record") -> float:
+    """The simulation step of a record replayed from t = 0 (s): its uniform sample interval;
+    refused where it is not uniform or does not start at 0."""
+    spacing = uniform_spacing("time", time)
+    start = float(np.asarray(time, dtype=float).reshape(-1)[0])
+    if abs(start) > UNIFORM_SPACING * spacing:
+        raise ParameterError(
+            f"{what} must start at t = 0 (the simulation's start); it starts at {start:g} s: "
+            "subtract its first time (every column of the record shifts alike)"
+        )
+    return spacing
+
+
 def schedule_from(time, normal_force, *, scale: float = 1.0):
     """A :class:`fricdamp.laws.Schedule` replaying a uniformly sampled normal-force record
     (time in s from 0, force in N): ``normal_force[k]`` held from ``time[k]``, the last value
@@ -149,13 +162,7 @@ def schedule_from(time, normal_force, *, scale: float = 1.0):
     clip them yourself if they are noise."""
     from ..laws import Schedule
 
-    spacing = uniform_spacing("time", time)
-    start = float(np.asarray(time, dtype=float).reshape(-1)[0])
-    if abs(start) > UNIFORM_SPACING * spacing:
-        raise ParameterError(
-            f"a normal-force record replayed as a schedule starts at t = 0 (the simulation's "
-            f"start), this one at {start:g} s; subtract its first time"
-        )
+    spacing = record_step(time, "a normal-force record replayed as a schedule")
     values = array_1d("normal_force", normal_force) * float(scale)
     if values.size != np.asarray(time).size:
         raise ParameterError(
@@ -228,13 +235,8 @@ def fit_time_history(
     from ..sim import simulate
 
     names = field_names(parameters)
-    spacing = uniform_spacing("time", time)
+    spacing = record_step(time)
     times = np.asarray(time, dtype=float).reshape(-1)
-    if abs(times[0]) > UNIFORM_SPACING * spacing:
-        raise ParameterError(
-            f"the record's time starts at {times[0]:g} s; the model starts at t = 0: subtract "
-            "the first time"
-        )
     data = array_1d("measured", measured)
     if data.size != times.size:
         raise ParameterError(f"measured has {data.size} samples for {times.size} times")

@@ -77,7 +77,7 @@ def test_a_schedule_from_a_record_holds_each_sample_over_its_interval():
             [1.0, 1.0, 1.0],
             "not uniformly sampled: interval 0 is 0.01 s against a mean of 0.015 s",
         ),
-        ([0.5, 0.51, 0.52], [1.0, 1.0, 1.0], "this one at 0.5 s; subtract its first time"),
+        ([0.5, 0.51, 0.52], [1.0, 1.0, 1.0], "it starts at 0.5 s: subtract its first time"),
         ([0.0, 0.01, 0.02], [1.0, -0.02, 1.0], r"normal_force\[1\] is -0.02 N"),
         ([0.0, 0.01, 0.02], [1.0, 1.0], "2 samples for 3 times"),
         ([0.0], [1.0], "at least two samples"),
