@@ -272,6 +272,16 @@ def check_options(**options) -> None:
         )
 
 
+def check_periodic(law) -> None:
+    """Refuse a law (or list of laws) whose state never repeats: no periodic steady state."""
+    for item in law if isinstance(law, (list, tuple)) else [law]:
+        if not getattr(item, "periodic", True):
+            raise ParameterError(
+                f"{type(item).__name__} is not periodic (a schedule plays its table once): "
+                "no periodic steady state; run fricdamp.simulate over the table instead"
+            )
+
+
 def steady_state(
     plant,
     contact,
@@ -395,6 +405,7 @@ def steady_state(
         fresh_monodromy=fresh_monodromy,
     )
     requested = solver
+    check_periodic(law)
     omega, force_phasor, base_phasor = _forcing(excitation)
     tolerance = float(tolerance)
     period = 2 * np.pi / omega

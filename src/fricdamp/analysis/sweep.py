@@ -25,7 +25,7 @@ from ..errors import ParameterError
 from ..models import BaseMotion, Harmonic
 from .metrics import cycle_metrics
 from .response import absolute_acceleration
-from .steady_state import check_options, steady_state
+from .steady_state import check_options, check_periodic, steady_state
 
 DIRECTIONS = ("up", "down", "both")
 #: where a sweep goes on after a frequency without a periodic orbit: from rest, or from the
@@ -791,6 +791,7 @@ def frequency_sweep(
     omegas = np.sort(array_1d("omegas", omegas, strictly_positive=True))
     if omegas.size == 0 or np.any(np.diff(omegas) == 0.0):
         raise ParameterError("omegas must hold at least one frequency, without repeats")
+    check_periodic(law)
     excitation, amplitude = excitation_of(force_amplitude, base_amplitude)
     if excitation == "force":
         force_amplitude = amplitude

@@ -78,6 +78,9 @@ class Law:
     sample_period: float | None = None
     #: a constant law (its command never changes) is sampled only at t = 0
     constant: bool = False
+    #: False for a law whose state never repeats (a schedule plays its table once): steady
+    #: states, sweeps and modes refuse it
+    periodic: bool = True
     #: indices of the state entries that vary continuously (shooting perturbs only these);
     #: None means all
     continuous_state: tuple[int, ...] | None = None
@@ -159,6 +162,7 @@ class Schedule(Law):
     values: np.ndarray
     sample_period: float | None = None
     kind = KIND_SCHEDULE
+    periodic = False
     continuous_state = ()  # the index and the table: nothing for shooting to perturb
 
     def __post_init__(self) -> None:

@@ -155,3 +155,12 @@ def test_a_fit_leaves_out_a_corrupted_stretch_outside_its_window():
     assert windowed.estimates["plant.damping"] == pytest.approx(3.0, rel=1e-6)
     assert abs(whole.estimates["plant.damping"] / 3.0 - 1.0) > 1e-3
     assert windowed.comparison.time[0] == pytest.approx(0.1)
+
+
+def test_a_schedule_has_no_periodic_steady_state():
+    law = fd.laws.Schedule(np.linspace(0.0, 5.0, 50), sample_period=1e-3)
+    plant, contact = fd.Oscillator(1.0, 2.5e4, 3.0), fd.Jenkins(0.2, 5e4)
+    with pytest.raises(ParameterError, match="Schedule is not periodic"):
+        fd.steady_state(plant, contact, law, fd.Harmonic(1.0, 150.0))
+    with pytest.raises(ParameterError, match="Schedule is not periodic"):
+        fd.frequency_sweep(plant, contact, [law], [150.0], force_amplitude=1.0, progress=False)
