@@ -161,3 +161,21 @@ def test_bad_receptance_model_configs_are_refused(tmp_path, capsys, change, mess
     assert main(["identify", str(config), "--out", str(tmp_path / "out"), "--quiet"]) == 2
     error = capsys.readouterr().err
     assert message in error, error
+
+
+def test_a_starting_model_without_steady_states_is_refused_with_the_frequencies():
+    # an undamped oscillator with the free damper has no periodic orbit at omega_n
+    omega = np.array([80.0, 100.0, 120.0])
+    plant = fd.Oscillator(1.0, 1e4, 0.0)
+    test = identify.ReceptanceTest(
+        fd.laws.Passive(0.0), omega, 1.0 / (1e4 - omega**2 + 1j * 0.1 * omega), 1.0, "free"
+    )
+    with pytest.raises(ParameterError, match="test free: the starting model has no periodic"):
+        identify.fit_receptance_model(
+            plant,
+            fd.Jenkins(0.2, KT),
+            [test],
+            ["plant.stiffness"],
+            max_periods=40,
+            stagnation_periods=10,
+        )

@@ -570,10 +570,19 @@ def fit_receptance_model(
 
     def residuals(current):
         parts = []
-        for test, sweep in zip(tests, swept(current), strict=True):
+        starting = counts["sweeps"] == 0
+        for k, (test, sweep) in enumerate(zip(tests, swept(current), strict=True)):
             model = np.where(sweep.converged, sweep.receptance, np.nan)
             ratio = np.log(model / test.receptance)
             if not np.all(np.isfinite(ratio)):
+                if starting:  # say why, rather than that the start failed
+                    missing = test.omega[~np.isfinite(ratio)]
+                    raise ParameterError(
+                        f"test {test.label or k + 1}: the starting model has no periodic "
+                        f"orbit (or its solve failed) at {missing.size} of its frequencies "
+                        f"(first {missing[0]:.6g} rad/s); a receptance fit needs steady "
+                        "states there: leave those frequencies out of the test"
+                    )
                 return None
             parts += [ratio.real, np.angle(np.exp(1j * ratio.imag))]
         return np.concatenate(parts)
