@@ -772,6 +772,11 @@ def _identify(args) -> int:
         "estimates": estimates,
         "standard_errors": errors,
     }
+    if hasattr(fit, "estimate_correlation"):  # a model fit: how its fields trade off
+        summary["estimate_correlation"] = {
+            a: dict(zip(fit.names, row, strict=True))
+            for a, row in zip(fit.names, fit.estimate_correlation, strict=True)
+        }
     write_json(out / "summary.json", summary)
     save_figure(fit.plot(), out, "fit")
     report = record.finish(summary, {"estimates": table})

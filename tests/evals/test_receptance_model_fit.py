@@ -125,6 +125,11 @@ def test_the_command_line_fit_of_the_example_receptances(tmp_path, capsys):
         assert abs(estimates[key] - value) < 4.0 * errors[key], key
         assert f"{key} = {estimates[key]:.6g} +- {errors[key]:.2g}" in printed
     assert estimates["rms_error_db (N = 2 N)"] < 0.15
+    matrix = summary["estimate_correlation"]
+    mu, kt = "contact.friction_coefficient", "contact.tangential_stiffness"
+    assert matrix[mu][mu] == pytest.approx(1.0)
+    assert matrix[mu][kt] == pytest.approx(matrix[kt][mu], abs=1e-12)
+    assert -1.0 < matrix[mu][kt] < 1.0
     assert summary["file"] == [str(DATA / "receptance_N2.csv"), str(DATA / "receptance_N10.csv")]
     assert (out / "fit.png").exists()
 

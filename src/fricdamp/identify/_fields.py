@@ -9,7 +9,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..errors import ParameterError
-from .fits import _standard_errors
+from .fits import UNDETERMINED, _standard_errors
 
 #: the residual vector of a failed model evaluation (a run that did not complete): far
 #: from any record, so the optimiser steps back
@@ -24,6 +24,7 @@ class FittedFields:
     initial: dict
     estimates: dict
     standard_errors: dict
+    estimate_correlation: np.ndarray
     model: dict
     message: str
 
@@ -87,9 +88,35 @@ def fit_fields(model: dict, names, residuals, size: int, max_evaluations: int) -
         initial=initial,
         estimates=dict(zip(names, map(float, estimate), strict=True)),
         standard_errors=dict(zip(names, map(float, spread), strict=True)),
+        estimate_correlation=estimate_correlation(solution.jac),
         model=modelled(solution.x),
         message=str(solution.message),
     )
+
+
+def estimate_correlation(jacobian) -> np.ndarray:
+    """The estimates' correlation matrix from a least-squares Jacobian (columns in the
+    fields' order): near +-1 where two fields trade off against each other; NaN in the row
+    and column of a field the residuals do not determine (its standard error inf)."""
+    jacobian = np.asarray(jacobian, dtype=float)
+    size = jacobian.shape[1]
+    result = np.full((size, size), np.nan)
+    norms = np.linalg.norm(jacobian, axis=0)
+    free = np.flatnonzero(norms > 0.0)
+    if free.size == 0:
+        return result
+    _, singular, rows = np.linalg.svd(jacobian[:, free] / norms[free], full_matrices=False)
+    determined = singular > UNDETERMINED * singular[0]
+    covariance = (rows[determined].T / singular[determined] ** 2) @ rows[determined]
+    spread = np.sqrt(np.diag(covariance))
+    known = np.ones(free.size, dtype=bool)
+    if not determined.all():
+        known = ~np.any(np.abs(rows[~determined]) > 1e-3, axis=0)
+    inner = covariance / np.outer(spread, spread)
+    inner[~known, :] = np.nan
+    inner[:, ~known] = np.nan
+    result[np.ix_(free, free)] = np.clip(inner, -1.0, 1.0)
+    return result
 
 
 def field_value(model: dict, name: str):

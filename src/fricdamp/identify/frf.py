@@ -499,6 +499,9 @@ class ReceptanceModelFit:
     initial: dict
     estimates: dict
     standard_errors: dict
+    #: the estimates' correlation matrix, rows and columns in ``names``' order (NaN for an
+    #: undetermined field)
+    estimate_correlation: np.ndarray
     model: tuple
     comparisons: tuple
     sweeps: int = unit("", "model sweeps the fit took (one per test and evaluation)")
@@ -605,6 +608,7 @@ def fit_receptance_model(
         initial=fields.initial,
         estimates=fields.estimates,
         standard_errors=fields.standard_errors,
+        estimate_correlation=fields.estimate_correlation,
         model=(best["plant"], best["contact"]),
         comparisons=comparisons,
         sweeps=counts["sweeps"],

@@ -189,6 +189,9 @@ class TimeHistoryFit:
     initial: dict
     estimates: dict
     standard_errors: dict
+    #: the estimates' correlation matrix, rows and columns in ``names``' order (NaN for an
+    #: undetermined field)
+    estimate_correlation: np.ndarray
     model: tuple
     comparison: TimeHistoryComparison
     simulations: int = field_unit("", "runs of the model the fit took")
@@ -288,6 +291,7 @@ def fit_time_history(
         initial=fields.initial,
         estimates=fields.estimates,
         standard_errors=fields.standard_errors,
+        estimate_correlation=fields.estimate_correlation,
         model=(best["plant"], best["contact"], best["law"]),
         comparison=comparison,
         simulations=runs["count"],

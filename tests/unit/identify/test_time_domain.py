@@ -164,3 +164,27 @@ def test_a_schedule_has_no_periodic_steady_state():
         fd.steady_state(plant, contact, law, fd.Harmonic(1.0, 150.0))
     with pytest.raises(ParameterError, match="Schedule is not periodic"):
         fd.frequency_sweep(plant, contact, [law], [150.0], force_amplitude=1.0, progress=False)
+
+
+def test_fields_that_enter_only_as_a_product_are_undetermined_but_their_product_is_fitted():
+    # mu and N act only as mu N: each is undetermined (inf, NaN correlations), their
+    # product exact; the plant's fields correlate among themselves, symmetric, unit diagonal
+    plant, contact, law, excitation, time, measured = _fit_arguments()
+    fit = identify.fit_time_history(
+        fd.Oscillator(1.05, 2.5e4, 3.5),  # the stiffness as in the record, not fitted
+        fd.Jenkins(0.18, 5e4),
+        fd.laws.Passive(2.3),
+        excitation,
+        time,
+        measured,
+        ["plant.mass", "plant.damping", "contact.friction_coefficient", "law.normal_force"],
+    )
+    product = fit.estimates["contact.friction_coefficient"] * fit.estimates["law.normal_force"]
+    assert product == pytest.approx(0.2 * 2.0, rel=1e-6)
+    assert fit.standard_errors["contact.friction_coefficient"] == np.inf
+    assert fit.standard_errors["law.normal_force"] == np.inf
+    matrix = fit.estimate_correlation
+    assert np.all(np.isnan(matrix[2:, :])) and np.all(np.isnan(matrix[:, 2:]))
+    np.testing.assert_allclose(matrix[:2, :2], matrix[:2, :2].T)
+    np.testing.assert_allclose(np.diag(matrix)[:2], 1.0)
+    assert abs(matrix[0, 1]) < 1.0
