@@ -18,8 +18,9 @@ FAILED = 1e3
 
 @dataclass(frozen=True)
 class FittedFields:
-    """What fit_fields found: each field's start, estimate and standard error, the model
-    with the estimates, the optimiser's reason for stopping."""
+    """What fit_fields found: each field's start, estimate and standard error, the
+    estimates' correlation matrix, the model with the estimates, the optimiser's reason for
+    stopping."""
 
     initial: dict
     estimates: dict
@@ -45,8 +46,8 @@ def fit_fields(model: dict, names, residuals, size: int, max_evaluations: int) -
     """Least squares (scipy's trust-region reflective) on log(field / start) of each named
     field of ``model`` ({"plant", "contact", "law", ...}); ``residuals(model)`` returns the
     ``size`` weighted residuals of a model, or None where its evaluation failed. Standard
-    errors from the Jacobian at the optimum and the residual variance; inf for a field the
-    residuals do not feel at all."""
+    errors and correlations from the Jacobian at the optimum and the residual variance;
+    inf (NaN) for a field the residuals do not determine."""
     import scipy.optimize
 
     from ..analysis.study import with_field
