@@ -15,7 +15,7 @@ import numpy as np
 
 from .._records import unit as field_unit
 from .._validate import array_1d, increasing
-from ..errors import ParameterError
+from ..errors import ParameterError, SimulationError
 from ._fields import field_names, fit_fields
 
 #: how far a record's sample spacing may wander (relative) and still count as uniform
@@ -230,7 +230,10 @@ def fit_time_history(
     ``contact[1].tangential_stiffness``, ``law.normal_force``, ...), so every estimate stays
     of its starting sign and each must start non-zero. The exact integrator's response is
     continuous in the parameters (stick-slip instants move with them), so the fit is local:
-    start within the basin (a frequency-domain fit's values, say). Standard errors from the
+    start within the basin (a frequency-domain fit's values, say). A control law in the loop
+    can make the response chaotic in its parameters (see
+    :class:`fricdamp.laws.BoundaryLayer`): replay the record's normal force
+    (:func:`schedule_from`) rather than simulating the law. Standard errors from the
     Jacobian at the optimum and the residual variance (the noise taken white: a correlated
     noise makes them optimistic). ``window`` = (start, stop), s: only the samples inside it
     are fitted (the run still starts at t = 0).
@@ -258,16 +261,19 @@ def fit_time_history(
 
     def response(current):
         runs["count"] += 1
-        result = simulate(
-            current["plant"],
-            current["contact"],
-            current["law"],
-            excitation,
-            dt=spacing,
-            duration=spacing * (times.size - 1),
-            x0=x0,
-            v0=v0,
-        )
+        try:
+            result = simulate(
+                current["plant"],
+                current["contact"],
+                current["law"],
+                excitation,
+                dt=spacing,
+                duration=spacing * (times.size - 1),
+                x0=x0,
+                v0=v0,
+            )
+        except SimulationError:
+            return None  # a failed evaluation: the optimiser steps back
         if result.status != "ok":
             return None
         displacement = np.asarray(result.displacement)
