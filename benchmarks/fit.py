@@ -7,8 +7,9 @@ A "measured" record of the Coulomb oscillator of the core-engine benchmark (m = 
 k = (2 pi)^2, c = 0.1, mu N = 0.5, force cos(pi t), from rest; the mass stops twice a
 cycle), --periods forcing periods sampled --samples times a period, with 0.5 % white noise;
 the damping and the slip force fitted from 30 % and 20 % off. Both fits are scipy's
-least_squares on the log of each field with the same finite-difference step (what
-fit_time_history does); fricdamp's evaluations run the exact integrator (fd.simulate), the
+least_squares on the log of each field, the Jacobian by forward differences of 1e-6 in
+the log (fit_time_history's own, scipy's 2-point scheme for the baseline: the same steps
+here); fricdamp's evaluations run the exact integrator (fd.simulate), the
 baseline's the scipy events reference of benchmarks/scipy_reference.py at rtol 1e-10
 (DOP853, restarted at each stop and release). Printed: each fit's time, evaluations and
 estimates (which must agree), and the ratio of the times, in this process.

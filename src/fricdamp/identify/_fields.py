@@ -11,6 +11,8 @@ import numpy as np
 from ..errors import ParameterError
 from .fits import UNDETERMINED, _standard_errors
 
+#: finite-difference step of the Jacobian, in log(field): a relative change of 1e-6
+STEP = 1e-6
 #: the residual vector of a failed model evaluation (a run that did not complete): far
 #: from any record, so the optimiser steps back
 FAILED = 1e3
@@ -72,14 +74,40 @@ def fit_fields(model: dict, names, residuals, size: int, max_evaluations: int) -
             current = with_field(current, name, value, values)
         return current
 
+    evaluated = {}  # the last evaluations, by log-field vector (None: failed)
+
+    def evaluate(theta):
+        key = theta.tobytes()
+        if key not in evaluated:
+            if len(evaluated) > 2 * len(names) + 4:
+                evaluated.clear()
+            evaluated[key] = residuals(modelled(theta))
+        return evaluated[key]
+
     def weighted(theta):
-        values = residuals(modelled(theta))
+        values = evaluate(np.asarray(theta, dtype=float))
         return np.full(size, FAILED) if values is None else values
 
-    if residuals(modelled(np.zeros(len(names)))) is None:
+    def jacobian(theta):
+        # forward differences; where the forward run fails, the backward one (a failed
+        # evaluation must not enter a derivative); a column neither side gives stays zero
+        theta = np.asarray(theta, dtype=float)
+        base = weighted(theta)
+        columns = np.zeros((size, theta.size))
+        for i in range(theta.size):
+            for step in (STEP, -STEP):
+                trial = theta.copy()
+                trial[i] += step
+                values = evaluate(trial)
+                if values is not None:
+                    columns[:, i] = (values - base) / step
+                    break
+        return columns
+
+    if evaluate(np.zeros(len(names))) is None:
         raise ParameterError("the model's evaluation at the starting values failed")
     solution = scipy.optimize.least_squares(
-        weighted, np.zeros(len(names)), diff_step=1e-6, max_nfev=max_evaluations
+        weighted, np.zeros(len(names)), jac=jacobian, max_nfev=max_evaluations
     )
     estimate = start * np.exp(solution.x)
     # d r / d p = (d r / d theta) / p: standard errors of p from the log-field Jacobian

@@ -188,3 +188,25 @@ def test_fields_that_enter_only_as_a_product_are_undetermined_but_their_product_
     np.testing.assert_allclose(matrix[:2, :2], matrix[:2, :2].T)
     np.testing.assert_allclose(np.diag(matrix)[:2], 1.0)
     assert abs(matrix[0, 1]) < 1.0
+
+
+def test_a_candidate_run_that_fails_does_not_end_the_fit(monkeypatch):
+    # the third run (a trial step) stops with a SimulationError, as a Zeno accumulation
+    # would: the fit steps back and still reaches the record's damping
+    import fricdamp.sim
+
+    plant, contact, law, excitation, time, measured = _fit_arguments()
+    original, calls = fricdamp.sim.simulate, {"count": 0}
+
+    def flaky(*args, **kwargs):
+        calls["count"] += 1
+        if calls["count"] == 3:
+            raise fd.SimulationError("too many stick-slip changes inside one step")
+        return original(*args, **kwargs)
+
+    monkeypatch.setattr(fricdamp.sim, "simulate", flaky)
+    fit = identify.fit_time_history(
+        fd.Oscillator(1.0, 2.5e4, 4.0), contact, law, excitation, time, measured, ["plant.damping"]
+    )
+    assert calls["count"] > 3
+    assert fit.estimates["plant.damping"] == pytest.approx(3.0, rel=1e-6)
