@@ -48,6 +48,40 @@ def test_the_free_and_the_stuck_damper_are_fitted_to_their_closed_forms():
     assert fit.standard_errors["contact.friction_coefficient"] == np.inf
 
 
+def test_a_transmissibility_fit_to_its_closed_form_and_what_it_cannot_tell():
+    # the free damper on a moving support: X / Y = (k + i c w) / (k - m w^2 + i c w)
+    wn = np.sqrt(STIFFNESS / MASS)
+    omega = wn * np.linspace(0.5, 2.0, 25)
+    closed = (STIFFNESS + 1j * DAMPING * omega) / (
+        STIFFNESS - MASS * omega**2 + 1j * DAMPING * omega
+    )
+    test = identify.TransmissibilityTest(fd.laws.Passive(0.0), omega, closed, 1e-3, "shaker")
+    fit = identify.fit_receptance_model(
+        fd.Oscillator(MASS, 0.9 * STIFFNESS, 1.3 * DAMPING),
+        fd.Jenkins(0.2, KT),
+        [test],
+        ["plant.stiffness", "plant.damping"],
+    )
+    assert fit.estimates["plant.stiffness"] == pytest.approx(STIFFNESS, rel=1e-6)
+    assert fit.estimates["plant.damping"] == pytest.approx(DAMPING, rel=1e-6)
+    assert fit.comparisons[0].label == "shaker" and fit.comparisons[0].rms_error_db < 1e-6
+    # a transmissibility depends on k / m and c / m only: m, k and c together are not
+    # determined (their common scale is free): the ratios come out, and the estimates'
+    # correlations say so (+1 to 1e-5; with data this clean the standard errors, which
+    # scale with the residuals, do not: the finite differences' noise, 1e-10 / 1e-6,
+    # hides the null direction from the singular-value test)
+    scaled = identify.fit_receptance_model(
+        fd.Oscillator(1.2 * MASS, 0.9 * STIFFNESS, 1.3 * DAMPING),
+        fd.Jenkins(0.2, KT),
+        [test],
+        ["plant.mass", "plant.stiffness", "plant.damping"],
+    )
+    mass = scaled.estimates["plant.mass"]
+    assert scaled.estimates["plant.stiffness"] / mass == pytest.approx(STIFFNESS / MASS, rel=1e-6)
+    assert scaled.estimates["plant.damping"] / mass == pytest.approx(DAMPING / MASS, rel=1e-6)
+    assert np.all(scaled.estimate_correlation > 1.0 - 1e-5)
+
+
 def test_the_synthesised_fig8_tests_are_fitted_jointly_within_their_standard_errors():
     # the example receptances at N = 2 and 10 N (the placeholder rig, 1 % noise in magnitude
     # and phase; true mu = 0.2, kt = 5e4), from a contact 20 % off
@@ -78,7 +112,7 @@ def test_the_synthesised_fig8_tests_are_fitted_jointly_within_their_standard_err
     "tests, parameters, options, message",
     [
         (None, ["law.normal_force"], {}, "fits plant and contact fields; each test gives"),
-        ([], ["plant.damping"], {}, "non-empty sequence of fricdamp.identify.ReceptanceTest"),
+        ([], ["plant.damping"], {}, "non-empty sequence of fricdamp.identify.ReceptanceTest or"),
         (None, ["plant.damping"], {"jobs": 2}, "jobs is set by fit_receptance_model"),
         (None, "plant.damping", {}, "a list of field names"),
     ],

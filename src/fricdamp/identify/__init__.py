@@ -6,7 +6,8 @@ FRFs from time records: :func:`stepped_sine`, :func:`h1`. Numerical against expe
 :func:`compare_receptance` (frequency domain), :func:`compare_time_history` (a record against
 the model driven by its own force, its normal force replayed with :func:`schedule_from`), and
 :func:`fit_time_history` (model fields fitted to a record by simulating it);
-:func:`fit_receptance_model` fits them to measured receptances by sweeping the model.
+:func:`fit_receptance_model` fits them to measured receptances or transmissibilities by
+sweeping the model.
 """
 
 from .fits import (
@@ -27,6 +28,7 @@ from .frf import (
     ReceptanceModelFit,
     ReceptanceTest,
     TransmissibilityFit,
+    TransmissibilityTest,
     compare_receptance,
     fit_receptance_model,
     h1,
@@ -57,6 +59,7 @@ __all__ = [
     "TimeHistoryComparison",
     "TimeHistoryFit",
     "TransmissibilityFit",
+    "TransmissibilityTest",
     "compare_receptance",
     "compare_time_history",
     "fit_receptance_model",

@@ -453,6 +453,26 @@ def compare_receptance(
 
 
 # --- model fields fitted to measured receptances -----------------------------------------------
+def _measured_frf(test, name: str, amplitude: str) -> None:
+    """Validate a test's frequencies and FRF in place (read-only arrays)."""
+    omega = array_1d("omega", test.omega, strictly_positive=True)
+    if np.any(np.diff(omega) <= 0):
+        raise ParameterError("omega must be strictly increasing")
+    values = np.asarray(getattr(test, name), dtype=complex).reshape(-1)
+    if values.size != omega.size:
+        raise ParameterError(f"{name} has {values.size} values for {omega.size} frequencies")
+    bad = np.flatnonzero(~np.isfinite(values) | (values == 0))
+    if bad.size:
+        raise ParameterError(
+            f"{name}[{bad[0]}] is {values[bad[0]]}: a measured {name} is finite and non-zero; "
+            "leave the point out"
+        )
+    values.flags.writeable = False
+    object.__setattr__(test, "omega", omega)
+    object.__setattr__(test, name, values)
+    object.__setattr__(test, amplitude, positive(amplitude, getattr(test, amplitude)))
+
+
 @dataclass(frozen=True)
 class ReceptanceTest:
     """One measured receptance and how it was measured: the law that set the normal force
@@ -466,26 +486,38 @@ class ReceptanceTest:
     label: str = ""
 
     def __post_init__(self) -> None:
-        omega = array_1d("omega", self.omega, strictly_positive=True)
-        if np.any(np.diff(omega) <= 0):
-            raise ParameterError("omega must be strictly increasing")
-        values = np.asarray(self.receptance, dtype=complex).reshape(-1)
-        if values.size != omega.size:
-            raise ParameterError(
-                f"receptance has {values.size} values for {omega.size} frequencies"
-            )
-        bad = np.flatnonzero(~np.isfinite(values) | (values == 0))
-        if bad.size:
-            raise ParameterError(
-                f"receptance[{bad[0]}] is {values[bad[0]]}: a measured receptance is finite "
-                "and non-zero; leave the point out"
-            )
-        values.flags.writeable = False
-        object.__setattr__(self, "omega", omega)
-        object.__setattr__(self, "receptance", values)
-        object.__setattr__(
-            self, "force_amplitude", positive("force_amplitude", self.force_amplitude)
-        )
+        _measured_frf(self, "receptance", "force_amplitude")
+
+    def sweep_arguments(self) -> dict:
+        """The excitation keyword of frequency_sweep for this test."""
+        return {"force_amplitude": self.force_amplitude}
+
+    @property
+    def measured(self) -> np.ndarray:
+        return self.receptance
+
+
+@dataclass(frozen=True)
+class TransmissibilityTest:
+    """One measured transmissibility X / Y (a shaker table moving the support by
+    ``base_amplitude``, m) at the law's normal force, frequencies in rad/s."""
+
+    law: object
+    omega: np.ndarray
+    transmissibility: np.ndarray
+    base_amplitude: float
+    label: str = ""
+
+    def __post_init__(self) -> None:
+        _measured_frf(self, "transmissibility", "base_amplitude")
+
+    def sweep_arguments(self) -> dict:
+        """The excitation keyword of frequency_sweep for this test."""
+        return {"base_amplitude": self.base_amplitude}
+
+    @property
+    def measured(self) -> np.ndarray:
+        return self.transmissibility
 
 
 @dataclass(frozen=True)
@@ -517,14 +549,16 @@ class ReceptanceModelFit:
 def fit_receptance_model(
     plant, contact, tests, parameters, *, max_evaluations: int = 200, **sweep_options
 ) -> ReceptanceModelFit:
-    """Fit model fields to measured receptances by sweeping the model at each test's
-    frequencies, normal force and force amplitude (``frequency_sweep``, in this process;
-    ``sweep_options`` such as ``steps_per_period`` go to it).
+    """Fit model fields to measured receptances (or transmissibilities) by sweeping the
+    model at each test's frequencies, normal force and force (or support motion) amplitude
+    (``frequency_sweep``, in this process; ``sweep_options`` such as ``steps_per_period`` go
+    to it).
 
-    ``tests`` is a sequence of :class:`ReceptanceTest` (one per normal force, say: fitted
-    jointly); ``parameters`` names the fields (grid keys: ``plant.damping``,
-    ``contact.friction_coefficient``, ``contact.tangential_stiffness``, ...) fitted on their
-    logarithms from the model's values. The residuals are log(H_model / H_measured) at each
+    ``tests`` is a sequence of :class:`ReceptanceTest` and :class:`TransmissibilityTest`
+    (one per normal force, say: fitted jointly); ``parameters`` names the fields (grid
+    keys: ``plant.damping``, ``contact.friction_coefficient``,
+    ``contact.tangential_stiffness``, ...) fitted on their logarithms from the model's
+    values. The residuals are log(H_model / H_measured) at each
     point, its real part (log magnitude ratio) and imaginary part (phase difference, rad):
     every point weighs alike whatever its magnitude. Standard errors from the Jacobian and
     the residual variance (inf for a field no test feels: a contact's stiffness at N = 0).
@@ -541,9 +575,10 @@ def fit_receptance_model(
             "test gives its own law"
         )
     tests = tuple(tests)
-    if not tests or not all(isinstance(t, ReceptanceTest) for t in tests):
+    if not tests or not all(isinstance(t, (ReceptanceTest, TransmissibilityTest)) for t in tests):
         raise ParameterError(
-            f"tests must be a non-empty sequence of fricdamp.identify.ReceptanceTest, got {tests!r}"
+            "tests must be a non-empty sequence of fricdamp.identify.ReceptanceTest or "
+            f"TransmissibilityTest, got {tests!r}"
         )
     for key in ("jobs", "progress", "force_amplitude", "base_amplitude"):
         if key in sweep_options:
@@ -563,9 +598,9 @@ def fit_receptance_model(
                 current["contact"],
                 test.law,
                 test.omega,
-                force_amplitude=test.force_amplitude,
                 jobs=1,
                 progress=False,
+                **test.sweep_arguments(),
                 **sweep_options,
             )
             results.append(sweep)
@@ -575,8 +610,8 @@ def fit_receptance_model(
         parts = []
         starting = counts["sweeps"] == 0
         for k, (test, sweep) in enumerate(zip(tests, swept(current), strict=True)):
-            model = np.where(sweep.converged, sweep.receptance, np.nan)
-            ratio = np.log(model / test.receptance)
+            model = np.where(sweep.converged, sweep.frequency_response, np.nan)
+            ratio = np.log(model / test.measured)
             if not np.all(np.isfinite(ratio)):
                 if starting:  # say why, rather than that the start failed
                     missing = test.omega[~np.isfinite(ratio)]
@@ -596,9 +631,9 @@ def fit_receptance_model(
     comparisons = tuple(
         compare_receptance(
             test.omega,
-            test.receptance,
+            test.measured,
             sweep.omega,
-            sweep.receptance,
+            sweep.frequency_response,
             label=test.label or f"test {k + 1}",
         )
         for k, (test, sweep) in enumerate(zip(tests, swept(best), strict=True))
