@@ -19,6 +19,20 @@ FAILED = 1e3
 
 
 @dataclass(frozen=True)
+class FieldEstimates:
+    """What a model fit found for its fields: their names (grid keys), start, estimate and
+    standard error in each field's own unit (inf: the data do not determine it), and the
+    estimates' correlation matrix, rows and columns in ``names``' order (NaN for an
+    undetermined field)."""
+
+    names: tuple[str, ...]
+    initial: dict
+    estimates: dict
+    standard_errors: dict
+    estimate_correlation: np.ndarray
+
+
+@dataclass(frozen=True)
 class FittedFields:
     """What fit_fields found: each field's start, estimate and standard error, the
     estimates' correlation matrix, the model with the estimates, the optimiser's reason for

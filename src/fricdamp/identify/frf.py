@@ -17,6 +17,7 @@ import scipy.signal
 from .._records import unit
 from .._validate import array_1d, positive
 from ..errors import ParameterError
+from ._fields import FieldEstimates, field_names, fit_fields
 from .fits import _pair, _standard_errors
 
 
@@ -521,19 +522,11 @@ class TransmissibilityTest:
 
 
 @dataclass(frozen=True)
-class ReceptanceModelFit:
-    """Model fields fitted to measured receptances by sweeping the model. ``estimates`` and
-    ``standard_errors`` map each field (a grid key) to its value and standard error (inf:
-    the tests do not determine it); ``model`` is (plant, contact) with the estimates;
-    ``comparisons`` each test against the fitted model."""
+class ReceptanceModelFit(FieldEstimates):
+    """Model fields fitted to measured receptances by sweeping the model: the fields'
+    estimates (see FieldEstimates), ``model`` = (plant, contact) with them, and
+    ``comparisons``, each test against the fitted model."""
 
-    names: tuple[str, ...]
-    initial: dict
-    estimates: dict
-    standard_errors: dict
-    #: the estimates' correlation matrix, rows and columns in ``names``' order (NaN for an
-    #: undetermined field)
-    estimate_correlation: np.ndarray
     model: tuple
     comparisons: tuple
     sweeps: int = unit("", "model sweeps the fit took (one per test and evaluation)")
@@ -565,7 +558,6 @@ def fit_receptance_model(
     A model point without a periodic orbit, or whose solve failed, counts as far off.
     """
     from ..analysis.sweep import frequency_sweep
-    from ._fields import field_names, fit_fields
 
     names = field_names(parameters)
     laws = [n for n in names if isinstance(n, str) and n.startswith("law")]

@@ -16,7 +16,7 @@ import numpy as np
 from .._records import unit as field_unit
 from .._validate import array_1d, increasing
 from ..errors import ParameterError, SimulationError
-from ._fields import field_names, fit_fields
+from ._fields import FieldEstimates, field_names, fit_fields
 
 #: how far a record's sample spacing may wander (relative) and still count as uniform
 UNIFORM_SPACING = 1e-6
@@ -178,20 +178,11 @@ def schedule_from(time, normal_force, *, scale: float = 1.0):
 
 
 @dataclass(frozen=True)
-class TimeHistoryFit:
-    """Model parameters fitted to a record by simulating it (least squares on the record's
-    samples). ``estimates`` and ``standard_errors`` map each fitted field (a grid key such
-    as ``contact.friction_coefficient``) to its value and standard error in its own unit
-    (inf: the record does not determine it); ``model`` is (plant, contact, law) with the
-    estimates; ``comparison`` the record against that model."""
+class TimeHistoryFit(FieldEstimates):
+    """Model fields fitted to a record by simulating it (least squares on the record's
+    samples): the fields' estimates (see FieldEstimates), ``model`` = (plant, contact, law)
+    with them, and ``comparison``, the record against that model."""
 
-    names: tuple[str, ...]
-    initial: dict
-    estimates: dict
-    standard_errors: dict
-    #: the estimates' correlation matrix, rows and columns in ``names``' order (NaN for an
-    #: undetermined field)
-    estimate_correlation: np.ndarray
     model: tuple
     comparison: TimeHistoryComparison
     simulations: int = field_unit("", "runs of the model the fit took")
