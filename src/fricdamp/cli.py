@@ -796,7 +796,8 @@ def _identify(args) -> int:
 
 
 def _receptance_tests(args, task) -> list:
-    """The [[identify.test]] tables of fit = "receptance_model" as ReceptanceTests."""
+    """The [[identify.test]] tables of fit = "receptance_model" as ReceptanceTests (or
+    TransmissibilityTests, where a table gives base_amplitude)."""
     from . import config as configs
     from . import identify
     from .identify import read_measurements
@@ -807,17 +808,27 @@ def _receptance_tests(args, task) -> list:
         path = Path(table.file)
         if not path.is_absolute():
             path = Path(args.config).parent / path
+        label = table.label or f"N = {table.normal_force:g} N"
         try:
-            data = read_measurements(path, required=("omega", "receptance"))
-            tests.append(
-                identify.ReceptanceTest(
+            if table.base_amplitude is not None:  # a shaker table: X / Y
+                data = read_measurements(path, required=("omega", "transmissibility"))
+                test = identify.TransmissibilityTest(
+                    Passive(table.normal_force),
+                    data["omega"],
+                    data["transmissibility"],
+                    table.base_amplitude,
+                    label=label,
+                )
+            else:
+                data = read_measurements(path, required=("omega", "receptance"))
+                test = identify.ReceptanceTest(
                     Passive(table.normal_force),
                     data["omega"],
                     data["receptance"],
                     table.force_amplitude or task.force_amplitude,
-                    label=table.label or f"N = {table.normal_force:g} N",
+                    label=label,
                 )
-            )
+            tests.append(test)
         except (OSError, ValueError) as error:
             raise configs.ConfigError(f"{args.config}: [[identify.test]] {k}: {error}") from None
     return tests

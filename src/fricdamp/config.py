@@ -782,12 +782,24 @@ class SimulateFile(_Model, _Grid):
 class ReceptanceTestConfig(_Section):
     """[[identify.test]] of fit = "receptance_model": a measured receptance file (relative
     to the config; columns omega and receptance), the constant normal force it was measured
-    at (N) and its force amplitude (N; default identify.force_amplitude)."""
+    at (N) and its force amplitude (N; default identify.force_amplitude); or, with
+    ``base_amplitude`` (m, a shaker table's support motion), a transmissibility file
+    (columns omega and transmissibility)."""
 
     file: str
     normal_force: NonNegative
     force_amplitude: Positive | None = None
+    base_amplitude: Positive | None = None
     label: str = ""
+
+    @model_validator(mode="after")
+    def _one_excitation(self):
+        if self.force_amplitude is not None and self.base_amplitude is not None:
+            raise ValueError(
+                "give force_amplitude (a receptance) or base_amplitude (a transmissibility), "
+                "not both"
+            )
+        return self
 
 
 class IdentifyConfig(_Section):
@@ -845,12 +857,15 @@ class IdentifyConfig(_Section):
             missing = [
                 k + 1
                 for k, t in enumerate(self.test)
-                if t.force_amplitude is None and self.force_amplitude is None
+                if t.force_amplitude is None
+                and t.base_amplitude is None
+                and self.force_amplitude is None
             ]
             if missing:
                 raise ValueError(
                     f"[[identify.test]] {missing[0]}: give its force_amplitude (N) or "
-                    "identify.force_amplitude"
+                    "identify.force_amplitude (or its base_amplitude, m, for a "
+                    "transmissibility)"
                 )
         elif self.file is None:
             raise ValueError(f"fit = {self.fit!r} needs identify.file")

@@ -218,3 +218,39 @@ def test_a_starting_model_without_steady_states_is_refused_with_the_frequencies(
             max_periods=40,
             stagnation_periods=10,
         )
+
+
+def test_the_command_line_fits_a_shaker_tables_transmissibility(tmp_path):
+    # the example shaker-table file (the frame of examples/transmissibility.py, brace free,
+    # 1 % noise; true k = 1.579e5 N/m, c = 2 zeta sqrt(k m) = 502.6 N s/m with m known)
+    import json
+
+    from fricdamp.cli import main
+
+    config = tmp_path / "shaker.toml"
+    config.write_text(
+        f"""[identify]
+fit = "receptance_model"
+parameters = ["plant.stiffness", "plant.damping"]
+[[identify.test]]
+file = "{DATA / "transmissibility.csv"}"
+normal_force = 0.0
+base_amplitude = 5e-3
+[plant]
+type = "oscillator"
+mass = 1000.0
+stiffness = 1.4e5
+damping = 700.0
+[contact]
+type = "jenkins"
+friction_coefficient = 0.3
+tangential_stiffness = 3.158e5
+"""
+    )
+    out = tmp_path / "out"
+    assert main(["identify", str(config), "--out", str(out), "--quiet"]) == 0
+    summary = json.loads((out / "summary.json").read_text())
+    for name, value in (("stiffness", 1.579e5), ("damping", 2 * 0.02 * np.sqrt(1.579e8))):
+        key = f"plant.{name}"
+        error = summary["standard_errors"][key]
+        assert abs(summary["estimates"][key] - value) < 4.0 * error < 0.02 * value, key
