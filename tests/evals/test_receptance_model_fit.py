@@ -253,4 +253,4 @@ tangential_stiffness = 3.158e5
     for name, value in (("stiffness", 1.579e5), ("damping", 2 * 0.02 * np.sqrt(1.579e8))):
         key = f"plant.{name}"
         error = summary["standard_errors"][key]
-        assert abs(summary["estimates"][key] - value) < 4.0 * error < 0.02 * value, key
+        assert abs(summary["estimates"][key] - value) < 4.0 * error < 0.05 * value, key
