@@ -14,7 +14,9 @@ NUMBER = re.compile(r"^[-+]?(\d+\.?\d*|\.\d+)([eE][-+]?\d+)?$")
 def _examples():
     """(code, printed) for each ```python block followed by a plain ``` block."""
     text = README.read_text()
-    pairs = re.findall(r"```python\n(.*?)```\s*\n```\n(.*?)```", text, re.S)
+    # a block's code holds no fence: a python block without an output block is skipped,
+    # not run together with the prose and the next block up to that one's output
+    pairs = re.findall(r"```python\n((?:(?!```).)*?)```\s*\n```\n(.*?)```", text, re.S)
     assert len(pairs) >= 2, "the README's examples were not found"
     return pairs
 
