@@ -777,6 +777,9 @@ def _identify(args) -> int:
             a: dict(zip(fit.names, row, strict=True))
             for a, row in zip(fit.names, fit.estimate_correlation, strict=True)
         }
+        # the config again with the fitted values: its model sections are the fitted model
+        resolved = configs.resolved(settings, Path(args.config).parent)
+        write_config(out / "fitted.toml", configs.with_estimates(resolved, fit.estimates))
     write_json(out / "summary.json", summary)
     save_figure(fit.plot(), out, "fit")
     report = record.finish(summary, {"estimates": table})

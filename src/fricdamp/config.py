@@ -8,6 +8,7 @@ was expected. ``examples/*.toml`` shows every section.
 
 from __future__ import annotations
 
+import copy
 import inspect
 import math
 import re
@@ -1036,6 +1037,46 @@ def resolved(config, folder: str | Path | None = None) -> dict:
         return value
 
     return clean(config.model_dump())
+
+
+#: a fitted model field (fricdamp.identify's grid keys) in a config's own terms
+_FIELD = re.compile(r"^(plant|contact|law)(?:\[(\d+)\])?\.([A-Za-z_]\w*)$")
+#: the config key of each plant model field, per plant type
+_PLANT_KEYS = {
+    "oscillator": {"mass": "mass", "stiffness": "stiffness", "damping": "damping"},
+    "rotary": {
+        "mass": "inertia",
+        "stiffness": "torsional_stiffness",
+        "damping": "torsional_damping",
+    },
+}
+
+
+def with_estimates(resolved_config: dict, estimates: dict) -> dict:
+    """A resolved config (see :func:`resolved`) with fitted model fields (grid keys ->
+    values) written into its model sections, in the config's own keys (a rotary joint's
+    mass is its inertia; a fitted damping replaces a damping_ratio): the fitted model, to
+    paste into a sweep or simulate config."""
+    config = copy.deepcopy(resolved_config)
+    for name, value in estimates.items():
+        match = _FIELD.match(name)
+        if match is None:
+            raise ParameterError(f"{name!r} is not a model field of a config")
+        which, index, field = match.groups()
+        k = int(index or 0)
+        if which == "plant":
+            plant = config["plant"]
+            keys = _PLANT_KEYS.get(plant["type"], {})
+            if field not in keys:
+                raise ParameterError(f"{name}: a {plant['type']} plant has no config key for it")
+            if field == "damping":
+                plant.pop("damping_ratio", None)
+            plant[keys[field]] = float(value)
+        elif which == "contact":
+            config["contact"][k][field] = float(value)
+        else:
+            config["law"][k].setdefault("parameters", {})[field] = float(value)
+    return config
 
 
 def _absolute(name, folder):

@@ -166,6 +166,16 @@ def test_the_command_line_fit_of_the_example_receptances(tmp_path, capsys):
     assert -1.0 < matrix[mu][kt] < 1.0
     assert summary["file"] == [str(DATA / "receptance_N2.csv"), str(DATA / "receptance_N10.csv")]
     assert (out / "fit.png").exists()
+    # fitted.toml: the config with the estimates, which fits again to where it starts
+    fitted = config.read_text()
+    text = (out / "fitted.toml").read_text()
+    assert f"friction_coefficient = {estimates['contact.friction_coefficient']!r}" in text
+    assert "friction_coefficient = 0.16" in fitted  # the example's own start is untouched
+    again = tmp_path / "again"
+    assert main(["identify", str(out / "fitted.toml"), "--out", str(again), "--quiet"]) == 0
+    refit = json.loads((again / "summary.json").read_text())["estimates"]
+    for key in ("contact.friction_coefficient", "contact.tangential_stiffness"):
+        assert refit[key] == pytest.approx(estimates[key], rel=1e-6)
 
 
 @pytest.mark.parametrize(

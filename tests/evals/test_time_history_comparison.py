@@ -296,6 +296,18 @@ def test_the_command_line_fit_of_the_rig_record(tmp_path, capsys):
     fitted = fd.SimulationResult.load(out / "timeseries.npz")
     table = np.loadtxt(out / "comparison.csv", delimiter=",", skiprows=1)
     np.testing.assert_allclose(table[:, 2], fitted.displacement, rtol=0, atol=1e-18)
+    # fitted.toml: the config with the estimates in its model sections
+    from fricdamp import config as configs
+
+    again = configs.load(out / "fitted.toml", "identify")
+    plant, contact, _ = configs.build(again, out / "fitted.toml")
+    assert (plant.mass, plant.stiffness, plant.damping) == (
+        estimates["plant.mass"],
+        estimates["plant.stiffness"],
+        estimates["plant.damping"],
+    )
+    assert contact.friction_coefficient == estimates["contact.friction_coefficient"]
+    assert contact.tangential_stiffness == estimates["contact.tangential_stiffness"]
 
 
 def test_simulate_with_a_force_record_is_the_python_apis_force_series(tmp_path):

@@ -52,3 +52,39 @@ def test_unknown_study_is_refused():
     with pytest.raises(SystemExit) as info:
         main(["reproduce", "nobody2099"])
     assert info.value.code == 2
+
+
+def test_fitted_values_are_written_in_a_configs_own_keys():
+    from fricdamp.config import with_estimates
+    from fricdamp.errors import ParameterError
+
+    resolved = {
+        "plant": {"type": "rotary", "inertia": 0.03, "torsional_stiffness": 9.0},
+        "contact": [{"type": "coulomb", "friction_coefficient": 3e-3}],
+        "law": [{"name": "passive", "parameters": {"normal_force": 10.0}}],
+    }
+    fitted = with_estimates(
+        resolved,
+        {
+            "plant.mass": 0.0342,
+            "plant.damping": 0.12,
+            "contact.friction_coefficient": 3.3e-3,
+            "law.normal_force": 12.0,
+        },
+    )
+    assert fitted["plant"] == {
+        "type": "rotary",
+        "inertia": 0.0342,
+        "torsional_stiffness": 9.0,
+        "torsional_damping": 0.12,
+    }
+    assert fitted["contact"][0]["friction_coefficient"] == 3.3e-3
+    assert fitted["law"][0]["parameters"]["normal_force"] == 12.0
+    assert resolved["plant"]["inertia"] == 0.03  # the input left as it was
+    ratio = with_estimates(
+        {"plant": {"type": "oscillator", "mass": 1.0, "stiffness": 4.0, "damping_ratio": 0.1}},
+        {"plant.damping": 0.5},
+    )
+    assert ratio["plant"] == {"type": "oscillator", "mass": 1.0, "stiffness": 4.0, "damping": 0.5}
+    with pytest.raises(ParameterError, match="a chain plant has no config key"):
+        with_estimates({"plant": {"type": "chain"}}, {"plant.mass": 1.0})
