@@ -3,6 +3,7 @@ swept receptance): the fields named as grid keys, fitted on their logarithms."""
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from dataclasses import dataclass
 
@@ -33,17 +34,16 @@ class FieldEstimates:
 
 
 @dataclass(frozen=True)
-class FittedFields:
-    """What fit_fields found: each field's start, estimate and standard error, the
-    estimates' correlation matrix, the model with the estimates, the optimiser's reason for
-    stopping."""
+class FittedFields(FieldEstimates):
+    """What fit_fields found: the field estimates, the model with them, the optimiser's
+    reason for stopping."""
 
-    initial: dict
-    estimates: dict
-    standard_errors: dict
-    estimate_correlation: np.ndarray
     model: dict
     message: str
+
+    def field_estimates(self) -> dict:
+        """The FieldEstimates part, as keywords for a fit's result record."""
+        return {f.name: getattr(self, f.name) for f in dataclasses.fields(FieldEstimates)}
 
 
 def field_names(parameters) -> tuple[str, ...]:
@@ -128,6 +128,7 @@ def fit_fields(model: dict, names, residuals, size: int, max_evaluations: int) -
     spread = _standard_errors(solution.jac, solution.fun) * np.abs(estimate)
     spread[np.linalg.norm(solution.jac, axis=0) == 0.0] = np.inf
     return FittedFields(
+        names=tuple(names),
         initial=initial,
         estimates=dict(zip(names, map(float, estimate), strict=True)),
         standard_errors=dict(zip(names, map(float, spread), strict=True)),

@@ -631,11 +631,7 @@ def fit_receptance_model(
         for k, (test, sweep) in enumerate(zip(tests, swept(best), strict=True))
     )
     return ReceptanceModelFit(
-        names=names,
-        initial=fields.initial,
-        estimates=fields.estimates,
-        standard_errors=fields.standard_errors,
-        estimate_correlation=fields.estimate_correlation,
+        **fields.field_estimates(),
         model=(best["plant"], best["contact"]),
         comparisons=comparisons,
         sweeps=counts["sweeps"],

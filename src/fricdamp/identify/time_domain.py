@@ -284,11 +284,7 @@ def fit_time_history(
         times, data, times, simulated, label=label, quantity=quantity, unit=unit, window=window
     )
     return TimeHistoryFit(
-        names=names,
-        initial=fields.initial,
-        estimates=fields.estimates,
-        standard_errors=fields.standard_errors,
-        estimate_correlation=fields.estimate_correlation,
+        **fields.field_estimates(),
         model=(best["plant"], best["contact"], best["law"]),
         comparison=comparison,
         simulations=runs["count"],
