@@ -148,6 +148,43 @@ def main(out: Path) -> dict:
         "normalised_rms_error": history.normalised_rms_error,
         "correlation": history.correlation,
     }
+    # ... and the identified model fitted to both rig records at once, each run with its own
+    # normal force: the case C record's replayed, the clamped run's constant 5 N (a dead
+    # weight, known exactly: it pins the damping the load cell's noise biases)
+    clamped = fd.read_measurements(DATA / "rig_record_clamped.csv")
+    records = [
+        identify.TimeHistoryTest(
+            identify.schedule_from(record["time"], record["normal_force"]),
+            fd.ForceSeries(record["time"], record["force"]),
+            record["time"],
+            record["displacement"],
+            label="case C",
+        ),
+        identify.TimeHistoryTest(
+            fd.laws.Passive(5.0),
+            fd.ForceSeries(clamped["time"], clamped["force"]),
+            clamped["time"],
+            clamped["displacement"],
+            label="clamped at 5 N",
+        ),
+    ]
+    joint = identify.fit_time_history_model(
+        plant,
+        damper,
+        records,
+        [
+            "plant.mass",
+            "plant.stiffness",
+            "plant.damping",
+            "contact.friction_coefficient",
+            "contact.tangential_stiffness",
+        ],
+    )
+    joint.plot().savefig(out / "time_history_model_fit.png", dpi=110)
+    results["time_history_model_fit"] = {
+        name: {"estimate": joint.estimates[name], "error": joint.standard_errors[name]}
+        for name in joint.names
+    } | {f"normalised_rms_error ({c.label})": c.normalised_rms_error for c in joint.comparisons}
     (out / "identification.json").write_text(json.dumps(results, indent=2))
     return results
 

@@ -2,7 +2,8 @@
 
 Every file is SYNTHESISED with fricdamp's simulator plus noise and quantisation (no rig was
 measured); each says so in its header. Run ``python examples/make_example_data.py`` to make
-them again (seeded, so the files come out the same).
+them again (seeded, so the files come out the same, to the rounding of the simulator that
+made them: solver changes since have moved some values by 1e-13 to 1e-9).
 """
 
 from __future__ import annotations
@@ -257,6 +258,41 @@ def rig_record(generator):
     )
 
 
+def rig_record_clamped(generator):
+    """A second rig record: the same placeholder rig clamped at a constant 5 N (a dead
+    weight: no load cell), driven by a 2 N chirp through resonance; force and displacement,
+    3 s at 1 kHz (its own seed)."""
+    generator = np.random.default_rng(2016)
+    rig = Rig()
+    step, duration = 1e-3, 3.0
+    time = np.arange(0.0, duration + step / 2, step)
+    wn = rig.natural_frequency
+    start, stop = 0.5 * wn, 2.0 * wn
+    force = np.round(2.0 * np.sin(start * time + 0.5 * (stop - start) / duration * time**2), 5)
+    result = fd.simulate(
+        rig.plant,
+        rig.contact,
+        fd.laws.Passive(5.0),
+        fd.ForceSeries(time, force),
+        dt=step,
+        duration=duration,
+    )
+    displacement = result.displacement + generator.normal(0.0, 2e-7, time.size)
+    write_csv(
+        DATA / "rig_record_clamped.csv",
+        {"time": time, "force": force, "displacement": np.round(displacement / 1e-8) * 1e-8},
+        {"time": "s", "force": "N", "displacement": "m"},
+        [
+            LABEL,
+            f"Coelho placeholder rig m = {rig.mass:g} kg, k = {rig.stiffness:g} N/m, zeta = "
+            f"{rig.damping_ratio:g}, Jenkins mu = {rig.friction_coefficient:g}, kt = "
+            f"{rig.contact.tangential_stiffness:g} N/m; a constant normal force of 5 N",
+            "chirp force 2 N, 0.5-2 omega_n over 3 s; displacement noise 0.2 um, quantised "
+            "to 10 nm",
+        ],
+    )
+
+
 def main() -> None:
     DATA.mkdir(exist_ok=True)
     generator = np.random.default_rng(2014)
@@ -269,6 +305,7 @@ def main() -> None:
         ground_record,
         transmissibility_data,
         rig_record,
+        rig_record_clamped,
     ):
         make(generator)
         print(f"wrote {make.__name__}")

@@ -631,6 +631,9 @@ def _identify(args) -> int:
     if task.fit == "receptance_model":  # several files: [[identify.test]]
         tests = _receptance_tests(args, task)
         data_path = [str(Path(args.config).parent / test.file) for test in task.test]
+    elif task.fit == "time_history_model":
+        tests, quantity, quantity_unit = _time_history_tests(args, task)
+        data_path = [str(Path(args.config).parent / test.file) for test in task.test]
     else:
         data_path = Path(task.file)
         if not data_path.is_absolute():
@@ -709,20 +712,31 @@ def _identify(args) -> int:
             "points_not_converged": float(np.sum(~sweep.converged)),
         }
         errors = {}
-    elif task.fit == "receptance_model":
+    elif task.fit in ("receptance_model", "time_history_model"):
         try:
             plant = settings.plant.build(Path(args.config).parent)
             contacts = [item.build() for item in settings.contact]
             contact = contacts[0] if len(contacts) == 1 else contacts
-            fit = identify.fit_receptance_model(
-                plant, contact, tests, task.parameters, steps_per_period=task.steps_per_period
-            )
+            if task.fit == "receptance_model":
+                fit = identify.fit_receptance_model(
+                    plant, contact, tests, task.parameters, steps_per_period=task.steps_per_period
+                )
+            else:
+                fit = identify.fit_time_history_model(
+                    plant, contact, tests, task.parameters, quantity=quantity, unit=quantity_unit
+                )
         except ParameterError as error:
             raise configs.ConfigError(f"{args.config}: {error}") from None
-        estimates = dict(fit.estimates) | {
-            f"rms_error_db ({c.label})": c.rms_error_db for c in fit.comparisons
-        }
         errors = dict(fit.standard_errors)
+        if task.fit == "receptance_model":
+            estimates = dict(fit.estimates) | {
+                f"rms_error_db ({c.label})": c.rms_error_db for c in fit.comparisons
+            }
+        else:
+            estimates = dict(fit.estimates) | {
+                f"normalised_rms_error ({c.label})": c.normalised_rms_error for c in fit.comparisons
+            }
+            _write_record_comparisons(out / "comparison.csv", fit.comparisons, quantity_unit)
     elif task.fit == "time_history":
         fit = _compare_time_history(args, settings, data, columns, out)
         estimates = dict(fit.estimates)
@@ -835,6 +849,82 @@ def _receptance_tests(args, task) -> list:
         except (OSError, ValueError) as error:
             raise configs.ConfigError(f"{args.config}: [[identify.test]] {k}: {error}") from None
     return tests
+
+
+def _write_record_comparisons(path: Path, comparisons, unit: str) -> None:
+    """A joint time-domain fit's comparisons as one table, a row per sample."""
+    from .runs import write_table
+
+    rows = [
+        [c.label, t, a, b]
+        for c in comparisons
+        for t, a, b in zip(c.time, c.measured, c.simulated, strict=True)
+    ]
+    write_table(path, ["record", "time_s", f"measured_{unit}", f"simulated_{unit}"], rows)
+
+
+def _time_history_tests(args, task) -> tuple[list, str, str]:
+    """The [[identify.test]] tables of fit = "time_history_model" as TimeHistoryTests (a
+    constant normal force, or the file's normal_force column replayed), with the response's
+    name and unit (one for every record)."""
+    import fricdamp as fd
+
+    from . import config as configs
+    from . import identify
+    from .identify import read_measurements
+    from .laws import Passive
+
+    tests, kinds = [], set()
+    for k, table in enumerate(task.test, start=1):
+        path = Path(table.file)
+        if not path.is_absolute():
+            path = Path(args.config).parent / path
+        where = f"{args.config}: [[identify.test]] {k} ({table.file})"
+        try:
+            data = read_measurements(path, required=("time",))
+            name = next((c for c in ("displacement", "angle") if c in data), None)
+            if name is None:
+                raise ValueError(f"it has no column displacement or angle: {list(data.columns)}")
+            kinds.add((name, data.units[name]))
+            time = data["time"]
+            if table.normal_force is not None:
+                law = Passive(table.normal_force)
+            elif "normal_force" in data:
+                law = identify.schedule_from(time, data["normal_force"])
+            else:
+                raise ValueError(
+                    "give its normal_force (N), or a normal_force column to replay: it has "
+                    f"{list(data.columns)}"
+                )
+            force_name = next((c for c in ("force", "torque") if c in data), None)
+            excitation = (
+                None
+                if force_name is None
+                else fd.ForceSeries(time, data[force_name], dof=task.excitation_dof)
+            )
+            tests.append(
+                identify.TimeHistoryTest(
+                    law,
+                    excitation,
+                    time,
+                    data[name],
+                    dof=task.dof,
+                    x0=table.x0,
+                    v0=table.v0,
+                    window=table.window,
+                    noise=table.noise,
+                    label=table.label or Path(table.file).stem,
+                )
+            )
+        except (OSError, ValueError) as error:  # a ParameterError is a ValueError
+            raise configs.ConfigError(f"{where}: {error}") from None
+    if len(kinds) > 1:
+        raise configs.ConfigError(
+            f"{args.config}: the records measure different things ({sorted(kinds)}); a joint "
+            "fit compares one quantity in one unit"
+        )
+    (quantity, quantity_unit), *_ = kinds
+    return tests, quantity, quantity_unit
 
 
 def _compare_time_history(args, settings, data, columns, out: Path):

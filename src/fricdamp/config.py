@@ -780,17 +780,25 @@ class SimulateFile(_Model, _Grid):
         return self.grid is not None or self.record is not None
 
 
-class ReceptanceTestConfig(_Section):
-    """[[identify.test]] of fit = "receptance_model": a measured receptance file (relative
-    to the config; columns omega and receptance), the constant normal force it was measured
-    at (N) and its force amplitude (N; default identify.force_amplitude); or, with
-    ``base_amplitude`` (m, a shaker table's support motion), a transmissibility file
-    (columns omega and transmissibility)."""
+class IdentifyTestConfig(_Section):
+    """[[identify.test]]: one measurement of a joint model fit, its file relative to the
+    config. fit = "receptance_model": a receptance file (columns omega and receptance), the
+    constant normal force it was measured at (N) and its force amplitude (N; default
+    identify.force_amplitude); or, with ``base_amplitude`` (m, a shaker table's support
+    motion), a transmissibility file (columns omega and transmissibility). fit =
+    "time_history_model": a record (columns time from 0, force or torque, displacement or
+    angle) at a constant ``normal_force`` (N), or without it its own normal_force column
+    replayed; the model's start x0, v0, the fitted window (s) and the record's noise (its
+    standard deviation; give every test's or none)."""
 
     file: str
-    normal_force: NonNegative
+    normal_force: NonNegative | None = None
     force_amplitude: Positive | None = None
     base_amplitude: Positive | None = None
+    x0: Real | list[Real] = 0.0
+    v0: Real | list[Real] = 0.0
+    window: tuple[NonNegative, Positive] | None = None
+    noise: Positive | None = None
     label: str = ""
 
     @model_validator(mode="after")
@@ -801,6 +809,18 @@ class ReceptanceTestConfig(_Section):
                 "not both"
             )
         return self
+
+
+#: [[identify.test]] keys that only one of the joint fits takes
+_TEST_KEYS = {
+    "receptance_model": ("x0", "v0", "window", "noise"),
+    "time_history_model": ("force_amplitude", "base_amplitude"),
+}
+
+
+def _default(section: _Section, key: str) -> bool:
+    """Whether a section's key holds its default (a resolved config writes defaults out)."""
+    return getattr(section, key) == type(section).model_fields[key].default
 
 
 class IdentifyConfig(_Section):
@@ -816,11 +836,12 @@ class IdentifyConfig(_Section):
         "compare_time_history",
         "time_history",
         "receptance_model",
+        "time_history_model",
     ]
-    #: the measurement file (every fit but receptance_model, which takes [[identify.test]])
+    #: the measurement file (every fit but the joint ones, which take [[identify.test]])
     file: str | None = None
-    #: receptance_model: the measured receptances, fitted jointly
-    test: list[ReceptanceTestConfig] | None = None
+    #: receptance_model, time_history_model: the measurements, fitted jointly
+    test: list[IdentifyTestConfig] | None = None
     #: compare_receptance, receptance_model: the model ([plant], [contact], [law]) swept at
     #: this force, N
     force_amplitude: Positive | None = None
@@ -832,7 +853,7 @@ class IdentifyConfig(_Section):
     intercept: bool = False
     exclude: list[tuple[Positive, Positive]] = Field(default_factory=list)
     band: tuple[NonNegative, Positive] | None = None
-    #: time_history, receptance_model: the model fields fitted (grid keys: plant.damping,
+    #: time_history and the joint fits: the model fields fitted (grid keys: plant.damping,
     #: contact.friction_coefficient, ...), starting from the model sections' values
     parameters: list[str] | None = None
     #: compare_time_history, time_history: the model's start (per dof; the record's time
@@ -841,7 +862,8 @@ class IdentifyConfig(_Section):
     v0: Real | list[Real] = 0.0
     #: compare_time_history, time_history: only the samples in (start, stop), s
     window: tuple[NonNegative, Positive] | None = None
-    #: compare_time_history, time_history: the force's dof and the compared response's dof
+    #: compare_time_history, time_history, time_history_model: the force's dof and the
+    #: compared response's dof
     excitation_dof: Dof = 0
     dof: Dof = 0
     #: receptance_model: the sweeps' steps (and law samples) per period
@@ -849,12 +871,37 @@ class IdentifyConfig(_Section):
 
     @model_validator(mode="after")
     def _files(self):
-        if self.fit == "receptance_model":
+        if self.fit in _TEST_KEYS:
             if self.test is None or not self.test or self.file is not None:
                 raise ValueError(
-                    "fit = 'receptance_model' takes its measurements as [[identify.test]] "
-                    "tables (file, normal_force), not identify.file"
+                    f"fit = {self.fit!r} takes its measurements as [[identify.test]] "
+                    "tables (file, ...), not identify.file"
                 )
+            for k, test in enumerate(self.test, start=1):
+                given = [key for key in _TEST_KEYS[self.fit] if not _default(test, key)]
+                if given:
+                    raise ValueError(
+                        f"[[identify.test]] {k}: {', '.join(given)} is not for fit = {self.fit!r}"
+                    )
+            if self.fit == "receptance_model" and any(t.normal_force is None for t in self.test):
+                k = next(k for k, t in enumerate(self.test, start=1) if t.normal_force is None)
+                raise ValueError(
+                    f"[[identify.test]] {k}: give the normal_force (N) it was measured at"
+                )
+            if self.fit == "time_history_model":
+                shared = [k for k in ("x0", "v0", "window") if not _default(self, k)]
+                if shared:
+                    raise ValueError(
+                        f"identify.{shared[0]}: time_history_model takes it per "
+                        "[[identify.test]] (each record its own start and window)"
+                    )
+                noises = [t.noise is None for t in self.test]
+                if any(noises) and not all(noises):
+                    raise ValueError(
+                        "[[identify.test]]: give every test's noise or none (one noise "
+                        "level in every record)"
+                    )
+                return self
             missing = [
                 k + 1
                 for k, t in enumerate(self.test)
@@ -871,7 +918,9 @@ class IdentifyConfig(_Section):
         elif self.file is None:
             raise ValueError(f"fit = {self.fit!r} needs identify.file")
         elif self.test is not None:
-            raise ValueError("[[identify.test]] tables are for fit = 'receptance_model'")
+            raise ValueError(
+                "[[identify.test]] tables are for fit = 'receptance_model' and 'time_history_model'"
+            )
         return self
 
 
@@ -922,18 +971,18 @@ class IdentifyFile(_Section):
                     f"{self.identify.fit} simulates the model: it needs {', '.join(missing)} "
                     "(a law 'schedule' replays the record's normal force)"
                 )
-        elif self.identify.fit == "receptance_model":
+        elif self.identify.fit in _TEST_KEYS:
             missing = [n for n in ("plant", "contact") if n not in given]
             if missing or "law" in given:
                 raise ValueError(
-                    "receptance_model sweeps [plant] and [contact] at each test's normal "
+                    f"{self.identify.fit} runs [plant] and [contact] at each test's normal "
                     "force: " + (f"give {', '.join(missing)}" if missing else "remove [law]")
                 )
-        fitting = self.identify.fit in ("time_history", "receptance_model")
+        fitting = self.identify.fit in ("time_history", *_TEST_KEYS)
         if fitting != (self.identify.parameters is not None):
             raise ValueError(
-                "identify.parameters (the model fields to fit) is for fit = 'time_history' "
-                "and 'receptance_model', which need it"
+                "identify.parameters (the model fields to fit) is for fit = 'time_history', "
+                "'receptance_model' and 'time_history_model', which need it"
             )
         return self
 

@@ -51,6 +51,19 @@ def test_identification_example_recovers_the_synthesis_parameters(tmp_path):
     history = results["time_history_comparison"]
     assert 0.005 < history["normalised_rms_error"] < 0.06
     assert history["correlation"] > 0.998
+    # both rig records fitted at once: the clamped run's exactly known normal force pins
+    # the damping (the case C record alone: 3.89 +- 0.13 against 3.16)
+    joint = results["time_history_model_fit"]
+    for name, value in (
+        ("plant.mass", 1.0),
+        ("plant.stiffness", 2.5e4),
+        ("plant.damping", 3.1623),
+        ("contact.friction_coefficient", 0.2),
+        ("contact.tangential_stiffness", 5e4),
+    ):
+        assert joint[name]["estimate"] == pytest.approx(value, rel=0.01), name
+    assert joint["normalised_rms_error (clamped at 5 N)"] < 0.005
+    assert (tmp_path / "time_history_model_fit.png").stat().st_size > 1000
     assert json.loads((tmp_path / "identification.json").read_text()) == json.loads(
         json.dumps(results)
     )

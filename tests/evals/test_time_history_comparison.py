@@ -62,15 +62,12 @@ def test_a_record_replayed_through_the_model_that_made_it_comes_back():
     assert off.normalised_rms_error > 1e-3
 
 
-def _linear_record(path: Path, start: float = 0.0) -> dict:
-    """A linear oscillator forced by F0 sin(omega t) from rest: its displacement in closed
-    form (particular and homogeneous solutions), sampled 2 000 times a forcing period."""
-    mass, stiffness, damping, amplitude, omega = 2.0, 800.0, 1.2, 3.0, 17.0
+def _forced_from_rest(mass, stiffness, damping, amplitude, omega, time):
+    """A linear oscillator's displacement under F0 sin(omega t) from rest, in closed form
+    (particular and homogeneous solutions)."""
     wn = np.sqrt(stiffness / mass)
     zeta = damping / (2.0 * np.sqrt(stiffness * mass))
     wd = wn * np.sqrt(1.0 - zeta**2)
-    dt = 2 * np.pi / omega / 2000
-    time = np.arange(int(round(3.0 / dt)) + 1) * dt
     # (k - m w^2) a - c w b = F0, c w a + (k - m w^2) b = 0 for x_p = a sin + b cos
     matrix = np.array(
         [
@@ -81,11 +78,20 @@ def _linear_record(path: Path, start: float = 0.0) -> dict:
     a, b = np.linalg.solve(matrix, [amplitude, 0.0])
     c1 = -b  # x(0) = 0
     c2 = (zeta * wn * c1 - omega * a) / wd  # v(0) = 0
-    displacement = (
+    return (
         a * np.sin(omega * time)
         + b * np.cos(omega * time)
         + np.exp(-zeta * wn * time) * (c1 * np.cos(wd * time) + c2 * np.sin(wd * time))
     )
+
+
+def _linear_record(path: Path, start: float = 0.0) -> dict:
+    """A linear oscillator forced by F0 sin(omega t) from rest: its displacement in closed
+    form, sampled 2 000 times a forcing period."""
+    mass, stiffness, damping, amplitude, omega = 2.0, 800.0, 1.2, 3.0, 17.0
+    dt = 2 * np.pi / omega / 2000
+    time = np.arange(int(round(3.0 / dt)) + 1) * dt
+    displacement = _forced_from_rest(mass, stiffness, damping, amplitude, omega, time)
     identify.write_csv(
         path,
         {
@@ -379,3 +385,223 @@ def test_parameters_go_with_a_time_history_fit_only(tmp_path, capsys, fit, extra
         capsys.readouterr().err
     )
     assert not (tmp_path / "out").exists()
+
+
+# --- one model fitted to several records (fit_time_history_model) ----------------------------
+def _closed_form_test(stiffness, normal_force, omega, label):
+    """A record of the oscillator m = 2 kg, c = 1.2 N s/m with a Jenkins damper (kt = 400
+    N/m, mu = 0.3) that never slips (normal_force 0: it carries nothing; 1e4 N: it stays
+    stuck, the oscillator's stiffness k + kt): the linear closed form from rest."""
+    mass, damping, amplitude = 2.0, 1.2, 3.0
+    dt = 2 * np.pi / omega / 2000
+    time = np.arange(int(round(3.0 / dt)) + 1) * dt
+    effective = stiffness + (400.0 if normal_force > 0.0 else 0.0)
+    displacement = _forced_from_rest(mass, effective, damping, amplitude, omega, time)
+    return identify.TimeHistoryTest(
+        fd.laws.Passive(normal_force),
+        fd.ForceSeries(time, amplitude * np.sin(omega * time)),
+        time,
+        displacement,
+        label=label,
+    )
+
+
+def test_two_records_determine_what_neither_does_alone():
+    # the free damper's record feels k only, the stuck damper's k + kt only: alone each
+    # leaves kt (or the split of k + kt) undetermined; together they give both, against
+    # the closed forms, to the 1e-6 of the sampled force's interpolation
+    free = _closed_form_test(800.0, 0.0, 17.0, "free damper")
+    stuck = _closed_form_test(800.0, 1e4, 23.0, "stuck damper")
+    start = fd.Oscillator(2.0, 700.0, 1.2)
+    contact = fd.Jenkins(0.3, 500.0)
+    names = ["plant.stiffness", "contact.tangential_stiffness"]
+    alone = identify.fit_time_history_model(start, contact, [free], names)
+    assert alone.estimates["plant.stiffness"] == pytest.approx(800.0, rel=1e-5)
+    assert alone.standard_errors["contact.tangential_stiffness"] == np.inf
+    stuck_alone = identify.fit_time_history_model(start, contact, [stuck], names)
+    total = sum(stuck_alone.estimates.values())
+    assert total == pytest.approx(1200.0, rel=1e-5)  # k + kt, split anyhow
+    joint = identify.fit_time_history_model(start, contact, [free, stuck], names)
+    assert joint.estimates["plant.stiffness"] == pytest.approx(800.0, rel=1e-5)
+    assert joint.estimates["contact.tangential_stiffness"] == pytest.approx(400.0, rel=1e-5)
+    assert all(np.isfinite(e) and e > 0 for e in joint.standard_errors.values())
+    assert [c.label for c in joint.comparisons] == ["free damper", "stuck damper"]
+    assert all(c.normalised_rms_error < 1e-5 for c in joint.comparisons)
+    plant, fitted_contact = joint.model
+    assert plant.stiffness == joint.estimates["plant.stiffness"]
+    assert fitted_contact.tangential_stiffness == joint.estimates["contact.tangential_stiffness"]
+    # each record ran with its own law, two runs an evaluation
+    assert joint.simulations % 2 == 0 and joint.simulations >= 4
+
+
+def _passive_records(noises, seed=5):
+    """Rig records at N = 2 and 10 N through a chirp, with white noise of the given
+    standard deviations (m)."""
+    rig = Rig()
+    dt, steps = 1e-3, 3000
+    time = np.arange(steps + 1) * dt
+    wn = rig.natural_frequency
+    excitation = fd.ForceSeries(time, np.sin(0.5 * wn * time + 0.25 * wn * time**2))
+    generator = np.random.default_rng(seed)
+    tests = []
+    for normal, noise in zip((2.0, 10.0), noises, strict=True):
+        law = fd.laws.Passive(normal)
+        run = fd.simulate(rig.plant, rig.contact, law, excitation, dt=dt, duration=steps * dt)
+        measured = run.displacement + generator.normal(0.0, noise, time.size)
+        tests.append(identify.TimeHistoryTest(law, excitation, time, measured, label=f"{normal}"))
+    return rig, tests
+
+
+def test_a_joint_fit_of_noisy_records_is_unbiased_and_pools_their_information():
+    rig, tests = _passive_records((2e-7, 2e-7))
+    names = ["contact.friction_coefficient", "contact.tangential_stiffness"]
+    true = {"contact.friction_coefficient": 0.2, "contact.tangential_stiffness": 5e4}
+    start = fd.Jenkins(0.16, 6e4)
+    joint = identify.fit_time_history_model(rig.plant, start, tests, names)
+    singles = [identify.fit_time_history_model(rig.plant, start, [t], names) for t in tests]
+    for name, value in true.items():
+        assert abs(joint.estimates[name] - value) < 4.0 * joint.standard_errors[name], name
+        for single in singles:
+            assert abs(single.estimates[name] - value) < 4.0 * single.standard_errors[name]
+        # information adds: the joint estimate is at least as sure as the surer record's
+        # (the residual variance estimated from each fit: 10 % leeway)
+        surest = min(single.standard_errors[name] for single in singles)
+        assert joint.standard_errors[name] <= 1.1 * surest, name
+
+
+def test_each_records_noise_weighs_its_errors():
+    # the N = 10 N record a hundred times noisier: weighed by the noise it is nearly left
+    # out (the estimates' errors those of the clean record alone); weighed alike it
+    # spoils the fit (the pooled variance is the noisy record's)
+    import dataclasses
+
+    noises = (2e-7, 2e-5)
+    rig, tests = _passive_records(noises)
+    names = ["contact.friction_coefficient", "contact.tangential_stiffness"]
+    start = fd.Jenkins(0.16, 6e4)
+    clean = identify.fit_time_history_model(rig.plant, start, tests[:1], names)
+    alike = identify.fit_time_history_model(rig.plant, start, tests, names)
+    weighed = identify.fit_time_history_model(
+        rig.plant,
+        start,
+        [dataclasses.replace(t, noise=n) for t, n in zip(tests, noises, strict=True)],
+        names,
+    )
+    for name in names:
+        assert weighed.standard_errors[name] == pytest.approx(
+            clean.standard_errors[name], rel=0.1
+        ), name
+        assert alike.standard_errors[name] > 5.0 * weighed.standard_errors[name], name
+        assert (
+            abs(weighed.estimates[name] - clean.estimates[name]) < (weighed.standard_errors[name])
+        ), name
+
+
+def test_the_command_line_joint_fit_of_the_two_rig_records(tmp_path, capsys):
+    out = tmp_path / "out"
+    config = EXAMPLES / "identify_time_history_model.toml"
+    assert main(["identify", str(config), "--out", str(out)]) == 0
+    printed = capsys.readouterr().out
+    summary = json.loads((out / "summary.json").read_text())
+    estimates, errors = summary["estimates"], summary["standard_errors"]
+    # the records' true values (their headers); the clamped run pins the damping the case
+    # C record alone biases by 23 % (test_the_command_line_fit_of_the_rig_record)
+    for name, value, tolerance in (
+        ("plant.mass", 1.0, 1e-3),
+        ("plant.stiffness", 2.5e4, 1e-3),
+        ("plant.damping", 3.1623, 0.01),
+        ("contact.friction_coefficient", 0.2, 1e-3),
+        ("contact.tangential_stiffness", 5e4, 1e-3),
+    ):
+        assert estimates[name] == pytest.approx(value, rel=tolerance), name
+        assert f"{name} = {estimates[name]:.6g} +- {errors[name]:.2g}" in printed
+    assert estimates["normalised_rms_error (clamped at 5 N)"] < 0.005
+    assert estimates["normalised_rms_error (case C)"] < 0.025
+    assert summary["file"][1].endswith("rig_record_clamped.csv")
+    with open(out / "comparison.csv") as handle:
+        header = handle.readline().strip().split(",")
+        labels = {line.split(",")[0] for line in handle}
+    assert header == ["record", "time_s", "measured_m", "simulated_m"]
+    assert labels == {"case C", "clamped at 5 N"}
+    assert (out / "fit.png").stat().st_size > 1000
+    # fitted.toml refits to where it is
+    assert main(["identify", str(out / "fitted.toml"), "--out", str(tmp_path / "again")]) == 0
+    again = json.loads((tmp_path / "again" / "summary.json").read_text())["estimates"]
+    for name in errors:
+        assert again[name] == pytest.approx(estimates[name], abs=0.1 * errors[name]), name
+
+
+_JOINT_MODEL = """
+[plant]
+type = "oscillator"
+mass = 2.0
+stiffness = 800.0
+damping = 1.2
+[contact]
+type = "jenkins"
+friction_coefficient = 0.3
+tangential_stiffness = 400.0
+"""
+
+
+@pytest.mark.parametrize(
+    "identify_table, message",
+    [
+        (
+            '[[identify.test]]\nfile = "record.csv"\nnormal_force = 0.0\nforce_amplitude = 1.0',
+            "[[identify.test]] 1: force_amplitude is not for fit = 'time_history_model'",
+        ),
+        (
+            '[[identify.test]]\nfile = "record.csv"',
+            "give its normal_force (N), or a normal_force column to replay",
+        ),
+        (
+            '[[identify.test]]\nfile = "record.csv"\nnormal_force = 0.0\nnoise = 1e-6\n'
+            '[[identify.test]]\nfile = "record.csv"\nnormal_force = 0.0',
+            "give every test's noise or none",
+        ),
+        (
+            'window = [0.5, 1.0]\n[[identify.test]]\nfile = "record.csv"\nnormal_force = 0.0',
+            "identify.window: time_history_model takes it per [[identify.test]]",
+        ),
+        (
+            '[[identify.test]]\nfile = "record.csv"\nnormal_force = 0.0\n'
+            '[[identify.test]]\nfile = "angles.csv"\nnormal_force = 0.0',
+            "the records measure different things",
+        ),
+        (
+            'file = "record.csv"\n[[identify.test]]\nfile = "record.csv"\nnormal_force = 0.0',
+            "takes its measurements as [[identify.test]] tables",
+        ),
+    ],
+)
+def test_bad_joint_fits_are_refused(tmp_path, capsys, identify_table, message):
+    _linear_record(tmp_path / "record.csv")
+    record = fd.read_measurements(tmp_path / "record.csv")
+    identify.write_csv(
+        tmp_path / "angles.csv",
+        {"time": record["time"], "angle": record["displacement"]},
+        {"time": "s", "angle": "rad"},
+    )
+    config = tmp_path / "joint.toml"
+    config.write_text(
+        '[identify]\nfit = "time_history_model"\nparameters = ["plant.damping"]\n'
+        + identify_table
+        + _JOINT_MODEL
+    )
+    assert main(["identify", str(config), "--out", str(tmp_path / "out"), "--quiet"]) == 2
+    assert message in capsys.readouterr().err
+    assert not (tmp_path / "out").exists()
+
+
+def test_a_receptance_model_test_refuses_a_time_records_keys(tmp_path, capsys):
+    config = tmp_path / "joint.toml"
+    config.write_text(
+        '[identify]\nfit = "receptance_model"\nparameters = ["plant.damping"]\n'
+        'force_amplitude = 1.0\n[[identify.test]]\nfile = "r.csv"\nnormal_force = 2.0\n'
+        "window = [0.0, 1.0]\n" + _JOINT_MODEL
+    )
+    assert main(["identify", str(config), "--out", str(tmp_path / "out"), "--quiet"]) == 2
+    assert "[[identify.test]] 1: window is not for fit = 'receptance_model'" in (
+        capsys.readouterr().err
+    )

@@ -5,7 +5,8 @@ Readers: :func:`read_measurements` (CSV with units, HDF5, UFF 58). Fits: :func:`
 FRFs from time records: :func:`stepped_sine`, :func:`h1`. Numerical against experimental:
 :func:`compare_receptance` (frequency domain), :func:`compare_time_history` (a record against
 the model driven by its own force, its normal force replayed with :func:`schedule_from`), and
-:func:`fit_time_history` (model fields fitted to a record by simulating it);
+:func:`fit_time_history` (model fields fitted to a record by simulating it),
+:func:`fit_time_history_model` (to several records at once, each its own law and excitation);
 :func:`fit_receptance_model` fits them to measured receptances or transmissibilities by
 sweeping the model.
 """
@@ -40,8 +41,11 @@ from .readers import Measurements, read_measurements, write_csv
 from .time_domain import (
     TimeHistoryComparison,
     TimeHistoryFit,
+    TimeHistoryModelFit,
+    TimeHistoryTest,
     compare_time_history,
     fit_time_history,
+    fit_time_history_model,
     schedule_from,
 )
 
@@ -58,12 +62,15 @@ __all__ = [
     "ReceptanceTest",
     "TimeHistoryComparison",
     "TimeHistoryFit",
+    "TimeHistoryModelFit",
+    "TimeHistoryTest",
     "TransmissibilityFit",
     "TransmissibilityTest",
     "compare_receptance",
     "compare_time_history",
     "fit_receptance_model",
     "fit_time_history",
+    "fit_time_history_model",
     "coulomb_viscous_decay",
     "free_decay",
     "friction_line",

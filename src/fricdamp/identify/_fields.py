@@ -58,6 +58,17 @@ def field_names(parameters) -> tuple[str, ...]:
     return names
 
 
+def model_field_names(parameters, fit: str) -> tuple[str, ...]:
+    """field_names of a fit whose tests each give their own law: law fields refused."""
+    names = field_names(parameters)
+    laws = [n for n in names if isinstance(n, str) and n.startswith("law")]
+    if laws:
+        raise ParameterError(
+            f"parameters {laws}: {fit} fits plant and contact fields; each test gives its own law"
+        )
+    return names
+
+
 def fit_fields(model: dict, names, residuals, size: int, max_evaluations: int) -> FittedFields:
     """Least squares (scipy's trust-region reflective) on log(field / start) of each named
     field of ``model`` ({"plant", "contact", "law", ...}); ``residuals(model)`` returns the

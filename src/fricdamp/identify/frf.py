@@ -17,7 +17,7 @@ import scipy.signal
 from .._records import unit
 from .._validate import array_1d, positive
 from ..errors import ParameterError
-from ._fields import FieldEstimates, field_names, fit_fields
+from ._fields import FieldEstimates, fit_fields, model_field_names
 from .fits import _pair, _standard_errors
 
 
@@ -559,13 +559,7 @@ def fit_receptance_model(
     """
     from ..analysis.sweep import frequency_sweep
 
-    names = field_names(parameters)
-    laws = [n for n in names if isinstance(n, str) and n.startswith("law")]
-    if laws:
-        raise ParameterError(
-            f"parameters {laws}: fit_receptance_model fits plant and contact fields; each "
-            "test gives its own law"
-        )
+    names = model_field_names(parameters, "fit_receptance_model")
     tests = tuple(tests)
     if not tests or not all(isinstance(t, (ReceptanceTest, TransmissibilityTest)) for t in tests):
         raise ParameterError(

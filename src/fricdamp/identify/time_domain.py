@@ -14,9 +14,9 @@ from dataclasses import dataclass
 import numpy as np
 
 from .._records import unit as field_unit
-from .._validate import array_1d, increasing
+from .._validate import array_1d, increasing, positive
 from ..errors import ParameterError, SimulationError
-from ._fields import FieldEstimates, field_names, fit_fields
+from ._fields import FieldEstimates, field_names, fit_fields, model_field_names
 
 #: how far a record's sample spacing may wander (relative) and still count as uniform
 UNIFORM_SPACING = 1e-6
@@ -177,6 +177,85 @@ def schedule_from(time, normal_force, *, scale: float = 1.0):
     return Schedule(values, sample_period=spacing)
 
 
+class _Record:
+    """A uniformly sampled record (time from 0, s) made ready for fitting: its step, the
+    samples inside the window and their measured RMS, the run that reproduces it."""
+
+    def __init__(self, time, measured, *, excitation, dof, x0, v0, window, what):
+        self.step = record_step(time, what)
+        self.time = np.asarray(time, dtype=float).reshape(-1)
+        self.measured = array_1d("measured", measured)
+        if self.measured.size != self.time.size:
+            raise ParameterError(
+                f"{what}: measured has {self.measured.size} samples for {self.time.size} times"
+            )
+        self.fitted = np.ones(self.time.size, dtype=bool)
+        self.window = window
+        if window is not None:
+            low, high = _window(window)
+            self.fitted = (self.time >= low) & (self.time <= high)
+            if self.fitted.sum() < 2:
+                raise ParameterError(
+                    f"{what}: only {int(self.fitted.sum())} samples lie inside the window "
+                    f"{low:g}-{high:g} s; need 2"
+                )
+        self.size = int(self.fitted.sum())
+        self.square_sum = float(np.sum(self.measured[self.fitted] ** 2))
+        self.scale = math.sqrt(self.square_sum / self.size)
+        if self.scale == 0.0:
+            raise ParameterError(f"{what}: the measured record is zero throughout: nothing to fit")
+        self.excitation, self.dof, self.x0, self.v0 = excitation, dof, x0, v0
+
+    def response(self, plant, contact, law):
+        """The model's ``dof`` displacement on the record's samples; None where the run
+        failed (a failed evaluation: the optimiser steps back)."""
+        from ..sim import simulate
+
+        try:
+            result = simulate(
+                plant,
+                contact,
+                law,
+                self.excitation,
+                dt=self.step,
+                duration=self.step * (self.time.size - 1),
+                x0=self.x0,
+                v0=self.v0,
+            )
+        except SimulationError:
+            return None
+        if result.status != "ok":
+            return None
+        displacement = np.asarray(result.displacement)
+        simulated = displacement[:, self.dof] if displacement.ndim > 1 else displacement
+        return simulated if simulated.size == self.time.size else None
+
+    def fitted_response(self, plant, contact, law):
+        """The fitted model's response (its run succeeded inside the fit)."""
+        simulated = self.response(plant, contact, law)
+        if simulated is None:
+            raise SimulationError("the fitted model's run of the record failed")
+        return simulated
+
+    def residuals(self, simulated, scale: float):
+        """The fitted samples' errors over ``scale``; None for a failed run."""
+        if simulated is None:
+            return None
+        return (simulated[self.fitted] - self.measured[self.fitted]) / scale
+
+    def comparison(self, simulated, label: str, quantity: str, unit: str):
+        return compare_time_history(
+            self.time,
+            self.measured,
+            self.time,
+            simulated,
+            label=label,
+            quantity=quantity,
+            unit=unit,
+            window=self.window,
+        )
+
+
 @dataclass(frozen=True)
 class TimeHistoryFit(FieldEstimates):
     """Model fields fitted to a record by simulating it (least squares on the record's
@@ -227,66 +306,191 @@ def fit_time_history(
     (:func:`schedule_from`) rather than simulating the law. Standard errors from the
     Jacobian at the optimum and the residual variance (the noise taken white: a correlated
     noise makes them optimistic). ``window`` = (start, stop), s: only the samples inside it
-    are fitted (the run still starts at t = 0).
+    are fitted (the run still starts at t = 0). Several records at once (one model, each
+    record its own law and excitation): :func:`fit_time_history_model`.
     """
-    from ..sim import simulate
-
     names = field_names(parameters)
-    spacing = record_step(time)
-    times = np.asarray(time, dtype=float).reshape(-1)
-    data = array_1d("measured", measured)
-    if data.size != times.size:
-        raise ParameterError(f"measured has {data.size} samples for {times.size} times")
-    fitted = np.ones(times.size, dtype=bool)
-    if window is not None:
-        low, high = _window(window)
-        fitted = (times >= low) & (times <= high)
-        if fitted.sum() < 2:
-            raise ParameterError(
-                f"only {int(fitted.sum())} samples lie inside the window {low:g}-{high:g} s; need 2"
-            )
-    scale = float(np.sqrt(np.mean(data[fitted] ** 2)))
-    if scale == 0.0:
-        raise ParameterError("the measured record is zero throughout: nothing to fit")
+    record = _Record(
+        time,
+        measured,
+        excitation=excitation,
+        dof=dof,
+        x0=x0,
+        v0=v0,
+        window=window,
+        what="the record",
+    )
     runs = {"count": 0}
 
     def response(current):
         runs["count"] += 1
-        try:
-            result = simulate(
-                current["plant"],
-                current["contact"],
-                current["law"],
-                excitation,
-                dt=spacing,
-                duration=spacing * (times.size - 1),
-                x0=x0,
-                v0=v0,
-            )
-        except SimulationError:
-            return None  # a failed evaluation: the optimiser steps back
-        if result.status != "ok":
-            return None
-        displacement = np.asarray(result.displacement)
-        return displacement[:, dof] if displacement.ndim > 1 else displacement
-
-    def residuals(current):
-        simulated = response(current)
-        if simulated is None or simulated.size != data.size:
-            return None
-        return (simulated[fitted] - data[fitted]) / scale
+        return record.response(current["plant"], current["contact"], current["law"])
 
     model = {"plant": plant, "contact": contact, "law": law}
-    fields = fit_fields(model, names, residuals, int(fitted.sum()), max_simulations)
-    best = fields.model
-    simulated = response(best)
-    comparison = compare_time_history(
-        times, data, times, simulated, label=label, quantity=quantity, unit=unit, window=window
+    fields = fit_fields(
+        model,
+        names,
+        lambda current: record.residuals(response(current), record.scale),
+        record.size,
+        max_simulations,
     )
+    best = fields.model
+    runs["count"] += 1
+    simulated = record.fitted_response(best["plant"], best["contact"], best["law"])
+    comparison = record.comparison(simulated, label, quantity, unit)
     return TimeHistoryFit(
         **fields.field_estimates(),
         model=(best["plant"], best["contact"], best["law"]),
         comparison=comparison,
+        simulations=runs["count"],
+        message=fields.message,
+    )
+
+
+@dataclass(frozen=True)
+class TimeHistoryTest:
+    """One measured run for :func:`fit_time_history_model`: the law that set its normal
+    force (a constant one, ``fd.laws.Passive(N)``, or the record's own normal force
+    replayed, :func:`schedule_from`), the excitation that drove it (a
+    :class:`fricdamp.ForceSeries` of its force; None: a free response from x0, v0), its
+    uniform sample times (s, from 0: the simulation step), the measured response of
+    ``dof`` (in the fit's unit), the model's start ``x0``, ``v0`` (m, m/s; per dof), the
+    fitted ``window`` = (start, stop), s (None: every sample), and the standard deviation
+    of the record's measurement ``noise`` (in the fit's unit; None: the same in every
+    record of the fit)."""
+
+    law: object
+    excitation: object
+    time: np.ndarray
+    measured: np.ndarray
+    dof: int = 0
+    x0: object = 0.0
+    v0: object = 0.0
+    window: tuple[float, float] | None = None
+    noise: float | None = None
+    label: str = ""
+
+    def __post_init__(self) -> None:
+        if self.noise is not None:
+            object.__setattr__(self, "noise", positive("noise", self.noise))
+        time = np.array(self.time, dtype=float).reshape(-1)
+        measured = np.array(self.measured, dtype=float).reshape(-1)
+        time.flags.writeable = measured.flags.writeable = False
+        object.__setattr__(self, "time", time)
+        object.__setattr__(self, "measured", measured)
+        self.record()  # validated now: a bad record is refused where it is made
+
+    def record(self) -> _Record:
+        return _Record(
+            self.time,
+            self.measured,
+            excitation=self.excitation,
+            dof=self.dof,
+            x0=self.x0,
+            v0=self.v0,
+            window=self.window,
+            what=f"test {self.label!r}" if self.label else "the test",
+        )
+
+
+@dataclass(frozen=True)
+class TimeHistoryModelFit(FieldEstimates):
+    """Model fields fitted to several records at once by simulating each: the fields'
+    estimates (see FieldEstimates), ``model`` = (plant, contact) with them, and
+    ``comparisons``, each record against that model (with its own law and excitation)."""
+
+    model: tuple
+    comparisons: tuple
+    simulations: int = field_unit("", "runs of the model the fit took (one per record each)")
+    message: str = field_unit("", "the optimiser's reason for stopping")
+
+    def plot(self):
+        """Each record against the fitted model, a column each; returns the figure."""
+        from ..plotting import plot_time_history_comparison
+
+        return plot_time_history_comparison(self.comparisons)
+
+
+def fit_time_history_model(
+    plant,
+    contact,
+    tests,
+    parameters,
+    *,
+    quantity: str = "displacement",
+    unit: str = "m",
+    max_evaluations: int = 200,
+) -> TimeHistoryModelFit:
+    """Fit plant and contact fields to several measured records at once, each simulated
+    with its own law and excitation (:class:`TimeHistoryTest`: runs at several normal
+    forces, say, where one record alone leaves a contact's stiffness and friction
+    coefficient trading off).
+
+    As :func:`fit_time_history` (least squares on the log of each field ``parameters``
+    names, from the model's values; standard errors from the Jacobian and the residual
+    variance), on the records' residuals stacked. Records from one sensor share its noise,
+    so every sample's error weighs alike (least squares is then the maximum-likelihood fit
+    for white noise, and a record twice as long counts twice); where the records' noise
+    differs, give every test its ``noise`` and each record's errors are divided by it.
+    Law fields are refused (each test gives its own law). ``max_evaluations`` bounds the
+    optimiser's evaluations, each a run of every record.
+    """
+    names = model_field_names(parameters, "fit_time_history_model")
+    tests = tuple(tests) if not isinstance(tests, TimeHistoryTest) else (tests,)
+    if not tests or not all(isinstance(t, TimeHistoryTest) for t in tests):
+        raise ParameterError(
+            "tests must be a non-empty sequence of fricdamp.identify.TimeHistoryTest, "
+            f"got {tests!r}"
+        )
+    records = [test.record() for test in tests]
+    noises = [test.noise for test in tests]
+    if all(noise is None for noise in noises):
+        # one sensor's noise in every record: absolute errors (over the records' pooled RMS)
+        pooled = math.sqrt(sum(r.square_sum for r in records) / sum(r.size for r in records))
+        scales = [pooled] * len(records)
+    elif any(noise is None for noise in noises):
+        missing = [t.label or f"record {k + 1}" for k, t in enumerate(tests) if t.noise is None]
+        raise ParameterError(
+            f"tests {missing} give no noise: give every test's noise (each record's residuals "
+            "are divided by it) or none (one noise level in every record)"
+        )
+    else:
+        scales = noises
+    runs = {"count": 0}
+
+    def responses(current):
+        found = []
+        for test, record in zip(tests, records, strict=True):
+            runs["count"] += 1
+            simulated = record.response(current["plant"], current["contact"], test.law)
+            if simulated is None:
+                return None
+            found.append(simulated)
+        return found
+
+    def residuals(current):
+        found = responses(current)
+        if found is None:
+            return None
+        return np.concatenate(
+            [r.residuals(s, w) for r, s, w in zip(records, found, scales, strict=True)]
+        )
+
+    model = {"plant": plant, "contact": contact, "law": None}
+    size = sum(record.size for record in records)
+    fields = fit_fields(model, names, residuals, size, max_evaluations)
+    best = fields.model
+    comparisons = []
+    for k, (test, record) in enumerate(zip(tests, records, strict=True)):
+        runs["count"] += 1
+        simulated = record.fitted_response(best["plant"], best["contact"], test.law)
+        comparisons.append(
+            record.comparison(simulated, test.label or f"record {k + 1}", quantity, unit)
+        )
+    return TimeHistoryModelFit(
+        **fields.field_estimates(),
+        model=(best["plant"], best["contact"]),
+        comparisons=tuple(comparisons),
         simulations=runs["count"],
         message=fields.message,
     )

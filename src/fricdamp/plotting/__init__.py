@@ -394,31 +394,46 @@ def plot_comparisons(comparisons, *, ax=None):
     return figure
 
 
-def plot_time_history_comparison(comparison):
+def plot_time_history_comparison(comparisons):
     """Measured against simulated time history (top) and their difference (bottom), with the
-    normalised RMS error in the title; returns the Figure."""
+    normalised RMS error in the title; several comparisons (a joint fit's records) side by
+    side, a column each. Returns the Figure."""
     plt = _pyplot()
+    if isinstance(comparisons, (list, tuple)):
+        comparisons = list(comparisons)
+    else:
+        comparisons = [comparisons]
+    columns = len(comparisons)
     figure, axes = plt.subplots(
-        2, 1, sharex=True, figsize=(8, 5.5), layout="constrained", height_ratios=(2, 1)
+        2,
+        columns,
+        sharex="col",
+        figsize=(8 if columns == 1 else 5.5 * columns, 5.5),
+        layout="constrained",
+        height_ratios=(2, 1),
+        squeeze=False,
     )
-    symbol = f"{comparison.quantity} ({comparison.unit})"
-    axes[0].plot(comparison.time, comparison.measured, color="0.3", lw=1.0, label="measured")
-    axes[0].plot(
-        comparison.time, comparison.simulated, color="C0", lw=1.0, ls="--", label="simulated"
-    )
-    axes[0].set_ylabel(symbol)
-    axes[0].legend(fontsize=8, loc="upper right")
-    axes[1].plot(comparison.time, comparison.simulated - comparison.measured, color="C3", lw=0.8)
-    axes[1].set_ylabel(f"simulated - measured ({comparison.unit})")
-    axes[1].set_xlabel("time (s)")
-    label = f"{comparison.label}: " if comparison.label else ""
-    axes[0].set_title(
-        f"{label}RMS error {comparison.normalised_rms_error:.2%} of the measured RMS, "
-        f"correlation {comparison.correlation:.4f}",
-        fontsize=10,
-    )
-    for axis in axes:
-        axis.grid(True, alpha=0.3)
+    for column, comparison in enumerate(comparisons):
+        top, bottom = axes[0, column], axes[1, column]
+        symbol = f"{comparison.quantity} ({comparison.unit})"
+        top.plot(comparison.time, comparison.measured, color="0.3", lw=1.0, label="measured")
+        top.plot(
+            comparison.time, comparison.simulated, color="C0", lw=1.0, ls="--", label="simulated"
+        )
+        top.set_ylabel(symbol)
+        top.legend(fontsize=8, loc="upper right")
+        bottom.plot(comparison.time, comparison.simulated - comparison.measured, color="C3", lw=0.8)
+        bottom.set_ylabel(f"simulated - measured ({comparison.unit})")
+        bottom.set_xlabel("time (s)")
+        label = f"{comparison.label}: " if comparison.label else ""
+        separator = ", " if columns == 1 else "\n"
+        top.set_title(
+            f"{label}RMS error {comparison.normalised_rms_error:.2%} of the measured RMS"
+            f"{separator}correlation {comparison.correlation:.4f}",
+            fontsize=10,
+        )
+        for axis in (top, bottom):
+            axis.grid(True, alpha=0.3)
     return figure
 
 

@@ -210,3 +210,85 @@ def test_a_candidate_run_that_fails_does_not_end_the_fit(monkeypatch):
     )
     assert calls["count"] > 3
     assert fit.estimates["plant.damping"] == pytest.approx(3.0, rel=1e-6)
+
+
+@pytest.mark.parametrize(
+    "change, message",
+    [
+        ({"time_shift": 0.25}, "test 'N = 2' .*starts at 0.25 s"),
+        ({"measured": np.zeros(501)}, "zero throughout"),
+        ({"measured": np.ones(40)}, "40 samples for 501 times"),
+        ({"window": (0.1, 0.1005)}, "only 1 samples lie inside the window"),
+        ({"window": (0.3, 0.2)}, "start < stop"),
+        ({"noise": -1e-6}, "noise must be > 0"),
+        (
+            {
+                "time": np.r_[
+                    0.0, np.cumsum(np.full(500, 1e-3) * (1 + 0.01 * (-1) ** np.arange(500)))
+                ]
+            },
+            "not uniformly sampled",
+        ),
+    ],
+)
+def test_bad_time_history_tests_are_refused(change, message):
+    _, _, law, excitation, time, measured = _fit_arguments()
+    arguments = {
+        "law": law,
+        "excitation": excitation,
+        "time": time + change.pop("time_shift", 0.0),
+        "measured": measured,
+        "label": "N = 2",
+    } | change
+    with pytest.raises(ParameterError, match=message):
+        identify.TimeHistoryTest(**arguments)
+
+
+def test_a_time_history_tests_arrays_are_its_own_and_read_only():
+    _, _, law, excitation, time, measured = _fit_arguments()
+    test = identify.TimeHistoryTest(law, excitation, time, measured)
+    measured[5] = 1.0  # the caller's array changes; the test's does not
+    assert test.measured[5] != 1.0
+    with pytest.raises(ValueError):
+        test.time[0] = 1.0
+
+
+def test_bad_joint_fits_are_refused():
+    plant, contact, law, excitation, time, measured = _fit_arguments()
+    test = identify.TimeHistoryTest(law, excitation, time, measured)
+    noisy = identify.TimeHistoryTest(law, excitation, time, measured, noise=1e-6, label="b")
+    for tests, parameters, message in (
+        ([test], ["law.normal_force"], "each test gives its own law"),
+        ([], ["plant.damping"], "non-empty sequence of fricdamp.identify.TimeHistoryTest"),
+        ([(law, excitation, time, measured)], ["plant.damping"], "TimeHistoryTest"),
+        ([test, noisy], ["plant.damping"], r"tests \['record 1'\] give no noise"),
+        ([test], ["plant.colour"], "Oscillator has no field 'colour'"),
+    ):
+        with pytest.raises(ParameterError, match=message):
+            identify.fit_time_history_model(plant, contact, tests, parameters)
+    # one test on its own is taken as a sequence of one
+    fit = identify.fit_time_history_model(plant, contact, test, ["plant.damping"])
+    assert fit.estimates["plant.damping"] == pytest.approx(3.0, rel=1e-9)
+    assert len(fit.comparisons) == 1
+
+
+def test_a_joint_fits_failing_candidate_run_does_not_end_it(monkeypatch):
+    # the second record's run of the first trial step stops with a SimulationError: the
+    # whole evaluation counts as failed, the fit steps back and reaches the damping
+    import fricdamp.sim
+
+    plant, contact, law, excitation, time, measured = _fit_arguments()
+    tests = [identify.TimeHistoryTest(law, excitation, time, measured, label=k) for k in "ab"]
+    original, calls = fricdamp.sim.simulate, {"count": 0}
+
+    def flaky(*args, **kwargs):
+        calls["count"] += 1
+        if calls["count"] == 4:
+            raise fd.SimulationError("too many stick-slip changes inside one step")
+        return original(*args, **kwargs)
+
+    monkeypatch.setattr(fricdamp.sim, "simulate", flaky)
+    start = fd.Oscillator(1.0, 2.5e4, 4.0)
+    fit = identify.fit_time_history_model(start, contact, tests, ["plant.damping"])
+    assert calls["count"] > 4
+    assert fit.estimates["plant.damping"] == pytest.approx(3.0, rel=1e-6)
