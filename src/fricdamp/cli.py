@@ -977,8 +977,8 @@ def _compare_time_history(args, settings, data, columns, out: Path):
             excitation,
             dt=spacing,
             duration=spacing * (time.size - 1),
-            x0=task.x0,
-            v0=task.v0,
+            x0=task.x0 if fitted is None else fitted.x0,
+            v0=task.v0 if fitted is None else fitted.v0,
         )
     except fd.ParameterError as error:
         raise configs.ConfigError(f"{args.config}: {error}") from None

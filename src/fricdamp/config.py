@@ -1104,10 +1104,26 @@ _PLANT_KEYS = {
 def with_estimates(resolved_config: dict, estimates: dict) -> dict:
     """A resolved config (see :func:`resolved`) with fitted model fields (grid keys ->
     values) written into its model sections, in the config's own keys (a rotary joint's
-    mass is its inertia; a fitted damping replaces a damping_ratio): the fitted model, to
-    paste into a sweep or simulate config."""
+    mass is its inertia; a fitted damping replaces a damping_ratio), and fitted starts into
+    identify's (or a test's) x0 and v0: the fitted model, to paste into a sweep or simulate
+    config."""
+    from .identify.time_domain import START_KEY
+
     config = copy.deepcopy(resolved_config)
     for name, value in estimates.items():
+        start = START_KEY.match(name)
+        if start is not None:  # a fitted start: identify's x0 / v0, or a test's
+            test, which, dof = start.groups()
+            table = config["identify"] if test is None else config["identify"]["test"][int(test)]
+            if dof is None:
+                table[which] = float(value)
+            else:
+                values = table.get(which, 0.0)
+                values = list(values) if isinstance(values, list) else [values] * (int(dof) + 1)
+                values += [values[-1]] * (int(dof) + 1 - len(values))
+                values[int(dof)] = float(value)
+                table[which] = [float(v) for v in values]
+            continue
         match = _FIELD.match(name)
         if match is None:
             raise ParameterError(f"{name!r} is not a model field of a config")

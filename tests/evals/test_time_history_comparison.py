@@ -605,3 +605,101 @@ def test_a_receptance_model_test_refuses_a_time_records_keys(tmp_path, capsys):
     assert "[[identify.test]] 1: window is not for fit = 'receptance_model'" in (
         capsys.readouterr().err
     )
+
+
+# --- a record's unknown start fitted with the model ------------------------------------------
+def _free_response(mass, stiffness, damping, x0, v0, time):
+    """A linear oscillator's free response from x0, v0, in closed form."""
+    wn = np.sqrt(stiffness / mass)
+    zeta = damping / (2.0 * np.sqrt(stiffness * mass))
+    wd = wn * np.sqrt(1.0 - zeta**2)
+    return np.exp(-zeta * wn * time) * (
+        x0 * np.cos(wd * time) + (v0 + zeta * wn * x0) / wd * np.sin(wd * time)
+    )
+
+
+def test_a_records_unknown_start_is_fitted_with_the_model():
+    # a free response from x0 = 13 mm, v0 = -0.25 m/s, fitted from a start at rest and a
+    # model 5-30 % off: the closed form back to rounding (the response of a free run is
+    # exact, nothing interpolated)
+    time = np.arange(3001) * 1e-3
+    measured = _free_response(2.0, 800.0, 1.2, 0.013, -0.25, time)
+    fit = identify.fit_time_history(
+        fd.Oscillator(2.0, 760.0, 1.56),
+        fd.Jenkins(0.3, 5000.0),
+        fd.laws.Passive(0.0),
+        None,
+        time,
+        measured,
+        ["plant.stiffness", "plant.damping", "x0", "v0"],
+    )
+    for name, value in (
+        ("plant.stiffness", 800.0),
+        ("plant.damping", 1.2),
+        ("x0", 0.013),
+        ("v0", -0.25),
+    ):
+        assert fit.estimates[name] == pytest.approx(value, rel=1e-9), name
+    assert fit.initial["x0"] == 0.0 and fit.initial["v0"] == 0.0
+    assert fit.x0 == pytest.approx([0.013], rel=1e-9) and fit.v0 == pytest.approx([-0.25], rel=1e-9)
+    assert fit.comparison.normalised_rms_error < 1e-9
+
+
+def test_each_records_start_is_fitted_in_a_joint_fit():
+    # a free damper released from 10 mm at rest (its velocity known), a stuck one struck to
+    # 0.2 m/s from its rest position (its velocity unknown): k, kt and both unknown starts
+    time = np.arange(3001) * 1e-3
+    free = identify.TimeHistoryTest(
+        fd.laws.Passive(0.0),
+        None,
+        time,
+        _free_response(2.0, 800.0, 1.2, 0.01, 0.0, time),
+        x0=0.008,
+        label="released",
+    )
+    stuck = identify.TimeHistoryTest(
+        fd.laws.Passive(1e4),
+        None,
+        time,
+        _free_response(2.0, 1200.0, 1.2, 0.0, 0.2, time),
+        v0=0.1,
+        label="struck",
+    )
+    names = ["plant.stiffness", "contact.tangential_stiffness", "test[0].x0", "test[1].v0"]
+    fit = identify.fit_time_history_model(
+        fd.Oscillator(2.0, 700.0, 1.2), fd.Jenkins(0.3, 500.0), [free, stuck], names
+    )
+    for name, value in zip(names, (800.0, 400.0, 0.01, 0.2), strict=True):
+        assert fit.estimates[name] == pytest.approx(value, rel=1e-8), name
+    assert fit.starts[0][0] == pytest.approx([0.01], rel=1e-8) and fit.starts[0][1] == [0.0]
+    assert fit.starts[1][0] == [0.0] and fit.starts[1][1] == pytest.approx([0.2], rel=1e-8)
+    assert all(c.normalised_rms_error < 1e-8 for c in fit.comparisons)
+
+
+def test_the_command_line_fits_a_records_start_and_writes_it_to_the_fitted_config(tmp_path):
+    time = np.arange(2001) * 1e-3
+    measured = _free_response(2.0, 800.0, 1.2, 0.0, 0.3, time)
+    identify.write_csv(
+        tmp_path / "struck.csv",
+        {"time": time, "displacement": measured},
+        {"time": "s", "displacement": "m"},
+    )
+    config = tmp_path / "start.toml"
+    config.write_text(
+        '[identify]\nfit = "time_history"\nfile = "struck.csv"\n'
+        'parameters = ["plant.stiffness", "v0"]\nv0 = 0.25\n'
+        '[law]\nname = "passive"\n[law.parameters]\nnormal_force = 0.0\n'
+        + _JOINT_MODEL.replace("stiffness = 800.0", "stiffness = 780.0")
+    )
+    out = tmp_path / "out"
+    assert main(["identify", str(config), "--out", str(out), "--quiet"]) == 0
+    estimates = json.loads((out / "summary.json").read_text())["estimates"]
+    assert estimates["v0"] == pytest.approx(0.3, rel=1e-9)
+    assert estimates["plant.stiffness"] == pytest.approx(800.0, rel=1e-9)
+    # the run written is the fitted one, from the fitted start: the closed form
+    table = np.loadtxt(out / "comparison.csv", delimiter=",", skiprows=1)
+    np.testing.assert_allclose(table[:, 2], measured, rtol=0, atol=1e-12 * np.max(measured))
+    from fricdamp import config as configs
+
+    again = configs.load(out / "fitted.toml", "identify")
+    assert again.identify.v0 == estimates["v0"]

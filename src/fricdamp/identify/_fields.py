@@ -69,18 +69,31 @@ def model_field_names(parameters, fit: str) -> tuple[str, ...]:
     return names
 
 
-def fit_fields(model: dict, names, residuals, size: int, max_evaluations: int) -> FittedFields:
+def fit_fields(
+    model: dict,
+    names,
+    residuals,
+    size: int,
+    max_evaluations: int,
+    linear: dict | None = None,
+) -> FittedFields:
     """Least squares (scipy's trust-region reflective) on log(field / start) of each named
     field of ``model`` ({"plant", "contact", "law", ...}); ``residuals(model)`` returns the
-    ``size`` weighted residuals of a model, or None where its evaluation failed. Standard
-    errors and correlations from the Jacobian at the optimum and the residual variance;
-    inf (NaN) for a field the residuals do not determine."""
+    ``size`` weighted residuals of a model, or None where its evaluation failed. Names in
+    ``linear`` ({name: scale}) are entries of ``model["start"]`` (a run's initial state),
+    fitted as start + scale * theta: they may be zero or cross it. Standard errors and
+    correlations from the Jacobian at the optimum and the residual variance; inf (NaN) for
+    a field the residuals do not determine."""
     import scipy.optimize
 
     from ..analysis.study import with_field
 
+    linear = dict(linear or {})
     initial = {}
     for name in names:
+        if name in linear:
+            initial[name] = float(model["start"][name])
+            continue
         value = field_value(model, name)
         if isinstance(value, bool) or not isinstance(value, (int, float)):
             raise ParameterError(f"parameters: {name} is {value!r}, not a number to fit")
@@ -91,12 +104,22 @@ def fit_fields(model: dict, names, residuals, size: int, max_evaluations: int) -
             )
         initial[name] = float(value)
     start = np.array([initial[n] for n in names])
+    is_linear = np.array([n in linear for n in names])
+    scales = np.array([linear.get(n, 1.0) for n in names], dtype=float)
+
+    def values_at(theta):
+        return np.where(is_linear, start + scales * theta, start * np.exp(theta))
 
     def modelled(theta):
-        values = dict(zip(names, map(float, start * np.exp(theta)), strict=True))
+        values = dict(zip(names, map(float, values_at(theta)), strict=True))
         current = dict(model)
-        for name, value in values.items():
-            current = with_field(current, name, value, values)
+        fields = {n: v for n, v in values.items() if n not in linear}
+        for name, value in fields.items():
+            current = with_field(current, name, value, fields)
+        if linear:
+            current["start"] = dict(model["start"]) | {
+                n: v for n, v in values.items() if n in linear
+            }
         return current
 
     evaluated = {}  # the last evaluations, by log-field vector (None: failed)
@@ -134,9 +157,12 @@ def fit_fields(model: dict, names, residuals, size: int, max_evaluations: int) -
     solution = scipy.optimize.least_squares(
         weighted, np.zeros(len(names)), jac=jacobian, max_nfev=max_evaluations
     )
-    estimate = start * np.exp(solution.x)
-    # d r / d p = (d r / d theta) / p: standard errors of p from the log-field Jacobian
-    spread = _standard_errors(solution.jac, solution.fun) * np.abs(estimate)
+    estimate = values_at(solution.x)
+    # d r / d p = (d r / d theta) / p: standard errors of p from the log-field Jacobian (a
+    # linear entry's d r / d p = (d r / d theta) / scale)
+    spread = _standard_errors(solution.jac, solution.fun) * np.where(
+        is_linear, scales, np.abs(estimate)
+    )
     spread[np.linalg.norm(solution.jac, axis=0) == 0.0] = np.inf
     return FittedFields(
         names=tuple(names),

@@ -9,6 +9,7 @@ force drives the model as a :class:`fricdamp.ForceSeries`; its normal force, as 
 from __future__ import annotations
 
 import math
+import re
 from dataclasses import dataclass
 
 import numpy as np
@@ -206,9 +207,32 @@ class _Record:
             raise ParameterError(f"{what}: the measured record is zero throughout: nothing to fit")
         self.excitation, self.dof, self.x0, self.v0 = excitation, dof, x0, v0
 
-    def response(self, plant, contact, law):
-        """The model's ``dof`` displacement on the record's samples; None where the run
-        failed (a failed evaluation: the optimiser steps back)."""
+    def initial(self, plant, which: str, dof: int) -> float:
+        """The run's given start: x0 or v0 of ``dof`` (m, m/s)."""
+        return float(self.start(plant, which)[dof])
+
+    def start_scale(self, which: str) -> float:
+        """The scale of a fitted start: the record's RMS (x0), or its finite-difference
+        velocity's (v0)."""
+        if which == "x0":
+            return self.scale
+        velocity = np.diff(self.measured) / self.step
+        return float(np.sqrt(np.mean(velocity**2))) or self.scale / self.step
+
+    def start(self, plant, which: str, overrides=None) -> np.ndarray:
+        """The run's x0 or v0 per dof, with ``overrides`` ({(which, dof): value}) in place."""
+        values = np.array(self.x0 if which == "x0" else self.v0, dtype=float).reshape(-1)
+        if values.size == 1:
+            values = np.full(plant.n_dof, values[0])
+        for (name, dof), value in (overrides or {}).items():
+            if name == which:
+                values[dof] = value
+        return values
+
+    def response(self, plant, contact, law, start=None):
+        """The model's ``dof`` displacement on the record's samples, from the record's start
+        with ``start`` ({("x0" or "v0", dof): value}) in place; None where the run failed
+        (a failed evaluation: the optimiser steps back)."""
         from ..sim import simulate
 
         try:
@@ -219,8 +243,8 @@ class _Record:
                 self.excitation,
                 dt=self.step,
                 duration=self.step * (self.time.size - 1),
-                x0=self.x0,
-                v0=self.v0,
+                x0=self.start(plant, "x0", start),
+                v0=self.start(plant, "v0", start),
             )
         except SimulationError:
             return None
@@ -229,13 +253,6 @@ class _Record:
         displacement = np.asarray(result.displacement)
         simulated = displacement[:, self.dof] if displacement.ndim > 1 else displacement
         return simulated if simulated.size == self.time.size else None
-
-    def fitted_response(self, plant, contact, law):
-        """The fitted model's response (its run succeeded inside the fit)."""
-        simulated = self.response(plant, contact, law)
-        if simulated is None:
-            raise SimulationError("the fitted model's run of the record failed")
-        return simulated
 
     def residuals(self, simulated, scale: float):
         """The fitted samples' errors over ``scale``; None for a failed run."""
@@ -256,6 +273,95 @@ class _Record:
         )
 
 
+#: a fitted start: x0 or v0 (of dof d: x0[d]), of test k in a joint fit (test[k].x0)
+START_KEY = re.compile(r"^(?:test\[(\d+)\]\.)?(x0|v0)(?:\[(\d+)\])?$")
+
+
+def _start_names(names, records, plant, joint: bool) -> dict:
+    """The fitted starts among ``names``: {name: (record index, "x0" or "v0", dof)}."""
+    found = {}
+    for name in names:
+        match = START_KEY.match(name) if isinstance(name, str) else None
+        if match is None:
+            continue
+        test, which, dof = match.groups()
+        if joint and test is None:
+            raise ParameterError(
+                f"parameters: {name!r}: name the record whose start is fitted, "
+                f"test[k].{name} (k from 0, in the tests' order)"
+            )
+        if not joint and test is not None:
+            raise ParameterError(
+                f"parameters: {name!r}: test[k]. names a record of fit_time_history_model; "
+                f"here the record's start is {name[name.index('.') + 1 :]}"
+            )
+        k = int(test or 0)
+        if k >= len(records):
+            raise ParameterError(f"parameters: {name!r}: there are {len(records)} tests")
+        if dof is None and plant.n_dof > 1:
+            raise ParameterError(
+                f"parameters: {name!r}: the plant has {plant.n_dof} dofs; name one, {which}[d]"
+            )
+        if int(dof or 0) >= plant.n_dof:
+            raise ParameterError(f"parameters: {name!r}: the plant has {plant.n_dof} dofs")
+        found[name] = (k, which, int(dof or 0))
+    return found
+
+
+def _fit_records(model: dict, records, laws, scales, names, max_evaluations: int):
+    """Fields of ``model`` (and fitted starts) fitted to records, each run with its law
+    (``laws`` None: the model's own, one record); returns the fit, the fitted model's
+    responses and the runs taken."""
+    starts = _start_names(names, records, model["plant"], joint=laws is not None)
+    model = dict(model)
+    model["start"] = {
+        name: records[k].initial(model["plant"], which, dof)
+        for name, (k, which, dof) in starts.items()
+    }
+    linear = {name: records[k].start_scale(which) for name, (k, which, _) in starts.items()}
+    runs = {"count": 0}
+
+    def responses(current):
+        found = []
+        for k, record in enumerate(records):
+            runs["count"] += 1
+            start = {
+                (which, dof): current["start"][name]
+                for name, (index, which, dof) in starts.items()
+                if index == k
+            }
+            law = current["law"] if laws is None else laws[k]
+            simulated = record.response(current["plant"], current["contact"], law, start)
+            if simulated is None:
+                return None
+            found.append(simulated)
+        return found
+
+    def residuals(current):
+        found = responses(current)
+        if found is None:
+            return None
+        return np.concatenate(
+            [r.residuals(s, w) for r, s, w in zip(records, found, scales, strict=True)]
+        )
+
+    size = sum(record.size for record in records)
+    fields = fit_fields(model, names, residuals, size, max_evaluations, linear)
+    simulated = responses(fields.model)
+    if simulated is None:
+        raise SimulationError("the fitted model's run of a record failed")
+    fitted_starts = []
+    for k, record in enumerate(records):
+        start = {
+            (which, dof): fields.model["start"][name]
+            for name, (index, which, dof) in starts.items()
+            if index == k
+        }
+        plant = fields.model["plant"]
+        fitted_starts.append((record.start(plant, "x0", start), record.start(plant, "v0", start)))
+    return fields, simulated, fitted_starts, runs["count"]
+
+
 @dataclass(frozen=True)
 class TimeHistoryFit(FieldEstimates):
     """Model fields fitted to a record by simulating it (least squares on the record's
@@ -264,6 +370,8 @@ class TimeHistoryFit(FieldEstimates):
 
     model: tuple
     comparison: TimeHistoryComparison
+    x0: np.ndarray = field_unit("m", "the run's start per dof: given, or fitted (x0, x0[d])")
+    v0: np.ndarray = field_unit("m/s", "the run's start velocity per dof: given or fitted")
     simulations: int = field_unit("", "runs of the model the fit took")
     message: str = field_unit("", "the optimiser's reason for stopping")
 
@@ -306,8 +414,12 @@ def fit_time_history(
     (:func:`schedule_from`) rather than simulating the law. Standard errors from the
     Jacobian at the optimum and the residual variance (the noise taken white: a correlated
     noise makes them optimistic). ``window`` = (start, stop), s: only the samples inside it
-    are fitted (the run still starts at t = 0). Several records at once (one model, each
-    record its own law and excitation): :func:`fit_time_history_model`.
+    are fitted (the run still starts at t = 0). The run's start may be fitted too (a record
+    cut from a longer run, a release whose velocity is unknown): ``x0`` and ``v0`` in
+    ``parameters`` (``x0[d]``, ``v0[d]`` for dof d of a plant of several), fitted linearly
+    from the given start (so they may be, or cross, zero); the result's ``x0`` and ``v0``
+    are the run's start. Several records at once (one model, each record its own law and
+    excitation): :func:`fit_time_history_model`.
     """
     names = field_names(parameters)
     record = _Record(
@@ -320,29 +432,19 @@ def fit_time_history(
         window=window,
         what="the record",
     )
-    runs = {"count": 0}
-
-    def response(current):
-        runs["count"] += 1
-        return record.response(current["plant"], current["contact"], current["law"])
-
     model = {"plant": plant, "contact": contact, "law": law}
-    fields = fit_fields(
-        model,
-        names,
-        lambda current: record.residuals(response(current), record.scale),
-        record.size,
-        max_simulations,
+    fields, (simulated,), ((x0, v0),), runs = _fit_records(
+        model, [record], None, [record.scale], names, max_simulations
     )
     best = fields.model
-    runs["count"] += 1
-    simulated = record.fitted_response(best["plant"], best["contact"], best["law"])
     comparison = record.comparison(simulated, label, quantity, unit)
     return TimeHistoryFit(
         **fields.field_estimates(),
         model=(best["plant"], best["contact"], best["law"]),
         comparison=comparison,
-        simulations=runs["count"],
+        x0=x0,
+        v0=v0,
+        simulations=runs,
         message=fields.message,
     )
 
@@ -401,6 +503,7 @@ class TimeHistoryModelFit(FieldEstimates):
 
     model: tuple
     comparisons: tuple
+    starts: tuple = field_unit("", "each record's run start (x0 in m, v0 in m/s, per dof)")
     simulations: int = field_unit("", "runs of the model the fit took (one per record each)")
     message: str = field_unit("", "the optimiser's reason for stopping")
 
@@ -432,8 +535,9 @@ def fit_time_history_model(
     so every sample's error weighs alike (least squares is then the maximum-likelihood fit
     for white noise, and a record twice as long counts twice); where the records' noise
     differs, give every test its ``noise`` and each record's errors are divided by it.
-    Law fields are refused (each test gives its own law). ``max_evaluations`` bounds the
-    optimiser's evaluations, each a run of every record.
+    Law fields are refused (each test gives its own law); a record's start is fitted as
+    ``test[k].x0``, ``test[k].v0`` (``test[k].x0[d]``; k from 0 in the tests' order).
+    ``max_evaluations`` bounds the optimiser's evaluations, each a run of every record.
     """
     names = model_field_names(parameters, "fit_time_history_model")
     tests = tuple(tests) if not isinstance(tests, TimeHistoryTest) else (tests,)
@@ -456,41 +560,20 @@ def fit_time_history_model(
         )
     else:
         scales = noises
-    runs = {"count": 0}
-
-    def responses(current):
-        found = []
-        for test, record in zip(tests, records, strict=True):
-            runs["count"] += 1
-            simulated = record.response(current["plant"], current["contact"], test.law)
-            if simulated is None:
-                return None
-            found.append(simulated)
-        return found
-
-    def residuals(current):
-        found = responses(current)
-        if found is None:
-            return None
-        return np.concatenate(
-            [r.residuals(s, w) for r, s, w in zip(records, found, scales, strict=True)]
-        )
-
     model = {"plant": plant, "contact": contact, "law": None}
-    size = sum(record.size for record in records)
-    fields = fit_fields(model, names, residuals, size, max_evaluations)
+    fields, simulated, starts, runs = _fit_records(
+        model, records, [t.law for t in tests], scales, names, max_evaluations
+    )
     best = fields.model
-    comparisons = []
-    for k, (test, record) in enumerate(zip(tests, records, strict=True)):
-        runs["count"] += 1
-        simulated = record.fitted_response(best["plant"], best["contact"], test.law)
-        comparisons.append(
-            record.comparison(simulated, test.label or f"record {k + 1}", quantity, unit)
-        )
+    comparisons = tuple(
+        record.comparison(response, test.label or f"record {k + 1}", quantity, unit)
+        for k, (test, record, response) in enumerate(zip(tests, records, simulated, strict=True))
+    )
     return TimeHistoryModelFit(
         **fields.field_estimates(),
         model=(best["plant"], best["contact"]),
-        comparisons=tuple(comparisons),
-        simulations=runs["count"],
+        comparisons=comparisons,
+        starts=tuple(starts),
+        simulations=runs,
         message=fields.message,
     )

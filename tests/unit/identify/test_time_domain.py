@@ -292,3 +292,41 @@ def test_a_joint_fits_failing_candidate_run_does_not_end_it(monkeypatch):
     fit = identify.fit_time_history_model(start, contact, tests, ["plant.damping"])
     assert calls["count"] > 4
     assert fit.estimates["plant.damping"] == pytest.approx(3.0, rel=1e-6)
+
+
+def test_bad_start_names_are_refused():
+    plant, contact, law, excitation, time, measured = _fit_arguments()
+    single = {"excitation": excitation, "time": time, "measured": measured}
+    for parameters, message in (
+        (["test[0].x0"], "test\\[k\\]. names a record of fit_time_history_model; here .* x0"),
+        (["x0[1]"], "the plant has 1 dofs"),
+    ):
+        with pytest.raises(ParameterError, match=message):
+            identify.fit_time_history(plant, contact, law, **single, parameters=parameters)
+    chain = fd.Chain([1.0, 1.0], [1e4], [1.0], ground_stiffness=[2.5e4, 0.0])
+    with pytest.raises(ParameterError, match="the plant has 2 dofs; name one, v0\\[d\\]"):
+        identify.fit_time_history(chain, contact, law, **single, parameters=["v0"])
+    tests = [identify.TimeHistoryTest(law, excitation, time, measured) for _ in range(2)]
+    for parameters, message in (
+        (["x0"], "name the record whose start is fitted, test\\[k\\].x0"),
+        (["test[2].v0"], "there are 2 tests"),
+    ):
+        with pytest.raises(ParameterError, match=message):
+            identify.fit_time_history_model(plant, contact, tests, parameters)
+
+
+def test_fitted_starts_go_into_the_configs_start_keys():
+    from fricdamp.config import with_estimates
+
+    config = {
+        "identify": {"x0": 0.0, "v0": [0.0, 0.1], "test": [{"x0": 0.0}, {"v0": 0.5}]},
+        "plant": {"type": "oscillator", "mass": 1.0, "stiffness": 1.0, "damping": 0.1},
+    }
+    fitted = with_estimates(
+        config, {"x0": 0.2, "v0[1]": 0.3, "test[1].v0": 0.7, "test[0].x0[2]": 0.4}
+    )
+    assert fitted["identify"]["x0"] == 0.2
+    assert fitted["identify"]["v0"] == [0.0, 0.3]
+    assert fitted["identify"]["test"][1]["v0"] == 0.7
+    assert fitted["identify"]["test"][0]["x0"] == [0.0, 0.0, 0.4]
+    assert config["identify"]["x0"] == 0.0  # the resolved config itself is left as it was
