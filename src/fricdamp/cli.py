@@ -778,14 +778,22 @@ def _identify(args) -> int:
             "rms_relative_error": fit.rms_relative_error,
         }
         errors = fit.standard_errors
-    rows = [[n, v, errors.get(n, "")] for n, v in estimates.items() if v is not None]
-    table = write_table(out / "estimates.csv", ["estimate", "value", "standard_error"], rows)
+    robust = dict(getattr(fit, "robust_standard_errors", {}))
+    rows = [
+        [n, v, errors.get(n, "")] + ([robust.get(n, "")] if robust else [])
+        for n, v in estimates.items()
+        if v is not None
+    ]
+    header = ["estimate", "value", "standard_error"] + (["robust_standard_error"] if robust else [])
+    table = write_table(out / "estimates.csv", header, rows)
     summary = {
         "fit": task.fit,
         "file": data_path if isinstance(data_path, list) else str(data_path),
         "estimates": estimates,
         "standard_errors": errors,
     }
+    if robust:  # a model fit: its standard errors allowing for correlated residuals
+        summary["robust_standard_errors"] = robust
     if hasattr(fit, "estimate_correlation"):  # a model fit: how its fields trade off
         summary["estimate_correlation"] = {
             a: dict(zip(fit.names, row, strict=True))
@@ -801,6 +809,8 @@ def _identify(args) -> int:
     def shown(name, value):
         error = errors.get(name)
         spread = f" +- {error:.2g}" if isinstance(error, float) and error > 0.0 else ""
+        if spread and name in robust:
+            spread += f" (robust {robust[name]:.2g})"
         return f"{name} = {value:.6g}{spread}"
 
     _say(
@@ -1095,6 +1105,11 @@ def main(argv: list[str] | None = None) -> int:
     except (FricdampError, FileNotFoundError) as error:
         print(f"fricdamp: error: {error}", file=sys.stderr)
         return 2
+    except BrokenPipeError:  # the output piped into a reader that stopped (| head)
+        import os
+
+        os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
+        return 141
 
 
 if __name__ == "__main__":  # pragma: no cover

@@ -703,3 +703,61 @@ def test_the_command_line_fits_a_records_start_and_writes_it_to_the_fitted_confi
 
     again = configs.load(out / "fitted.toml", "identify")
     assert again.identify.v0 == estimates["v0"]
+
+
+# --- standard errors that allow for correlated residuals -------------------------------------
+@pytest.mark.parametrize("memory, white_low", [(0.0, None), (0.9, 1.8)])
+def test_robust_standard_errors_match_the_spread_of_estimates_under_correlated_noise(
+    memory, white_low
+):
+    # a linear oscillator's chirp response with AR(1) noise (1 % of its RMS), fitted 40
+    # times with 40 noise draws: the robust standard errors (Newey-West) match the
+    # estimates' spread whether the noise is white or correlated; the plain ones match it
+    # for white noise and are optimistic (here 2.5 times) for correlated noise
+    import scipy.signal
+
+    dt, steps = 1e-3, 3000
+    time = np.arange(steps + 1) * dt
+    wn = np.sqrt(2.5e4)
+    excitation = fd.ForceSeries(time, np.sin(0.5 * wn * time + 0.25 * wn * time**2))
+    plant, contact, law = (
+        fd.Oscillator(1.0, 2.5e4, 3.16),
+        fd.Jenkins(0.2, 5e4),
+        fd.laws.Passive(0.0),
+    )
+    truth = fd.simulate(plant, contact, law, excitation, dt=dt, duration=steps * dt).displacement
+    names = ["plant.stiffness", "plant.damping"]
+    estimates, plain, robust = [], [], []
+    for seed in range(40):
+        draws = np.random.default_rng(seed).normal(0.0, 1.0, time.size)
+        noise = scipy.signal.lfilter([1.0], [1.0, -memory], draws)
+        noise *= 0.01 * np.sqrt(np.mean(truth**2)) / np.std(noise)
+        fit = identify.fit_time_history(
+            fd.Oscillator(1.0, 2.55e4, 3.5), contact, law, excitation, time, truth + noise, names
+        )
+        estimates.append([fit.estimates[n] for n in names])
+        plain.append([fit.standard_errors[n] for n in names])
+        robust.append([fit.robust_standard_errors[n] for n in names])
+    spread = np.std(estimates, axis=0, ddof=1)  # 40 draws: itself within about 11 %
+    assert np.all(
+        (0.75 < spread / np.mean(robust, axis=0)) & (spread / np.mean(robust, axis=0) < 1.35)
+    )
+    ratio = spread / np.mean(plain, axis=0)
+    if white_low is None:
+        assert np.all((0.75 < ratio) & (ratio < 1.35))
+    else:
+        assert np.all(ratio > white_low)
+
+
+def test_robust_standard_errors_keep_records_apart():
+    from fricdamp.identify._fields import robust_standard_errors
+
+    generator = np.random.default_rng(1)
+    jacobian = generator.normal(size=(400, 2))
+    residuals = generator.normal(size=400)
+    one = robust_standard_errors(jacobian, residuals, [400])
+    two = robust_standard_errors(jacobian, residuals, [200, 200])
+    np.testing.assert_allclose(one, two, rtol=0.1)  # white: segments hardly matter
+    # segments must cover the residuals exactly
+    with pytest.raises(ValueError, match="segments cover 300 residuals of 400"):
+        robust_standard_errors(jacobian, residuals, [100, 200])

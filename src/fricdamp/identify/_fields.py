@@ -31,6 +31,10 @@ class FieldEstimates:
     estimates: dict
     standard_errors: dict
     estimate_correlation: np.ndarray
+    #: standard errors allowing for correlated residuals (see robust_standard_errors):
+    #: much above standard_errors, the residuals are not white (model error, coloured
+    #: noise) and the plain ones are optimistic
+    robust_standard_errors: dict
 
 
 @dataclass(frozen=True)
@@ -76,6 +80,7 @@ def fit_fields(
     size: int,
     max_evaluations: int,
     linear: dict | None = None,
+    segments=None,
 ) -> FittedFields:
     """Least squares (scipy's trust-region reflective) on log(field / start) of each named
     field of ``model`` ({"plant", "contact", "law", ...}); ``residuals(model)`` returns the
@@ -83,7 +88,8 @@ def fit_fields(
     ``linear`` ({name: scale}) are entries of ``model["start"]`` (a run's initial state),
     fitted as start + scale * theta: they may be zero or cross it. Standard errors and
     correlations from the Jacobian at the optimum and the residual variance; inf (NaN) for
-    a field the residuals do not determine."""
+    a field the residuals do not determine; robust standard errors allowing for residuals
+    correlated within each of ``segments`` (lengths, in order; None: one)."""
     import scipy.optimize
 
     from ..analysis.study import with_field
@@ -160,19 +166,75 @@ def fit_fields(
     estimate = values_at(solution.x)
     # d r / d p = (d r / d theta) / p: standard errors of p from the log-field Jacobian (a
     # linear entry's d r / d p = (d r / d theta) / scale)
-    spread = _standard_errors(solution.jac, solution.fun) * np.where(
-        is_linear, scales, np.abs(estimate)
-    )
-    spread[np.linalg.norm(solution.jac, axis=0) == 0.0] = np.inf
+    units = np.where(is_linear, scales, np.abs(estimate))
+    spread = _standard_errors(solution.jac, solution.fun) * units
+    robust = robust_standard_errors(solution.jac, solution.fun, segments or [size]) * units
+    unfelt = np.linalg.norm(solution.jac, axis=0) == 0.0
+    spread[unfelt] = robust[unfelt] = np.inf
     return FittedFields(
         names=tuple(names),
         initial=initial,
         estimates=dict(zip(names, map(float, estimate), strict=True)),
         standard_errors=dict(zip(names, map(float, spread), strict=True)),
         estimate_correlation=estimate_correlation(solution.jac),
+        robust_standard_errors=dict(zip(names, map(float, robust), strict=True)),
         model=modelled(solution.x),
         message=str(solution.message),
     )
+
+
+def robust_standard_errors(jacobian, residuals, segments) -> np.ndarray:
+    """Standard errors that allow for correlated residuals (Newey and West 1987: the
+    sandwich (J'J)^-1 S (J'J)^-1, S the Bartlett-weighted autocovariance of the scores
+    J_t r_t up to L lags, within each segment only: a record, or one test's residuals).
+    L per segment from Andrews' (1991) AR(1) plug-in on the segment's residuals,
+    1.1447 (alpha n)^(1/3), alpha = 4 rho^2 / (1 - rho^2)^2. White residuals give the
+    plain standard errors (to the bandwidth's few lags); 0 for a zero column, inf along a
+    near-null direction, as there."""
+    jacobian = np.asarray(jacobian, dtype=float)
+    residuals = np.asarray(residuals, dtype=float)
+    size, count = jacobian.shape
+    norms = np.linalg.norm(jacobian, axis=0)
+    errors = np.zeros(count)
+    free = norms > 0.0
+    if not free.any():
+        return errors
+    scaled = jacobian[:, free] / norms[free]
+    _, singular, rows = np.linalg.svd(scaled, full_matrices=False)
+    determined = singular > UNDETERMINED * singular[0]
+    inverse = (rows[determined].T / singular[determined] ** 2) @ rows[determined]
+    scores = scaled * residuals[:, None]
+    middle = np.zeros((scores.shape[1], scores.shape[1]))
+    start = 0
+    for length in segments:
+        block, part = scores[start : start + length], residuals[start : start + length]
+        start += length
+        middle += block.T @ block
+        lags = _bandwidth(part)
+        for lag in range(1, lags + 1):
+            weight = 1.0 - lag / (lags + 1.0)
+            product = block[lag:].T @ block[:-lag]
+            middle += weight * (product + product.T)
+    if start != size:
+        raise ValueError(f"segments cover {start} residuals of {size}")
+    covariance = inverse @ middle @ inverse * size / max(size - count, 1)
+    spread = np.sqrt(np.clip(np.diag(covariance), 0.0, None)) / norms[free]
+    if not determined.all():
+        spread[np.any(np.abs(rows[~determined]) > 1e-3, axis=0)] = np.inf
+    errors[free] = spread
+    return errors
+
+
+def _bandwidth(residuals: np.ndarray) -> int:
+    """Andrews' (1991) Bartlett bandwidth from the residuals' lag-1 autocorrelation."""
+    size = residuals.size
+    centred = residuals - residuals.mean()
+    power = float(centred @ centred)
+    if size < 3 or power == 0.0:
+        return 0
+    rho = float(np.clip(centred[1:] @ centred[:-1] / power, -0.999, 0.999))
+    alpha = 4.0 * rho**2 / (1.0 - rho**2) ** 2
+    return int(min(size - 1, math.ceil(1.1447 * (alpha * size) ** (1.0 / 3.0))))
 
 
 def estimate_correlation(jacobian) -> np.ndarray:

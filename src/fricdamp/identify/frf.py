@@ -612,7 +612,9 @@ def fit_receptance_model(
         return np.concatenate(parts)
 
     model = {"plant": plant, "contact": contact, "law": None}
-    fields = fit_fields(model, names, residuals, size, max_evaluations)
+    # residual segments: each test's log-magnitude ratios, then its phase differences
+    segments = [t.omega.size for t in tests for _ in range(2)]
+    fields = fit_fields(model, names, residuals, size, max_evaluations, segments=segments)
     best = fields.model
     comparisons = tuple(
         compare_receptance(

@@ -346,7 +346,9 @@ def _fit_records(model: dict, records, laws, scales, names, max_evaluations: int
         )
 
     size = sum(record.size for record in records)
-    fields = fit_fields(model, names, residuals, size, max_evaluations, linear)
+    fields = fit_fields(
+        model, names, residuals, size, max_evaluations, linear, [r.size for r in records]
+    )
     simulated = responses(fields.model)
     if simulated is None:
         raise SimulationError("the fitted model's run of a record failed")
