@@ -1107,7 +1107,7 @@ def with_estimates(resolved_config: dict, estimates: dict) -> dict:
     mass is its inertia; a fitted damping replaces a damping_ratio), and fitted starts into
     identify's (or a test's) x0 and v0: the fitted model, to paste into a sweep or simulate
     config."""
-    from .identify.time_domain import START_KEY
+    from .identify._fields import START_KEY
 
     config = copy.deepcopy(resolved_config)
     for name, value in estimates.items():

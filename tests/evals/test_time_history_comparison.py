@@ -749,15 +749,16 @@ def test_robust_standard_errors_match_the_spread_of_estimates_under_correlated_n
         assert np.all(ratio > white_low)
 
 
-def test_robust_standard_errors_keep_records_apart():
-    from fricdamp.identify._fields import robust_standard_errors
+def test_robust_covariance_of_white_residuals_is_the_plain_one():
+    from fricdamp.identify._fields import robust_covariance
 
     generator = np.random.default_rng(1)
     jacobian = generator.normal(size=(400, 2))
     residuals = generator.normal(size=400)
-    one = robust_standard_errors(jacobian, residuals, [400])
-    two = robust_standard_errors(jacobian, residuals, [200, 200])
-    np.testing.assert_allclose(one, two, rtol=0.1)  # white: segments hardly matter
+    plain = np.linalg.inv(jacobian.T @ jacobian) * (residuals @ residuals) / 398
+    for segments in ([400], [200, 200]):  # white: segments hardly matter
+        robust = robust_covariance(jacobian, residuals, segments)
+        np.testing.assert_allclose(np.diag(robust), np.diag(plain), rtol=0.2)
     # segments must cover the residuals exactly
     with pytest.raises(ValueError, match="segments cover 300 residuals of 400"):
-        robust_standard_errors(jacobian, residuals, [100, 200])
+        robust_covariance(jacobian, residuals, [100, 200])

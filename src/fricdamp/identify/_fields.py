@@ -5,12 +5,17 @@ from __future__ import annotations
 
 import dataclasses
 import math
+import re
 from dataclasses import dataclass
 
 import numpy as np
 
 from ..errors import ParameterError
 from .fits import UNDETERMINED, _standard_errors
+
+#: a fitted start: x0 or v0 (of dof d: x0[d]), of test k in a joint fit (test[k].x0):
+#: fitted linearly, where model fields are fitted on their logarithms
+START_KEY = re.compile(r"^(?:test\[(\d+)\]\.)?(x0|v0)(?:\[(\d+)\])?$")
 
 #: finite-difference step of the Jacobian, in log(field): a relative change of 1e-6
 STEP = 1e-6
@@ -31,10 +36,40 @@ class FieldEstimates:
     estimates: dict
     standard_errors: dict
     estimate_correlation: np.ndarray
-    #: standard errors allowing for correlated residuals (see robust_standard_errors):
-    #: much above standard_errors, the residuals are not white (model error, coloured
-    #: noise) and the plain ones are optimistic
+    #: standard errors allowing for correlated residuals (see robust_covariance): much
+    #: above standard_errors, the residuals are not white (model error, coloured noise)
+    #: and the plain ones are optimistic
     robust_standard_errors: dict
+    #: their covariance matrix, in the fields' units, rows and columns in ``names``' order
+    #: (NaN for an undetermined field)
+    robust_covariance: np.ndarray
+
+    def draws(self, count: int, *, seed: int | None = 0) -> list[dict]:
+        """``count`` sets of field values drawn from the estimates' (robust) distribution,
+        {name: value} each: to carry the fit's uncertainty into predictions
+        (``fd.parameter_study(..., grid=fit.draws(200))``). Fields fitted on their
+        logarithms are drawn log-normally (their sign kept), fitted starts normally.
+        Refused where a field is undetermined."""
+        count = int(count)
+        if count < 1:
+            raise ParameterError(f"count must be at least 1, got {count}")
+        unknown = [n for n in self.names if not math.isfinite(self.robust_standard_errors[n])]
+        if unknown:
+            raise ParameterError(
+                f"{unknown} are not determined by the fit (infinite standard errors): fix "
+                "them or leave them out of the fit before drawing"
+            )
+        estimate = np.array([self.estimates[n] for n in self.names])
+        linear = np.array([START_KEY.match(n) is not None for n in self.names])
+        # the log fields' relative spread, the starts' absolute one
+        units = np.where(linear, 1.0, np.abs(estimate))
+        covariance = self.robust_covariance / np.outer(units, units)
+        generator = np.random.default_rng(seed)
+        deviations = generator.multivariate_normal(
+            np.zeros(len(self.names)), covariance, size=count, method="eigh"
+        )
+        values = np.where(linear, estimate + deviations, estimate * np.exp(deviations))
+        return [dict(zip(self.names, map(float, row), strict=True)) for row in values]
 
 
 @dataclass(frozen=True)
@@ -168,7 +203,9 @@ def fit_fields(
     # linear entry's d r / d p = (d r / d theta) / scale)
     units = np.where(is_linear, scales, np.abs(estimate))
     spread = _standard_errors(solution.jac, solution.fun) * units
-    robust = robust_standard_errors(solution.jac, solution.fun, segments or [size]) * units
+    covariance = robust_covariance(solution.jac, solution.fun, segments or [size])
+    covariance *= np.outer(units, units)
+    robust = np.sqrt(np.clip(np.nan_to_num(np.diag(covariance), nan=np.inf), 0.0, None))
     unfelt = np.linalg.norm(solution.jac, axis=0) == 0.0
     spread[unfelt] = robust[unfelt] = np.inf
     return FittedFields(
@@ -178,33 +215,37 @@ def fit_fields(
         standard_errors=dict(zip(names, map(float, spread), strict=True)),
         estimate_correlation=estimate_correlation(solution.jac),
         robust_standard_errors=dict(zip(names, map(float, robust), strict=True)),
+        robust_covariance=covariance,
         model=modelled(solution.x),
         message=str(solution.message),
     )
 
 
-def robust_standard_errors(jacobian, residuals, segments) -> np.ndarray:
-    """Standard errors that allow for correlated residuals (Newey and West 1987: the
-    sandwich (J'J)^-1 S (J'J)^-1, S the Bartlett-weighted autocovariance of the scores
-    J_t r_t up to L lags, within each segment only: a record, or one test's residuals).
-    L per segment from Andrews' (1991) AR(1) plug-in on the segment's residuals,
-    1.1447 (alpha n)^(1/3), alpha = 4 rho^2 / (1 - rho^2)^2. White residuals give the
-    plain standard errors (to the bandwidth's few lags); 0 for a zero column, inf along a
-    near-null direction, as there."""
+def robust_covariance(jacobian, residuals, segments) -> np.ndarray:
+    """The covariance of least-squares estimates allowing for correlated residuals (Newey
+    and West 1987: the sandwich (J'J)^-1 S (J'J)^-1, S the Bartlett-weighted
+    autocovariance of the scores J_t r_t up to L lags, within each segment only: a record,
+    or one test's residuals), in the units of the Jacobian's columns. L per segment from
+    Andrews' (1991) AR(1) plug-in on the segment's residuals, 1.1447 (alpha n)^(1/3),
+    alpha = 4 rho^2 / (1 - rho^2)^2. White residuals give the plain covariance (to the
+    bandwidth's few lags). NaN in the rows and columns of a zero column and of a parameter
+    along a near-null direction (undetermined)."""
     jacobian = np.asarray(jacobian, dtype=float)
     residuals = np.asarray(residuals, dtype=float)
     size, count = jacobian.shape
+    if sum(segments) != size:
+        raise ValueError(f"segments cover {sum(segments)} residuals of {size}")
+    result = np.full((count, count), np.nan)
     norms = np.linalg.norm(jacobian, axis=0)
-    errors = np.zeros(count)
-    free = norms > 0.0
-    if not free.any():
-        return errors
+    free = np.flatnonzero(norms > 0.0)
+    if free.size == 0:
+        return result
     scaled = jacobian[:, free] / norms[free]
     _, singular, rows = np.linalg.svd(scaled, full_matrices=False)
     determined = singular > UNDETERMINED * singular[0]
     inverse = (rows[determined].T / singular[determined] ** 2) @ rows[determined]
     scores = scaled * residuals[:, None]
-    middle = np.zeros((scores.shape[1], scores.shape[1]))
+    middle = np.zeros((free.size, free.size))
     start = 0
     for length in segments:
         block, part = scores[start : start + length], residuals[start : start + length]
@@ -215,14 +256,14 @@ def robust_standard_errors(jacobian, residuals, segments) -> np.ndarray:
             weight = 1.0 - lag / (lags + 1.0)
             product = block[lag:].T @ block[:-lag]
             middle += weight * (product + product.T)
-    if start != size:
-        raise ValueError(f"segments cover {start} residuals of {size}")
     covariance = inverse @ middle @ inverse * size / max(size - count, 1)
-    spread = np.sqrt(np.clip(np.diag(covariance), 0.0, None)) / norms[free]
+    covariance /= np.outer(norms[free], norms[free])
     if not determined.all():
-        spread[np.any(np.abs(rows[~determined]) > 1e-3, axis=0)] = np.inf
-    errors[free] = spread
-    return errors
+        unknown = np.any(np.abs(rows[~determined]) > 1e-3, axis=0)
+        covariance[unknown, :] = np.nan
+        covariance[:, unknown] = np.nan
+    result[np.ix_(free, free)] = covariance
+    return result
 
 
 def _bandwidth(residuals: np.ndarray) -> int:

@@ -9,7 +9,6 @@ force drives the model as a :class:`fricdamp.ForceSeries`; its normal force, as 
 from __future__ import annotations
 
 import math
-import re
 from dataclasses import dataclass
 
 import numpy as np
@@ -17,7 +16,7 @@ import numpy as np
 from .._records import unit as field_unit
 from .._validate import array_1d, increasing, positive
 from ..errors import ParameterError, SimulationError
-from ._fields import FieldEstimates, field_names, fit_fields, model_field_names
+from ._fields import START_KEY, FieldEstimates, field_names, fit_fields, model_field_names
 
 #: how far a record's sample spacing may wander (relative) and still count as uniform
 UNIFORM_SPACING = 1e-6
@@ -273,10 +272,6 @@ class _Record:
         )
 
 
-#: a fitted start: x0 or v0 (of dof d: x0[d]), of test k in a joint fit (test[k].x0)
-START_KEY = re.compile(r"^(?:test\[(\d+)\]\.)?(x0|v0)(?:\[(\d+)\])?$")
-
-
 def _start_names(names, records, plant, joint: bool) -> dict:
     """The fitted starts among ``names``: {name: (record index, "x0" or "v0", dof)}."""
     found = {}
@@ -482,9 +477,9 @@ class TimeHistoryTest:
         time.flags.writeable = measured.flags.writeable = False
         object.__setattr__(self, "time", time)
         object.__setattr__(self, "measured", measured)
-        self.record()  # validated now: a bad record is refused where it is made
+        self._record()  # validated now: a bad record is refused where it is made
 
-    def record(self) -> _Record:
+    def _record(self) -> _Record:
         return _Record(
             self.time,
             self.measured,
@@ -548,7 +543,7 @@ def fit_time_history_model(
             "tests must be a non-empty sequence of fricdamp.identify.TimeHistoryTest, "
             f"got {tests!r}"
         )
-    records = [test.record() for test in tests]
+    records = [test._record() for test in tests]
     noises = [test.noise for test in tests]
     if all(noise is None for noise in noises):
         # one sensor's noise in every record: absolute errors (over the records' pooled RMS)
