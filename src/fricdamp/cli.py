@@ -1043,7 +1043,20 @@ def main(argv: list[str] | None = None) -> int:
     commands = parser.add_subparsers(dest="command", required=True)
 
     def command(name, text):
-        sub = commands.add_parser(name, help=f"{text} ({_EXAMPLES[name]})", epilog=_EXAMPLES[name])
+        epilog = _EXAMPLES[name]
+        if name == "identify":  # the fits a config's identify.fit names
+            from typing import get_args
+
+            from .config import IdentifyConfig
+
+            fits = ", ".join(get_args(IdentifyConfig.model_fields["fit"].annotation))
+            epilog += f"\nidentify.fit is one of: {fits}"
+        sub = commands.add_parser(
+            name,
+            help=f"{text} ({_EXAMPLES[name]})",
+            epilog=epilog,
+            formatter_class=argparse.RawDescriptionHelpFormatter,
+        )
         sub.add_argument("--quiet", action="store_true", help="no progress bars or output")
         return sub
 

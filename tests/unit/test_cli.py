@@ -88,3 +88,16 @@ def test_fitted_values_are_written_in_a_configs_own_keys():
     assert ratio["plant"] == {"type": "oscillator", "mass": 1.0, "stiffness": 4.0, "damping": 0.5}
     with pytest.raises(ParameterError, match="a chain plant has no config key"):
         with_estimates({"plant": {"type": "chain"}}, {"plant.mass": 1.0})
+
+
+def test_identify_help_names_every_fit(capsys):
+    from typing import get_args
+
+    from fricdamp.config import IdentifyConfig
+
+    with pytest.raises(SystemExit):
+        main(["identify", "--help"])
+    printed = capsys.readouterr().out
+    for fit in get_args(IdentifyConfig.model_fields["fit"].annotation):
+        assert fit in printed, fit
+    assert "time_history_model" in printed
