@@ -306,7 +306,7 @@ def _start_names(names, records, plant, joint: bool) -> dict:
 def _fit_records(model: dict, records, laws, scales, names, max_evaluations: int):
     """Fields of ``model`` (and fitted starts) fitted to records, each run with its law
     (``laws`` None: the model's own, one record); returns the fit, the fitted model's
-    responses and the runs taken."""
+    responses, each record's start (x0, v0 per dof) and the runs taken."""
     starts = _start_names(names, records, model["plant"], joint=laws is not None)
     model = dict(model)
     model["start"] = {
@@ -316,17 +316,21 @@ def _fit_records(model: dict, records, laws, scales, names, max_evaluations: int
     linear = {name: records[k].start_scale(which) for name, (k, which, _) in starts.items()}
     runs = {"count": 0}
 
+    def start_of(current, k):  # record k's fitted start entries, {(which, dof): value}
+        return {
+            (which, dof): current["start"][name]
+            for name, (index, which, dof) in starts.items()
+            if index == k
+        }
+
     def responses(current):
         found = []
         for k, record in enumerate(records):
             runs["count"] += 1
-            start = {
-                (which, dof): current["start"][name]
-                for name, (index, which, dof) in starts.items()
-                if index == k
-            }
             law = current["law"] if laws is None else laws[k]
-            simulated = record.response(current["plant"], current["contact"], law, start)
+            simulated = record.response(
+                current["plant"], current["contact"], law, start_of(current, k)
+            )
             if simulated is None:
                 return None
             found.append(simulated)
@@ -347,15 +351,11 @@ def _fit_records(model: dict, records, laws, scales, names, max_evaluations: int
     simulated = responses(fields.model)
     if simulated is None:
         raise SimulationError("the fitted model's run of a record failed")
-    fitted_starts = []
-    for k, record in enumerate(records):
-        start = {
-            (which, dof): fields.model["start"][name]
-            for name, (index, which, dof) in starts.items()
-            if index == k
-        }
-        plant = fields.model["plant"]
-        fitted_starts.append((record.start(plant, "x0", start), record.start(plant, "v0", start)))
+    plant = fields.model["plant"]
+    fitted_starts = [
+        tuple(record.start(plant, which, start_of(fields.model, k)) for which in ("x0", "v0"))
+        for k, record in enumerate(records)
+    ]
     return fields, simulated, fitted_starts, runs["count"]
 
 
