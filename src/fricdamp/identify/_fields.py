@@ -10,6 +10,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from .._records import SavesJson
 from ..errors import ParameterError
 from .fits import UNDETERMINED, _standard_errors
 
@@ -25,7 +26,7 @@ FAILED = 1e3
 
 
 @dataclass(frozen=True)
-class FieldEstimates:
+class FieldEstimates(SavesJson):
     """What a model fit found for its fields: their names (grid keys), start, estimate and
     standard error in each field's own unit (inf: the data do not determine it), and the
     estimates' correlation matrix, rows and columns in ``names``' order (NaN for an

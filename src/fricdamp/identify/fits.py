@@ -13,7 +13,7 @@ from dataclasses import dataclass
 import numpy as np
 import scipy.optimize
 
-from .._records import unit
+from .._records import SavesJson, unit
 from .._validate import array_1d, positive
 from ..errors import ParameterError
 
@@ -144,7 +144,7 @@ def _creep(time, start, amplitude, omega, zeta, a) -> np.ndarray:
 
 
 @dataclass(frozen=True)
-class FreeDecayFit:
+class FreeDecayFit(SavesJson):
     """Damping identified from a free decay released at rest."""
 
     damping_ratio: float = unit("", "from the combined viscous + Coulomb fit")
@@ -426,7 +426,7 @@ def free_decay(
 
 # --- friction line -------------------------------------------------------------------------
 @dataclass(frozen=True)
-class FrictionLineFit:
+class FrictionLineFit(SavesJson):
     """Friction coefficient from friction force (torque) against normal force."""
 
     coefficient: float = unit("", "slope: friction per unit normal force (m for a torque)")
@@ -507,7 +507,7 @@ def jenkins_response(
 
 
 @dataclass(frozen=True)
-class JenkinsLoopFit:
+class JenkinsLoopFit(SavesJson):
     """Slip force and tangential stiffness from a measured force-displacement loop."""
 
     slip_force: float = unit("N", "mu N")

@@ -14,7 +14,7 @@ import numpy as np
 import scipy.optimize
 import scipy.signal
 
-from .._records import unit
+from .._records import SavesJson, unit
 from .._validate import array_1d, positive
 from ..errors import ParameterError
 from ._fields import FieldEstimates, fit_fields, model_field_names
@@ -23,7 +23,7 @@ from .fits import _pair, _standard_errors
 
 # --- stepped sine ---------------------------------------------------------------------------
 @dataclass(frozen=True)
-class FirstHarmonic:
+class FirstHarmonic(SavesJson):
     """First harmonic of a stepped-sine record at one frequency."""
 
     omega: float = unit("rad/s", "excitation frequency")
@@ -69,7 +69,7 @@ def stepped_sine(time, force, response, omega: float) -> FirstHarmonic:
 
 # --- H1 ---------------------------------------------------------------------------------------
 @dataclass(frozen=True)
-class FrfEstimate:
+class FrfEstimate(SavesJson):
     """An FRF estimated from broadband records."""
 
     frequency: np.ndarray = unit("Hz", "")
@@ -119,7 +119,7 @@ def h1(time, force, response, *, segment_duration: float, overlap: float = 0.5) 
 
 # --- receptance fit ----------------------------------------------------------------------------
 @dataclass(frozen=True)
-class ReceptanceFit:
+class ReceptanceFit(SavesJson):
     """Linear 1-DOF fit H = 1 / (k - m omega^2 + i c omega) to a measured receptance."""
 
     mass: float = unit("kg", "")
@@ -264,7 +264,7 @@ def _selected(omega, band, exclude, needed: int) -> np.ndarray:
 
 # --- transmissibility fit ----------------------------------------------------------------------
 @dataclass(frozen=True)
-class TransmissibilityFit:
+class TransmissibilityFit(SavesJson):
     """Linear 1-DOF fit T = (wn^2 + 2 i zeta wn w) / (wn^2 - w^2 + 2 i zeta wn w) to a
     measured transmissibility (absolute response over the support's motion, or the ratio
     of absolute accelerations). The mass cancels: with ``mass`` given, stiffness and
@@ -380,7 +380,7 @@ def transmissibility(
 
 # --- numerical against experimental ----------------------------------------------------------
 @dataclass(frozen=True)
-class ReceptanceComparison:
+class ReceptanceComparison(SavesJson):
     """A measured receptance against a simulated one, with error figures."""
 
     label: str

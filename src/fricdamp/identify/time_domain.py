@@ -13,6 +13,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from .._records import SavesJson
 from .._records import unit as field_unit
 from .._validate import array_1d, increasing, positive
 from ..errors import ParameterError, SimulationError
@@ -23,7 +24,7 @@ UNIFORM_SPACING = 1e-6
 
 
 @dataclass(frozen=True)
-class TimeHistoryComparison:
+class TimeHistoryComparison(SavesJson):
     """A measured time history against a simulated one, on the measured samples.
 
     ``quantity`` and ``unit`` name what is compared (displacement in m, an angle in rad).

@@ -76,3 +76,35 @@ def test_undetermined_fields_and_bad_counts_are_refused():
         ParameterError, match=r"\['contact.tangential_stiffness'\] are not determined"
     ):
         free.draws(10)
+
+
+def test_fits_save_themselves_as_json(tmp_path):
+    import json
+
+    time = np.arange(0.0, 0.5 + 1e-9, 1e-3)
+    plant, contact, law = fd.Oscillator(1.0, 2.5e4, 3.0), fd.Jenkins(0.2, 5e4), fd.laws.Passive(0.0)
+    run = fd.simulate(plant, contact, law, fd.Harmonic(1.0, 150.0), dt=1e-3, duration=time[-1])
+    fit = identify.fit_time_history(
+        fd.Oscillator(1.0, 2.4e4, 3.0),
+        contact,
+        law,
+        fd.Harmonic(1.0, 150.0),
+        time,
+        run.displacement,
+        ["plant.stiffness", "contact.tangential_stiffness"],  # kt: undetermined at N = 0
+    )
+    saved = json.loads(fit.save(tmp_path / "out" / "fit.json").read_text())
+    assert saved["type"] == "TimeHistoryFit" and saved["version"] == fd.__version__
+    assert saved["estimates"] == fit.estimates
+    assert saved["standard_errors"]["contact.tangential_stiffness"] is None  # inf
+    assert saved["model"][0] == {"type": "Oscillator", "mass": 1.0, "damping": 3.0} | {
+        "stiffness": fit.estimates["plant.stiffness"]
+    }
+    assert saved["model"][2]["type"] == "Passive"
+    assert saved["comparison"]["measured"] == fit.comparison.measured.tolist()
+    # a closed-form fit too; only .json
+    decay = identify.free_decay(time, np.exp(-2.0 * time) * np.cos(60.0 * time))
+    again = json.loads(decay.save(tmp_path / "decay.json").read_text())
+    assert again["damping_ratio"] == decay.damping_ratio
+    with pytest.raises(ParameterError, match="a fit saves as .json"):
+        decay.save(tmp_path / "decay.csv")
