@@ -994,6 +994,10 @@ def _compare_time_history(args, settings, data, columns, out: Path):
         raise configs.ConfigError(f"{args.config}: {error}") from None
     if result.status != "ok":
         raise fd.SimulationError(f"{args.config}: the model's run ended {result.status}")
+    if task.dof >= plant.n_dof:
+        raise configs.ConfigError(
+            f"{args.config}: identify.dof {task.dof}: the plant has {plant.n_dof} dof(s)"
+        )
     result.save(out / "timeseries.npz")
     simulated = np.asarray(result.displacement)
     simulated = simulated[:, task.dof] if simulated.ndim > 1 else simulated

@@ -308,6 +308,14 @@ def _fit_records(model: dict, records, laws, scales, names, max_evaluations: int
     """Fields of ``model`` (and fitted starts) fitted to records, each run with its law
     (``laws`` None: the model's own, one record); returns the fit, the fitted model's
     responses, each record's start (x0, v0 per dof) and the runs taken."""
+    dofs = model["plant"].n_dof
+    for k, record in enumerate(records):
+        if not 0 <= int(record.dof) < dofs:
+            which = f"test {k} " if laws is not None else ""
+            raise ParameterError(
+                f"{which}dof {record.dof}: the plant has {dofs} dof{'s' if dofs > 1 else ''} "
+                f"(0-{dofs - 1})"
+            )
     starts = _start_names(names, records, model["plant"], joint=laws is not None)
     model = dict(model)
     model["start"] = {

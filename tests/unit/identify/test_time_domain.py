@@ -107,6 +107,8 @@ def _fit_arguments():
         ({"parameters": ["mass"]}, "'mass' is not a model field"),
         ({"parameters": ["plant.inertia"]}, "inertia is the oscillator's mass: name plant.mass"),
         ({"parameters": ["contact[1].friction_coefficient"]}, "the model has one contact"),
+        ({"dof": 2}, "dof 2: the plant has 1 dof"),
+        ({"dof": -1}, "dof -1: the plant has 1 dof"),
         ({"plant": fd.Oscillator(1.0, 2.5e4, 0.0)}, "plant.damping starts at 0.0"),
         ({"time_shift": 0.25}, "starts at 0.25 s"),
         ({"measured": np.zeros(501)}, "zero throughout"),
