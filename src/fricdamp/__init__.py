@@ -14,10 +14,12 @@ __version__ = "0.1.0"
 from . import analysis, identify, laws, presets  # noqa: E402
 from .analysis import (  # noqa: E402
     FrequencySweep,
+    Optimisation,
     ParameterStudy,
     SteadyState,
     TimeHistoryStudy,
     frequency_sweep,
+    optimise,
     parameter_study,
     steady_state,
     time_history_study,
@@ -69,6 +71,8 @@ __all__ = [
     "read_measurements",
     "frequency_sweep",
     "parameter_study",
+    "optimise",
+    "Optimisation",
     "simulate",
     "steady_state",
     "time_history_study",

@@ -290,3 +290,20 @@ def test_law_modes_example(tmp_path):
     assert all(mode.requested.sum() == 9 for mode in modes.values())
     assert len((tmp_path / "law_modes.csv").read_text().splitlines()) == 1 + rows
     assert (tmp_path / "law_modes.png").stat().st_size > 1000
+
+
+def test_optimise_case_c_example(tmp_path, capsys):
+    # a short search (12 frequencies, a 2 x 2 scan, 16 sweeps): every feasible evaluation
+    # within the normal-force limit, the best beats the scan's best, the files written
+    module = load("optimise_case_c")
+    found = module.main(tmp_path, frequencies=12, max_sweeps=16, scan=2, jobs=1)
+    assert found.sweeps <= 16
+    values = found.metric_values
+    assert found.best_metrics["peak_reduction"] == np.max(values[found.feasible])
+    assert found.best_metrics["peak_reduction"] >= np.max(
+        values[: found.scanned][found.feasible[: found.scanned]]
+    )
+    assert found.best_metrics["normal_force_max"] <= 30.0
+    assert "peak reduction" in capsys.readouterr().out
+    for name in ("evaluations.csv", "best_sweep.csv", "optimisation.json", "optimisation.png"):
+        assert (tmp_path / name).stat().st_size > 100, name

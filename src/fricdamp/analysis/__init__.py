@@ -15,6 +15,7 @@ from .metrics import (
     peak_reduction,
 )
 from .nonlinear_mode import ModalSynthesis, NonlinearMode, nonlinear_mode
+from .optimise import Optimisation, optimise
 from .response import absolute_acceleration
 from .response_curve import ResponseCurve, response_curve
 from .steady_state import SteadyState, steady_state
@@ -48,6 +49,8 @@ __all__ = [
     "linear_response",
     "nonlinear_mode",
     "parameter_study",
+    "Optimisation",
+    "optimise",
     "peak_reduction",
     "response_curve",
     "steady_state",

@@ -507,12 +507,13 @@ def _sweep_task(arguments) -> FrequencySweep:
     )
 
 
-def _metrics(sweep: FrequencySweep, reference: FrequencySweep) -> dict:
+def _metrics(sweep: FrequencySweep, reference: FrequencySweep | None) -> dict:
+    """A sweep's metrics (METRICS); peak_reduction NaN without a reference."""
     magnitude = np.abs(sweep.frequency_response)
     usable = np.isfinite(magnitude)
     peak = int(np.argmax(np.where(usable, magnitude, -np.inf))) if usable.any() else None
     try:
-        reduction = peak_reduction(sweep, reference)
+        reduction = np.nan if reference is None else peak_reduction(sweep, reference)
     except ParameterError:  # a sweep without a usable point
         reduction = np.nan
 

@@ -437,6 +437,59 @@ def plot_time_history_comparison(comparisons):
     return figure
 
 
+def plot_optimisation(optimisation):
+    """An optimisation: its metric per evaluation (the scan grey, the search blue,
+    infeasible ones as crosses, the best so far as a line) and the best sweep's response;
+    returns the Figure."""
+    import numpy as np
+
+    plt = _pyplot()
+    figure, (search, response) = plt.subplots(1, 2, figsize=(11, 4.2), layout="constrained")
+    values = optimisation.metric_values
+    index = np.arange(values.size)
+    feasible = optimisation.feasible
+    scanned = index < optimisation.scanned
+    for mask, colour, label in ((scanned, "0.55", "scan"), (~scanned, "C0", "search")):
+        search.plot(
+            index[mask & feasible], values[mask & feasible], "o", ms=4, color=colour, label=label
+        )
+    search.plot(index[~feasible], values[~feasible], "x", color="C3", label="infeasible")
+    worst = -np.inf if optimisation.maximise else np.inf  # an infeasible one is never best
+    scores = np.where(feasible, values, worst)
+    best = np.maximum.accumulate(scores) if optimisation.maximise else np.minimum.accumulate(scores)
+    search.step(
+        index,
+        np.where(np.isfinite(best), best, np.nan),
+        where="post",
+        color="k",
+        lw=1.0,
+        label="best so far",
+    )
+    search.set_xlabel("evaluation")
+    search.set_ylabel(optimisation.metric)
+    search.legend(fontsize=8)
+    sweep = optimisation.sweep
+    if optimisation.reference is not None:
+        free = optimisation.reference
+        response.semilogy(
+            free.omega,
+            np.abs(free.frequency_response),
+            "--",
+            color="0.5",
+            label="free damper (N = 0)",
+        )
+    response.semilogy(sweep.omega, np.abs(sweep.frequency_response), color="C0", label="best")
+    response.legend(fontsize=8)
+    kind = "receptance (m/N)" if sweep.excitation == "force" else "transmissibility"
+    response.set_xlabel("omega (rad/s)")
+    response.set_ylabel(f"|{kind}|")
+    best_text = ", ".join(f"{k} = {v:.4g}" for k, v in optimisation.best.items())
+    response.set_title(f"best: {best_text}", fontsize=9)
+    for axis in (search, response):
+        axis.grid(True, which="both", alpha=0.3)
+    return figure
+
+
 def plot_frf_estimate(estimate):
     """H1 magnitude and coherence against frequency; returns the Figure."""
     import numpy as np

@@ -1,0 +1,156 @@
+"""fd.optimise against a closed form (Den Hartog's tuned-mass damper) and against a dense
+parameter scan (the passive normal force of the Coelho rig), with limits and refusals."""
+
+import json
+
+import numpy as np
+import pytest
+
+import fricdamp as fd
+from fricdamp.studies.coelho2014 import Rig
+
+
+def test_a_tuned_mass_damper_reaches_den_hartogs_optimum():
+    # an undamped 1 kg / 1e4 N/m structure with a 5 % absorber: Den Hartog's fixed points
+    # bound every design's peak below by sqrt(1 + 2 / mu) k^-1, reached at the tuning
+    # 1 / (1 + mu) (the exact H-infinity tuning, Asami and Nishihara 2002: 0.95237); the
+    # absorber's damping ratio is flat there (Den Hartog's 0.127, the exact optimum's about
+    # 0.135): the sweep metric, a peak on a 0.5 rad/s grid, finds all three
+    mass_ratio = 0.05
+    plant = fd.Chain(
+        [1.0, mass_ratio], [400.0], [1.0], ground_stiffness=[1e4, 0.0], ground_damping=[0.0, 0.0]
+    )
+    found = fd.optimise(
+        plant,
+        fd.Jenkins(0.3, 1e3),
+        fd.laws.Passive(0.0),  # the damper carries nothing: the linear structure
+        np.linspace(70.0, 130.0, 121),
+        force_amplitude=1.0,
+        bounds={"plant.coupling_stiffness": (300.0, 800.0), "plant.coupling_damping": (0.2, 5.0)},
+        progress=False,
+        jobs=1,
+    )
+    bound = np.sqrt(1.0 + 2.0 / mass_ratio) / 1e4
+    assert bound * (1 - 1e-4) <= found.best_metrics["peak_receptance"] <= bound * 1.002
+    absorber = np.sqrt(found.best["plant.coupling_stiffness"] / mass_ratio)
+    assert absorber / 100.0 == pytest.approx(1.0 / (1.0 + mass_ratio), rel=2e-4)
+    zeta = found.best["plant.coupling_damping"] / (2.0 * mass_ratio * absorber)
+    assert 0.125 < zeta < 0.14
+    assert found.sweeps <= 80 and found.scanned == 9
+    assert found.feasible.all()
+
+
+def _rig_search(**options):
+    rig = Rig()
+    omegas = np.linspace(0.5, 2.5, 81) * rig.natural_frequency
+    arguments = dict(force_amplitude=1.0, progress=False, jobs=1, steps_per_period=100) | options
+    return rig, omegas, arguments
+
+
+def test_the_passive_normal_force_optimum_is_the_dense_scans():
+    rig, omegas, arguments = _rig_search()
+    found = fd.optimise(
+        rig.plant,
+        rig.contact,
+        fd.laws.Passive(1.0),
+        omegas,
+        bounds={"law.normal_force": (0.1, 50.0)},
+        scan=5,
+        max_sweeps=40,
+        **arguments,
+    )
+    forces = np.geomspace(5.0, 11.0, 41)  # 2 % apart around the optimum
+    scan = fd.parameter_study(
+        rig.plant,
+        rig.contact,
+        fd.laws.Passive(1.0),
+        omegas,
+        grid={"law.normal_force": list(forces)},
+        **arguments,
+    )
+    least = int(np.argmin(scan.peak_receptance))
+    assert found.best_metrics["peak_receptance"] <= scan.peak_receptance[least] * (1 + 1e-4)
+    assert found.best["law.normal_force"] == pytest.approx(forces[least], rel=0.05)
+    assert found.sweeps < 40 and "terminated successfully" in found.message
+    # the free damper's peak, far above: a normal force of the scan's lower end
+    assert found.metric_values[0] > 20 * found.best_metrics["peak_receptance"]
+
+
+def test_a_limit_holds_the_search_at_it(tmp_path):
+    # the unconstrained optimum clamps at about 7.4 N; with the normal force held to 4 N
+    # the peak falls all the way to the limit, so the best lies on it
+    rig, omegas, arguments = _rig_search()
+    found = fd.optimise(
+        rig.plant,
+        rig.contact,
+        fd.laws.Passive(1.0),
+        omegas,
+        bounds={"law.normal_force": (0.1, 50.0)},
+        limits={"normal_force_max": 4.0},
+        scan=5,
+        max_sweeps=40,
+        **arguments,
+    )
+    assert found.best_metrics["normal_force_max"] <= 4.0
+    assert found.best["law.normal_force"] == pytest.approx(4.0, rel=0.02)
+    assert not found.feasible.all()  # the search stepped over the limit and came back
+    paths = found.save(tmp_path / "out")
+    summary = json.loads((tmp_path / "out" / "optimisation.json").read_text())
+    assert summary["best"] == found.best and summary["limits"] == {"normal_force_max": 4.0}
+    lines = (tmp_path / "out" / "evaluations.csv").read_text().splitlines()
+    assert lines[0] == "law.normal_force,peak_receptance,feasible,scan"
+    assert len(lines) == 1 + found.metric_values.size
+    assert all(path.exists() for path in paths)
+    figure = found.plot()
+    assert len(figure.axes) == 2
+
+
+@pytest.mark.parametrize(
+    "change, message",
+    [
+        ({"bounds": {"law.normal_force": (0.0, 5.0)}}, "need 0 < low < high"),
+        ({"bounds": {"law.normal_force": 5.0}}, "must be \\(low, high\\)"),
+        ({"bounds": {}}, "at least one grid key"),
+        ({"metric": "converged"}, "metric 'converged': choose one of"),
+        ({"limits": {"colour": 1.0}}, "'colour' is not a metric"),
+        ({"limits": {"normal_force_max": float("nan")}}, "a limit is a finite number"),
+        ({"scan": 9, "max_sweeps": 9}, "the scan alone takes 10 sweeps"),
+        ({"min_periodic": 1.5}, "min_periodic must be a fraction"),
+        ({"bounds": {"law.colour": (1.0, 2.0)}}, "colour"),
+    ],
+)
+def test_bad_searches_are_refused(change, message):
+    rig, omegas, arguments = _rig_search()
+    options = {"bounds": {"law.normal_force": (0.1, 50.0)}} | change
+    with pytest.raises(fd.ParameterError, match=message):
+        fd.optimise(rig.plant, rig.contact, fd.laws.Passive(1.0), omegas, **arguments, **options)
+
+
+def test_a_base_motion_search_optimises_the_transmissibility():
+    rig, omegas, arguments = _rig_search()
+    arguments.pop("force_amplitude")
+    with pytest.raises(fd.ParameterError, match="metric 'peak_receptance': choose one of"):
+        fd.optimise(
+            rig.plant,
+            rig.contact,
+            fd.laws.Passive(1.0),
+            omegas,
+            base_amplitude=1e-4,
+            bounds={"law.normal_force": (0.1, 50.0)},
+            **arguments,
+        )
+    found = fd.optimise(
+        rig.plant,
+        rig.contact,
+        fd.laws.Passive(1.0),
+        omegas,
+        base_amplitude=1e-4,
+        bounds={"law.normal_force": (0.1, 50.0)},
+        metric="peak_transmissibility",
+        scan=3,
+        max_sweeps=14,
+        **arguments,
+    )
+    assert found.sweep.excitation == "base"
+    assert found.best_metrics["peak_transmissibility"] == np.min(found.metric_values)
+    assert found.best_metrics["peak_transmissibility"] < 0.5 * found.metric_values[:3].max()
