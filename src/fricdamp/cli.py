@@ -276,6 +276,8 @@ def _sweep(args) -> int:
         )
     if settings.grid is not None:
         return _grid_study(args, settings, (plant, contact, law), out, finished)
+    if settings.optimise is not None:
+        return _optimisation(args, settings, (plant, contact, law), out)
     record = RunRecord(out, "sweep", settings.seed, settings.title)
     write_config(out / "config.toml", configs.resolved(settings, Path(args.config).parent))
     sweep_settings = settings.sweep
@@ -337,6 +339,70 @@ def _sweep(args) -> int:
     converged = summary[branches[0][0]]["converged"]
     _say(args, f"swept {omegas.size} frequencies ({converged} converged): {out}/  report: {report}")
     return 0
+
+
+def _optimisation(args, settings, model, out: Path) -> int:
+    """fricdamp sweep with [optimise]: fricdamp.optimise over the bounds; writes its
+    tables, figure, summary and optimised.toml (the config with the best values)."""
+    import fricdamp as fd
+
+    from . import config as configs
+    from .runs import RunRecord, save_figure, write_config, write_json
+
+    if getattr(args, "resume", False):
+        raise ParameterError("an [optimise] search does not resume: run it again")
+    task, sweep_settings = settings.optimise, settings.sweep
+    record = RunRecord(out, "sweep", settings.seed, settings.title)
+    resolved = configs.resolved(settings, Path(args.config).parent)
+    write_config(out / "config.toml", resolved)
+    try:
+        found = fd.optimise(
+            *model,
+            sweep_settings.frequencies(),
+            **sweep_settings.amplitude(),
+            bounds=task.search_bounds(),
+            metric=task.metric,
+            maximise=task.maximise,
+            limits=dict(task.limits),
+            scan=task.scan,
+            max_sweeps=task.max_sweeps,
+            min_periodic=task.min_periodic,
+            jobs=args.jobs,
+            progress=not args.quiet,
+            **_sweep_options(sweep_settings),
+        )
+    except ParameterError as error:
+        raise configs.ConfigError(f"{args.config}: {error}") from None
+    paths = found.save(out)
+    summary = {
+        "metric": found.metric,
+        "best": found.best,
+        "best_metrics": found.best_metrics,
+        "evaluations": int(found.metric_values.size),
+        "sweeps": found.sweeps,
+        "message": found.message,
+    }
+    fields = {k: v for k, v in found.best.items() if k.split(".")[0].split("[")[0] in _MODEL}
+    if len(fields) == len(found.best):  # the config with the best values in their keys
+        optimised = configs.with_estimates(resolved, fields)
+        optimised.pop("optimise", None)
+        write_config(out / "optimised.toml", optimised)
+        summary["optimised_config"] = "optimised.toml"
+    write_json(out / "summary.json", summary)
+    save_figure(found.plot(), out, "optimisation")
+    report = record.finish(summary, {"evaluations": paths[0]})
+    best = ", ".join(f"{k} = {v:.6g}" for k, v in found.best.items())
+    _say(
+        args,
+        f"{found.metric} = {found.best_metrics[found.metric]:.6g} at {best} "
+        f"({found.sweeps} sweeps; {found.message})",
+    )
+    _say(args, f"{out}/  report: {report}")
+    return 0
+
+
+#: the model sections a search's keys may name
+_MODEL = ("plant", "contact", "law")
 
 
 def _mode(args) -> int:

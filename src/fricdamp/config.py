@@ -678,11 +678,51 @@ class _Grid(_Section):
         return {_grid_key(k): v for k, v in _flatten(self.grid or {}).items()}
 
 
+class OptimiseConfig(_Section):
+    """[optimise]: a design search (fricdamp.optimise) instead of one sweep: ``bounds``
+    (keys as a [grid]'s, nested or quoted: ``[optimise.bounds.law.parameters] gain = [5e4,
+    5e6]``; each [low, high], both > 0), the ``metric`` (minimised; peak_reduction and
+    energy_per_cycle_max maximised, or ``maximise``), ``limits`` (metric = largest value),
+    the scan's values a key, the sweep budget and the periodic fraction a feasible sweep
+    needs."""
+
+    bounds: dict[str, Any]
+    metric: str = "peak_receptance"
+    maximise: bool | None = None
+    limits: dict[str, Real] = Field(default_factory=dict)
+    scan: Annotated[int, Field(ge=1, le=20)] = 3
+    max_sweeps: Annotated[int, Field(ge=2, le=100_000)] = 80
+    min_periodic: Annotated[float, Field(ge=0.0, le=1.0)] = 1.0
+
+    @field_validator("bounds")
+    @classmethod
+    def _bounds(cls, value):
+        flat = _flatten(value)
+        if not flat:
+            raise ValueError("give at least one key = [low, high]")
+        for key, pair in flat.items():
+            _grid_key(key)
+            if not (isinstance(pair, list) and len(pair) == 2):
+                raise ValueError(f"{key}: expected [low, high], got {pair!r}")
+        return value
+
+    def search_bounds(self) -> dict:
+        """The bounds as fricdamp.optimise takes them (model fields -> (low, high))."""
+        return {_grid_key(k): tuple(v) for k, v in _flatten(self.bounds).items()}
+
+
 class SweepFile(_Model, _Grid):
     """A ``fricdamp sweep`` config; with a [grid] table, a parameter study (a sweep per
-    combination of the grid's values)."""
+    combination of the grid's values); with an [optimise] table, a design search."""
 
     sweep: SweepConfig
+    optimise: OptimiseConfig | None = None
+
+    @model_validator(mode="after")
+    def _one_study(self):
+        if self.optimise is not None and self.grid is not None:
+            raise ValueError("give [grid] (a parameter study) or [optimise] (a search), not both")
+        return self
 
 
 class ModeConfig(_Section):

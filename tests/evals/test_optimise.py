@@ -2,6 +2,7 @@
 parameter scan (the passive normal force of the Coelho rig), with limits and refusals."""
 
 import json
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -154,3 +155,81 @@ def test_a_base_motion_search_optimises_the_transmissibility():
     assert found.sweep.excitation == "base"
     assert found.best_metrics["peak_transmissibility"] == np.min(found.metric_values)
     assert found.best_metrics["peak_transmissibility"] < 0.5 * found.metric_values[:3].max()
+
+
+def _search_config(tmp_path, extra=""):
+    text = (Path(__file__).resolve().parents[2] / "examples" / "optimise_case_c.toml").read_text()
+    text = text.replace("count = 30", "count = 10").replace("max_sweeps = 60", "max_sweeps = 16")
+    text = text.replace("scan = 4 ", "scan = 2 ")
+    config = tmp_path / "search.toml"
+    config.write_text(text + extra)
+    return config
+
+
+def test_the_command_line_search_writes_a_config_that_sweeps_its_best(tmp_path):
+    from fricdamp.cli import main
+
+    out = tmp_path / "out"
+    assert (
+        main(["sweep", str(_search_config(tmp_path)), "--out", str(out), "--quiet", "--jobs", "1"])
+        == 0
+    )
+    summary = json.loads((out / "summary.json").read_text())
+    assert summary["sweeps"] <= 16 and summary["optimised_config"] == "optimised.toml"
+    for name in ("evaluations.csv", "best_sweep.csv", "optimisation.json", "optimisation.png"):
+        assert (out / name).exists(), name
+    # the optimised config is the model at the best values: swept, the same peak
+    again = tmp_path / "again"
+    assert (
+        main(["sweep", str(out / "optimised.toml"), "--out", str(again), "--quiet", "--jobs", "1"])
+        == 0
+    )
+    swept = json.loads((again / "summary.json").read_text())["up"]["peak_receptance_m_per_N"]
+    assert swept == pytest.approx(summary["best_metrics"]["peak_receptance"], rel=1e-9)
+    assert summary["best_metrics"]["normal_force_max"] <= 30.0
+
+
+@pytest.mark.parametrize(
+    "extra, arguments, message",
+    [
+        (
+            "[grid.law.parameters]\ngain = [1e5, 2e5]\n",
+            [],
+            "give [grid] (a parameter study) or [optimise]",
+        ),
+        ("", ["--resume"], "an [optimise] search does not resume"),
+    ],
+)
+def test_bad_command_line_searches_are_refused(tmp_path, capsys, extra, arguments, message):
+    from fricdamp.cli import main
+
+    out = tmp_path / "out"
+    assert (
+        main(
+            [
+                "sweep",
+                str(_search_config(tmp_path, extra)),
+                "--out",
+                str(out),
+                "--quiet",
+                *arguments,
+            ]
+        )
+        == 2
+    )
+    assert message in capsys.readouterr().err
+
+
+def test_bad_search_bounds_in_a_config_are_refused(tmp_path, capsys):
+    from fricdamp.cli import main
+
+    config = _search_config(tmp_path)
+    for old, new, message in (
+        ("gain = [5e4, 5e6]", "gain = 5e4", "expected [low, high]"),
+        ("[optimise.bounds.law.parameters]", "[optimise.bounds.law]", "not a key a grid can vary"),
+        ("eta = [1e-4, 1e-1]", "eta = [1e-1, 1e-4]", "need 0 < low < high"),
+    ):
+        text = _search_config(tmp_path).read_text().replace(old, new)
+        config.write_text(text)
+        assert main(["sweep", str(config), "--out", str(tmp_path / "out"), "--quiet"]) == 2
+        assert message in capsys.readouterr().err, message

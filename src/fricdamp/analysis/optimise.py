@@ -134,8 +134,6 @@ def optimise(
     grid fine where the peaks go. Refused: a bound that is not a positive (low, high), an
     unknown metric or limit, a scan too large for the budget.
     """
-    import scipy.optimize
-
     names, low, high = _bounds(bounds)
     peak = "peak_receptance" if base_amplitude is None else "peak_transmissibility"
     known = [m for m in METRICS if m not in ("converged", "peak_omega", "peak_receptance")]
@@ -260,31 +258,7 @@ def optimise(
     if not np.isfinite(scores).any():
         message = "no scanned combination is feasible: widen the bounds, relax the limits"
     else:
-        first = int(np.argmin(scores))
-        start = (np.log(record["values"][first]) - logs_low) / np.where(span > 0, span, 1.0)
-        scale = abs(record["metric"][first]) or 1.0
-        step = 0.5 / max(scan - 1, 1)  # half the scan's spacing, inwards from a bound
-        simplex = [start]
-        for i in range(len(names)):
-            vertex = start.copy()
-            vertex[i] += step if start[i] + step <= 1.0 else -step
-            simplex.append(vertex)
-        try:
-            found = scipy.optimize.minimize(
-                lambda point: evaluate(point) / scale,
-                start,
-                method="Nelder-Mead",
-                bounds=[(0.0, 1.0)] * len(names),
-                options={
-                    "initial_simplex": np.array(simplex),
-                    "xatol": 1e-3,
-                    "fatol": 1e-4,
-                    "maxfev": max_sweeps,
-                },
-            )
-            message = str(found.message)
-        except _Budget:
-            message = f"the budget of {max_sweeps} sweeps is spent"
+        message = _search(evaluate, record, sign, logs_low, span, scan, max_sweeps)
     feasible = np.array(record["feasible"], dtype=bool)
     scores = np.where(feasible, sign * np.array(record["metric"]), np.inf)
     if not feasible.any():
@@ -312,6 +286,47 @@ def optimise(
         message=message,
         version=__version__,
     )
+
+
+def _search(evaluate, record, sign, logs_low, span, scan: int, max_sweeps: int) -> str:
+    """Nelder-Mead in the unit box from the best feasible evaluation so far, restarted
+    from the new best with a simplex half the size while a run improves it (a simplex
+    pressed flat against a bound, or shrunk away from infeasible points, stops early);
+    returns why the search stopped."""
+    import scipy.optimize
+
+    step = 0.5 / max(scan - 1, 1)  # half the scan's spacing, inwards from a bound
+    message = ""
+    while True:
+        scores = np.where(record["feasible"], sign * np.array(record["metric"]), np.inf)
+        first = int(np.argmin(scores))
+        start = (np.log(record["values"][first]) - logs_low) / np.where(span > 0, span, 1.0)
+        scale = abs(record["metric"][first]) or 1.0
+        simplex = [start]
+        for i in range(start.size):
+            vertex = start.copy()
+            vertex[i] += step if start[i] + step <= 1.0 else -step
+            simplex.append(vertex)
+        try:
+            found = scipy.optimize.minimize(
+                lambda point, scale=scale: evaluate(point) / scale,
+                start,
+                method="Nelder-Mead",
+                bounds=[(0.0, 1.0)] * start.size,
+                options={
+                    "initial_simplex": np.array(simplex),
+                    "xatol": 1e-3,
+                    "fatol": 1e-4,
+                    "maxfev": max_sweeps,
+                },
+            )
+        except _Budget:
+            return f"the budget of {max_sweeps} sweeps is spent"
+        message = str(found.message)
+        improved = sign * found.fun * scale < scores[first] - 1e-4 * scale
+        if not improved or step < 1e-2:
+            return message
+        step /= 2.0
 
 
 class _Budget(Exception):
