@@ -3,7 +3,7 @@ normal-force limit (the paper's closing "future works ... optimize the friction 
 behavior").
 
     python examples/optimise_case_c.py [OUT_DIR] [--frequencies 60] [--limit 30]
-                                       [--max-sweeps 80] [--jobs N]
+                                       [--max-evaluations 80] [--jobs N]
 
 On the placeholder rig of the Coelho et al. study (spec/equations.md 3.2), case C
 (N = g |P[u]| |tanh(u' / eta)|) is searched with ``fricdamp.optimise`` over gains g of
@@ -35,7 +35,7 @@ def main(
     *,
     frequencies: int = 60,
     limit: float = 30.0,
-    max_sweeps: int = 80,
+    max_evaluations: int = 80,
     scan: int = 4,
     jobs: int | None = None,
 ) -> fd.Optimisation:
@@ -51,7 +51,7 @@ def main(
         metric="peak_reduction",
         limits={"normal_force_max": limit},
         scan=scan,
-        max_sweeps=max_sweeps,
+        max_evaluations=max_evaluations,
         jobs=jobs,
         progress=False,
         steps_per_period=STEPS_PER_PERIOD,
@@ -68,7 +68,7 @@ def main(
     print(
         f"gain {found.best['law.gain']:.4g} N/m, eta {found.best['law.eta']:.4g} m/s: "
         f"peak reduction {metrics['peak_reduction']:.1f} dB, largest normal force "
-        f"{metrics['normal_force_max']:.1f} N ({found.sweeps} sweeps; {found.message})"
+        f"{metrics['normal_force_max']:.1f} N ({found.runs} sweeps; {found.message})"
     )
     return found
 
@@ -78,13 +78,13 @@ if __name__ == "__main__":
     parser.add_argument("out", nargs="?", type=Path, default=Path("runs/optimise_case_c"))
     parser.add_argument("--frequencies", type=int, default=60)
     parser.add_argument("--limit", type=float, default=30.0, help="largest normal force, N")
-    parser.add_argument("--max-sweeps", type=int, default=80)
+    parser.add_argument("--max-evaluations", type=int, default=80)
     parser.add_argument("--jobs", type=int, default=None)
     args = parser.parse_args()
     main(
         args.out,
         frequencies=args.frequencies,
         limit=args.limit,
-        max_sweeps=args.max_sweeps,
+        max_evaluations=args.max_evaluations,
         jobs=args.jobs,
     )

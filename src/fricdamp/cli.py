@@ -365,7 +365,7 @@ def _optimisation(args, settings, model, out: Path) -> int:
             maximise=task.maximise,
             limits=dict(task.limits),
             scan=task.scan,
-            max_sweeps=task.max_sweeps,
+            max_evaluations=task.max_evaluations,
             min_periodic=task.min_periodic,
             jobs=args.jobs,
             progress=not args.quiet,
@@ -379,7 +379,7 @@ def _optimisation(args, settings, model, out: Path) -> int:
         "best": found.best,
         "best_metrics": found.best_metrics,
         "evaluations": int(found.metric_values.size),
-        "sweeps": found.sweeps,
+        "sweeps": found.runs,
         "message": found.message,
     }
     fields = {k: v for k, v in found.best.items() if k.split(".")[0].split("[")[0] in _MODEL}
@@ -395,7 +395,7 @@ def _optimisation(args, settings, model, out: Path) -> int:
     _say(
         args,
         f"{found.metric} = {found.best_metrics[found.metric]:.6g} at {best} "
-        f"({found.sweeps} sweeps; {found.message})",
+        f"({found.runs} sweeps; {found.message})",
     )
     _say(args, f"{out}/  report: {report}")
     return 0

@@ -683,15 +683,15 @@ class OptimiseConfig(_Section):
     (keys as a [grid]'s, nested or quoted: ``[optimise.bounds.law.parameters] gain = [5e4,
     5e6]``; each [low, high], both > 0), the ``metric`` (minimised; peak_reduction and
     energy_per_cycle_max maximised, or ``maximise``), ``limits`` (metric = largest value),
-    the scan's values a key, the sweep budget and the periodic fraction a feasible sweep
-    needs."""
+    the scan's values a key, the budget of evaluations (sweeps; the scan's included) and
+    the periodic fraction a feasible sweep needs."""
 
     bounds: dict[str, Any]
     metric: str = "peak_receptance"
     maximise: bool | None = None
     limits: dict[str, Real] = Field(default_factory=dict)
     scan: Annotated[int, Field(ge=1, le=20)] = 3
-    max_sweeps: Annotated[int, Field(ge=2, le=100_000)] = 80
+    max_evaluations: Annotated[int, Field(ge=2, le=100_000)] = 80
     min_periodic: Annotated[float, Field(ge=0.0, le=1.0)] = 1.0
 
     @field_validator("bounds")

@@ -293,11 +293,11 @@ def test_law_modes_example(tmp_path):
 
 
 def test_optimise_case_c_example(tmp_path, capsys):
-    # a short search (12 frequencies, a 2 x 2 scan, 16 sweeps): every feasible evaluation
+    # a short search (12 frequencies, a 2 x 2 scan, 14 evaluations): every feasible evaluation
     # within the normal-force limit, the best beats the scan's best, the files written
     module = load("optimise_case_c")
-    found = module.main(tmp_path, frequencies=12, max_sweeps=16, scan=2, jobs=1)
-    assert found.sweeps <= 16
+    found = module.main(tmp_path, frequencies=12, max_evaluations=14, scan=2, jobs=1)
+    assert found.metric_values.size <= 14
     values = found.metric_values
     assert found.best_metrics["peak_reduction"] == np.max(values[found.feasible])
     assert found.best_metrics["peak_reduction"] >= np.max(

@@ -37,7 +37,8 @@ def test_a_tuned_mass_damper_reaches_den_hartogs_optimum():
     assert absorber / 100.0 == pytest.approx(1.0 / (1.0 + mass_ratio), rel=2e-4)
     zeta = found.best["plant.coupling_damping"] / (2.0 * mass_ratio * absorber)
     assert 0.125 < zeta < 0.14
-    assert found.sweeps <= 80 and found.scanned == 9
+    assert found.metric_values.size <= 80 and found.scanned == 9
+    assert found.runs == found.metric_values.size + 9  # each scanned structure's free damper
     assert found.feasible.all()
 
 
@@ -57,7 +58,7 @@ def test_the_passive_normal_force_optimum_is_the_dense_scans():
         omegas,
         bounds={"law.normal_force": (0.1, 50.0)},
         scan=5,
-        max_sweeps=40,
+        max_evaluations=40,
         **arguments,
     )
     forces = np.geomspace(5.0, 11.0, 41)  # 2 % apart around the optimum
@@ -72,7 +73,7 @@ def test_the_passive_normal_force_optimum_is_the_dense_scans():
     least = int(np.argmin(scan.peak_receptance))
     assert found.best_metrics["peak_receptance"] <= scan.peak_receptance[least] * (1 + 1e-4)
     assert found.best["law.normal_force"] == pytest.approx(forces[least], rel=0.05)
-    assert found.sweeps < 40 and "terminated successfully" in found.message
+    assert found.metric_values.size < 40 and "terminated successfully" in found.message
     # the free damper's peak, far above: a normal force of the scan's lower end
     assert found.metric_values[0] > 20 * found.best_metrics["peak_receptance"]
 
@@ -89,7 +90,7 @@ def test_a_limit_holds_the_search_at_it(tmp_path):
         bounds={"law.normal_force": (0.1, 50.0)},
         limits={"normal_force_max": 4.0},
         scan=5,
-        max_sweeps=40,
+        max_evaluations=40,
         **arguments,
     )
     assert found.best_metrics["normal_force_max"] <= 4.0
@@ -115,7 +116,7 @@ def test_a_limit_holds_the_search_at_it(tmp_path):
         ({"metric": "converged"}, "metric 'converged': choose one of"),
         ({"limits": {"colour": 1.0}}, "'colour' is not a metric"),
         ({"limits": {"normal_force_max": float("nan")}}, "a limit is a finite number"),
-        ({"scan": 9, "max_sweeps": 9}, "the scan alone takes 10 sweeps"),
+        ({"scan": 9, "max_evaluations": 9}, "the scan alone takes 9 evaluations"),
         ({"min_periodic": 1.5}, "min_periodic must be a fraction"),
         ({"bounds": {"law.colour": (1.0, 2.0)}}, "colour"),
     ],
@@ -138,6 +139,7 @@ def test_a_base_motion_search_optimises_the_transmissibility():
             omegas,
             base_amplitude=1e-4,
             bounds={"law.normal_force": (0.1, 50.0)},
+            metric="peak_receptance",
             **arguments,
         )
     found = fd.optimise(
@@ -146,20 +148,21 @@ def test_a_base_motion_search_optimises_the_transmissibility():
         fd.laws.Passive(1.0),
         omegas,
         base_amplitude=1e-4,
-        bounds={"law.normal_force": (0.1, 50.0)},
-        metric="peak_transmissibility",
+        bounds={"law.normal_force": (0.1, 50.0)},  # the metric: peak_transmissibility
         scan=3,
-        max_sweeps=14,
+        max_evaluations=14,
         **arguments,
     )
-    assert found.sweep.excitation == "base"
+    assert found.sweep.excitation == "base" and found.metric == "peak_transmissibility"
     assert found.best_metrics["peak_transmissibility"] == np.min(found.metric_values)
     assert found.best_metrics["peak_transmissibility"] < 0.5 * found.metric_values[:3].max()
 
 
 def _search_config(tmp_path, extra=""):
     text = (Path(__file__).resolve().parents[2] / "examples" / "optimise_case_c.toml").read_text()
-    text = text.replace("count = 30", "count = 10").replace("max_sweeps = 60", "max_sweeps = 16")
+    text = text.replace("count = 30", "count = 10").replace(
+        "max_evaluations = 60", "max_evaluations = 16"
+    )
     text = text.replace("scan = 4 ", "scan = 2 ")
     config = tmp_path / "search.toml"
     config.write_text(text + extra)
@@ -175,7 +178,7 @@ def test_the_command_line_search_writes_a_config_that_sweeps_its_best(tmp_path):
         == 0
     )
     summary = json.loads((out / "summary.json").read_text())
-    assert summary["sweeps"] <= 16 and summary["optimised_config"] == "optimised.toml"
+    assert summary["evaluations"] <= 16 and summary["optimised_config"] == "optimised.toml"
     for name in ("evaluations.csv", "best_sweep.csv", "optimisation.json", "optimisation.png"):
         assert (out / name).exists(), name
     # the optimised config is the model at the best values: swept, the same peak
@@ -233,3 +236,97 @@ def test_bad_search_bounds_in_a_config_are_refused(tmp_path, capsys):
         config.write_text(text)
         assert main(["sweep", str(config), "--out", str(tmp_path / "out"), "--quiet"]) == 2
         assert message in capsys.readouterr().err, message
+
+
+def _absorber_under_noise(seconds=100.0, seeds=(0,)):
+    mass_ratio = 0.05
+    plant = fd.Chain(
+        [1.0, mass_ratio], [400.0], [1.0], ground_stiffness=[1e4, 0.0], ground_damping=[0.0, 0.0]
+    )
+    time = np.arange(int(round(seconds / 1e-3)) + 1) * 1e-3
+    records = {
+        f"noise {seed}": fd.ForceSeries(time, np.random.default_rng(seed).normal(0, 1, time.size))
+        for seed in seeds
+    }
+    return mass_ratio, plant, records
+
+
+def test_an_absorber_under_white_noise_reaches_warburtons_optimum():
+    # the 5 % absorber under a white-noise force (100 s at 1 kHz, one record), searched for
+    # the least RMS displacement of the structure: Warburton's (1982) closed-form optimum,
+    # tuning sqrt(1 + mu / 2) / (1 + mu) and damping ratio
+    # sqrt(mu (1 + 3 mu / 4) / (4 (1 + mu) (1 + mu / 2))); one finite record's RMS is an
+    # estimate (about 2 % here), the optimum flat: within 1 % and 10 %
+    mass_ratio, plant, records = _absorber_under_noise()
+    found = fd.optimise(
+        plant,
+        fd.Jenkins(0.3, 1e3),
+        fd.laws.Passive(0.0),
+        excitations=records,
+        dt=1e-3,
+        duration=100.0,
+        bounds={"plant.coupling_stiffness": (300.0, 800.0), "plant.coupling_damping": (0.2, 5.0)},
+        metric="rms_displacement",
+        max_evaluations=40,
+        progress=False,
+        jobs=1,
+    )
+    absorber = np.sqrt(found.best["plant.coupling_stiffness"] / mass_ratio)
+    tuning = np.sqrt(1.0 + mass_ratio / 2.0) / (1.0 + mass_ratio)
+    assert absorber / 100.0 == pytest.approx(tuning, rel=0.01)
+    zeta = found.best["plant.coupling_damping"] / (2.0 * mass_ratio * absorber)
+    optimum = np.sqrt(
+        mass_ratio * (1 + 0.75 * mass_ratio) / (4 * (1 + mass_ratio) * (1 + mass_ratio / 2))
+    )
+    assert zeta == pytest.approx(optimum, rel=0.1)
+    assert found.sweep is None
+    assert list(found.records["rms_displacement"]) == ["noise 0"]
+    assert found.best_metrics["rms_displacement"] == found.records["rms_displacement"]["noise 0"]
+    assert len(found.plot().axes) == 2
+
+
+def test_a_suites_worst_record_is_its_max():
+    mass_ratio, plant, records = _absorber_under_noise(seconds=10.0, seeds=(1, 2))
+    arguments = dict(
+        excitations=records,
+        dt=1e-3,
+        duration=10.0,
+        bounds={"plant.coupling_damping": (0.2, 5.0)},
+        metric="peak_displacement",
+        scan=3,
+        max_evaluations=6,
+        progress=False,
+        jobs=1,
+    )
+    common = (plant, fd.Jenkins(0.3, 1e3), fd.laws.Passive(0.0))
+    mean = fd.optimise(*common, **arguments)
+    worst = fd.optimise(*common, **arguments, aggregate="max")
+    for found, reduce in ((mean, np.mean), (worst, np.max)):
+        per_record = list(found.records["peak_displacement"].values())
+        assert found.best_metrics["peak_displacement"] == pytest.approx(reduce(per_record))
+
+
+@pytest.mark.parametrize(
+    "change, message",
+    [
+        ({"omegas": [100.0, 110.0]}, "give omegas .* or excitations .*, not both or neither"),
+        ({"excitations": None}, "not both or neither"),
+        ({"dt": None}, "a suite of records needs dt and duration"),
+        ({"force_amplitude": 1.0}, "force_amplitude and base_amplitude are for sweeps"),
+        ({"aggregate": "median"}, "aggregate must be 'mean' or 'max'"),
+        ({"metric": "peak_receptance"}, "metric 'peak_receptance': choose one of"),
+    ],
+)
+def test_bad_suite_searches_are_refused(change, message):
+    mass_ratio, plant, records = _absorber_under_noise(seconds=1.0)
+    arguments = (
+        dict(
+            excitations=records,
+            dt=1e-3,
+            duration=1.0,
+            bounds={"plant.coupling_damping": (0.2, 5.0)},
+        )
+        | change
+    )
+    with pytest.raises(fd.ParameterError, match=message):
+        fd.optimise(plant, fd.Jenkins(0.3, 1e3), fd.laws.Passive(0.0), **arguments)

@@ -1,12 +1,14 @@
 """Design optimisation: the model parameters (a law's gain and boundary layer, a passive
-normal force, a damper's stiffness, ...) that minimise (or maximise) a sweep metric within
+normal force, a damper's stiffness, ...) that minimise (or maximise) a metric within
 bounds, under limits on other metrics.
 
-The metrics are a parameter study's (:data:`fricdamp.analysis.study.METRICS`), read off a
-receptance (or transmissibility) sweep: piecewise smooth in the parameters at best (the
-peak moves from one frequency of the grid to the next), so the search is derivative-free:
-a scan of the box (a parameter study, on the process pool), then Nelder-Mead from its best
-feasible point, on the parameters' logarithms.
+The metrics are a parameter study's (:data:`fricdamp.analysis.study.METRICS`, read off a
+receptance or transmissibility sweep) or a time-history study's (over a suite of records:
+:data:`fricdamp.analysis.time_history.METRICS`): piecewise smooth in the parameters at
+best (a sweep's peak moves from one frequency of the grid to the next, a run's stick-slip
+pattern changes), so the search is derivative-free: a scan of the box (a study, on the
+process pool), then Nelder-Mead from its best feasible point, on the parameters'
+logarithms.
 """
 
 from __future__ import annotations
@@ -25,7 +27,7 @@ from ..errors import ParameterError
 from .study import METRICS, _metrics, _sweep_task, free_laws, grid_combinations, parameter_study
 
 #: metrics larger is better for (the rest: smaller is better)
-LARGER_IS_BETTER = ("peak_reduction", "energy_per_cycle_max")
+LARGER_IS_BETTER = ("peak_reduction", "energy_per_cycle_max", "friction_energy_share")
 
 
 @dataclass(frozen=True)
@@ -39,13 +41,14 @@ class Optimisation:
     limits: dict = unit("", "metric -> largest value allowed")
     best: dict = unit("", "key -> value at the best feasible evaluation")
     best_metrics: dict = unit("", "every metric there")
-    sweep: object = unit("", "the best evaluation's FrequencySweep")
+    sweep: object = unit("", "the best evaluation's FrequencySweep (None for records)")
     reference: object = unit("", "its free damper's sweep (None unless peak_reduction is used)")
+    records: dict | None = unit("", "a suite's best: metric -> {record: value} (None for sweeps)")
     evaluations: np.ndarray = unit("", "(evaluations, keys): every evaluated combination")
     metric_values: np.ndarray = unit("", "the optimised metric at each (NaN: no usable point)")
     feasible: np.ndarray = unit("", "within the limits, every frequency periodic")
     scanned: int = unit("", "how many evaluations were the scan's")
-    sweeps: int = unit("", "sweeps run (the free damper's included)")
+    runs: int = unit("", "sweeps or simulations run (the free damper's included)")
     message: str = unit("", "why the search stopped")
     version: str = unit("", "fricdamp version")
 
@@ -57,7 +60,8 @@ class Optimisation:
         return plot_optimisation(self)
 
     def save(self, folder: str | os.PathLike) -> list[Path]:
-        """Write evaluations.csv (every evaluation), best_sweep.csv and optimisation.json."""
+        """Write evaluations.csv (every evaluation), optimisation.json and (a sweep
+        search) best_sweep.csv."""
         from ..runs import write_json, write_table
 
         folder = Path(folder)
@@ -80,70 +84,95 @@ class Optimisation:
             "best_metrics": self.best_metrics,
             "evaluations": len(self.metric_values),
             "scanned": self.scanned,
-            "sweeps": self.sweeps,
+            "runs": self.runs,
+            "records": self.records,
             "message": self.message,
             "version": self.version,
         }
-        return [
-            table,
-            *self.sweep.save(folder / "best_sweep.csv"),
-            write_json(folder / "optimisation.json", summary),
-        ]
+        sweeps = [] if self.sweep is None else self.sweep.save(folder / "best_sweep.csv")
+        return [table, *sweeps, write_json(folder / "optimisation.json", summary)]
 
 
 def optimise(
     plant,
     contact,
     law,
-    omegas,
+    omegas=None,
     *,
     bounds: dict,
-    metric: str = "peak_receptance",
+    metric: str | None = None,
     maximise: bool | None = None,
     limits: dict | None = None,
     force_amplitude: float | None = None,
     base_amplitude: float | None = None,
+    excitations=None,
+    dt: float | None = None,
+    duration: float | None = None,
+    aggregate: str = "mean",
     scan: int = 3,
-    max_sweeps: int = 80,
+    max_evaluations: int = 80,
     min_periodic: float = 1.0,
     jobs: int | None = None,
     progress: bool = True,
-    **sweep_options,
+    **options,
 ) -> Optimisation:
-    """The parameters within ``bounds`` that optimise a sweep ``metric`` of the model.
+    """The parameters within ``bounds`` that optimise a ``metric`` of the model's sweeps
+    (``omegas``, rad/s, and the force or support amplitude) or of its runs under a suite of
+    records (``excitations``, ``dt``, ``duration``, as for
+    :func:`fricdamp.time_history_study`; each metric over the suite by ``aggregate``,
+    "mean" or "max": the worst record).
 
     ``bounds`` maps grid keys (``law.gain``, ``law.eta``, ``law.normal_force``,
     ``contact.tangential_stiffness``, ``plant.damping``, ``force_amplitude``, ...; see
     :func:`fricdamp.parameter_study`) to (low, high), both > 0: the search runs on their
-    logarithms. ``metric`` is one of the parameter study's metrics (peak_receptance,
-    peak_amplitude, peak_reduction, friction_force_max, normal_force_max,
-    energy_per_cycle_max, stroke_max; in a base-motion sweep peak_transmissibility),
-    minimised, or maximised where ``maximise`` (None: peak_reduction and
-    energy_per_cycle_max maximised, the rest minimised). ``limits`` (metric -> largest
-    value) make an evaluation infeasible where a metric exceeds its limit, and so does a
-    sweep with fewer than ``min_periodic`` of its frequencies periodic (default all: the
-    metrics of a sweep leave its irregular points out, and a search would otherwise seek
-    them).
+    logarithms. ``metric`` is one of the study's metrics: of a parameter study
+    (peak_receptance by default, peak_amplitude, peak_reduction, friction_force_max,
+    normal_force_max, energy_per_cycle_max, stroke_max; in a base-motion sweep
+    peak_transmissibility) or of a time-history study (peak_displacement by default,
+    rms_displacement, peak_velocity, peak_absolute_acceleration, peak_stroke,
+    peak_friction_force, peak_normal_force, friction_energy_share, peak_reduction);
+    minimised, or maximised where ``maximise`` (None: peak_reduction,
+    energy_per_cycle_max and friction_energy_share maximised, the rest minimised).
+    ``limits`` (metric -> largest value) make an evaluation infeasible where a metric
+    exceeds its limit, and so does a sweep with fewer than ``min_periodic`` of its
+    frequencies periodic (default all: the metrics of a sweep leave its irregular points
+    out, and a search would otherwise seek them) or a suite with a failed run.
 
     First a scan: ``scan`` values a key, log-spaced over its bounds, every combination (a
-    parameter study on ``jobs`` processes); then Nelder-Mead from the best feasible
-    point, one sweep an evaluation in this process, until the metric and the parameters
-    settle (0.01 % of the metric, 0.1 % of each log-range) or ``max_sweeps`` sweeps are
-    spent in all (the free damper's, which peak_reduction needs, included). The metrics
-    are read on the ``omegas`` grid: a peak between two frequencies reads low, so make the
-    grid fine where the peaks go. Refused: a bound that is not a positive (low, high), an
-    unknown metric or limit, a scan too large for the budget.
+    study on ``jobs`` processes); then Nelder-Mead from the best feasible point, one
+    evaluation (a sweep, or the suite's runs) at a time in this process, until the metric
+    and the parameters settle (0.01 % of the metric, 0.1 % of each log-range; restarted
+    with a smaller simplex while it improves) or ``max_evaluations`` (the scan's
+    included) are spent. Sweep metrics are read on the ``omegas`` grid: a peak between two
+    frequencies reads low, so make the grid fine where the peaks go. ``options`` go to
+    each sweep (steps_per_period, ...) or run (method, x0, ...). Refused: a bound that is
+    not a positive (low, high), an unknown metric or limit, a scan too large for the
+    budget, both or neither of omegas and excitations.
     """
     names, low, high = _bounds(bounds)
-    peak = "peak_receptance" if base_amplitude is None else "peak_transmissibility"
-    known = [m for m in METRICS if m not in ("converged", "peak_omega", "peak_receptance")]
-    known.insert(0, peak)  # a force sweep's peak, or a base-motion sweep's
+    if (omegas is None) == (excitations is None):
+        raise ParameterError(
+            "give omegas (a sweep's frequencies) or excitations (a suite of records), not "
+            "both or neither"
+        )
+    if omegas is not None:
+        problem = _Sweeps(plant, contact, law, omegas, force_amplitude, base_amplitude, options)
+        if dt is not None or duration is not None:
+            raise ParameterError("dt and duration are for excitations; a sweep has omegas")
+    else:
+        if force_amplitude is not None or base_amplitude is not None:
+            raise ParameterError(
+                "force_amplitude and base_amplitude are for sweeps; scale the records instead"
+            )
+        problem = _Histories(plant, contact, law, excitations, dt, duration, aggregate, options)
+    known = problem.metrics
+    metric = known[0] if metric is None else metric
     if metric not in known:
-        raise ParameterError(f"metric {metric!r}: choose one of {known}")
+        raise ParameterError(f"metric {metric!r}: choose one of {list(known)}")
     limits = {} if limits is None else dict(limits)
     for name, value in limits.items():
         if name not in known:
-            raise ParameterError(f"limits: {name!r} is not a metric; choose among {known}")
+            raise ParameterError(f"limits: {name!r} is not a metric; choose among {list(known)}")
         if not isinstance(value, (int, float)) or not math.isfinite(value):
             raise ParameterError(f"limits: {name} = {value!r}; a limit is a finite number")
     maximise = metric in LARGER_IS_BETTER if maximise is None else bool(maximise)
@@ -152,70 +181,39 @@ def optimise(
     scan = int(scan)
     if scan < 1:
         raise ParameterError(f"scan must be at least 1 value a key, got {scan}")
-    omegas = array_1d("omegas", omegas, strictly_positive=True)
-    needs_reference = metric == "peak_reduction" or "peak_reduction" in limits
-    scan_sweeps = scan ** len(names) + 1  # and the free damper's, once per structure
-    if scan_sweeps >= max_sweeps:
+    if scan ** len(names) >= max_evaluations:
         raise ParameterError(
-            f"the scan alone takes {scan_sweeps} sweeps, max_sweeps is {max_sweeps}: raise "
-            "max_sweeps or lower scan"
+            f"the scan alone takes {scan ** len(names)} evaluations, max_evaluations is "
+            f"{max_evaluations}: raise max_evaluations or lower scan"
         )
-    amplitude = {"force_amplitude": force_amplitude, "base_amplitude": base_amplitude}
-    logs_low, logs_high = np.log(low), np.log(high)
-    span = logs_high - logs_low
+    problem.needs_reference = metric == "peak_reduction" or "peak_reduction" in limits
+    logs_low, span = np.log(low), np.log(high) - np.log(low)
     spread = np.linspace(0.0, 1.0, scan) if scan > 1 else np.array([0.5])
     grid = {
         name: [float(v) for v in np.exp(logs_low[i] + spread * span[i])]
         for i, name in enumerate(names)
     }
-    study = parameter_study(
-        plant,
-        contact,
-        law,
-        omegas,
-        **amplitude,
-        grid=grid,
-        jobs=jobs,
-        progress=progress,
-        **sweep_options,
-    )
     sign = -1.0 if maximise else 1.0
-    record = {
-        "values": [],
-        "metric": [],
-        "feasible": [],
-        "sweeps": [],
-        "references": [],
-        "metrics": [],
-    }
-    count = {"sweeps": len(study.sweeps) + len(set(map(id, study.references)))}
+    record = {"values": [], "metric": [], "feasible": [], "metrics": [], "details": []}
 
-    def judge(values, metrics, sweep, reference):
-        periodic = metrics["converged"] >= min_periodic * omegas.size
+    def judge(values, metrics, details):
         within = all(
             math.isfinite(metrics[name]) and metrics[name] <= value
             for name, value in limits.items()
         )
         value = metrics[metric]
-        ok = periodic and within and math.isfinite(value)
+        ok = problem.complete(metrics, min_periodic) and within and math.isfinite(value)
         record["values"].append(values)
         record["metric"].append(value)
         record["feasible"].append(ok)
-        record["sweeps"].append(sweep)
-        record["references"].append(reference)
         record["metrics"].append(metrics)
+        record["details"].append(details)
         return sign * value if ok else math.inf
 
-    for k, sweep in enumerate(study.sweeps):
-        metrics = {m: float(study.metric_values(m)[k]) for m in known} | {
-            "converged": int(study.converged[k])
-        }
-        reference = study.references[k] if needs_reference else None
-        judge([float(v) for v in study.values[k]], metrics, sweep, reference)
+    for values, metrics, details in problem.scan(grid, jobs, progress):
+        judge(values, metrics, details)
     scanned = len(record["metric"])
-    references = {}
     scores = np.where(record["feasible"], sign * np.array(record["metric"]), np.inf)
-
     seen = {}  # evaluated points in the unit box (the search revisits the scan's): scores
     for values, score in zip(record["values"], scores, strict=True):
         point = (np.log(values) - logs_low) / np.where(span > 0, span, 1.0)
@@ -223,51 +221,28 @@ def optimise(
 
     def evaluate(point):
         point = np.clip(point, 0.0, 1.0)
-        values = [float(v) for v in np.exp(logs_low + point * span)]
         key = tuple(np.round(point, 12))
-        if key in seen:
-            return seen[key]
-        combination = dict(zip(names, values, strict=True))
-        _, (model,) = grid_combinations(plant, contact, law, [combination], **amplitude)
-        if count["sweeps"] >= max_sweeps:
-            raise _Budget
-        count["sweeps"] += 1
-        sweep = _sweep_task(
-            (model.plant, model.contact, model.law, model.amplitude, None, omegas, sweep_options)
-        )
-        reference = None
-        if needs_reference:
-            structure = tuple(repr(combination[n]) for n in names if not n.startswith("law"))
-            if structure not in references:
-                count["sweeps"] += 1
-                references[structure] = _sweep_task(
-                    (
-                        model.plant,
-                        model.contact,
-                        free_laws(model.law),
-                        model.amplitude,
-                        None,
-                        omegas,
-                        sweep_options,
-                    )
-                )
-            reference = references[structure]
-        seen[key] = judge(values, _metrics(sweep, reference), sweep, reference)
+        if key not in seen:
+            if len(record["metric"]) >= max_evaluations:
+                raise _Budget
+            values = [float(v) for v in np.exp(logs_low + point * span)]
+            combination = dict(zip(names, values, strict=True))
+            seen[key] = judge(values, *problem.evaluate(combination))
         return seen[key]
 
     if not np.isfinite(scores).any():
         message = "no scanned combination is feasible: widen the bounds, relax the limits"
     else:
-        message = _search(evaluate, record, sign, logs_low, span, scan, max_sweeps)
+        message = _search(evaluate, record, sign, logs_low, span, scan, max_evaluations)
     feasible = np.array(record["feasible"], dtype=bool)
     scores = np.where(feasible, sign * np.array(record["metric"]), np.inf)
     if not feasible.any():
         raise ParameterError(
-            f"no evaluation is feasible ({len(scores)} tried): every one exceeds a limit or "
-            f"has frequencies without a periodic orbit (min_periodic {min_periodic}); "
-            "widen the bounds or relax the limits"
+            f"no evaluation is feasible ({len(scores)} tried): every one exceeds a limit, "
+            f"{problem.incomplete}; widen the bounds or relax the limits"
         )
     best = int(np.argmin(scores))
+    sweep, reference, per_record = record["details"][best]
     return Optimisation(
         names=tuple(names),
         bounds={n: (float(a), float(b)) for n, a, b in zip(names, low, high, strict=True)},
@@ -276,19 +251,133 @@ def optimise(
         limits=limits,
         best=dict(zip(names, record["values"][best], strict=True)),
         best_metrics=record["metrics"][best],
-        sweep=record["sweeps"][best],
-        reference=record["references"][best],
+        sweep=sweep,
+        reference=reference,
+        records=per_record,
         evaluations=np.array(record["values"], dtype=float),
         metric_values=np.array(record["metric"], dtype=float),
         feasible=feasible,
         scanned=scanned,
-        sweeps=count["sweeps"],
+        runs=problem.runs,
         message=message,
         version=__version__,
     )
 
 
-def _search(evaluate, record, sign, logs_low, span, scan: int, max_sweeps: int) -> str:
+class _Sweeps:
+    """Evaluations by frequency sweep: details (sweep, its free damper's or None, None)."""
+
+    incomplete = "or has frequencies without a periodic orbit (see min_periodic)"
+
+    def __init__(self, plant, contact, law, omegas, force_amplitude, base_amplitude, options):
+        self.model = (plant, contact, law)
+        self.omegas = array_1d("omegas", omegas, strictly_positive=True)
+        self.amplitude = {"force_amplitude": force_amplitude, "base_amplitude": base_amplitude}
+        self.options = options
+        peak = "peak_receptance" if base_amplitude is None else "peak_transmissibility"
+        rest = [m for m in METRICS if m not in ("converged", "peak_omega", "peak_receptance")]
+        self.metrics = (peak, *rest)  # a force sweep's peak, or a base-motion sweep's
+        self.needs_reference = False
+        self.runs = 0  # sweeps, the free damper's included
+        self.references = {}
+
+    def complete(self, metrics, min_periodic: float) -> bool:
+        return metrics["converged"] >= min_periodic * self.omegas.size
+
+    def scan(self, grid, jobs, progress):
+        study = parameter_study(
+            *self.model,
+            self.omegas,
+            **self.amplitude,
+            grid=grid,
+            jobs=jobs,
+            progress=progress,
+            **self.options,
+        )
+        self.runs += len(study.sweeps) + len(set(map(id, study.references)))
+        for k, sweep in enumerate(study.sweeps):
+            metrics = {m: float(study.metric_values(m)[k]) for m in self.metrics}
+            metrics["converged"] = int(study.converged[k])
+            reference = study.references[k] if self.needs_reference else None
+            yield [float(v) for v in study.values[k]], metrics, (sweep, reference, None)
+
+    def evaluate(self, combination):
+        _, (model,) = grid_combinations(*self.model, [combination], **self.amplitude)
+        sweep = self._sweep(model, model.law)
+        reference = None
+        if self.needs_reference:
+            structure = tuple(repr(v) for k, v in combination.items() if not k.startswith("law"))
+            if structure not in self.references:
+                self.references[structure] = self._sweep(model, free_laws(model.law))
+            reference = self.references[structure]
+        return _metrics(sweep, reference), (sweep, reference, None)
+
+    def _sweep(self, model, law):
+        self.runs += 1
+        return _sweep_task(
+            (model.plant, model.contact, law, model.amplitude, None, self.omegas, self.options)
+        )
+
+
+class _Histories:
+    """Evaluations by a suite of runs: details (None, None, {metric: per-record values})."""
+
+    incomplete = "or has a run that failed"
+
+    def __init__(self, plant, contact, law, excitations, dt, duration, aggregate, options):
+        from .time_history import METRICS as HISTORY_METRICS
+
+        if dt is None or duration is None:
+            raise ParameterError("a suite of records needs dt and duration (s)")
+        if aggregate not in ("mean", "max"):
+            raise ParameterError(f"aggregate must be 'mean' or 'max', got {aggregate!r}")
+        self.model, self.excitations = (plant, contact, law), excitations
+        self.dt, self.duration, self.aggregate, self.options = dt, duration, aggregate, options
+        self.metrics = HISTORY_METRICS
+        self.needs_reference = False
+        self.runs = 0  # simulations, the free damper's included
+
+    def complete(self, metrics, min_periodic: float) -> bool:
+        return metrics["failed"] == 0
+
+    def scan(self, grid, jobs, progress):
+        return self._study(grid, jobs, progress)
+
+    def evaluate(self, combination):
+        ((_, metrics, details),) = self._study([combination], 1, False)
+        return metrics, details
+
+    def _study(self, grid, jobs, progress):
+        from .time_history import time_history_study
+
+        study = time_history_study(
+            *self.model,
+            self.excitations,
+            dt=self.dt,
+            duration=self.duration,
+            grid=grid,
+            jobs=jobs,
+            progress=progress,
+            **self.options,
+        )
+        structure = [i for i, name in enumerate(study.names) if not name.startswith("law")]
+        references = len({tuple(repr(row[i]) for i in structure) for row in study.values})
+        self.runs += study.errors.size + references * len(study.records)
+        reduce = np.mean if self.aggregate == "mean" else np.max
+        found = []
+        for k in range(len(study.values)):
+            per_record = {m: getattr(study, m)[k] for m in self.metrics}
+            metrics = {m: float(reduce(values)) for m, values in per_record.items()}
+            metrics["failed"] = int(np.sum(study.errors[k] != ""))
+            per_record = {
+                m: dict(zip(study.records, map(float, v), strict=True))
+                for m, v in per_record.items()
+            }
+            found.append(([float(v) for v in study.values[k]], metrics, (None, None, per_record)))
+        return found
+
+
+def _search(evaluate, record, sign, logs_low, span, scan: int, budget: int) -> str:
     """Nelder-Mead in the unit box from the best feasible evaluation so far, restarted
     from the new best with a simplex half the size while a run improves it (a simplex
     pressed flat against a bound, or shrunk away from infeasible points, stops early);
@@ -317,11 +406,11 @@ def _search(evaluate, record, sign, logs_low, span, scan: int, max_sweeps: int) 
                     "initial_simplex": np.array(simplex),
                     "xatol": 1e-3,
                     "fatol": 1e-4,
-                    "maxfev": max_sweeps,
+                    "maxfev": budget,
                 },
             )
         except _Budget:
-            return f"the budget of {max_sweeps} sweeps is spent"
+            return f"the budget of {budget} evaluations is spent"
         message = str(found.message)
         improved = sign * found.fun * scale < scores[first] - 1e-4 * scale
         if not improved or step < 1e-2:
@@ -330,7 +419,7 @@ def _search(evaluate, record, sign, logs_low, span, scan: int, max_sweeps: int) 
 
 
 class _Budget(Exception):
-    """The sweep budget is spent (ends the search, not an error)."""
+    """The evaluation budget is spent (ends the search, not an error)."""
 
 
 def _bounds(bounds) -> tuple[list[str], np.ndarray, np.ndarray]:

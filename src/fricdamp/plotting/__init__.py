@@ -439,8 +439,8 @@ def plot_time_history_comparison(comparisons):
 
 def plot_optimisation(optimisation):
     """An optimisation: its metric per evaluation (the scan grey, the search blue,
-    infeasible ones as crosses, the best so far as a line) and the best sweep's response;
-    returns the Figure."""
+    infeasible ones as crosses, the best so far as a line) and the best sweep's response
+    (a suite's search: the metric per record at the best); returns the Figure."""
     import numpy as np
 
     plt = _pyplot()
@@ -469,6 +469,16 @@ def plot_optimisation(optimisation):
     search.set_ylabel(optimisation.metric)
     search.legend(fontsize=8)
     sweep = optimisation.sweep
+    best_text = ", ".join(f"{k} = {v:.4g}" for k, v in optimisation.best.items())
+    response.set_title(f"best: {best_text}", fontsize=9)
+    if sweep is None:  # a suite of records: the metric per record at the best
+        per_record = optimisation.records[optimisation.metric]
+        response.bar(range(len(per_record)), list(per_record.values()), color="C0")
+        response.set_xticks(range(len(per_record)), list(per_record), rotation=30, fontsize=8)
+        response.set_ylabel(f"{optimisation.metric} at the best")
+        for axis in (search, response):
+            axis.grid(True, alpha=0.3)
+        return figure
     if optimisation.reference is not None:
         free = optimisation.reference
         response.semilogy(
@@ -483,8 +493,6 @@ def plot_optimisation(optimisation):
     kind = "receptance (m/N)" if sweep.excitation == "force" else "transmissibility"
     response.set_xlabel("omega (rad/s)")
     response.set_ylabel(f"|{kind}|")
-    best_text = ", ".join(f"{k} = {v:.4g}" for k, v in optimisation.best.items())
-    response.set_title(f"best: {best_text}", fontsize=9)
     for axis in (search, response):
         axis.grid(True, which="both", alpha=0.3)
     return figure
