@@ -199,6 +199,11 @@ def _simulate(args) -> int:
             excitation = settings.excitation.build(folder)
     except ParameterError as error:
         raise configs.ConfigError(f"{args.config}: {error}") from None
+    if settings.optimise is not None:
+        records = excitation if isinstance(excitation, dict) else {"excitation": excitation}
+        return _optimisation(
+            args, settings, (plant, contact, law), _run_folder(args, args.config), records
+        )
     if settings.study():
         return _time_history_study(args, settings, (plant, contact, law), excitation)
     out = _run_folder(args, args.config)
@@ -341,9 +346,10 @@ def _sweep(args) -> int:
     return 0
 
 
-def _optimisation(args, settings, model, out: Path) -> int:
-    """fricdamp sweep with [optimise]: fricdamp.optimise over the bounds; writes its
-    tables, figure, summary and optimised.toml (the config with the best values)."""
+def _optimisation(args, settings, model, out: Path, records=None) -> int:
+    """fricdamp sweep (or, with ``records``, simulate) with [optimise]: fricdamp.optimise
+    over the bounds; writes its tables, figure, summary and optimised.toml (the config
+    with the best values)."""
     import fricdamp as fd
 
     from . import config as configs
@@ -351,25 +357,43 @@ def _optimisation(args, settings, model, out: Path) -> int:
 
     if getattr(args, "resume", False):
         raise ParameterError("an [optimise] search does not resume: run it again")
-    task, sweep_settings = settings.optimise, settings.sweep
-    record = RunRecord(out, "sweep", settings.seed, settings.title)
+    task = settings.optimise
+    if records is None:  # a sweep's metrics
+        sweep_settings = settings.sweep
+        problem = {
+            "omegas": sweep_settings.frequencies(),
+            **sweep_settings.amplitude(),
+            "min_periodic": task.min_periodic,
+            **_sweep_options(sweep_settings),
+        }
+    else:  # the runs' under the records
+        run = settings.simulation
+        problem = {
+            "excitations": records,
+            "dt": run.dt,
+            "duration": run.duration,
+            "aggregate": task.aggregate,
+            "x0": run.x0,
+            "v0": run.v0,
+            "method": run.method,
+        }
+    record = RunRecord(
+        out, "sweep" if records is None else "simulate", settings.seed, settings.title
+    )
     resolved = configs.resolved(settings, Path(args.config).parent)
     write_config(out / "config.toml", resolved)
     try:
         found = fd.optimise(
             *model,
-            sweep_settings.frequencies(),
-            **sweep_settings.amplitude(),
             bounds=task.search_bounds(),
             metric=task.metric,
             maximise=task.maximise,
             limits=dict(task.limits),
             scan=task.scan,
             max_evaluations=task.max_evaluations,
-            min_periodic=task.min_periodic,
             jobs=args.jobs,
             progress=not args.quiet,
-            **_sweep_options(sweep_settings),
+            **problem,
         )
     except ParameterError as error:
         raise configs.ConfigError(f"{args.config}: {error}") from None
@@ -379,7 +403,7 @@ def _optimisation(args, settings, model, out: Path) -> int:
         "best": found.best,
         "best_metrics": found.best_metrics,
         "evaluations": int(found.metric_values.size),
-        "sweeps": found.runs,
+        "runs": found.runs,
         "message": found.message,
     }
     fields = {k: v for k, v in found.best.items() if k.split(".")[0].split("[")[0] in _MODEL}
@@ -395,7 +419,7 @@ def _optimisation(args, settings, model, out: Path) -> int:
     _say(
         args,
         f"{found.metric} = {found.best_metrics[found.metric]:.6g} at {best} "
-        f"({found.runs} sweeps; {found.message})",
+        f"({found.metric_values.size} evaluations, {found.runs} runs; {found.message})",
     )
     _say(args, f"{out}/  report: {report}")
     return 0

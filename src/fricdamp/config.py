@@ -683,12 +683,17 @@ class OptimiseConfig(_Section):
     (keys as a [grid]'s, nested or quoted: ``[optimise.bounds.law.parameters] gain = [5e4,
     5e6]``; each [low, high], both > 0), the ``metric`` (minimised; peak_reduction and
     energy_per_cycle_max maximised, or ``maximise``), ``limits`` (metric = largest value),
-    the scan's values a key, the budget of evaluations (sweeps; the scan's included) and
-    the periodic fraction a feasible sweep needs."""
+    the scan's values a key, the budget of evaluations (sweeps or suites of runs; the
+    scan's included) and the periodic fraction a feasible sweep needs. In a ``fricdamp
+    sweep`` config it searches sweep metrics; in a ``fricdamp simulate`` config those of
+    the runs under [excitation] or the [[record]] suite, by ``aggregate``."""
 
     bounds: dict[str, Any]
-    metric: str = "peak_receptance"
+    #: None: peak_receptance (a sweep), peak_displacement (records)
+    metric: str | None = None
     maximise: bool | None = None
+    #: records: each metric over the suite, "mean" or "max" (the worst record)
+    aggregate: Literal["mean", "max"] = "mean"
     limits: dict[str, Real] = Field(default_factory=dict)
     scan: Annotated[int, Field(ge=1, le=20)] = 3
     max_evaluations: Annotated[int, Field(ge=2, le=100_000)] = 80
@@ -794,15 +799,19 @@ class RecordConfig(GroundAccelerationConfig):
 
 class SimulateFile(_Model, _Grid):
     """A ``fricdamp simulate`` config; with a [grid] table or [[record]] tables, a
-    time-history study (a simulation per combination of the grid and record)."""
+    time-history study (a simulation per combination of the grid and record); with an
+    [optimise] table, a design search over the runs' metrics."""
 
     excitation: Excitation = NoExcitation(type="none")
     simulation: SimulationConfig
     #: [[record]] tables: a suite of accelerograms (in place of [excitation])
     record: list[RecordConfig] | None = None
+    optimise: OptimiseConfig | None = None
 
     @model_validator(mode="after")
     def _one_excitation(self):
+        if self.optimise is not None and self.grid is not None:
+            raise ValueError("give [grid] (a study) or [optimise] (a search), not both")
         if self.record is not None:
             if not self.record:
                 raise ValueError("give at least one [[record]] table")

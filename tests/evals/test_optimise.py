@@ -330,3 +330,31 @@ def test_bad_suite_searches_are_refused(change, message):
     )
     with pytest.raises(fd.ParameterError, match=message):
         fd.optimise(plant, fd.Jenkins(0.3, 1e3), fd.laws.Passive(0.0), **arguments)
+
+
+def test_the_command_line_search_under_records_writes_a_config_that_runs_its_best(tmp_path):
+    # examples/optimise_seismic.toml cut to a short budget: the worst record's drift at the
+    # best, under the normal-force limit; optimised.toml, run as the time-history study it
+    # is, gives each record's figures back exactly
+    import csv
+
+    from fricdamp.cli import main
+
+    example = Path(__file__).resolve().parents[2] / "examples" / "optimise_seismic.toml"
+    text = example.read_text().replace("max_evaluations = 30", "max_evaluations = 12")
+    config = tmp_path / "search.toml"
+    config.write_text(text.replace('file = "data/', f'file = "{example.parent}/data/'))
+    out = tmp_path / "out"
+    assert main(["simulate", str(config), "--out", str(out), "--quiet", "--jobs", "1"]) == 0
+    summary = json.loads((out / "summary.json").read_text())
+    best, metrics = summary["best"], summary["best_metrics"]
+    assert 1e5 <= best["law.gain"] <= 1e7 and 1e-3 <= best["law.eta"] <= 1e-1
+    assert metrics["peak_normal_force"] <= 6e4 and summary["evaluations"] <= 12
+    records = json.loads((out / "optimisation.json").read_text())["records"]
+    assert metrics["peak_stroke"] == max(records["peak_stroke"].values())  # the worst
+    again = tmp_path / "again"
+    assert main(["simulate", str(out / "optimised.toml"), "--out", str(again), "--quiet"]) == 0
+    with open(again / "runs.csv") as handle:
+        rows = {row["record"]: row for row in csv.DictReader(handle)}
+    for name, value in records["peak_stroke"].items():
+        assert float(rows[name]["peak_stroke [m]"]) == pytest.approx(value, rel=1e-12), name

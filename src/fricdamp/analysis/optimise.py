@@ -189,8 +189,8 @@ def optimise(
     problem.needs_reference = metric == "peak_reduction" or "peak_reduction" in limits
     logs_low, span = np.log(low), np.log(high) - np.log(low)
     spread = np.linspace(0.0, 1.0, scan) if scan > 1 else np.array([0.5])
-    grid = {
-        name: [float(v) for v in np.exp(logs_low[i] + spread * span[i])]
+    grid = {  # within the bounds to the last bit (the exponential rounds)
+        name: [float(v) for v in np.clip(np.exp(logs_low[i] + spread * span[i]), low[i], high[i])]
         for i, name in enumerate(names)
     }
     sign = -1.0 if maximise else 1.0
@@ -225,7 +225,7 @@ def optimise(
         if key not in seen:
             if len(record["metric"]) >= max_evaluations:
                 raise _Budget
-            values = [float(v) for v in np.exp(logs_low + point * span)]
+            values = [float(v) for v in np.clip(np.exp(logs_low + point * span), low, high)]
             combination = dict(zip(names, values, strict=True))
             seen[key] = judge(values, *problem.evaluate(combination))
         return seen[key]
