@@ -307,3 +307,23 @@ def test_optimise_case_c_example(tmp_path, capsys):
     assert "peak reduction" in capsys.readouterr().out
     for name in ("evaluations.csv", "best_sweep.csv", "optimisation.json", "optimisation.png"):
         assert (tmp_path / name).stat().st_size > 100, name
+
+
+def test_every_example_config_is_valid_for_the_command_its_first_line_names():
+    from fricdamp import config as configs
+    from fricdamp.studies import coelho2014, laffranchi2010
+
+    studies = {"coelho2014": coelho2014.run, "laffranchi2010": laffranchi2010.run}
+    seen = 0
+    for path in sorted(EXAMPLES.glob("*.toml")):
+        words = path.read_text().splitlines()[0].split()
+        assert words[:2] == ["#", "fricdamp"], path
+        command = words[2]
+        if command == "reproduce":
+            assert configs.study_options(path, studies[words[3]]), path
+        else:
+            settings = configs.load(path, command)
+            if command != "identify":  # a model to build (identify's joint fits have no law)
+                configs.build(settings, path)
+        seen += 1
+    assert seen >= 20
