@@ -25,6 +25,7 @@ from .._records import unit
 from .._validate import array_1d
 from ..errors import ParameterError
 from .study import METRICS, _metrics, _sweep_task, free_laws, grid_combinations, parameter_study
+from .sweep import _progress
 
 #: metrics larger is better for (the rest: smaller is better)
 LARGER_IS_BETTER = ("peak_reduction", "energy_per_cycle_max", "friction_energy_share")
@@ -219,6 +220,8 @@ def optimise(
         point = (np.log(values) - logs_low) / np.where(span > 0, span, 1.0)
         seen[tuple(np.round(point, 12))] = float(score)
 
+    bar = _progress(max_evaluations - scanned, progress, "search", "evaluation")
+
     def evaluate(point):
         point = np.clip(point, 0.0, 1.0)
         key = tuple(np.round(point, 12))
@@ -228,12 +231,14 @@ def optimise(
             values = [float(v) for v in np.clip(np.exp(logs_low + point * span), low, high)]
             combination = dict(zip(names, values, strict=True))
             seen[key] = judge(values, *problem.evaluate(combination))
+            bar.update(1)
         return seen[key]
 
     if not np.isfinite(scores).any():
         message = "no scanned combination is feasible: widen the bounds, relax the limits"
     else:
         message = _search(evaluate, record, sign, logs_low, span, scan, max_evaluations)
+    bar.close()
     feasible = np.array(record["feasible"], dtype=bool)
     scores = np.where(feasible, sign * np.array(record["metric"]), np.inf)
     if not feasible.any():
