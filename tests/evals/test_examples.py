@@ -327,3 +327,19 @@ def test_every_example_config_is_valid_for_the_command_its_first_line_names():
                 configs.build(settings, path)
         seen += 1
     assert seen >= 20
+
+
+def test_tune_vpda_example(tmp_path, capsys):
+    # a short search (one ratio, 0.8 s, a 2 x 2 scan and one more evaluation): the best is
+    # the least of what it evaluated, within the bounds, and the error is the free decay
+    # fit's against the ratio asked for
+    module = load("tune_vpda")
+    found = module.main(tmp_path, zetas=(0.4,), seconds=0.8, max_evaluations=5, scan=2)
+    values = found.metric_values[found.feasible]
+    assert found.best_metrics["damping_ratio_error"] == values.min()
+    assert 0.2 <= found.best["ki"] <= 20.0 and 1.0 <= found.best["cutoff_hz"] <= 20.0
+    again = module.free_response_error(found.best["ki"], found.best["cutoff_hz"], (0.4,), 0.8)
+    assert again == found.best_metrics  # the rig is seeded: the same run
+    assert found.best_metrics["damping_ratio_error"] < 0.1  # the loop holds the ratio
+    assert "damping ratio" in capsys.readouterr().out
+    assert (tmp_path / "optimisation.png").stat().st_size > 1000

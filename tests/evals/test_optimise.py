@@ -358,3 +358,52 @@ def test_the_command_line_search_under_records_writes_a_config_that_runs_its_bes
         rows = {row["record"]: row for row in csv.DictReader(handle)}
     for name, value in records["peak_stroke"].items():
         assert float(rows[name]["peak_stroke [m]"]) == pytest.approx(value, rel=1e-12), name
+
+
+def _banana(values):
+    """Rosenbrock's function of the keys' logarithms (its least value 1 at a = b = 10)."""
+    x, y = np.log10(values["a"]), np.log10(values["b"])
+    return {"value": (1 - x) ** 2 + 100 * (y - x * x) ** 2 + 1.0, "b": values["b"]}
+
+
+def test_a_search_of_a_function_finds_its_minimum_and_its_constrained_one():
+    bounds = {"a": (0.1, 100.0), "b": (0.1, 100.0)}
+    found = fd.analysis.search(
+        _banana, bounds, metric="value", scan=4, max_evaluations=200, progress=False
+    )
+    assert found.best == pytest.approx({"a": 10.0, "b": 10.0}, rel=1e-3)
+    assert found.best_metrics["value"] == pytest.approx(1.0, abs=1e-6)
+    # b <= 5 (log10 5 = y): the least of (1 - x)^2 + 100 (y - x^2)^2 on the bound, where
+    # x^2 = y to first order: x = sqrt(log10 5), value 1 + (1 - x)^2
+    held = fd.analysis.search(
+        _banana,
+        bounds,
+        metric="value",
+        limits={"b": 5.0},
+        scan=4,
+        max_evaluations=200,
+        progress=False,
+    )
+    x = np.sqrt(np.log10(5.0))
+    assert held.best["b"] == pytest.approx(5.0, rel=1e-3) and held.best["b"] <= 5.0
+    assert np.log10(held.best["a"]) == pytest.approx(x, abs=5e-3)
+    assert held.best_metrics["value"] == pytest.approx(1.0 + (1.0 - x) ** 2, rel=1e-3)
+    assert found.sweep is None and found.records is None
+    assert len(found.plot().axes) == 3  # the search, where it looked, its colour bar
+
+
+def test_a_functions_failures_are_infeasible_points_and_its_names_are_checked():
+    def failing(values):
+        if values["a"] > 10.0:
+            raise fd.SimulationError("diverged")
+        return {"value": (np.log10(values["a"]) - 2.0) ** 2}
+
+    found = fd.analysis.search(
+        failing, {"a": (0.1, 100.0)}, metric="value", max_evaluations=30, progress=False
+    )
+    assert found.best["a"] == pytest.approx(10.0, rel=1e-2)  # against the failures' edge
+    assert not found.feasible.all()
+    with pytest.raises(fd.ParameterError, match=r"evaluate returned no \['colour'\]"):
+        fd.analysis.search(failing, {"a": (0.1, 1.0)}, metric="colour", progress=False)
+    with pytest.raises(fd.ParameterError, match="evaluate must be a function"):
+        fd.analysis.search(3.0, {"a": (0.1, 1.0)}, metric="value")

@@ -15,7 +15,7 @@ from .metrics import (
     peak_reduction,
 )
 from .nonlinear_mode import ModalSynthesis, NonlinearMode, nonlinear_mode
-from .optimise import Optimisation, optimise
+from .optimise import Optimisation, optimise, search
 from .response import absolute_acceleration
 from .response_curve import ResponseCurve, response_curve
 from .steady_state import SteadyState, steady_state
@@ -51,6 +51,7 @@ __all__ = [
     "parameter_study",
     "Optimisation",
     "optimise",
+    "search",
     "peak_reduction",
     "response_curve",
     "steady_state",

@@ -166,19 +166,85 @@ def optimise(
                 "force_amplitude and base_amplitude are for sweeps; scale the records instead"
             )
         problem = _Histories(plant, contact, law, excitations, dt, duration, aggregate, options)
-    known = problem.metrics
-    metric = known[0] if metric is None else metric
-    if metric not in known:
-        raise ParameterError(f"metric {metric!r}: choose one of {list(known)}")
-    limits = {} if limits is None else dict(limits)
-    for name, value in limits.items():
-        if name not in known:
-            raise ParameterError(f"limits: {name!r} is not a metric; choose among {list(known)}")
-        if not isinstance(value, (int, float)) or not math.isfinite(value):
-            raise ParameterError(f"limits: {name} = {value!r}; a limit is a finite number")
+    metric = problem.metrics[0] if metric is None else metric
+    problem.check(metric, limits)
     maximise = metric in LARGER_IS_BETTER if maximise is None else bool(maximise)
     if not 0.0 <= float(min_periodic) <= 1.0:
         raise ParameterError(f"min_periodic must be a fraction in [0, 1], got {min_periodic!r}")
+    problem.needs_reference = metric == "peak_reduction" or "peak_reduction" in (limits or {})
+    return _optimise(
+        problem,
+        names,
+        low,
+        high,
+        metric,
+        maximise,
+        limits,
+        scan,
+        max_evaluations,
+        min_periodic,
+        jobs,
+        progress,
+    )
+
+
+def search(
+    evaluate,
+    bounds: dict,
+    *,
+    metric: str,
+    maximise: bool = False,
+    limits: dict | None = None,
+    scan: int = 3,
+    max_evaluations: int = 80,
+    progress: bool = True,
+) -> Optimisation:
+    """:func:`optimise`'s search on a function of your own: ``evaluate(values)`` takes
+    {name: value} (the names of ``bounds``, each value within its (low, high), both > 0)
+    and returns {metric name: number} (the same names every call; a NaN or an exception
+    of fricdamp's, a ParameterError or SimulationError, is an infeasible point). The
+    named ``metric`` is minimised (maximised where ``maximise``) with the ``limits``
+    (metric -> largest value) held, by a scan of ``scan`` values a key and Nelder-Mead on
+    the logarithms, within ``max_evaluations`` calls (all in this process). For what
+    fricdamp's studies cannot compute: a controller run through a rig loop, a metric of
+    your own."""
+    if not callable(evaluate):
+        raise ParameterError(f"evaluate must be a function of {{name: value}}, got {evaluate!r}")
+    names, low, high = _bounds(bounds)
+    problem = _Function(evaluate)
+    problem.check(metric, limits)
+    return _optimise(
+        problem,
+        names,
+        low,
+        high,
+        metric,
+        bool(maximise),
+        limits,
+        scan,
+        max_evaluations,
+        1.0,
+        1,
+        progress,
+    )
+
+
+def _optimise(
+    problem,
+    names,
+    low,
+    high,
+    metric,
+    maximise,
+    limits,
+    scan,
+    max_evaluations,
+    min_periodic,
+    jobs,
+    progress,
+) -> Optimisation:
+    """The scan and the search of a problem (_Sweeps, _Histories or _Function)."""
+    limits = {} if limits is None else dict(limits)
     scan = int(scan)
     if scan < 1:
         raise ParameterError(f"scan must be at least 1 value a key, got {scan}")
@@ -187,7 +253,6 @@ def optimise(
             f"the scan alone takes {scan ** len(names)} evaluations, max_evaluations is "
             f"{max_evaluations}: raise max_evaluations or lower scan"
         )
-    problem.needs_reference = metric == "peak_reduction" or "peak_reduction" in limits
     logs_low, span = np.log(low), np.log(high) - np.log(low)
     spread = np.linspace(0.0, 1.0, scan) if scan > 1 else np.array([0.5])
     grid = {  # within the bounds to the last bit (the exponential rounds)
@@ -269,7 +334,78 @@ def optimise(
     )
 
 
-class _Sweeps:
+class _Problem:
+    """What an optimisation evaluates; ``metrics`` names what an evaluation returns."""
+
+    metrics: tuple = ()
+    needs_reference = False
+    incomplete = ""
+
+    def check(self, metric, limits) -> None:
+        """Refuse a metric or limit the evaluations do not give, or a bad limit."""
+        known = list(self.metrics)
+        if metric not in known:
+            raise ParameterError(f"metric {metric!r}: choose one of {known}")
+        for name, value in (limits or {}).items():
+            if name not in known:
+                raise ParameterError(f"limits: {name!r} is not a metric; choose among {known}")
+            if not isinstance(value, (int, float)) or not math.isfinite(value):
+                raise ParameterError(f"limits: {name} = {value!r}; a limit is a finite number")
+
+    def complete(self, metrics, min_periodic: float) -> bool:
+        return True
+
+
+class _Function(_Problem):
+    """Evaluations by a function of the user's: details (None, None, None)."""
+
+    incomplete = "or gives a metric that is not a number"
+
+    def __init__(self, function):
+        self.function = function
+        self.runs = 0
+
+    def check(self, metric, limits) -> None:  # the names are the function's: seen later
+        for name, value in (limits or {}).items():
+            if not isinstance(value, (int, float)) or not math.isfinite(value):
+                raise ParameterError(f"limits: {name} = {value!r}; a limit is a finite number")
+        self.wanted = (metric, *(limits or {}))
+
+    def scan(self, grid, jobs, progress):
+        import itertools
+
+        names = list(grid)
+        bar = _progress(math.prod(len(v) for v in grid.values()), progress, "scan", "evaluation")
+        for values in itertools.product(*grid.values()):
+            metrics, details = self.evaluate(dict(zip(names, values, strict=True)))
+            bar.update(1)
+            yield list(values), metrics, details
+        bar.close()
+
+    def evaluate(self, combination):
+        from ..errors import SimulationError
+
+        self.runs += 1
+        try:
+            metrics = self.function(dict(combination))
+        except (ParameterError, SimulationError) as error:
+            return {name: math.nan for name in self.wanted} | {"error": str(error)}, (
+                None,
+                None,
+                None,
+            )
+        if not isinstance(metrics, dict):
+            raise ParameterError(f"evaluate returned {metrics!r}; it returns {{metric: number}}")
+        missing = [name for name in self.wanted if name not in metrics]
+        if missing:
+            raise ParameterError(
+                f"evaluate returned no {missing} (it gave {sorted(metrics)}): name a metric "
+                "and limits it returns"
+            )
+        return dict(metrics), (None, None, None)
+
+
+class _Sweeps(_Problem):
     """Evaluations by frequency sweep: details (sweep, its free damper's or None, None)."""
 
     incomplete = "or has frequencies without a periodic orbit (see min_periodic)"
@@ -324,7 +460,7 @@ class _Sweeps:
         )
 
 
-class _Histories:
+class _Histories(_Problem):
     """Evaluations by a suite of runs: details (None, None, {metric: per-record values})."""
 
     incomplete = "or has a run that failed"

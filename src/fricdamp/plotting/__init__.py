@@ -471,6 +471,29 @@ def plot_optimisation(optimisation):
     sweep = optimisation.sweep
     best_text = ", ".join(f"{k} = {v:.4g}" for k, v in optimisation.best.items())
     response.set_title(f"best: {best_text}", fontsize=9)
+    if sweep is None and optimisation.records is None:  # a function's: where it looked
+        points = optimisation.evaluations
+        feasible = optimisation.feasible
+        if points.shape[1] == 1:
+            response.semilogx(points[feasible, 0], values[feasible], "o", ms=4, color="C0")
+            response.set_xlabel(optimisation.names[0])
+            response.set_ylabel(optimisation.metric)
+        else:
+            shown = response.scatter(
+                points[feasible, 0], points[feasible, 1], c=values[feasible], s=18
+            )
+            response.plot(points[~feasible, 0], points[~feasible, 1], "x", color="C3")
+            response.set_xscale("log")
+            response.set_yscale("log")
+            response.set_xlabel(optimisation.names[0])
+            response.set_ylabel(optimisation.names[1])
+            figure.colorbar(shown, ax=response, label=optimisation.metric)
+        best = [optimisation.best[n] for n in optimisation.names[:2]]
+        if len(best) == 2:
+            response.plot(*best, "*", ms=14, color="k")
+        response.grid(True, which="both", alpha=0.3)
+        search.grid(True, alpha=0.3)
+        return figure
     if sweep is None:  # a suite of records: the metric per record at the best
         per_record = optimisation.records[optimisation.metric]
         response.bar(range(len(per_record)), list(per_record.values()), color="C0")
