@@ -1160,14 +1160,14 @@ def main(argv: list[str] | None = None) -> int:
         (
             "simulate",
             "time response of the model in CONFIG, or with [grid] / [[record]] a time-history "
-            "study",
+            "study, or with [optimise] a design search over the runs",
         ),
         (
             "sweep",
             "receptance (or, with base_amplitude, transmissibility) sweep of the model in CONFIG, "
-            "or with [grid] a parameter study (resumable)",
+            "or with [grid] a parameter study (resumable), or with [optimise] a design search",
         ),
-        ("identify", "fit the model of CONFIG to a measurement file"),
+        ("identify", "fit the model of CONFIG to measurement files"),
         (
             "mode",
             "a nonlinear mode of the model in CONFIG: frequency and damping ratio against "
