@@ -8,8 +8,9 @@ behavior").
 On the placeholder rig of the Coelho et al. study (spec/equations.md 3.2), case C
 (N = g |P[u]| |tanh(u' / eta)|) is searched with ``fricdamp.optimise`` over gains g of
 5e4-5e6 N/m and boundary layers eta of 1e-4-1e-1 m/s for the largest peak reduction
-against the free damper (N = 0) over 0.5-2 omega_n, with the largest normal force held
-to ``--limit`` N and every frequency periodic (an irregular response's points are left
+against the free damper (N = 0) over 0.5-2 omega_n, starting from the study's own (4 kt /
+(2 mu), 1e-3 m/s), with the largest normal force held to ``--limit`` N and every
+frequency periodic (an irregular response's points are left
 out of a sweep's metrics, so a search would otherwise seek them): a 4 x 4 scan of the box
 (on the process pool), then Nelder-Mead from its best feasible point. Writes
 evaluations.csv, best_sweep.csv, optimisation.json and optimisation.png to OUT_DIR
@@ -50,6 +51,7 @@ def main(
         bounds={"law.gain": (5e4, 5e6), "law.eta": (1e-4, 1e-1)},
         metric="peak_reduction",
         limits={"normal_force_max": limit},
+        start={"law.gain": 5e5, "law.eta": 1e-3},  # the study's case C: 4 kt / (2 mu), 1 mm/s
         scan=scan,
         max_evaluations=max_evaluations,
         jobs=jobs,
@@ -64,11 +66,14 @@ def main(
         fontsize=10,
     )
     save_figure(figure, out, "optimisation")
-    metrics = found.best_metrics
+    metrics, study = found.best_metrics, found.start_metrics
     print(
         f"gain {found.best['law.gain']:.4g} N/m, eta {found.best['law.eta']:.4g} m/s: "
         f"peak reduction {metrics['peak_reduction']:.1f} dB, largest normal force "
-        f"{metrics['normal_force_max']:.1f} N ({found.runs} sweeps; {found.message})"
+        f"{metrics['normal_force_max']:.1f} N ({found.runs} sweeps; {found.message}); the "
+        f"study's 5e5 N/m, 1e-3 m/s: {study['peak_reduction']:.1f} dB, "
+        f"{study['normal_force_max']:.1f} N, {study['converged']} of {frequencies} "
+        f"frequencies periodic{'' if found.feasible[0] else ' (not feasible)'}"
     )
     return found
 

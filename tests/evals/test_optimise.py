@@ -407,3 +407,45 @@ def test_a_functions_failures_are_infeasible_points_and_its_names_are_checked():
         fd.analysis.search(failing, {"a": (0.1, 1.0)}, metric="colour", progress=False)
     with pytest.raises(fd.ParameterError, match="evaluate must be a function"):
         fd.analysis.search(3.0, {"a": (0.1, 1.0)}, metric="value")
+
+
+def test_a_start_is_evaluated_first_and_reported():
+    # the design to beat: evaluation 0, its metrics those of its own sweep (a parameter
+    # study of that one combination: the same sweep)
+    rig, omegas, arguments = _rig_search()
+    found = fd.optimise(
+        rig.plant,
+        rig.contact,
+        fd.laws.Passive(1.0),
+        omegas,
+        bounds={"law.normal_force": (0.1, 50.0)},
+        start={"law.normal_force": 2.0},
+        scan=3,
+        max_evaluations=20,
+        **arguments,
+    )
+    alone = fd.parameter_study(
+        rig.plant,
+        rig.contact,
+        fd.laws.Passive(1.0),
+        omegas,
+        grid=[{"law.normal_force": 2.0}],
+        **arguments,
+    )
+    assert found.start == {"law.normal_force": 2.0} and found.evaluations[0, 0] == 2.0
+    assert found.start_metrics["peak_receptance"] == alone.peak_receptance[0]
+    assert found.best_metrics["peak_receptance"] < 0.2 * found.start_metrics["peak_receptance"]
+    for start, message in (
+        ({"law.gain": 2.0}, "start must give a value for each of"),
+        ({"law.normal_force": 80.0}, "lies outside"),
+    ):
+        with pytest.raises(fd.ParameterError, match=message):
+            fd.optimise(
+                rig.plant,
+                rig.contact,
+                fd.laws.Passive(1.0),
+                omegas,
+                bounds={"law.normal_force": (0.1, 50.0)},
+                start=start,
+                **arguments,
+            )

@@ -42,6 +42,8 @@ class Optimisation:
     limits: dict = unit("", "metric -> largest value allowed")
     best: dict = unit("", "key -> value at the best feasible evaluation")
     best_metrics: dict = unit("", "every metric there")
+    start: dict | None = unit("", "the design given to beat (evaluation 0), or None")
+    start_metrics: dict | None = unit("", "its metrics")
     sweep: object = unit("", "the best evaluation's FrequencySweep (None for records)")
     reference: object = unit("", "its free damper's sweep (None unless peak_reduction is used)")
     records: dict | None = unit("", "a suite's best: metric -> {record: value} (None for sweeps)")
@@ -83,6 +85,8 @@ class Optimisation:
             "limits": self.limits,
             "best": self.best,
             "best_metrics": self.best_metrics,
+            "start": self.start,
+            "start_metrics": self.start_metrics,
             "evaluations": len(self.metric_values),
             "scanned": self.scanned,
             "runs": self.runs,
@@ -110,6 +114,7 @@ def optimise(
     dt: float | None = None,
     duration: float | None = None,
     aggregate: str = "mean",
+    start: dict | None = None,
     scan: int = 3,
     max_evaluations: int = 80,
     min_periodic: float = 1.0,
@@ -145,7 +150,10 @@ def optimise(
     and the parameters settle (0.01 % of the metric, 0.1 % of each log-range; restarted
     with a smaller simplex while it improves) or ``max_evaluations`` (the scan's
     included) are spent. Sweep metrics are read on the ``omegas`` grid: a peak between two
-    frequencies reads low, so make the grid fine where the peaks go. ``options`` go to
+    frequencies reads low, so make the grid fine where the peaks go. ``start`` (key ->
+    value, within the bounds): a design to beat, evaluated first (the result's ``start``
+    and ``start_metrics``; the search starts from it where it is the best so far).
+    ``options`` go to
     each sweep (steps_per_period, ...) or run (method, x0, ...). Refused: a bound that is
     not a positive (low, high), an unknown metric or limit, a scan too large for the
     budget, both or neither of omegas and excitations.
@@ -180,6 +188,7 @@ def optimise(
         metric,
         maximise,
         limits,
+        start,
         scan,
         max_evaluations,
         min_periodic,
@@ -195,6 +204,7 @@ def search(
     metric: str,
     maximise: bool = False,
     limits: dict | None = None,
+    start: dict | None = None,
     scan: int = 3,
     max_evaluations: int = 80,
     progress: bool = True,
@@ -221,6 +231,7 @@ def search(
         metric,
         bool(maximise),
         limits,
+        start,
         scan,
         max_evaluations,
         1.0,
@@ -237,6 +248,7 @@ def _optimise(
     metric,
     maximise,
     limits,
+    start,
     scan,
     max_evaluations,
     min_periodic,
@@ -248,11 +260,22 @@ def _optimise(
     scan = int(scan)
     if scan < 1:
         raise ParameterError(f"scan must be at least 1 value a key, got {scan}")
-    if scan ** len(names) >= max_evaluations:
+    first = scan ** len(names) + (start is not None)
+    if first >= max_evaluations:
         raise ParameterError(
-            f"the scan alone takes {scan ** len(names)} evaluations, max_evaluations is "
+            f"the scan alone takes {first} evaluations, max_evaluations is "
             f"{max_evaluations}: raise max_evaluations or lower scan"
         )
+    if start is not None:
+        if not isinstance(start, dict) or sorted(start) != sorted(names):
+            raise ParameterError(
+                f"start must give a value for each of {names} (the bounds' keys), got {start!r}"
+            )
+        for name, a, b in zip(names, low, high, strict=True):
+            if not a <= float(start[name]) <= b:
+                raise ParameterError(
+                    f"start[{name!r}] = {start[name]!r} lies outside ({a:g}, {b:g})"
+                )
     logs_low, span = np.log(low), np.log(high) - np.log(low)
     spread = np.linspace(0.0, 1.0, scan) if scan > 1 else np.array([0.5])
     grid = {  # within the bounds to the last bit (the exponential rounds)
@@ -276,6 +299,9 @@ def _optimise(
         record["details"].append(details)
         return sign * value if ok else math.inf
 
+    if start is not None:  # the design to beat, evaluation 0
+        given = {name: float(start[name]) for name in names}
+        judge(list(given.values()), *problem.evaluate(given))
     for values, metrics, details in problem.scan(grid, jobs, progress):
         judge(values, metrics, details)
     scanned = len(record["metric"])
@@ -321,6 +347,8 @@ def _optimise(
         limits=limits,
         best=dict(zip(names, record["values"][best], strict=True)),
         best_metrics=record["metrics"][best],
+        start=None if start is None else dict(zip(names, record["values"][0], strict=True)),
+        start_metrics=None if start is None else record["metrics"][0],
         sweep=sweep,
         reference=reference,
         records=per_record,
