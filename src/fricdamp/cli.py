@@ -389,6 +389,7 @@ def _optimisation(args, settings, model, out: Path, records=None) -> int:
             metric=task.metric,
             maximise=task.maximise,
             limits=dict(task.limits),
+            start=task.search_start(),
             scan=task.scan,
             max_evaluations=task.max_evaluations,
             jobs=args.jobs,

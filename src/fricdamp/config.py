@@ -695,6 +695,8 @@ class OptimiseConfig(_Section):
     #: records: each metric over the suite, "mean" or "max" (the worst record)
     aggregate: Literal["mean", "max"] = "mean"
     limits: dict[str, Real] = Field(default_factory=dict)
+    #: a design to beat, evaluated first (keys as the bounds'; None: none)
+    start: dict[str, Any] | None = None
     scan: Annotated[int, Field(ge=1, le=20)] = 3
     max_evaluations: Annotated[int, Field(ge=2, le=100_000)] = 80
     min_periodic: Annotated[float, Field(ge=0.0, le=1.0)] = 1.0
@@ -714,6 +716,12 @@ class OptimiseConfig(_Section):
     def search_bounds(self) -> dict:
         """The bounds as fricdamp.optimise takes them (model fields -> (low, high))."""
         return {_grid_key(k): tuple(v) for k, v in _flatten(self.bounds).items()}
+
+    def search_start(self) -> dict | None:
+        """The start as fricdamp.optimise takes it (model fields -> value), or None."""
+        if self.start is None:
+            return None
+        return {_grid_key(k): v for k, v in _flatten(self.start).items()}
 
 
 class SweepFile(_Model, _Grid):

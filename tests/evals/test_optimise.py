@@ -179,6 +179,8 @@ def test_the_command_line_search_writes_a_config_that_sweeps_its_best(tmp_path):
     )
     summary = json.loads((out / "summary.json").read_text())
     assert summary["evaluations"] <= 16 and summary["optimised_config"] == "optimised.toml"
+    search = json.loads((out / "optimisation.json").read_text())
+    assert search["start"] == {"law.gain": 5e5, "law.eta": 1e-3}  # the config's start
     for name in ("evaluations.csv", "best_sweep.csv", "optimisation.json", "optimisation.png"):
         assert (out / name).exists(), name
     # the optimised config is the model at the best values: swept, the same peak
