@@ -1,6 +1,7 @@
 """Analysis: periodic steady state (exact, and by harmonic balance) and how far it attracts,
-response curves by continuation, nonlinear modes,
-frequency sweeps, hysteresis loops, law metrics, parameter studies and time-history studies."""
+response curves by continuation, nonlinear modes, frequency sweeps, hysteresis loops, law
+metrics, parameter studies, time-history studies and design optimisation (optimise,
+search)."""
 
 from .basin import BasinCheck, basin_check
 from .exact_mode import exact_nonlinear_mode
