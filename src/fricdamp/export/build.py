@@ -1,0 +1,371 @@
+"""Writing, checking and loading an exported controller.
+
+* :func:`write`: the two files, and with ``inputs`` a table of test vectors (the inputs and
+  the simulation's own outputs) and a C program that replays them through the generated
+  step function, for the target's compiler: ``cc NAME_check.c NAME.c -lm && ./a.out``.
+* :func:`reference_outputs`: what the simulation's own code commands for a sequence of
+  inputs (the vectors' expected column).
+* :func:`build`: compiles the code with this machine's C compiler into a shared library
+  and loads it: an :class:`ExportedLaw` (a law that ``fd.simulate`` and the steady-state
+  solvers run, software in the loop) or an :class:`ExportedVpdaController` (a controller
+  for ``fricdamp.rig.run_loop``).
+"""
+
+from __future__ import annotations
+
+import ctypes
+import os
+import shutil
+import subprocess
+from pathlib import Path
+
+import numpy as np
+
+from ..errors import ParameterError, SimulationError
+from ..laws.base import OBSERVATION_FIELDS, Law
+from ..laws.laffranchi import VpdaController
+from .c_source import COMPILE_FLAGS, CSource
+
+#: the check program's relative tolerance on the output, over the largest expected |output|
+CHECK_TOLERANCE = 1e-12
+
+
+def reference_outputs(code: CSource, inputs: dict) -> np.ndarray:
+    """What the simulation's code commands for ``inputs`` (arrays named as ``code.inputs``),
+    sample by sample from the start-up state: normal forces (N) or amplifier volts (V)."""
+    columns = _input_columns(code, inputs)
+    count = columns[0].size
+    outputs = np.empty(count)
+    if code.kind == "law":
+        from ..sim._jit import load_pure
+
+        law = load_pure("law_kernels").builtin_law
+        parameters = np.asarray(code.parameters, dtype=float)
+        state = np.asarray(code.controller.initial_state(), dtype=float).copy()
+        observation = np.zeros(len(OBSERVATION_FIELDS))
+        for k in range(count):
+            observation[0] = k * code.sample_period
+            observation[1] = columns[0][k]
+            observation[2] = columns[1][k]
+            outputs[k] = law(code.controller.kind, parameters, state, observation)
+        return outputs
+    from ..rig.interface import SensorReading
+
+    controller = code.controller
+    state = controller.initial_state()
+    for k in range(count):
+        reading = SensorReading(
+            k * code.sample_period, int(columns[0][k]), float(columns[1][k]), float(columns[2][k])
+        )
+        outputs[k], state = controller.step(reading, state)
+    return outputs
+
+
+def _input_columns(code: CSource, inputs: dict) -> list[np.ndarray]:
+    if not isinstance(inputs, dict) or sorted(inputs) != sorted(code.inputs):
+        given = sorted(inputs) if isinstance(inputs, dict) else type(inputs).__name__
+        raise ParameterError(f"inputs must be a dict of arrays {list(code.inputs)}, got {given}")
+    columns = [np.asarray(inputs[name], dtype=float).ravel() for name in code.inputs]
+    sizes = {column.size for column in columns}
+    if len(sizes) != 1 or 0 in sizes:
+        raise ParameterError(
+            f"inputs {list(code.inputs)} must be non-empty and of one length, got "
+            f"{[column.size for column in columns]}"
+        )
+    for name, column in zip(code.inputs, columns, strict=True):
+        if not np.all(np.isfinite(column)):
+            raise ParameterError(f"inputs[{name!r}] has non-finite values")
+        if name == "encoder_counts" and not np.array_equal(column, np.round(column)):
+            raise ParameterError("inputs['encoder_counts'] must be whole counts")
+    return columns
+
+
+def sample_inputs(code: CSource, samples: int = 4000, seed: int = 0) -> dict[str, np.ndarray]:
+    """Inputs that exercise every branch of ``code``: a decaying then growing oscillation
+    through several amplitudes with measurement noise (for a law: deformation, m, and its
+    rate, m/s, at 5 Hz; for the VPDA: encoder counts, torque N m and load cell N of a joint
+    swinging at 1.5 Hz). Deterministic for a seed."""
+    if samples < 2:
+        raise ParameterError(f"samples must be >= 2, got {samples!r}")
+    generator = np.random.default_rng(seed)
+    time = np.arange(samples) * code.sample_period
+    duration = samples * code.sample_period
+    envelope = 0.2 + np.abs(np.sin(np.pi * time / duration * 2.5))
+    if code.kind == "law":
+        omega = 2.0 * np.pi * 5.0
+        scale = 1e-3  # m
+        deformation = scale * envelope * np.sin(omega * time)
+        rate = scale * envelope * omega * np.cos(omega * time)
+        deformation = deformation + 1e-3 * scale * generator.standard_normal(samples)
+        rate = rate + 1e-3 * scale * omega * generator.standard_normal(samples)
+        return {"deformation": deformation, "deformation_rate": rate}
+    device = code.controller.device
+    omega = 2.0 * np.pi * 1.5
+    angle = 0.4 * envelope * np.sin(omega * time)
+    velocity = 0.4 * envelope * omega * np.cos(omega * time)
+    counts = np.array([device.encoder.read(value) for value in angle], dtype=float)
+    damping = 2.0 * code.controller.damping_command
+    torque = (
+        device.stiffness * angle + damping * velocity + 0.01 * generator.standard_normal(samples)
+    )
+    load_cell = 50.0 * envelope + 0.05 * generator.standard_normal(samples)
+    return {"encoder_counts": counts, "torque": torque, "load_cell": load_cell}
+
+
+def write(code: CSource, folder, inputs: dict | None = None) -> dict[str, Path]:
+    """Write NAME.h and NAME.c into ``folder``; with ``inputs`` also NAME_vectors.csv (the
+    inputs and the simulation's outputs) and NAME_check.c, which replays the vectors through
+    the step function and exits non-zero where the C code and the simulation disagree.
+    Returns the paths by role ("header", "source", "vectors", "check")."""
+    folder = Path(folder)
+    folder.mkdir(parents=True, exist_ok=True)
+    paths = {"header": folder / f"{code.name}.h", "source": folder / f"{code.name}.c"}
+    texts = {"header": code.header, "source": code.source}
+    if inputs is not None:
+        columns = _input_columns(code, inputs)
+        expected = reference_outputs(code, inputs)
+        lines = [",".join((*code.inputs, code.output))]
+        for row in zip(*columns, expected, strict=True):
+            cells = [
+                str(int(v)) if name == "encoder_counts" else repr(float(v))
+                for name, v in zip((*code.inputs, code.output), row, strict=True)
+            ]
+            lines.append(",".join(cells))
+        paths["vectors"] = folder / f"{code.name}_vectors.csv"
+        paths["check"] = folder / f"{code.name}_check.c"
+        texts["vectors"] = "\n".join(lines) + "\n"
+        texts["check"] = _check_program(code)
+    for role, path in paths.items():
+        partial = path.with_name(path.name + ".partial")
+        partial.write_text(texts[role])
+        os.replace(partial, path)
+    return paths
+
+
+def _check_program(code: CSource) -> str:
+    name = code.name
+    if code.kind == "law":
+        parse = (
+            "        const double a = strtod(line, &end);\n"
+            "        const double b = strtod(end + 1, &end);\n"
+            "        const double expected = strtod(end + 1, &end);\n"
+            f"        const double got = {name}_step(&state, a, b);"
+        )
+    else:
+        parse = (
+            "        const long long counts = strtoll(line, &end, 10);\n"
+            "        const double torque = strtod(end + 1, &end);\n"
+            "        const double load_cell = strtod(end + 1, &end);\n"
+            "        const double expected = strtod(end + 1, &end);\n"
+            f"        const double got = {name}_step(&state, counts, torque, load_cell);"
+        )
+    return f"""/* Replays {name}_vectors.csv (inputs and the fricdamp simulation's outputs) through
+ * {name}_step; prints the largest difference and exits 1 if it exceeds {CHECK_TOLERANCE!r}
+ * of the largest |output|. Build and run on the target or the host:
+ *     cc {" ".join(COMPILE_FLAGS)} {name}_check.c {name}.c -lm -o {name}_check
+ *     ./{name}_check [{name}_vectors.csv]
+ * Generated by fricdamp (fricdamp.export.write). */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+
+#include "{name}.h"
+
+int main(int argc, char **argv)
+{{
+    const char *path = argc > 1 ? argv[1] : "{name}_vectors.csv";
+    FILE *file = fopen(path, "r");
+    if (file == NULL) {{
+        fprintf(stderr, "cannot open %s\\n", path);
+        return 2;
+    }}
+    char line[512];
+    if (fgets(line, sizeof line, file) == NULL) {{
+        fprintf(stderr, "%s is empty\\n", path);
+        return 2;
+    }}
+    {name}_state state;
+    {name}_init(&state);
+    long rows = 0;
+    long worst_row = -1;
+    double worst = -1.0;
+    double largest = 0.0;
+    while (fgets(line, sizeof line, file) != NULL) {{
+        char *end;
+{parse}
+        const double difference = fabs(got - expected);
+        if (!(difference <= worst)) {{
+            worst = difference;
+            worst_row = rows;
+        }}
+        if (fabs(expected) > largest) {{
+            largest = fabs(expected);
+        }}
+        rows++;
+    }}
+    fclose(file);
+    const double allowed = {CHECK_TOLERANCE!r} * (largest > 0.0 ? largest : 1.0);
+    printf("%ld samples, largest difference %.3g (sample %ld) of largest |output| %.6g: %s\\n",
+           rows, worst, worst_row, largest, worst <= allowed ? "agree" : "DISAGREE");
+    return rows > 0 && worst <= allowed ? 0 : 1;
+}}
+"""
+
+
+# --- building and loading --------------------------------------------------------------------
+def find_compiler(compiler: str | None = None) -> str:
+    """The C compiler to use: ``compiler``, else $CC, else cc, gcc or clang on PATH."""
+    if compiler is not None:
+        if shutil.which(compiler) is None:
+            raise ParameterError(f"compiler={compiler!r}: no such C compiler on PATH")
+        return shutil.which(compiler)
+    for candidate in (os.environ.get("CC"), "cc", "gcc", "clang"):
+        if candidate and shutil.which(candidate):
+            return shutil.which(candidate)
+    raise ParameterError(
+        "no C compiler found (tried compiler=, $CC, cc, gcc, clang): install one (Debian: "
+        "apt install gcc) or pass compiler="
+    )
+
+
+def build(code: CSource, folder, *, compiler: str | None = None):
+    """Compile ``code`` into a shared library in ``folder`` and load it.
+
+    Returns an :class:`ExportedLaw` (kind "law") or an :class:`ExportedVpdaController`
+    (kind "vpda") that calls the compiled C step function. Compiler errors raise a
+    SimulationError with the compiler's message.
+    """
+    executable = find_compiler(compiler)
+    paths = write(code, folder)
+    library = Path(folder) / f"lib{code.name}.so"
+    command = [
+        executable,
+        *COMPILE_FLAGS,
+        "-shared",
+        "-fPIC",
+        "-o",
+        str(library),
+        str(paths["source"]),
+        "-lm",
+    ]
+    done = subprocess.run(command, capture_output=True, text=True, check=False)
+    if done.returncode != 0:
+        raise SimulationError(
+            f"compiling {paths['source']} failed ({' '.join(command)}):\n{done.stderr.strip()}"
+        )
+    if code.kind == "law":
+        return ExportedLaw(code, library)
+    return ExportedVpdaController(code, library)
+
+
+class _Library:
+    """The loaded library and its state struct (reloaded by path when unpickled, so laws
+    cross process pools)."""
+
+    def __init__(self, code: CSource, library: Path) -> None:
+        self.code = code
+        self.library = Path(library)
+        self._load()
+
+    def _load(self) -> None:
+        self._handle = ctypes.CDLL(str(self.library))
+        self._state_type = type(
+            f"{self.code.name}_state",
+            (ctypes.Structure,),
+            {"_fields_": [(member, ctypes.c_double) for member in self.code.state_fields]},
+        )
+        self._init = getattr(self._handle, f"{self.code.name}_init")
+        self._init.restype = None
+        self._init.argtypes = [ctypes.POINTER(self._state_type)]
+        self._step = getattr(self._handle, f"{self.code.name}_step")
+        self._step.restype = ctypes.c_double
+        inputs = [
+            ctypes.c_longlong if n == "encoder_counts" else ctypes.c_double
+            for n in self.code.inputs
+        ]
+        self._step.argtypes = [ctypes.POINTER(self._state_type), *inputs]
+
+    def __getstate__(self) -> dict:
+        return {"code": self.code, "library": self.library}
+
+    def __setstate__(self, state: dict) -> None:
+        self.code, self.library = state["code"], state["library"]
+        self._load()
+
+    def _initial(self) -> np.ndarray:
+        struct = self._state_type()
+        self._init(ctypes.byref(struct))
+        return np.array([getattr(struct, member) for member in self.code.state_fields])
+
+    def _call(self, state, *inputs) -> tuple[float, np.ndarray]:
+        values = np.asarray(state, dtype=float)
+        if values.shape != (len(self.code.state_fields),):
+            raise ParameterError(
+                f"state must hold {len(self.code.state_fields)} values "
+                f"{list(self.code.state_fields)}, got shape {values.shape}"
+            )
+        struct = self._state_type(*(float(v) for v in values))
+        output = self._step(ctypes.byref(struct), *inputs)
+        return output, np.array([getattr(struct, member) for member in self.code.state_fields])
+
+
+class ExportedLaw(_Library, Law):
+    """A law whose every sample runs the compiled C step function (software in the loop):
+    simulate it, sweep it, and compare with the law it was generated from."""
+
+    def __init__(self, code: CSource, library: Path) -> None:
+        super().__init__(code, library)
+
+    def _load(self) -> None:
+        super()._load()
+        law = self.code.controller
+        self.sample_period = self.code.sample_period
+        self.constant = bool(getattr(law, "constant", False))
+        self.continuous_state = law.continuous_state if self.code.state_fields[0] == "peak" else ()
+        self.discrete_state = law.discrete_state if self.code.state_fields[0] == "peak" else ()
+
+    def __repr__(self) -> str:
+        return f"ExportedLaw({self.code.name!r}, from {self.code.controller!r}, {self.library})"
+
+    def initial_state(self) -> np.ndarray:
+        return self._initial()
+
+    def step(self, observation, state) -> tuple[float, np.ndarray]:
+        """One sample through the C code: (normal force N, new state)."""
+        return self._call(state, observation.deformation, observation.deformation_rate)
+
+
+#: the state members holding the VPDA's signals, in VpdaController.signal_names' order
+_SIGNAL_FIELDS = ("velocity", "estimate", "correction", "force_demand", "saturated")
+
+
+class ExportedVpdaController(_Library):
+    """The VPDA controller running the compiled C step function, with VpdaController's
+    interface (``initial_state``, ``step(reading, state)``, ``signals``) for
+    fricdamp.rig.run_loop."""
+
+    signal_names = VpdaController.signal_names
+    signal_units = VpdaController.signal_units
+
+    def __repr__(self) -> str:
+        return (
+            f"ExportedVpdaController({self.code.name!r}, from {self.code.controller!r}, "
+            f"{self.library})"
+        )
+
+    @property
+    def sample_period(self) -> float:
+        return self.code.sample_period
+
+    def initial_state(self) -> np.ndarray:
+        return self._initial()
+
+    def step(self, reading, state) -> tuple[float, np.ndarray]:
+        """One sample through the C code: (amplifier command V, new state)."""
+        counts = int(reading.encoder)
+        return self._call(state, counts, float(reading.torque), float(reading.load_cell))
+
+    def signals(self, state) -> tuple[float, ...]:
+        """This sample's signals, in the order of ``signal_names``."""
+        index = {member: k for k, member in enumerate(self.code.state_fields)}
+        return tuple(float(state[index[member]]) for member in _SIGNAL_FIELDS)

@@ -1,0 +1,230 @@
+"""Controllers exported as C: the compiled code against the simulation's own laws, open loop
+(test vectors through the generated check program), in the loop (fd.simulate and the
+simulated VPDA rig) and on refusals."""
+
+import math
+import pickle
+import subprocess
+
+import numpy as np
+import pytest
+
+import fricdamp as fd
+from fricdamp import export
+from fricdamp.errors import ParameterError
+from fricdamp.laws.base import Observation
+from fricdamp.laws.laffranchi import VpdaController
+from fricdamp.presets import vpda2010
+from fricdamp.rig import SimulatedRig, run_loop
+
+pytestmark = pytest.mark.skipif(
+    not any(__import__("shutil").which(c) for c in ("cc", "gcc", "clang")),
+    reason="no C compiler on this machine",
+)
+
+CONTACT = fd.Jenkins(friction_coefficient=0.2, tangential_stiffness=5e4)
+PERIOD = 2e-4
+LAWS = {
+    "passive": fd.laws.Passive(normal_force=3.0, sample_period=PERIOD),
+    "case-a": fd.laws.PeakOptimal(sample_period=PERIOD, maximum_force=200.0),
+    "case-b": fd.laws.SmartSpring(off_force=0.5, on_factor=1.0, sample_period=PERIOD),
+    "case-c": fd.laws.BoundaryLayer(
+        eta=0.01, sample_period=PERIOD, time_constant=1e-3, rate_limit=2e4, peak_band=2e-6
+    ),
+    "case-d-linear": fd.laws.PredictiveBoundaryLayer(
+        eta=0.02, sample_period=PERIOD, extra_gain=1.3, minimum_force=0.2
+    ),
+    "case-d-harmonic": fd.laws.PredictiveBoundaryLayer(
+        eta=0.02,
+        gain=2e4,
+        sample_period=PERIOD,
+        predictor="harmonic",
+        omega=158.0,
+        horizon=1e-3,
+        phi="saturation",
+        maximum_force=40.0,
+    ),
+}
+
+
+def _check(paths, folder):
+    """Compile and run the generated check program; (exit code, its line)."""
+    program = folder / "check"
+    command = [export.find_compiler(), *export.COMPILE_FLAGS, str(paths["check"])]
+    compiled = subprocess.run(
+        [*command, str(paths["source"]), "-lm", "-o", str(program)],
+        capture_output=True,
+        text=True,
+    )
+    assert compiled.returncode == 0, compiled.stderr
+    ran = subprocess.run([str(program), str(paths["vectors"])], capture_output=True, text=True)
+    return ran.returncode, ran.stdout.strip()
+
+
+@pytest.mark.parametrize("label", sorted(LAWS))
+def test_check_program_agrees_with_the_simulation_and_catches_a_change(label, tmp_path):
+    code = export.controller_c(LAWS[label], contact=CONTACT, name="law")
+    inputs = export.sample_inputs(code, 4000, seed=3)
+    expected = export.reference_outputs(code, inputs)
+    # the inputs reach the law's branches: varying output, and for B both levels
+    assert np.ptp(expected) > 0.0 or label == "passive"
+    if label == "case-b":
+        assert np.any(expected == 0.5) and np.any(expected > 1.0)
+    paths = export.write(code, tmp_path, inputs)
+    status, line = _check(paths, tmp_path)
+    assert status == 0 and "4000 samples" in line and "agree" in line, line
+    # a vector one part in 1e9 off is caught
+    rows = paths["vectors"].read_text().splitlines()
+    cells = rows[2500].split(",")
+    cells[-1] = repr(float(cells[-1]) * (1 + 1e-9) + 1e-9)
+    rows[2500] = ",".join(cells)
+    paths["vectors"].write_text("\n".join(rows) + "\n")
+    status, line = _check(paths, tmp_path)
+    assert status == 1 and "DISAGREE" in line and "(sample 2499)" in line, line
+
+
+@pytest.mark.parametrize("label", sorted(LAWS))
+def test_the_loaded_library_steps_as_the_simulation(label, tmp_path):
+    code = export.controller_c(LAWS[label], contact=CONTACT, name="law_" + label.replace("-", "_"))
+    inputs = export.sample_inputs(code, 3000, seed=1)
+    expected = export.reference_outputs(code, inputs)
+    exported = export.build(code, tmp_path)
+    state = exported.initial_state()
+    np.testing.assert_array_equal(
+        state, np.atleast_1d(LAWS[label].initial_state()) if label != "passive" else [0.0]
+    )
+    outputs = []
+    for u, rate in zip(inputs["deformation"], inputs["deformation_rate"], strict=True):
+        command, state = exported.step(Observation(0.0, u, rate, 0.0, 0.0, 0.0, 0.0), state)
+        outputs.append(command)
+    # the same arithmetic; libm's tanh against numpy's may differ in the last bit
+    np.testing.assert_allclose(outputs, expected, rtol=0, atol=1e-13 * np.max(np.abs(expected)))
+    # the state after the run, through a pickle (process pools)
+    again = pickle.loads(pickle.dumps(exported))
+    np.testing.assert_array_equal(
+        again.step(Observation(0, 1e-4, 0.1, 0, 0, 0, 0), state)[1],
+        exported.step(Observation(0, 1e-4, 0.1, 0, 0, 0, 0), state)[1],
+    )
+
+
+def test_case_a_output_is_the_closed_form_gain_times_the_last_peak(tmp_path):
+    """Under u = U sin(w t) sampled, case A commands kt / (2 mu) times the last extremum's
+    magnitude: the peak detector's closed form, not the simulation's output."""
+    code = export.controller_c(fd.laws.PeakOptimal(sample_period=1e-3), contact=CONTACT)
+    exported = export.build(code, tmp_path)
+    time = np.arange(2000) * 1e-3
+    amplitude = 1e-3 * (1.0 + time)  # growing, so each extremum differs
+    u = amplitude * np.sin(2 * np.pi * 5.0 * time)
+    state, commands = exported.initial_state(), []
+    for value in u:
+        command, state = exported.step(Observation(0, value, 0.0, 0, 0, 0, 0), state)
+        commands.append(command)
+    gain = CONTACT.tangential_stiffness / (2 * CONTACT.friction_coefficient)
+    # the sampled extrema: a sample larger (smaller) than both neighbours
+    extrema = [k for k in range(1, u.size - 1) if (u[k] - u[k - 1]) * (u[k + 1] - u[k]) < 0]
+    assert len(extrema) >= 18
+    for first, second in zip(extrema, extrema[1:], strict=False):
+        # confirmed one sample after the extremum, held until the next is confirmed
+        np.testing.assert_allclose(
+            commands[first + 1 : second + 1], gain * abs(u[first]), rtol=1e-15
+        )
+    assert np.all(np.array(commands[: extrema[0] + 1]) == 0.0)  # homogeneous start
+
+
+@pytest.mark.parametrize("label", ["case-b", "case-c", "case-d-linear"])
+def test_exported_law_in_the_loop_reproduces_the_simulation(label, tmp_path):
+    """The compiled C law driving the exact simulation (software in the loop) gives the
+    built-in law's response: a plant at resonance through the start-up transient."""
+    plant = fd.Oscillator(mass=1.0, stiffness=2.5e4, damping=3.16)
+    excitation = fd.Harmonic(amplitude=1.0, omega=158.11)
+    law = LAWS[label]
+    exported = export.build(export.controller_c(law, contact=CONTACT, name="loop"), tmp_path)
+    runs = [
+        fd.simulate(plant, CONTACT, which, excitation, dt=PERIOD, duration=0.4)
+        for which in (law, exported)
+    ]
+    scale = np.max(np.abs(runs[0].displacement))
+    assert scale > 1e-5
+    np.testing.assert_allclose(
+        runs[1].displacement, runs[0].displacement, rtol=0, atol=1e-9 * scale
+    )
+    np.testing.assert_allclose(
+        runs[1].normal_force,
+        runs[0].normal_force,
+        rtol=0,
+        atol=1e-9 * np.max(np.abs(runs[0].normal_force)),
+    )
+
+
+@pytest.mark.parametrize(
+    ("mode", "target", "force_loop"),
+    [("damping-ratio", 0.4, True), ("damping-ratio", 0.7, False), ("damping", 2.0, True)],
+)
+def test_exported_vpda_controller_on_the_simulated_rig(mode, target, force_loop, tmp_path):
+    """The C controller in the loop with the simulated rig logs what the Python controller
+    logs (same seed): command, encoder, sensors and every internal signal."""
+    device = vpda2010(stop_angle=None)
+    if mode == "damping":
+        device = device.without_spring()
+    controller = VpdaController(device, target=target, mode=mode, force_loop=force_loop)
+    exported = export.build(export.controller_c(controller, name="vpda"), tmp_path)
+    assert exported.sample_period == controller.sample_period
+
+    def torque(t):
+        return 2.0 * np.sin(2 * np.pi * 1.2 * t) if mode == "damping" else 0.0 * t
+
+    logs = [
+        run_loop(SimulatedRig(device, initial_angle=0.35, external_torque=torque, seed=4), c, 1.5)
+        for c in (controller, exported)
+    ]
+    assert np.max(logs[0]["command"]) > 1.0 and np.ptp(logs[0]["estimate"]) > 0.0
+    for name in ("encoder", "torque", "load_cell", "command", *controller.signal_names):
+        np.testing.assert_allclose(
+            logs[1][name], logs[0][name], rtol=1e-12, atol=1e-12, err_msg=name
+        )
+
+
+def test_vpda_check_program(tmp_path):
+    code = export.controller_c(VpdaController(vpda2010(), target=0.4), name="vpda_controller")
+    inputs = export.sample_inputs(code, 3000)
+    expected = export.reference_outputs(code, inputs)
+    low, high = vpda2010().piezo.voltage_range
+    assert np.any(expected == 0.0) and np.any((expected > low) & (expected < high))
+    paths = export.write(code, tmp_path, inputs)
+    status, line = _check(paths, tmp_path)
+    assert status == 0 and "agree" in line, line
+
+
+def test_literals_round_trip():
+    for value in (0.1, 1e-300, 5e-324, 2.5e4, -3.0, 1.0 / 3.0, 2.0**60):
+        assert float(export.c_source.literal(value)) == value
+    assert export.c_source.literal(math.inf) == "INFINITY"
+    with pytest.raises(ParameterError, match="NaN"):
+        export.c_source.literal(math.nan)
+
+
+def test_refusals(tmp_path):
+    with pytest.raises(ParameterError, match="C identifier"):
+        export.controller_c(LAWS["case-a"], contact=CONTACT, name="2law")
+    with pytest.raises(ParameterError, match="sample_period="):
+        export.controller_c(fd.laws.PeakOptimal(), contact=CONTACT)
+    with pytest.raises(ParameterError, match="samples every"):
+        export.controller_c(LAWS["case-a"], contact=CONTACT, sample_period=1e-3)
+    with pytest.raises(ParameterError, match="kt / \\(2 mu\\)"):
+        export.controller_c(fd.laws.PeakOptimal(sample_period=1e-3))
+    with pytest.raises(ParameterError, match="schedule replays a record"):
+        export.controller_c(fd.laws.Schedule([1.0, 2.0], 1e-3), sample_period=1e-3)
+    with pytest.raises(ParameterError, match="device's rate"):
+        export.controller_c(VpdaController(vpda2010(), target=0.4), sample_period=1e-4)
+    with pytest.raises(ParameterError, match="a fricdamp law or a VpdaController"):
+        export.controller_c(object())
+    code = export.controller_c(LAWS["case-c"], contact=CONTACT)
+    with pytest.raises(ParameterError, match="inputs must be a dict"):
+        export.reference_outputs(code, {"deformation": [0.0]})
+    with pytest.raises(ParameterError, match="one length"):
+        export.write(code, tmp_path, {"deformation": [0.0, 1.0], "deformation_rate": [0.0]})
+    with pytest.raises(ParameterError, match="non-finite"):
+        export.write(code, tmp_path, {"deformation": [0.0, np.nan], "deformation_rate": [0, 0]})
+    assert not (tmp_path / "fricdamp_controller.c").exists()  # nothing written on a refusal
+    with pytest.raises(ParameterError, match="no such C compiler"):
+        export.build(code, tmp_path, compiler="no-such-compiler-here")
