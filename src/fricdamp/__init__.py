@@ -11,7 +11,7 @@ Quick start::
 
 __version__ = "0.1.0"
 
-from . import analysis, identify, laws, presets  # noqa: E402
+from . import analysis, export, identify, laws, presets  # noqa: E402
 from .analysis import (  # noqa: E402
     FrequencySweep,
     Optimisation,
@@ -65,6 +65,7 @@ __all__ = [
     "__version__",
     "analysis",
     "craig_bampton",
+    "export",
     "identify",
     "laws",
     "presets",

@@ -1110,6 +1110,82 @@ def _compare_time_history(args, settings, data, columns, out: Path):
     return fit if fitted is None else fitted
 
 
+def _export(args) -> int:
+    """The law of a simulate config as C code, with test vectors and a check program; the
+    check compiled and run here when a C compiler is found."""
+    import fricdamp as fd
+
+    from . import config as configs
+    from .runs import RunRecord
+
+    settings = configs.load(args.config, "simulate")
+    plant, contact, law = configs.build(settings, args.config)
+    if isinstance(law, (list, tuple)) or isinstance(contact, (list, tuple)):
+        raise ParameterError(
+            f"{args.config}: export writes one law; this config has several contacts or laws"
+        )
+    period = law.sample_period or settings.simulation.dt
+    code = fd.export.controller_c(law, contact=contact, sample_period=period, name=args.name)
+    if args.inputs is not None:
+        from .identify import read_measurements
+
+        record = read_measurements(args.inputs, required=code.inputs, allow_unknown=True)
+        inputs, origin = {name: record[name] for name in code.inputs}, str(args.inputs)
+    elif args.synthetic is not None or law.constant:
+        count = args.synthetic or 4000
+        inputs, origin = fd.export.sample_inputs(code, count), f"synthetic ({count} samples)"
+    else:  # what the law reads in the config's own run
+        folder = Path(args.config).parent
+        try:
+            if settings.record is not None:
+                excitation = settings.record[0].build(folder)
+            else:
+                excitation = settings.excitation.build(folder)
+        except ParameterError as error:
+            raise configs.ConfigError(f"{args.config}: {error}") from None
+        run = settings.simulation
+        inputs = fd.export.simulated_inputs(
+            code,
+            plant,
+            contact,
+            excitation,
+            dt=run.dt,
+            duration=run.duration,
+            x0=run.x0,
+            v0=run.v0,
+            method=run.method,
+        )
+        origin = "the config's simulation"
+    out = args.out or Path("runs") / f"{Path(args.config).stem}_c"
+    record = RunRecord(out, "export", settings.seed, settings.title)
+    paths = fd.export.write(code, out, inputs)
+    for role, path in paths.items():
+        _say(args, f"{role}: {path}")
+    _say(args, f"test vectors from {origin}")
+    summary = {
+        "law": repr(law),
+        "sample_period_s": period,
+        "sample_period_from": "law" if law.sample_period else "simulation.dt",
+        "name": code.name,
+        "constants": code.constants,
+        "vectors": int(next(iter(inputs.values())).size),
+        "vectors_from": origin,
+    }
+    try:
+        fd.export.find_compiler()
+    except ParameterError as error:
+        summary["check"] = f"not run here: {error}"
+        _say(args, f"check: {summary['check']}")
+        record.finish(summary)
+        return 0
+    result = fd.export.check(paths)
+    summary["check"] = result.line
+    summary["check_command"] = " ".join(result.command)
+    _say(args, f"check ({' '.join(Path(c).name for c in result.command[:4])} ...): {result.line}")
+    record.finish(summary, status="finished" if result.agree else "disagree")
+    return 0 if result.agree else 1
+
+
 def _say(args, text: str) -> None:
     if not getattr(args, "quiet", False):
         print(text)
@@ -1122,6 +1198,7 @@ _EXAMPLES = {
     "(interrupted? run it again with --resume)",
     "identify": "example: fricdamp identify examples/identify_free_decay.toml",
     "mode": "example: fricdamp mode examples/mode_blade_damper.toml",
+    "export": "example: fricdamp export examples/simulate_case_a.toml --out runs/case_a_c",
     "reproduce": "example: fricdamp reproduce laffranchi2010 --out runs/vpda  or  "
     "fricdamp reproduce coelho2014 --config examples/coelho2014.toml",
 }
@@ -1184,6 +1261,29 @@ def main(argv: list[str] | None = None) -> int:
             sub.add_argument(
                 "--resume", action="store_true", help="continue an interrupted sweep in --out"
             )
+    exporting = command(
+        "export", "the law of CONFIG as C code for a real-time target, with a check program"
+    )
+    exporting.add_argument("config", type=Path, help="TOML simulate config with [law]")
+    exporting.add_argument("--out", type=Path, default=None, help="folder (runs/<config>_c)")
+    exporting.add_argument(
+        "--name", default="fricdamp_controller", help="C prefix and file name of the code"
+    )
+    exporting.add_argument(
+        "--inputs",
+        type=Path,
+        default=None,
+        help="file of the step's inputs (columns deformation, deformation_rate) for the "
+        "test vectors, a measured record say (default: what the law reads in the config's "
+        "simulation)",
+    )
+    exporting.add_argument(
+        "--synthetic",
+        type=int,
+        default=None,
+        metavar="N",
+        help="N synthetic test vectors instead (a passive law's default, 4000)",
+    )
     reproduce = command("reproduce", "re-create a paper's figures")
     reproduce.add_argument("study", choices=["coelho2014", "laffranchi2010"], help="which paper")
     reproduce.add_argument(
@@ -1206,6 +1306,7 @@ def main(argv: list[str] | None = None) -> int:
         "sweep": _sweep,
         "identify": _identify,
         "mode": _mode,
+        "export": _export,
         "reproduce": _reproduce,
     }
     try:

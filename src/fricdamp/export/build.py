@@ -17,6 +17,7 @@ import ctypes
 import os
 import shutil
 import subprocess
+from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
@@ -24,15 +25,16 @@ import numpy as np
 from ..errors import ParameterError, SimulationError
 from ..laws.base import OBSERVATION_FIELDS, Law
 from ..laws.laffranchi import VpdaController
-from .c_source import COMPILE_FLAGS, CSource
+from .c_source import COMPILE_FLAGS, UNITS, CSource
 
 #: the check program's relative tolerance on the output, over the largest expected |output|
 CHECK_TOLERANCE = 1e-12
 
 
 def reference_outputs(code: CSource, inputs: dict) -> np.ndarray:
-    """What the simulation's code commands for ``inputs`` (arrays named as ``code.inputs``),
-    sample by sample from the start-up state: normal forces (N) or amplifier volts (V)."""
+    """What the simulation's code commands for ``inputs`` (arrays named as ``code.inputs``;
+    other columns are ignored), sample by sample from the start-up state: normal forces (N)
+    or amplifier volts (V)."""
     columns = _input_columns(code, inputs)
     count = columns[0].size
     outputs = np.empty(count)
@@ -62,10 +64,15 @@ def reference_outputs(code: CSource, inputs: dict) -> np.ndarray:
 
 
 def _input_columns(code: CSource, inputs: dict) -> list[np.ndarray]:
-    if not isinstance(inputs, dict) or sorted(inputs) != sorted(code.inputs):
-        given = sorted(inputs) if isinstance(inputs, dict) else type(inputs).__name__
-        raise ParameterError(f"inputs must be a dict of arrays {list(code.inputs)}, got {given}")
-    columns = [np.asarray(inputs[name], dtype=float).ravel() for name in code.inputs]
+    columns = []
+    for name in code.inputs:
+        try:
+            columns.append(np.asarray(inputs[name], dtype=float).ravel())
+        except (KeyError, TypeError, IndexError):
+            raise ParameterError(
+                f"inputs must hold the arrays {list(code.inputs)} (a dict, or measurements such "
+                f"as a rig loop log); {name!r} is missing from {type(inputs).__name__}"
+            ) from None
     sizes = {column.size for column in columns}
     if len(sizes) != 1 or 0 in sizes:
         raise ParameterError(
@@ -75,9 +82,54 @@ def _input_columns(code: CSource, inputs: dict) -> list[np.ndarray]:
     for name, column in zip(code.inputs, columns, strict=True):
         if not np.all(np.isfinite(column)):
             raise ParameterError(f"inputs[{name!r}] has non-finite values")
-        if name == "encoder_counts" and not np.array_equal(column, np.round(column)):
-            raise ParameterError("inputs['encoder_counts'] must be whole counts")
+        if name == "encoder" and not np.array_equal(column, np.round(column)):
+            raise ParameterError("inputs['encoder'] must be whole counts")
     return columns
+
+
+def simulated_inputs(
+    code: CSource, plant, contact, excitation, *, dt: float, duration: float, **options
+) -> dict[str, np.ndarray]:
+    """The readings the law sees at its samples in a simulation of ``plant`` with ``contact``
+    under ``excitation`` (``fd.simulate``'s arguments and keywords): test vectors from the
+    run the law was designed on. A law of kind "law" only."""
+    if code.kind != "law":
+        raise ParameterError("simulated_inputs is for a law; for the VPDA log a run_loop")
+    from ..sim import simulate
+
+    recorder = _Recorder(code)
+    result = simulate(plant, contact, recorder, excitation, dt=dt, duration=duration, **options)
+    if result.status != "ok":
+        raise SimulationError(f"the simulation for the test vectors stopped: {result.status}")
+    return {
+        "deformation": np.array(recorder.readings[0]),
+        "deformation_rate": np.array(recorder.readings[1]),
+    }
+
+
+class _Recorder(Law):
+    """The simulation's own law (interpreted), noting what it reads at every sample."""
+
+    def __init__(self, code: CSource) -> None:
+        from ..sim._jit import load_pure
+
+        law = code.controller
+        self._law = load_pure("law_kernels").builtin_law
+        self._kind = law.kind
+        self._parameters = np.asarray(code.parameters, dtype=float)
+        self._initial = np.atleast_1d(np.asarray(law.initial_state(), dtype=float))
+        self.sample_period = code.sample_period
+        self.readings: tuple[list, list] = ([], [])
+
+    def initial_state(self) -> np.ndarray:
+        return self._initial.copy()
+
+    def step(self, observation, state) -> tuple[float, np.ndarray]:
+        self.readings[0].append(observation.deformation)
+        self.readings[1].append(observation.deformation_rate)
+        values = np.array([getattr(observation, name) for name in OBSERVATION_FIELDS])
+        new_state = np.array(state, dtype=float)
+        return float(self._law(self._kind, self._parameters, new_state, values)), new_state
 
 
 def sample_inputs(code: CSource, samples: int = 4000, seed: int = 0) -> dict[str, np.ndarray]:
@@ -109,12 +161,13 @@ def sample_inputs(code: CSource, samples: int = 4000, seed: int = 0) -> dict[str
         device.stiffness * angle + damping * velocity + 0.01 * generator.standard_normal(samples)
     )
     load_cell = 50.0 * envelope + 0.05 * generator.standard_normal(samples)
-    return {"encoder_counts": counts, "torque": torque, "load_cell": load_cell}
+    return {"encoder": counts, "torque": torque, "load_cell": load_cell}
 
 
 def write(code: CSource, folder, inputs: dict | None = None) -> dict[str, Path]:
     """Write NAME.h and NAME.c into ``folder``; with ``inputs`` also NAME_vectors.csv (the
-    inputs and the simulation's outputs) and NAME_check.c, which replays the vectors through
+    inputs and the simulation's outputs, headers ``name [unit]`` as fricdamp's measurement
+    files) and NAME_check.c, which replays the vectors through
     the step function and exits non-zero where the C code and the simulation disagree.
     Returns the paths by role ("header", "source", "vectors", "check")."""
     folder = Path(folder)
@@ -124,10 +177,10 @@ def write(code: CSource, folder, inputs: dict | None = None) -> dict[str, Path]:
     if inputs is not None:
         columns = _input_columns(code, inputs)
         expected = reference_outputs(code, inputs)
-        lines = [",".join((*code.inputs, code.output))]
+        lines = [",".join(f"{n} [{UNITS[n]}]" for n in (*code.inputs, code.output))]
         for row in zip(*columns, expected, strict=True):
             cells = [
-                str(int(v)) if name == "encoder_counts" else repr(float(v))
+                str(int(v)) if name == "encoder" else repr(float(v))
                 for name, v in zip((*code.inputs, code.output), row, strict=True)
             ]
             lines.append(",".join(cells))
@@ -212,6 +265,43 @@ int main(int argc, char **argv)
 """
 
 
+@dataclass(frozen=True)
+class CheckResult:
+    """What the check program said: ``agree`` (exit 0), its summary ``line``, the compile
+    ``command`` it was built with and its ``program`` path."""
+
+    agree: bool
+    line: str
+    command: tuple[str, ...]
+    program: Path
+
+
+def check(paths: dict, *, compiler: str | None = None) -> CheckResult:
+    """Compile the check program that :func:`write` wrote (``paths``, with vectors) with this
+    machine's C compiler and run it on the vectors: does the C code command what the
+    simulation does? A compile error raises a SimulationError with the compiler's message."""
+    if "check" not in paths:
+        raise ParameterError("paths has no check program: call write(code, folder, inputs)")
+    program = Path(paths["check"]).with_suffix("")
+    command = (
+        find_compiler(compiler),
+        *COMPILE_FLAGS,
+        str(paths["check"]),
+        str(paths["source"]),
+        "-lm",
+        "-o",
+        str(program),
+    )
+    done = subprocess.run(command, capture_output=True, text=True, check=False)
+    if done.returncode != 0:
+        raise SimulationError(f"compiling the check program failed:\n{done.stderr.strip()}")
+    ran = subprocess.run(
+        [str(program), str(paths["vectors"])], capture_output=True, text=True, check=False
+    )
+    line = (ran.stdout.strip() or ran.stderr.strip()).splitlines()[-1:] or [""]
+    return CheckResult(ran.returncode == 0, line[0], command, program)
+
+
 # --- building and loading --------------------------------------------------------------------
 def find_compiler(compiler: str | None = None) -> str:
     """The C compiler to use: ``compiler``, else $CC, else cc, gcc or clang on PATH."""
@@ -280,8 +370,7 @@ class _Library:
         self._step = getattr(self._handle, f"{self.code.name}_step")
         self._step.restype = ctypes.c_double
         inputs = [
-            ctypes.c_longlong if n == "encoder_counts" else ctypes.c_double
-            for n in self.code.inputs
+            ctypes.c_longlong if n == "encoder" else ctypes.c_double for n in self.code.inputs
         ]
         self._step.argtypes = [ctypes.POINTER(self._state_type), *inputs]
 

@@ -29,6 +29,17 @@ from ..laws.laffranchi import VpdaController
 #: the arithmetic is the simulation's; C99 for INFINITY and isnan)
 COMPILE_FLAGS = ("-std=c99", "-O2", "-ffp-contract=off")
 
+#: units of the inputs and outputs (the test vectors' column headers)
+UNITS = {
+    "deformation": "m",
+    "deformation_rate": "m/s",
+    "normal_force": "N",
+    "encoder": "counts",
+    "torque": "N m",
+    "load_cell": "N",
+    "command": "V",
+}
+
 _NAME = re.compile(r"[A-Za-z_][A-Za-z0-9_]*\Z")
 
 
@@ -38,9 +49,10 @@ class CSource:
 
     ``kind`` is "law" (``NAME_step(state, deformation, deformation_rate)`` -> normal force,
     N) or "vpda" (``NAME_step(state, encoder_counts, torque, load_cell)`` -> amplifier
-    command, V); ``inputs`` names the step's arguments after the state, ``output`` its
-    result; ``sample_period`` (s) is the rate the code was generated for (lags, rate limits,
-    filters and predictors depend on it); ``state_fields`` the state struct's members;
+    command, V); ``inputs`` names the step's arguments after the state and ``output`` its
+    result as the columns of a measurement file (a rig loop log's for the VPDA), in
+    ``UNITS``; ``sample_period`` (s) is the rate the code was generated for (lags, rate
+    limits, filters and predictors depend on it); ``state_fields`` the state struct's members;
     ``constants`` the baked parameters by name; ``controller`` the object it came from and,
     for a law, ``parameters`` the array the simulation hands it (its gain resolved).
     """
@@ -121,6 +133,12 @@ def _constants_block(constants: dict[str, float]) -> str:
     )
 
 
+def _used(constants: dict[str, float], *texts: str) -> dict[str, float]:
+    """The constants the code reads (a mode's unread ones would draw compiler warnings)."""
+    code = "\n".join(texts)
+    return {key: value for key, value in constants.items() if re.search(rf"\b{key}\b", code)}
+
+
 def _banner(controller, sample_period: float) -> str:
     described = repr(controller).replace("*/", "* /")
     return (
@@ -158,12 +176,13 @@ def _law_source(law: Law, contact, sample_period: float | None, name: str) -> CS
     values = law.parameters(contact, period)
     if law.kind == KIND_PASSIVE:
         constants = {"NORMAL_FORCE": values[0]}
-        body = "    (void)state;\n    (void)deformation;\n    (void)deformation_rate;\n"
-        body += "    return NORMAL_FORCE;"
+        body = "    (void)state;\n    return NORMAL_FORCE;"
         return _law_files(law, name, period, constants, body, "", values)
     constants, command = _semi_active(law, values)
     body = _SEMI_ACTIVE_STEP.format(command=command)
-    return _law_files(law, name, period, constants, body, _SEMI_ACTIVE_HELPERS, values)
+    phi = "".join(text + "\n\n" for key, text in _PHI.items() if key in command)
+    helpers = _SEMI_ACTIVE_HELPERS.replace("PHI", phi)
+    return _law_files(law, name, period, constants, body, helpers, values)
 
 
 def _semi_active(law: SemiActiveLaw, values: np.ndarray) -> tuple[dict[str, float], str]:
@@ -200,15 +219,19 @@ def _semi_active(law: SemiActiveLaw, values: np.ndarray) -> tuple[dict[str, floa
         constants.update(GAIN=gain, ETA=eta, EXTRA_GAIN=extra)
         if predictor == 1.0:  # harmonic: K = u' - tau omega^2 u
             constants["HORIZON_OMEGA_SQUARED"] = horizon * omega * omega
+            previous = ""
             predicted = "deformation_rate - HORIZON_OMEGA_SQUARED * deformation"
         else:  # linear: K = u'_k + (tau / T)(u'_k - u'_{k-1})
             constants["HORIZON_OVER_PERIOD"] = horizon / period
+            previous = (
+                "        const double previous = state->started > 1.0 ? state->previous_rate "
+                ": deformation_rate;\n"
+            )
             predicted = "deformation_rate + HORIZON_OVER_PERIOD * (deformation_rate - previous)"
         command = (
             "0.0;\n"
             "    {\n"
-            "        const double previous = state->started > 1.0 ? state->previous_rate "
-            ": deformation_rate;\n"
+            f"{previous}"
             f"        const double predicted = {predicted};\n"
             "        state->previous_rate = deformation_rate;\n"
             "        state->started = 2.0;\n"
@@ -217,6 +240,12 @@ def _semi_active(law: SemiActiveLaw, values: np.ndarray) -> tuple[dict[str, floa
         )
     constants["HAS_LAG"] = float(has_lag)
     return constants, command
+
+
+_PHI = {
+    "abs_tanh_phi": "static double abs_tanh_phi(double x) { return fabs(tanh(x)); }",
+    "saturation_phi": "static double saturation_phi(double x) { return fmin(fabs(x), 1.0); }",
+}
 
 
 def _phi(code: float) -> str:
@@ -261,11 +290,7 @@ static double update_peak(STATE *state, double u)
     return state->peak;
 }
 
-static double abs_tanh_phi(double x) { return fabs(tanh(x)); }
-
-static double saturation_phi(double x) { return fmin(fabs(x), 1.0); }
-
-/* Clip to [min, max], then the actuator's first-order lag and rate limit. */
+PHI/* Clip to [min, max], then the actuator's first-order lag and rate limit. */
 static double condition(STATE *state, double command)
 {
     double target = fmin(fmax(command, MINIMUM_FORCE), MAXIMUM_FORCE);
@@ -315,12 +340,15 @@ double {name}_step({state_type} *state, double deformation, double deformation_r
 
 #endif
 """
+    unused = [n for n in ("deformation", "deformation_rate") if not re.search(rf"\b{n}\b", body)]
+    body = "".join(f"    (void){n}; /* not read by this law */\n" for n in unused) + body
     initial_values = law.initial_state() if isinstance(law, SemiActiveLaw) else np.zeros(1)
     init_lines = "\n".join(
         f"    state->{member} = {_initial_literal(member, value, constants)};"
         for member, value in zip(fields, initial_values, strict=True)
     )
     helpers = initial.replace("STATE", state_type)
+    constants = _used(constants, helpers, body, init_lines)
     source = f"""{_banner(law, period)}
 #include <math.h>
 
@@ -451,7 +479,8 @@ double {name}_step({state_type} *state, long long encoder_counts, double torque,
                            &state->inner_derivative, error, feedforward, INNER_KP, INNER_KI,
                            INNER_KD, INNER_POLE, VOLTAGE_LOW, VOLTAGE_HIGH);"""
         if controller.force_loop
-        else """        command = feedforward;
+        else """        (void)load_cell; /* open loop: the load cell is not read */
+        command = feedforward;
         state->inner_integral = 0.0;
         state->inner_last_error = NAN;
         state->inner_derivative = 0.0;"""
@@ -461,7 +490,7 @@ double {name}_step({state_type} *state, long long encoder_counts, double torque,
 
 #include "{name}.h"
 
-{_constants_block(constants)}
+CONSTANTS
 static const long long COUNTS_PER_REVOLUTION = {encoder.counts_per_revolution}LL;
 static const long long ZERO_COUNT = {encoder.zero_count}LL;
 
@@ -561,14 +590,16 @@ double {name}_step({state_type} *state, long long encoder_counts, double torque,
     return command;
 }}
 """
+    constants = _used(constants, source)
+    source = source.replace("CONSTANTS", _constants_block(constants), 1)
     return CSource(
         name=name,
         kind="vpda",
         header=header,
         source=source,
         sample_period=period,
-        inputs=("encoder_counts", "torque", "load_cell"),
-        output="amplifier_command",
+        inputs=("encoder", "torque", "load_cell"),
+        output="command",
         state_fields=VPDA_STATE_FIELDS,
         constants=dict(constants),
         controller=controller,

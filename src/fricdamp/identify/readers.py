@@ -66,6 +66,7 @@ COLUMNS: dict[str, tuple[str, ...]] = {
     "time": ("time",),
     "displacement": ("length", "angle"),
     "deformation": ("length", "angle"),
+    "deformation_rate": ("speed", "angular speed"),
     "angle": ("angle",),
     "velocity": ("speed", "angular speed"),
     "angular_velocity": ("angular speed",),

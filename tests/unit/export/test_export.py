@@ -2,6 +2,7 @@
 (test vectors through the generated check program), in the loop (fd.simulate and the
 simulated VPDA rig) and on refusals."""
 
+import json
 import math
 import pickle
 import subprocess
@@ -50,7 +51,8 @@ LAWS = {
 def _check(paths, folder):
     """Compile and run the generated check program; (exit code, its line)."""
     program = folder / "check"
-    command = [export.find_compiler(), *export.COMPILE_FLAGS, str(paths["check"])]
+    strict = ("-Wall", "-Wextra", "-pedantic", "-Werror")  # warning-free for target toolchains
+    command = [export.find_compiler(), *export.COMPILE_FLAGS, *strict, str(paths["check"])]
     compiled = subprocess.run(
         [*command, str(paths["source"]), "-lm", "-o", str(program)],
         capture_output=True,
@@ -167,7 +169,8 @@ def test_exported_vpda_controller_on_the_simulated_rig(mode, target, force_loop,
     if mode == "damping":
         device = device.without_spring()
     controller = VpdaController(device, target=target, mode=mode, force_loop=force_loop)
-    exported = export.build(export.controller_c(controller, name="vpda"), tmp_path)
+    code = export.controller_c(controller, name="vpda")
+    exported = export.build(code, tmp_path)
     assert exported.sample_period == controller.sample_period
 
     def torque(t):
@@ -182,17 +185,68 @@ def test_exported_vpda_controller_on_the_simulated_rig(mode, target, force_loop,
         np.testing.assert_allclose(
             logs[1][name], logs[0][name], rtol=1e-12, atol=1e-12, err_msg=name
         )
+    # a loop log is a set of test vectors: its readings replayed give its commands
+    np.testing.assert_array_equal(export.reference_outputs(code, logs[0]), logs[0]["command"])
 
 
-def test_vpda_check_program(tmp_path):
-    code = export.controller_c(VpdaController(vpda2010(), target=0.4), name="vpda_controller")
+@pytest.mark.parametrize(
+    ("device", "mode", "target", "force_loop"),
+    [
+        (vpda2010(), "damping-ratio", 0.4, True),
+        (vpda2010().without_spring(), "damping", 2.0, False),
+    ],
+)
+def test_vpda_check_program(device, mode, target, force_loop, tmp_path):
+    controller = VpdaController(device, target=target, mode=mode, force_loop=force_loop)
+    code = export.controller_c(controller, name="vpda_controller")
     inputs = export.sample_inputs(code, 3000)
     expected = export.reference_outputs(code, inputs)
-    low, high = vpda2010().piezo.voltage_range
+    low, high = device.piezo.voltage_range
     assert np.any(expected == 0.0) and np.any((expected > low) & (expected < high))
     paths = export.write(code, tmp_path, inputs)
     status, line = _check(paths, tmp_path)
     assert status == 0 and "agree" in line, line
+    result = export.check(paths)  # the library's own compile and run
+    assert result.agree and result.line == line
+
+
+def test_simulated_inputs_are_what_the_law_reads_in_the_run():
+    """Replayed through the law, the recorded readings give the commands of the compiled
+    simulation (sampled every second step)."""
+    plant = fd.Oscillator(mass=1.0, stiffness=2.5e4, damping=3.16)
+    excitation = fd.Harmonic(amplitude=1.0, omega=158.11)
+    law = fd.laws.BoundaryLayer(eta=0.01, sample_period=2 * PERIOD, time_constant=1e-3)
+    code = export.controller_c(law, contact=CONTACT)
+    inputs = export.simulated_inputs(code, plant, CONTACT, excitation, dt=PERIOD, duration=0.2)
+    run = fd.simulate(plant, CONTACT, law, excitation, dt=PERIOD, duration=0.2)
+    commands = export.reference_outputs(code, inputs)
+    assert commands.size == 500 and np.max(commands) > 1.0
+    np.testing.assert_allclose(commands, run.normal_force[::2][:500], rtol=0, atol=1e-12)
+    with pytest.raises(ParameterError, match="for a law"):
+        vpda = export.controller_c(VpdaController(vpda2010(), target=0.4))
+        export.simulated_inputs(vpda, plant, CONTACT, excitation, dt=PERIOD, duration=0.2)
+
+
+def test_command_line_export(tmp_path):
+    from fricdamp.cli import main
+
+    out = tmp_path / "case_a"
+    assert main(["export", "examples/simulate_case_a.toml", "--out", str(out), "--quiet"]) == 0
+    summary = json.loads((out / "run.json").read_text())
+    assert summary["status"] == "finished"
+    vectors = np.loadtxt(out / "fricdamp_controller_vectors.csv", delimiter=",", skiprows=1)
+    assert vectors.shape == (10_000, 3)  # every law sample of the config's 2 s at 2e-4 s
+    assert np.max(vectors[:, 2]) > 1.0
+    # measured readings as the vectors' inputs, under another name
+    record = tmp_path / "readings.csv"
+    record.write_text(
+        "deformation [m],deformation_rate [m/s]\n1e-4,0.0\n2e-4,0.1\n1e-4,-0.1\n0,0\n"
+    )
+    args = ["export", "examples/simulate_case_a.toml", "--out", str(tmp_path / "measured")]
+    assert main([*args, "--inputs", str(record), "--name", "case_a", "--quiet"]) == 0
+    lines = (tmp_path / "measured" / "case_a_vectors.csv").read_text().splitlines()
+    assert len(lines) == 5 and lines[-1].endswith(",25.0")  # 1.25e5 N/m times the 2e-4 m peak
+    assert main([*args, "--name", "not a name", "--quiet"]) == 2
 
 
 def test_literals_round_trip():
@@ -219,7 +273,7 @@ def test_refusals(tmp_path):
     with pytest.raises(ParameterError, match="a fricdamp law or a VpdaController"):
         export.controller_c(object())
     code = export.controller_c(LAWS["case-c"], contact=CONTACT)
-    with pytest.raises(ParameterError, match="inputs must be a dict"):
+    with pytest.raises(ParameterError, match="'deformation_rate' is missing"):
         export.reference_outputs(code, {"deformation": [0.0]})
     with pytest.raises(ParameterError, match="one length"):
         export.write(code, tmp_path, {"deformation": [0.0, 1.0], "deformation_rate": [0.0]})
