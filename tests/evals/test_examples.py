@@ -343,3 +343,16 @@ def test_tune_vpda_example(tmp_path, capsys):
     assert found.best_metrics["damping_ratio_error"] < 0.1  # the loop holds the ratio
     assert "damping ratio" in capsys.readouterr().out
     assert (tmp_path / "optimisation.png").stat().st_size > 1000
+
+
+def test_export_controllers_example(tmp_path, capsys):
+    """The exported case C law and VPDA controller agree with the simulation, and the C
+    controller in the loop damps the simulated rig as desired (zeta 0.4; the study's Python
+    controller reached 0.415 in the study's free response)."""
+    module = load("export_controllers")
+    assert module.case_c(tmp_path / "case_c").agree
+    result = module.vpda(tmp_path / "vpda")
+    assert result["check"].agree and "2000 samples" in result["check"].line
+    assert result["largest_command_difference"] == 0.0
+    assert result["damping_ratio"] == pytest.approx(0.4, abs=0.03)
+    assert (tmp_path / "vpda" / "vpda_controller.h").read_text().count("vpda_controller_step") == 1

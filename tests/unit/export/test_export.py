@@ -133,7 +133,9 @@ def test_case_a_output_is_the_closed_form_gain_times_the_last_peak(tmp_path):
     assert np.all(np.array(commands[: extrema[0] + 1]) == 0.0)  # homogeneous start
 
 
-@pytest.mark.parametrize("label", ["case-b", "case-c", "case-d-linear"])
+@pytest.mark.parametrize(
+    "label", ["case-a", "case-b", "case-c", "case-d-linear", "case-d-harmonic"]
+)
 def test_exported_law_in_the_loop_reproduces_the_simulation(label, tmp_path):
     """The compiled C law driving the exact simulation (software in the loop) gives the
     built-in law's response: a plant at resonance through the start-up transient."""
