@@ -23,7 +23,7 @@ from pathlib import Path
 import numpy as np
 
 from ..errors import ParameterError, SimulationError
-from ..laws.base import OBSERVATION_FIELDS, Law
+from ..laws.base import KIND_EXPORTED_C, OBSERVATION_FIELDS, Law
 from ..laws.laffranchi import VpdaController
 from .c_source import COMPILE_FLAGS, UNITS, CSource
 
@@ -400,13 +400,27 @@ class _Library:
 
 class ExportedLaw(_Library, Law):
     """A law whose every sample runs the compiled C step function (software in the loop):
-    simulate it, sweep it, and compare with the law it was generated from."""
+    simulate it, sweep it, and compare with the law it was generated from.
+
+    The stepping loop calls the C function itself, through its address (kind
+    KIND_EXPORTED_C, fricdamp.sim.c_call), at about the built-in law's speed; ``step`` calls
+    it through ctypes. The address is this process's: the law pickles by its library's
+    path and finds the function again when loaded.
+    """
+
+    kind = KIND_EXPORTED_C
 
     def __init__(self, code: CSource, library: Path) -> None:
         super().__init__(code, library)
 
     def _load(self) -> None:
         super()._load()
+        self._address = ctypes.cast(self._step, ctypes.c_void_p).value
+        if not self._address or self._address >= 2**53:
+            raise SimulationError(
+                f"the step function of {self.library} is at {self._address!r}, which a "
+                "float64 parameter cannot hold exactly"
+            )
         law = self.code.controller
         self.sample_period = self.code.sample_period
         self.constant = bool(getattr(law, "constant", False))
@@ -415,6 +429,10 @@ class ExportedLaw(_Library, Law):
 
     def __repr__(self) -> str:
         return f"ExportedLaw({self.code.name!r}, from {self.code.controller!r}, {self.library})"
+
+    def parameters(self, contact=None, period: float | None = None) -> np.ndarray:
+        """The C step function's address (the law's own parameters are in its code)."""
+        return np.array([float(self._address)])
 
     def initial_state(self) -> np.ndarray:
         return self._initial()

@@ -6,14 +6,16 @@ until the next sample (zero-order hold). What it sees is an :class:`Observation`
 is an explicit state array that the engine carries, so a law is a pure function
 ``step(observation, state) -> (normal_force, new_state)``.
 
-Three kinds of law run in the engine:
+Four kinds of law run in the engine:
 
 * built-in laws (``Passive`` and later the semi-active laws) are compiled into the engine;
 * :class:`CompiledLaw` wraps a user function written in the numba-compatible subset of Python
   (``function(parameters, state, observation) -> normal_force``, mutating ``state`` in place);
   it is compiled once per process and runs inside the compiled stepping loop;
 * any subclass of :class:`Law` that overrides :meth:`Law.step` in plain Python: the engine
-  stops the compiled loop at each of its samples and calls it (slower, fully general).
+  stops the compiled loop at each of its samples and calls it (slower, fully general);
+* a law exported as C code and compiled (:class:`fricdamp.export.ExportedLaw`): the
+  compiled loop calls its C step function through the address in its parameters.
 """
 
 from __future__ import annotations
@@ -45,6 +47,7 @@ KIND_PYTHON = -1
 KIND_USER_COMPILED = -2
 KIND_PASSIVE = 0
 KIND_SCHEDULE = 5
+KIND_EXPORTED_C = 6  # a C step function's address in parameters[0] (fricdamp.export)
 
 
 @dataclass(frozen=True)

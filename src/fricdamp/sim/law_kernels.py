@@ -9,7 +9,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..laws.base import KIND_PASSIVE, KIND_SCHEDULE
+from ..laws.base import KIND_EXPORTED_C, KIND_PASSIVE, KIND_SCHEDULE
+from ._jit import is_pure as _is_pure
 from ._jit import jit as _jit
 from ._jit import jit_inline as _jit_inline
 from ._jit import jit_plain as _jit_plain
@@ -17,6 +18,11 @@ from ._jit import jit_plain as _jit_plain
 jit = _jit(globals())
 jit_inline = _jit_inline(globals())
 jit_plain = _jit_plain(globals())
+
+if _is_pure(globals()):
+    from .c_call import call_c_law_python as call_c_law
+else:
+    from .c_call import call_c_law
 
 KIND_CASE_A, KIND_CASE_B, KIND_CASE_C, KIND_CASE_D = 1, 2, 3, 4
 # common parameter block
@@ -106,6 +112,10 @@ def builtin_law(kind, parameters, state, observation):
         state[0] = index + 1.0
         last = int(parameters[0]) - 1
         return state[1 + min(index, last)]
+    if kind == KIND_EXPORTED_C:
+        # the exported C code's step (fricdamp.export.ExportedLaw): it clips, lags and
+        # keeps its memory in the state row itself
+        return call_c_law(parameters[0], state, observation[1], observation[2])
     u = observation[1]
     rate = observation[2]
     peak = abs(update_peak(parameters, state, u))

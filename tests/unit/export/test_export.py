@@ -147,17 +147,55 @@ def test_exported_law_in_the_loop_reproduces_the_simulation(label, tmp_path):
         fd.simulate(plant, CONTACT, which, excitation, dt=PERIOD, duration=0.4)
         for which in (law, exported)
     ]
+    # the plain-Python kernel calls the C step through ctypes instead of its address
+    interpreted = fd.simulate(
+        plant, CONTACT, exported, excitation, dt=PERIOD, duration=0.05, compiled=False
+    )
     scale = np.max(np.abs(runs[0].displacement))
     assert scale > 1e-5
-    np.testing.assert_allclose(
-        runs[1].displacement, runs[0].displacement, rtol=0, atol=1e-9 * scale
-    )
-    np.testing.assert_allclose(
-        runs[1].normal_force,
-        runs[0].normal_force,
-        rtol=0,
-        atol=1e-9 * np.max(np.abs(runs[0].normal_force)),
-    )
+    for run in (runs[1], interpreted):
+        samples = run.time.size  # the last's normal force is the next step's, in a longer run
+        np.testing.assert_allclose(
+            run.displacement, runs[0].displacement[:samples], rtol=0, atol=1e-9 * scale
+        )
+        np.testing.assert_allclose(
+            run.normal_force[: samples - 1],
+            runs[0].normal_force[: samples - 1],
+            rtol=0,
+            atol=1e-9 * np.max(np.abs(runs[0].normal_force)),
+        )
+    assert np.max(runs[0].normal_force) > 0.0
+
+
+def test_exported_law_in_steady_states_and_in_another_process(tmp_path):
+    """Shooting with the C law's memory as part of the state gives the built-in law's
+    orbits (at forcing periods of a whole number of law samples, as a sampled law's orbit
+    needs); and a worker process, which loads the library again with its function at
+    another address, runs the law as this one does."""
+    import multiprocessing
+    from concurrent.futures import ProcessPoolExecutor
+
+    plant = fd.Oscillator(mass=1.0, stiffness=2.5e4, damping=3.16)
+    law = LAWS["case-c"]
+    exported = export.build(export.controller_c(law, contact=CONTACT, name="orbit"), tmp_path)
+    for samples in (190, 200, 215):
+        excitation = fd.Harmonic(amplitude=1.0, omega=2 * math.pi / (samples * PERIOD))
+        states = [
+            fd.steady_state(plant, CONTACT, which, excitation, steps_per_period=samples)
+            for which in (law, exported)
+        ]
+        assert states[0].converged and states[1].converged
+        assert states[1].solver == states[0].solver
+        np.testing.assert_allclose(states[1].receptance, states[0].receptance, rtol=1e-9)
+        np.testing.assert_allclose(
+            states[1].energy_per_cycle, states[0].energy_per_cycle, rtol=1e-9
+        )
+    run = {"dt": PERIOD, "duration": 0.2}
+    excitation = fd.Harmonic(amplitude=1.0, omega=158.11)
+    with ProcessPoolExecutor(1, mp_context=multiprocessing.get_context("spawn")) as pool:
+        remote = pool.submit(fd.simulate, plant, CONTACT, exported, excitation, **run).result()
+    here = fd.simulate(plant, CONTACT, law, excitation, **run)
+    np.testing.assert_array_equal(remote.displacement, here.displacement)
 
 
 @pytest.mark.parametrize(
