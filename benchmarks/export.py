@@ -8,8 +8,8 @@ Run:  python benchmarks/export.py [--samples 200000] [--seconds 2]
    synthetic readings (fricdamp.export.sample_inputs) three ways in this process:
    the generated C code in a C loop (a harness compiled with the generated source, called
    once through ctypes: what a sample costs a CPU, the part the target pays); the C code
-   one ctypes call a sample (fricdamp.export.ExportedVpdaController.step or
-   ExportedLaw's C function, what run_loop and fd.simulate pay); and the simulation's own
+   one ctypes call a sample (fricdamp.export.ExportedVpdaController.step, what run_loop
+   pays, and ExportedLaw.step with an Observation a sample); and the simulation's own
    Python step (VpdaController.step with a SensorReading a sample; for the law, the
    interpreted law kernel fricdamp.export.reference_outputs replays). All three give the
    same commands (checked here, to 0 for the VPDA and the passes of the law, libm's
@@ -37,6 +37,7 @@ import numpy as np
 import fricdamp as fd
 from fricdamp.export.build import find_compiler
 from fricdamp.export.c_source import COMPILE_FLAGS
+from fricdamp.laws.base import Observation
 from fricdamp.laws.laffranchi import VpdaController
 from fricdamp.presets import vpda2010
 from fricdamp.rig.interface import SensorReading
@@ -138,7 +139,7 @@ def vpda_rows(samples: int, folder: Path) -> list[tuple[str, float, np.ndarray]]
     python_out, python_time = timed(stepped, controller)
     return [
         ("C loop", c_time / samples, c_out),
-        ("C, ctypes a sample", ctypes_time / samples, ctypes_out),
+        ("ExportedVpdaController.step", ctypes_time / samples, ctypes_out),
         ("Python VpdaController.step", python_time / samples, python_out),
     ]
 
@@ -149,14 +150,14 @@ def law_rows(samples: int, folder: Path, rig: Rig, law) -> list[tuple[str, float
     columns = [inputs[n] for n in code.inputs]
     loop = c_loop(code, folder / "law_loop")
     compiled = fd.export.build(code, folder / "law_ctypes")
-    step = compiled._step
-    state_type = compiled._state_type
 
     def ctypes_steps(u, du):
-        state = state_type()
-        compiled._init(ctypes.byref(state))
-        pointer = ctypes.byref(state)
-        return np.array([step(pointer, float(a), float(b)) for a, b in zip(u, du, strict=True)])
+        state = compiled.initial_state()
+        out = np.empty(u.size)
+        for k in range(u.size):
+            observation = Observation(k * code.sample_period, u[k], du[k], 0.0, 0.0, 0.0, 0.0)
+            out[k], state = compiled.step(observation, state)
+        return out
 
     loop(*[c[:100] for c in columns])
     fd.export.reference_outputs(code, {n: inputs[n][:100] for n in code.inputs})
@@ -165,7 +166,7 @@ def law_rows(samples: int, folder: Path, rig: Rig, law) -> list[tuple[str, float
     python_out, python_time = timed(fd.export.reference_outputs, code, inputs)
     return [
         ("C loop", c_time / samples, c_out),
-        ("C, ctypes a sample", ctypes_time / samples, ctypes_out),
+        ("ExportedLaw.step", ctypes_time / samples, ctypes_out),
         ("Python law kernel (interpreted)", python_time / samples, python_out),
     ]
 

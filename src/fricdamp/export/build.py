@@ -359,20 +359,19 @@ class _Library:
 
     def _load(self) -> None:
         self._handle = ctypes.CDLL(str(self.library))
-        self._state_type = type(
-            f"{self.code.name}_state",
-            (ctypes.Structure,),
-            {"_fields_": [(member, ctypes.c_double) for member in self.code.state_fields]},
-        )
+        # the state struct is its members, doubles in order: this buffer is one, and the
+        # array over it reads and writes it without a conversion a member
+        self._buffer = (ctypes.c_double * len(self.code.state_fields))()
+        self._view = np.frombuffer(self._buffer, dtype=float)
         self._init = getattr(self._handle, f"{self.code.name}_init")
         self._init.restype = None
-        self._init.argtypes = [ctypes.POINTER(self._state_type)]
+        self._init.argtypes = [ctypes.c_void_p]
         self._step = getattr(self._handle, f"{self.code.name}_step")
         self._step.restype = ctypes.c_double
         inputs = [
             ctypes.c_longlong if n == "encoder" else ctypes.c_double for n in self.code.inputs
         ]
-        self._step.argtypes = [ctypes.POINTER(self._state_type), *inputs]
+        self._step.argtypes = [ctypes.c_void_p, *inputs]
 
     def __getstate__(self) -> dict:
         return {"code": self.code, "library": self.library}
@@ -382,20 +381,19 @@ class _Library:
         self._load()
 
     def _initial(self) -> np.ndarray:
-        struct = self._state_type()
-        self._init(ctypes.byref(struct))
-        return np.array([getattr(struct, member) for member in self.code.state_fields])
+        self._init(ctypes.byref(self._buffer))
+        return self._view.copy()
 
     def _call(self, state, *inputs) -> tuple[float, np.ndarray]:
         values = np.asarray(state, dtype=float)
-        if values.shape != (len(self.code.state_fields),):
+        if values.shape != self._view.shape:
             raise ParameterError(
                 f"state must hold {len(self.code.state_fields)} values "
                 f"{list(self.code.state_fields)}, got shape {values.shape}"
             )
-        struct = self._state_type(*(float(v) for v in values))
-        output = self._step(ctypes.byref(struct), *inputs)
-        return output, np.array([getattr(struct, member) for member in self.code.state_fields])
+        self._view[:] = values
+        output = self._step(ctypes.byref(self._buffer), *inputs)
+        return output, self._view.copy()
 
 
 class ExportedLaw(_Library, Law):

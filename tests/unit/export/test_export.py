@@ -322,3 +322,9 @@ def test_refusals(tmp_path):
     assert not (tmp_path / "fricdamp_controller.c").exists()  # nothing written on a refusal
     with pytest.raises(ParameterError, match="no such C compiler"):
         export.build(code, tmp_path, compiler="no-such-compiler-here")
+    exported = export.build(code, tmp_path / "built")
+    state = exported.initial_state()
+    with pytest.raises(ParameterError, match="state must hold"):
+        exported.step(Observation(0, 1e-4, 0.1, 0, 0, 0, 0), state[:1])  # not broadcast
+    command, after = exported.step(Observation(0, 1e-4, 0.1, 0, 0, 0, 0), state)
+    assert after is not state and np.all(state == exported.initial_state())  # state kept
