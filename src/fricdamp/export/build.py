@@ -420,7 +420,8 @@ class ExportedLaw(_Library, Law):
                 "float64 parameter cannot hold exactly"
             )
         law = self.code.controller
-        self.sample_period = self.code.sample_period
+        every_step = law.sample_period is None and self.code.rate_independent
+        self.sample_period = None if every_step else self.code.sample_period
         self.constant = bool(getattr(law, "constant", False))
         self.continuous_state = law.continuous_state if self.code.state_fields[0] == "peak" else ()
         self.discrete_state = law.discrete_state if self.code.state_fields[0] == "peak" else ()

@@ -54,7 +54,11 @@ class CSource:
     ``UNITS``; ``sample_period`` (s) is the rate the code was generated for (lags, rate
     limits, filters and predictors depend on it); ``state_fields`` the state struct's members;
     ``constants`` the baked parameters by name; ``controller`` the object it came from and,
-    for a law, ``parameters`` the array the simulation hands it (its gain resolved).
+    for a law, ``parameters`` the array the simulation hands it (its gain resolved);
+    ``rate_independent`` is True for a law none of whose constants depends on the sample
+    period (no lag, no rate limit, no linear predictor): the code is right at any rate, and
+    built from a law that samples every step (``sample_period=None``) its ExportedLaw does
+    too, so it sweeps as that law does.
     """
 
     name: str
@@ -68,6 +72,7 @@ class CSource:
     constants: dict[str, float] = field(default_factory=dict)
     controller: object = None
     parameters: tuple[float, ...] = ()
+    rate_independent: bool = False
 
     @property
     def files(self) -> dict[str, str]:
@@ -366,6 +371,10 @@ double {name}_step({state_type} *state, double deformation, double deformation_r
 {body}
 }}
 """
+    independent = True  # a passive law
+    if isinstance(law, SemiActiveLaw):  # the rate limit and lag (fricdamp.sim.law_kernels)
+        rate, tau = float(values[2]), float(values[3])
+        independent = tau == 0.0 and math.isinf(rate) and "HORIZON_OVER_PERIOD" not in constants
     return CSource(
         name=name,
         kind="law",
@@ -378,6 +387,7 @@ double {name}_step({state_type} *state, double deformation, double deformation_r
         constants=dict(constants),
         controller=law,
         parameters=tuple(float(v) for v in values),
+        rate_independent=independent,
     )
 
 

@@ -198,6 +198,34 @@ def test_exported_law_in_steady_states_and_in_another_process(tmp_path):
     np.testing.assert_array_equal(remote.displacement, here.displacement)
 
 
+def test_a_rate_independent_law_sampled_every_step_sweeps_as_the_built_in_law(tmp_path):
+    """Case C without lag or rate limit, sampled every step (as the Coelho study runs its
+    laws): its C code holds no constant of the rate, so the ExportedLaw samples every step
+    too, and a parallel sweep (worker processes loading the library) gives the built-in
+    law's receptances; a lagged law keeps the rate its lag was computed for."""
+    plant = fd.Oscillator(mass=1.0, stiffness=2.5e4, damping=3.16)
+    law = fd.laws.BoundaryLayer(eta=0.01, maximum_force=50.0)
+    code = export.controller_c(law, contact=CONTACT, sample_period=1e-4, name="every_step")
+    assert code.rate_independent
+    exported = export.build(code, tmp_path)
+    assert exported.sample_period is None
+    omegas = np.linspace(130.0, 190.0, 8)
+    options = {"force_amplitude": 1.0, "progress": False, "steps_per_period": 200}
+    sweeps = [
+        fd.frequency_sweep(plant, CONTACT, which, omegas, jobs=jobs, **options)
+        for which, jobs in ((law, 1), (exported, 2))
+    ]
+    assert np.all(sweeps[0].converged)
+    np.testing.assert_array_equal(sweeps[1].converged, sweeps[0].converged)
+    np.testing.assert_allclose(sweeps[1].receptance, sweeps[0].receptance, rtol=1e-9, atol=0)
+    lagged = fd.laws.PeakOptimal(time_constant=1e-3)
+    code = export.controller_c(lagged, contact=CONTACT, sample_period=1e-4, name="lagged")
+    assert not code.rate_independent
+    assert export.build(code, tmp_path / "lagged").sample_period == 1e-4
+    linear = fd.laws.PredictiveBoundaryLayer(eta=0.02)
+    assert not export.controller_c(linear, contact=CONTACT, sample_period=1e-4).rate_independent
+
+
 @pytest.mark.parametrize(
     ("mode", "target", "force_loop"),
     [("damping-ratio", 0.4, True), ("damping-ratio", 0.7, False), ("damping", 2.0, True)],
