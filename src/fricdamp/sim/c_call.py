@@ -14,12 +14,16 @@ from __future__ import annotations
 
 import ctypes
 
+import numpy as np
+
 _C_STEP = ctypes.CFUNCTYPE(ctypes.c_double, ctypes.c_void_p, ctypes.c_double, ctypes.c_double)
 
 
 def call_c_law_python(address, state, deformation, rate) -> float:
-    """The call through ctypes (the plain-Python kernel's path); ``state`` a contiguous
-    float64 array."""
+    """The call through ctypes (the plain-Python kernel's path); NaN (which stops the run)
+    unless ``state`` is a contiguous float64 array, the struct's memory."""
+    if state.dtype != np.float64 or not state.flags.c_contiguous:
+        return np.nan
     return _C_STEP(int(address))(state.ctypes.data, float(deformation), float(rate))
 
 
@@ -31,6 +35,12 @@ def _make_intrinsic():
     @intrinsic
     def call_c_law(typingctx, address, state, deformation, rate):
         signature = types.float64(types.float64, state, types.float64, types.float64)
+        if not (isinstance(state, types.Array) and state.layout == "C" and state.ndim == 1):
+            # not the struct's memory: NaN, which stops the run (a caller's strided state)
+            def not_contiguous(context, builder, signature, arguments):
+                return context.get_constant(types.float64, float("nan"))
+
+            return signature, not_contiguous
 
         def codegen(context, builder, signature, arguments):
             address_value, state_value, deformation_value, rate_value = arguments
