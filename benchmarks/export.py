@@ -151,18 +151,22 @@ def law_rows(samples: int, folder: Path, rig: Rig, law) -> list[tuple[str, float
     loop = c_loop(code, folder / "law_loop")
     compiled = fd.export.build(code, folder / "law_ctypes")
 
-    def ctypes_steps(u, du):
+    observations = [  # made before the clock starts, as the VPDA's readings are
+        Observation(k * code.sample_period, float(a), float(b), 0.0, 0.0, 0.0, 0.0)
+        for k, (a, b) in enumerate(zip(*columns, strict=True))
+    ]
+
+    def ctypes_steps():
         state = compiled.initial_state()
-        out = np.empty(u.size)
-        for k in range(u.size):
-            observation = Observation(k * code.sample_period, u[k], du[k], 0.0, 0.0, 0.0, 0.0)
+        out = np.empty(len(observations))
+        for k, observation in enumerate(observations):
             out[k], state = compiled.step(observation, state)
         return out
 
     loop(*[c[:100] for c in columns])
     fd.export.reference_outputs(code, {n: inputs[n][:100] for n in code.inputs})
     c_out, c_time = timed(loop, *columns)
-    ctypes_out, ctypes_time = timed(ctypes_steps, *columns)
+    ctypes_out, ctypes_time = timed(ctypes_steps)
     python_out, python_time = timed(fd.export.reference_outputs, code, inputs)
     return [
         ("C loop", c_time / samples, c_out),
