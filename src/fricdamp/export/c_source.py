@@ -155,6 +155,35 @@ def _banner(controller, sample_period: float) -> str:
     )
 
 
+def _header(
+    controller, name, period, period_note, state_note, fields, init_note, step_note, step_prototype
+) -> str:
+    """NAME.h: the banner, the sample period, the state struct, init's and step's prototypes."""
+    state_type = f"{name}_state"
+    guard = f"{name.upper()}_H"
+    members = "\n".join(f"    double {member};" for member in fields)
+    return f"""{_banner(controller, period)}
+#ifndef {guard}
+#define {guard}
+
+/* {period_note} */
+#define {name.upper()}_SAMPLE_PERIOD {literal(period)}
+
+/* {state_note} */
+typedef struct {{
+{members}
+}} {state_type};
+
+/* {init_note} */
+void {name}_init({state_type} *state);
+
+/* {step_note} */
+{step_prototype}
+
+#endif
+"""
+
+
 # --- the laws of Coelho et al. 2014 ----------------------------------------------------------
 def _law_source(law: Law, contact, sample_period: float | None, name: str) -> CSource:
     if not isinstance(law, (Passive, SemiActiveLaw)):
@@ -322,29 +351,18 @@ _SEMI_ACTIVE_STEP = """    const double peak = fabs(update_peak(state, deformati
 def _law_files(law, name, period, constants, body, initial, values) -> CSource:
     fields = STATE_FIELDS if isinstance(law, SemiActiveLaw) else ("unused",)
     state_type = f"{name}_state"
-    guard = f"{name.upper()}_H"
-    members = "\n".join(f"    double {member};" for member in fields)
-    header = f"""{_banner(law, period)}
-#ifndef {guard}
-#define {guard}
-
-/* The rate this code was generated for, s. */
-#define {name.upper()}_SAMPLE_PERIOD {literal(period)}
-
-/* The law's memory (peak detector, actuator output, previous rate); the caller owns it. */
-typedef struct {{
-{members}
-}} {state_type};
-
-/* Sets the state to the law's start-up values. */
-void {name}_init({state_type} *state);
-
-/* One sample: the damper deformation u (m) and its rate du/dt (m/s) measured now; returns
- * the normal force to command (N), held until the next sample. */
-double {name}_step({state_type} *state, double deformation, double deformation_rate);
-
-#endif
-"""
+    header = _header(
+        law,
+        name,
+        period,
+        "The rate this code was generated for, s.",
+        "The law's memory (peak detector, actuator output, previous rate); the caller owns it.",
+        fields,
+        "Sets the state to the law's start-up values.",
+        "One sample: the damper deformation u (m) and its rate du/dt (m/s) measured now; "
+        "returns\n * the normal force to command (N), held until the next sample.",
+        f"double {name}_step({state_type} *state, double deformation, double deformation_rate);",
+    )
     unused = [n for n in ("deformation", "deformation_rate") if not re.search(rf"\b{n}\b", body)]
     body = "".join(f"    (void){n}; /* not read by this law */\n" for n in unused) + body
     initial_values = law.initial_state() if isinstance(law, SemiActiveLaw) else np.zeros(1)
@@ -456,31 +474,21 @@ def _vpda_source(controller: VpdaController, name: str) -> CSource:
     }
     ratio = controller.mode == "damping-ratio"
     state_type = f"{name}_state"
-    guard = f"{name.upper()}_H"
-    members = "\n".join(f"    double {member};" for member in VPDA_STATE_FIELDS)
-    header = f"""{_banner(controller, period)}
-#ifndef {guard}
-#define {guard}
-
-/* The controller's rate, s (the device's sample rate). */
-#define {name.upper()}_SAMPLE_PERIOD {literal(period)}
-
-/* The controller's memory (differentiator, estimator, both PIDs, last signals). */
-typedef struct {{
-{members}
-}} {state_type};
-
-/* Sets the state to the controller's start-up values. */
-void {name}_init({state_type} *state);
-
-/* One sample from the encoder (counts), the torque sensor (N m) and the load cell (N);
- * returns the amplifier command (V), held until the next sample. state->velocity,
- * estimate, correction, force_demand (N) and saturated (0/1) are this sample's signals. */
-double {name}_step({state_type} *state, long long encoder_counts, double torque,
-                   double load_cell);
-
-#endif
-"""
+    header = _header(
+        controller,
+        name,
+        period,
+        "The controller's rate, s (the device's sample rate).",
+        "The controller's memory (differentiator, estimator, both PIDs, last signals).",
+        VPDA_STATE_FIELDS,
+        "Sets the state to the controller's start-up values.",
+        "One sample from the encoder (counts), the torque sensor (N m) and the load cell "
+        "(N);\n * returns the amplifier command (V), held until the next sample. "
+        "state->velocity,\n * estimate, correction, force_demand (N) and saturated (0/1) are "
+        "this sample's signals.",
+        f"double {name}_step({state_type} *state, long long encoder_counts, double torque,\n"
+        "                   double load_cell);",
+    )
     mode_estimate = "raw = raw / CRITICAL_DAMPING;" if ratio else "/* mode: damping */"
     scale = "CRITICAL_DAMPING" if ratio else "1.0"
     inner_step = (
